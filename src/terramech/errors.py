@@ -1,0 +1,88 @@
+"""Exceptions raised by terramech.
+
+Every error says what is wrong and what would be right, so that a user can fix the input without reading the
+source.  All of them are ``ValueError`` subclasses, so ``except ValueError`` catches them too.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+
+class TerramechError(ValueError):
+    """Base class of the errors terramech raises for bad input or impossible operating points."""
+
+
+class ParameterError(TerramechError):
+    """A parameter is missing, not a number, or outside its allowed range.
+
+    Attributes
+    ----------
+    name : str
+        The parameter's name as the user wrote it.
+    value : Any
+        The offending value.
+    allowed : str
+        The allowed range, in words (``"0 <= x < 0.5"``).
+    """
+
+    def __init__(self, name: str, value: Any, allowed: str, context: str = "") -> None:
+        self.name, self.value, self.allowed = name, value, allowed
+        where = f"{context}: " if context else ""
+        super().__init__(f"{where}{name} = {value!r} is not allowed; expected {allowed}")
+
+
+class SoilFailureError(TerramechError):
+    """The soil cannot carry the load (no equilibrium sinkage below the allowed maximum).
+
+    Attributes
+    ----------
+    max_load : float
+        The largest load [N] (or pressure [Pa] for a plate) the soil carries in this configuration.
+    """
+
+    def __init__(self, message: str, max_load: float) -> None:
+        self.max_load = max_load
+        super().__init__(message)
+
+
+class ConvergenceError(TerramechError):
+    """An iterative solver (root search, Newton, FE increment) did not converge."""
+
+
+def check_range(
+    name: str,
+    value: float,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    low_inclusive: bool = True,
+    high_inclusive: bool = False,
+    unit: str = "",
+    context: str = "",
+) -> float:
+    """Return ``value`` as a float after checking ``low <= value < high`` (inclusiveness as given).
+
+    NaN, infinities and non-numbers always fail.  The error names the parameter, its value and the range.
+    """
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(name, value, "a number", context) from None
+    lo_op = "<=" if low_inclusive else "<"
+    hi_op = "<=" if high_inclusive else "<"
+    parts = []
+    if low is not None:
+        parts.append(f"{low:g} {lo_op}")
+    parts.append(name)
+    if high is not None:
+        parts.append(f"{hi_op} {high:g}")
+    allowed = " ".join(parts) + (f" [{unit}]" if unit else "")
+    if not math.isfinite(x):
+        raise ParameterError(name, value, "a finite number, " + allowed, context)
+    if low is not None and (x < low or (x == low and not low_inclusive)):
+        raise ParameterError(name, value, allowed, context)
+    if high is not None and (x > high or (x == high and not high_inclusive)):
+        raise ParameterError(name, value, allowed, context)
+    return x

@@ -1,0 +1,1 @@
+"""The thesis's figures, each a function that computes and draws one figure."""

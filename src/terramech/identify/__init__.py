@@ -1,0 +1,1 @@
+"""Soil parameter identification from pressure–sinkage and shear tests."""

@@ -1,0 +1,1 @@
+"""The semi-analytical wheel and tyre model (thesis ch. 6)."""
