@@ -13,6 +13,7 @@ import click
 
 _COMMANDS: dict[str, str] = {
     "soils": "terramech.cli.soils:soils",
+    "fe": "terramech.cli.fe:fe",
 }
 
 
