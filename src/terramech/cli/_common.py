@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import json
 import sys
 from pathlib import Path
@@ -12,6 +11,7 @@ import click
 import numpy as np
 
 from ..errors import TerramechError
+from ..tables import to_jsonable, write_csv  # noqa: F401  (re-exported for the commands)
 from ..units import parse_quantity
 
 
@@ -61,31 +61,6 @@ def output_options(func: Callable) -> Callable:
     func = click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path),
                         help="Write the table as CSV (header = column names with units).")(func)
     return func
-
-
-def write_csv(path: Path, columns: Mapping[str, Sequence[float]]) -> None:
-    """Write equal-length columns to ``path`` with their names (which carry units) as the header."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    names = list(columns)
-    rows = zip(*(np.asarray(columns[n]).tolist() for n in names))
-    with open(path, "w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(names)
-        for row in rows:
-            writer.writerow([f"{v:.10g}" if isinstance(v, float) else v for v in row])
-
-
-def to_jsonable(obj: Any) -> Any:
-    """NumPy arrays and scalars → lists and floats, recursively."""
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, (np.floating, np.integer)):
-        return obj.item()
-    if isinstance(obj, Mapping):
-        return {k: to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    return obj
 
 
 def emit_table(
