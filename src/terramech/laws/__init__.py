@@ -1,1 +1,12 @@
-"""Terramechanics laws: pressure–sinkage, shear, bearing capacity, closed-form resistances (thesis ch. 2)."""
+"""Terramechanics laws: pressure–sinkage, shear, bearing capacity, closed-form resistances (thesis ch. 2).
+
+Plain vectorised functions, one per published model, SI units (design note §3, §4, §9):
+
+- :mod:`.bearing`: bearing capacity factors and footing stiffness,
+- :mod:`.pressure`: plate pressure–sinkage laws (LSA, Bekker, Reece, ...),
+- :mod:`.shear`: shear stress – shear displacement laws (Janosi–Hanamoto, ...).
+"""
+
+from . import bearing, pressure, shear
+
+__all__ = ["bearing", "pressure", "shear"]

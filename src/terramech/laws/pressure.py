@@ -1,0 +1,325 @@
+"""Plate pressure–sinkage laws p(z; B, L) of thesis chapter 2 (design note §3).
+
+One vectorised function per published law, SI units throughout: sinkage ``z`` [m], plate width ``width`` (the
+smaller side B) [m], pressure [Pa].  The invariant law of the thesis is Lyasko's LSA (:func:`lsa`, thesis
+Eq 2.25 as reconstructed in design note §3); the classical size-dependent laws (Bekker, Reece, ...) are kept so
+that users can compare models on the same wheel.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ParameterError, SoilFailureError, check_range
+from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
+from ._checks import check, check_angle
+from .bearing import _check_plate, _factors
+
+__all__ = [
+    "rigid_plate_factor", "lsa", "lsa_sinkage", "lsa_for_soil", "lsa_sinkage_for_soil",
+    "bekker", "bekker_for_soil", "reece", "reece_for_soil",
+]
+
+
+# ----------------------------------------------------------------------------------------------------------- LSA
+def _omega(width, length):
+    m = length / width
+    s = np.sqrt(1.0 + m * m)
+    return 0.79 * (2.0 / np.pi) * (m * np.log((1.0 + s) / m) + np.log(m + s))
+
+
+def rigid_plate_factor(width, length):
+    """Settlement influence factor ω [-] of a rigid rectangular plate (design note §3) [reconstructed].
+
+    ω = 0.79·(2/π)·[m·ln((1 + s)/m) + ln(m + s)],  m = L/B,  s = sqrt(1 + m²):
+    the centre settlement factor of a flexible rectangle (Steinbrenner / Timoshenko–Goodier) times the
+    rigid-to-flexible ratio 0.79 (π/4 for a circle).  The elastic settlement of the plate is
+    z = p·B·ω·(1 − ν²)/E.  ω depends on the aspect ratio only; a square gives 0.79·(4/π)·asinh(1) ≈ 0.887 and a
+    long strip 0.79·(2/π)·(1 + ln 2m) + O(m⁻²).
+
+    Parameters
+    ----------
+    width : float or array_like
+        Smaller side B [m], ``0 < B <= L``.
+    length : float or array_like
+        Larger side L [m].
+
+    Returns
+    -------
+    omega : float or ndarray
+        ω [-].
+    """
+    width, length = _check_plate(width, length)
+    return _omega(width, length)
+
+
+def _check_soil(cohesion, friction_angle, unit_weight, youngs_modulus, poisson_ratio, hardpan_depth, a0,
+                context):
+    c = check_range("cohesion", cohesion, 0.0, None, unit="Pa", context=context)
+    phi = float(check_angle("friction_angle", friction_angle, context=context))
+    gamma = check_range("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=context)
+    e = check_range("youngs_modulus", youngs_modulus, 0.0, None, low_inclusive=False, unit="Pa", context=context)
+    nu = check_range("poisson_ratio", poisson_ratio, 0.0, 0.5, unit="-", context=context)
+    h = check_range("hardpan_depth", hardpan_depth, 0.0, None, low_inclusive=False, unit="m", context=context)
+    a0 = check_range("a0", a0, 0.0, None, low_inclusive=False, unit="-", context=context)
+    if c == 0.0 and (phi == 0.0 or gamma == 0.0):
+        raise ParameterError("cohesion", c, "cohesion > 0, or friction_angle > 0 with unit_weight > 0 (a soil "
+                             "with neither has no bearing capacity at the surface)", context)
+    return c, phi, gamma, e, nu, h, a0
+
+
+def _lsa_kernel(z, width, length, c, phi, gamma, e, nu, h, a0):
+    """LSA pressure [Pa] of validated inputs; written as E·z·Bi / (D1·E·z + D2·ω·B·ξ·Bi) so that p(0) = 0."""
+    nc, nq, ng = _factors(phi)
+    ratio = width / length
+    tphi = np.tan(phi)
+    # Bi = c·Nc·sc + γ·z·Nq·sq + ½·γ·B·Nγ·sγ with the shape factors of design note §3
+    bi = (c * nc + c * nq * ratio) + gamma * nq * (1.0 + ratio * tphi) * z + 0.5 * gamma * ng * width * (
+        1.0 - 0.4 * ratio)
+    depth = h - z
+    d1 = (2.0 / np.pi) * np.arctan((np.pi / 2.0) * depth / width)
+    d2 = (2.0 / np.pi) * np.arctan(depth / (a0 * width))
+    ez = e * z
+    return ez * bi / (d1 * ez + d2 * _omega(width, length) * width * (1.0 - nu * nu) * bi)
+
+
+def lsa(z, width, length, cohesion, friction_angle, unit_weight, youngs_modulus, poisson_ratio, hardpan_depth,
+        a0=1.0):
+    """Lyasko's LSA pressure–sinkage law p(z) [Pa] (thesis Eq 2.25, design note §3) [reconstructed].
+
+    p = 1 / ( D1/Bi + D2·ω·B·ξ/(E·z) ),  0 <= z < H, with
+
+    - D1 = (2/π)·atan(π·(H − z)/(2B)) (the hardpan raises the plastic limit as the layer thins),
+    - D2 = (2/π)·atan((H − z)/(A0·B)) (finite-layer reduction of the elastic settlement),
+    - ω = :func:`rigid_plate_factor`, ξ = 1 − ν²,
+    - Bi = c·Nc·sc + γ·z·Nq·sq + ½·γ·B·Nγ·sγ (:func:`~terramech.laws.bearing.bearing_capacity` with the
+      surcharge γ·z).
+
+    Limits: small z gives the elastic plate settlement, slope dp/dz = E/(D2·ω·B·ξ); a deep layer tends to the
+    bearing capacity Bi; p → ∞ as z → H (the plate lands on the hardpan).  p(0) = 0 exactly.
+
+    This is the hot function of the wheel solver: all arguments broadcast (typically ``z`` and ``width`` are
+    arrays of the wheel's segments, the soil values scalars) and the cost is a dozen NumPy operations.
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``0 <= z < H``.
+    width : float or array_like
+        Smaller plate side B [m], ``0 < B <= L``.
+    length : float or array_like
+        Larger plate side L [m].
+    cohesion : float
+        c [Pa], ``>= 0``.
+    friction_angle : float
+        φ [rad], ``0 <= φ < π/2``.
+    unit_weight : float
+        γ = ρ·g [N/m³], ``>= 0``.
+    youngs_modulus : float
+        E [Pa], ``> 0``.
+    poisson_ratio : float
+        ν [-], ``0 <= ν < 0.5``.
+    hardpan_depth : float
+        Thickness H [m] of the deformable layer, ``> 0``.
+    a0 : float
+        Lyasko's A0 [-] of D2, ``> 0`` (default 1, design note §3).
+
+    Returns
+    -------
+    p : float or ndarray
+        Plate pressure [Pa].
+
+    Raises
+    ------
+    ParameterError
+        If ``z`` is outside ``[0, H)`` or a parameter is outside its range.
+    """
+    ctx = "lsa"
+    c, phi, gamma, e, nu, h, a0 = _check_soil(cohesion, friction_angle, unit_weight, youngs_modulus,
+                                              poisson_ratio, hardpan_depth, a0, ctx)
+    z = check("z", z, 0.0, h, unit="m (sinkage below the hardpan depth H)", context=ctx)
+    width, length = _check_plate(width, length, ctx)
+    return _lsa_kernel(z, width, length, c, phi, gamma, e, nu, h, a0)
+
+
+def lsa_sinkage(pressure, width, length, cohesion, friction_angle, unit_weight, youngs_modulus, poisson_ratio,
+                hardpan_depth, a0=1.0, z_max=None):
+    """Sinkage z [m] of a plate under a given pressure: the inverse of :func:`lsa` (design note §3).
+
+    p(z) of the LSA law increases monotonically on (0, H), so the root is bracketed on [0, z_max] and found by
+    vectorised bisection to double precision (53 halvings of z_max; every element of an array at once).
+
+    Parameters
+    ----------
+    pressure : float or array_like
+        Plate pressure [Pa], ``>= 0``.
+    width, length, cohesion, friction_angle, unit_weight, youngs_modulus, poisson_ratio, hardpan_depth, a0
+        As :func:`lsa` (broadcast with ``pressure``).
+    z_max : float, optional
+        Largest admissible sinkage [m], ``0 < z_max < H``; default 0.8·H (thesis §6.2.2).
+
+    Returns
+    -------
+    z : float or ndarray
+        Sinkage [m], broadcast shape of the inputs.
+
+    Raises
+    ------
+    SoilFailureError
+        If a pressure exceeds p(z_max); its ``max_load`` is p(z_max) [Pa] (an array if ``width``/``length`` are).
+    """
+    ctx = "lsa_sinkage"
+    c, phi, gamma, e, nu, h, a0 = _check_soil(cohesion, friction_angle, unit_weight, youngs_modulus,
+                                              poisson_ratio, hardpan_depth, a0, ctx)
+    z_max = 0.8 * h if z_max is None else check_range("z_max", z_max, 0.0, h, low_inclusive=False,
+                                                      unit="m (below the hardpan depth H)", context=ctx)
+    p = check("pressure", pressure, 0.0, None, unit="Pa", context=ctx)
+    width, length = _check_plate(width, length, ctx)
+    p, width, length = np.broadcast_arrays(p, width, length)
+    p_max = _lsa_kernel(z_max, width, length, c, phi, gamma, e, nu, h, a0)
+    if np.any(p > p_max):
+        k = int(np.flatnonzero(p > p_max)[0])
+        max_load = float(p_max) if p_max.ndim == 0 else p_max
+        raise SoilFailureError(
+            f"lsa_sinkage: pressure {float(p.flat[k]):.6g} Pa exceeds what the soil carries before the sinkage "
+            f"limit z_max = {z_max:.6g} m (p(z_max) = {float(p_max.flat[k]):.6g} Pa)", max_load)
+    lo = np.zeros(p.shape)
+    hi = np.full(p.shape, z_max)
+    for _ in range(53):
+        mid = 0.5 * (lo + hi)
+        above = _lsa_kernel(mid, width, length, c, phi, gamma, e, nu, h, a0) > p
+        hi = np.where(above, mid, hi)
+        lo = np.where(above, lo, mid)
+    z = np.where(p == 0.0, 0.0, 0.5 * (lo + hi))
+    return float(z) if z.ndim == 0 else z
+
+
+def lsa_for_soil(z, width, length, soil: Soil, a0=1.0):
+    """:func:`lsa` with the parameters of a :class:`~terramech.soil.Soil` (unit weight ρ·g)."""
+    return lsa(z, width, length, soil.cohesion, soil.friction_angle, soil.unit_weight, soil.youngs_modulus,
+               soil.poisson_ratio, soil.hardpan_depth, a0)
+
+
+def lsa_sinkage_for_soil(pressure, width, length, soil: Soil, a0=1.0, z_max=None):
+    """:func:`lsa_sinkage` with the parameters of a :class:`~terramech.soil.Soil`; default z_max = 0.8·H."""
+    return lsa_sinkage(pressure, width, length, soil.cohesion, soil.friction_angle, soil.unit_weight,
+                       soil.youngs_modulus, soil.poisson_ratio, soil.hardpan_depth, a0, z_max)
+
+
+# ------------------------------------------------------------------------------------------ classical power laws
+def _check_sinkage(z, context):
+    return check("z", z, 0.0, None, unit="m", context=context)
+
+
+def _check_exponent(n, context):
+    return check("n", n, 0.0, None, low_inclusive=False, unit="-", context=context)
+
+
+def bekker(z, width, n, kc, kphi):
+    """Bekker's pressure–sinkage law p = (kc/b + kφ)·zⁿ [Pa] (thesis Eq 2.6).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    width : float or array_like
+        Smaller plate side (wheel width) b [m], ``> 0``.
+    n : float
+        Sinkage exponent [-], ``> 0``.
+    kc : float
+        Cohesive modulus [N/m^(n+1)].
+    kphi : float
+        Frictional modulus [N/m^(n+2)].
+
+    Returns
+    -------
+    p : float or ndarray
+        Pressure [Pa].
+
+    Raises
+    ------
+    ParameterError
+        If ``z < 0``, ``b <= 0``, ``n <= 0`` or ``kc/b + kφ <= 0``.
+    """
+    ctx = "bekker"
+    z = _check_sinkage(z, ctx)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    n = _check_exponent(n, ctx)
+    k = check("kc/width + kphi", np.asarray(kc, float) / b + np.asarray(kphi, float), 0.0, None,
+              low_inclusive=False, unit="N/m^(n+2)", context=ctx)
+    return k * z**n
+
+
+def bekker_for_soil(z, width, soil: BekkerSoil):
+    """:func:`bekker` with the values of a :class:`~terramech.soil.BekkerSoil`."""
+    return bekker(z, width, soil.n, soil.kc, soil.kphi)
+
+
+def reece(z, width, n, kc_prime, kphi_prime, cohesion, unit_weight):
+    """Reece's dimensionless-moduli law p = (c·k'c + γ·b·k'φ)·(z/b)ⁿ [Pa] (thesis Eq 2.14/2.15).
+
+    The thesis prints this form as Eq 2.15 ("Reece model II") and the form with dimensional moduli
+    (k1 + k2·b)·(z/b)ⁿ as Eq 2.14; :func:`reece_k1k2` is the latter.  Both are the same law with k1 = c·k'c,
+    k2 = γ·k'φ.
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    width : float or array_like
+        Smaller plate side b [m], ``> 0``.
+    n : float
+        Sinkage exponent [-], ``> 0``.
+    kc_prime, kphi_prime : float
+        Dimensionless moduli k'c, k'φ [-].
+    cohesion : float
+        c [Pa], ``>= 0``.
+    unit_weight : float
+        γ = ρ·g [N/m³], ``>= 0``.
+
+    Returns
+    -------
+    p : float or ndarray
+        Pressure [Pa].
+    """
+    ctx = "reece"
+    c = check("cohesion", cohesion, 0.0, None, unit="Pa", context=ctx)
+    gamma = check("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=ctx)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    return reece_k1k2(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float),
+                      _context=ctx)
+
+
+def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
+    """Reece's law with dimensional moduli p = (k1 + k2·b)·(z/b)ⁿ [Pa] (thesis Eq 2.14).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    width : float or array_like
+        b [m], ``> 0``.
+    n : float
+        Exponent [-], ``> 0``.
+    k1 : float
+        Cohesive modulus [Pa].
+    k2 : float
+        Frictional modulus [Pa/m]; ``k1 + k2·b > 0``.
+
+    Returns
+    -------
+    p : float or ndarray
+        Pressure [Pa].
+    """
+    z = _check_sinkage(z, _context)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=_context)
+    n = _check_exponent(n, _context)
+    k = np.asarray(k1, float) + np.asarray(k2, float) * b
+    k = check("k1 + k2*width (c*kc' + gamma*b*kphi')", k, 0.0, None, low_inclusive=False, unit="Pa",
+              context=_context)
+    return k * (z / b) ** n
+
+
+def reece_for_soil(z, width, soil: ReeceSoil):
+    """:func:`reece` with the values of a :class:`~terramech.soil.ReeceSoil` (unit weight ρ·g)."""
+    return reece(z, width, soil.n, soil.kc_prime, soil.kphi_prime, soil.cohesion, soil.unit_weight)
