@@ -8,6 +8,9 @@ that users can compare models on the same wheel.
 
 from __future__ import annotations
 
+import math
+from functools import lru_cache
+
 import numpy as np
 
 from ..errors import ParameterError, SoilFailureError, check_range
@@ -53,8 +56,16 @@ def rigid_plate_factor(width, length):
     return _omega(width, length)
 
 
-def _check_soil(cohesion, friction_angle, unit_weight, youngs_modulus, poisson_ratio, hardpan_depth, a0,
-                context):
+def _check_soil(*args):
+    """Validate the LSA soil values (cached for hashable scalars: the wheel solver passes the same soil often)."""
+    try:
+        return _check_soil_cached(*args)
+    except TypeError:  # unhashable (array) arguments: validate without the cache
+        return _validate_soil(*args)
+
+
+def _validate_soil(cohesion, friction_angle, unit_weight, youngs_modulus, poisson_ratio, hardpan_depth, a0,
+                   context):
     c = check_range("cohesion", cohesion, 0.0, None, unit="Pa", context=context)
     phi = float(check_angle("friction_angle", friction_angle, context=context))
     gamma = check_range("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=context)
@@ -68,19 +79,34 @@ def _check_soil(cohesion, friction_angle, unit_weight, youngs_modulus, poisson_r
     return c, phi, gamma, e, nu, h, a0
 
 
-def _lsa_kernel(z, width, length, c, phi, gamma, e, nu, h, a0):
-    """LSA pressure [Pa] of validated inputs; written as E·z·Bi / (D1·E·z + D2·ω·B·ξ·Bi) so that p(0) = 0."""
+_check_soil_cached = lru_cache(maxsize=64)(_validate_soil)
+
+
+@lru_cache(maxsize=64)
+def _lsa_constants(c: float, phi: float, gamma: float, e: float, nu: float) -> tuple[float, ...]:
+    """Soil constants of the LSA law (computed once per soil, not per point)."""
     nc, nq, ng = _factors(phi)
+    return (c * nc, c * nq, gamma * nq, gamma * nq * math.tan(phi), 0.5 * gamma * ng,
+            0.79 * (2.0 / math.pi) * (1.0 - nu * nu) / e)
+
+
+def _lsa_kernel(z, width, length, c, phi, gamma, e, nu, h, a0):
+    """LSA pressure [Pa] of validated inputs (soil values are floats, z/width/length broadcast).
+
+    Written as p = (π/2)·E·z·Bi / (A1·E·z + A2·Ω·B·ξ·Bi) with A1 = atan(π(H−z)/(2B)), A2 = atan((H−z)/(A0·B)),
+    Ω = m·asinh(1/m) + asinh(m) (= m·ln((1+s)/m) + ln(m+s)), i.e. design note §3 with the factors 2/π and 0.79
+    folded in, so that p(0) = 0 exactly and the cost is ~30 array operations.
+    """
+    k_c, k_cr, k_z, k_zr, k_b, k_el = _lsa_constants(c, phi, gamma, e, nu)
     ratio = width / length
-    tphi = np.tan(phi)
-    # Bi = c·Nc·sc + γ·z·Nq·sq + ½·γ·B·Nγ·sγ with the shape factors of design note §3
-    bi = (c * nc + c * nq * ratio) + gamma * nq * (1.0 + ratio * tphi) * z + 0.5 * gamma * ng * width * (
-        1.0 - 0.4 * ratio)
-    depth = h - z
-    d1 = (2.0 / np.pi) * np.arctan((np.pi / 2.0) * depth / width)
-    d2 = (2.0 / np.pi) * np.arctan(depth / (a0 * width))
-    ez = e * z
-    return ez * bi / (d1 * ez + d2 * _omega(width, length) * width * (1.0 - nu * nu) * bi)
+    # Bi = c·Nc·sc + γ·z·Nq·sq + ½·γ·B·Nγ·sγ,  sc = 1 + r·Nq/Nc, sq = 1 + r·tanφ, sγ = 1 − 0.4·r
+    bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * width
+    depth_ratio = (h - z) / width
+    a1 = np.arctan((0.5 * np.pi) * depth_ratio)
+    a2 = np.arctan(depth_ratio / a0)
+    omega_w = (np.arcsinh(ratio) / ratio + np.arcsinh(1.0 / ratio)) * width  # Ω·B (m = 1/ratio)
+    ez = z / k_el  # E·z / (0.79·(2/π)·ξ): the elastic constants folded into one
+    return (0.5 * np.pi) * ez * bi / (a1 * ez + a2 * omega_w * bi)
 
 
 def lsa(z, width, length, cohesion, friction_angle, unit_weight, youngs_modulus, poisson_ratio, hardpan_depth,
