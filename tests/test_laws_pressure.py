@@ -212,3 +212,80 @@ def test_power_law_bad_input_is_named(call, name):
     with pytest.raises(ParameterError) as info:
         call()
     assert info.value.name == name and info.value.allowed
+
+
+# ------------------------------------------------------------------------------------ other chapter-2 laws
+from terramech.laws.pressure import (ageikin, bernstein, ding, evans, goriatchkin, kacigin_guskov,  # noqa: E402
+                                     meirion_griffith_spenko, meirion_griffith_spenko_width, wong_muskeg,
+                                     youssef_ali)
+
+
+def test_bernstein_is_goriatchkin_with_half_power():
+    z = np.linspace(0, 0.1, 6)
+    np.testing.assert_allclose(bernstein(z, 3e5), goriatchkin(z, 3e5, 0.5), rtol=1e-15)
+    assert goriatchkin(0.04, 1e5, 0.5) == pytest.approx(1e5 * 0.2, rel=1e-14)
+
+
+def test_evans_saturates_at_q_max_with_initial_slope():
+    assert evans(0.0, 0.2, 1e5, 3.0) == 0.0
+    assert evans(10.0, 0.2, 1e5, 3.0) == pytest.approx(1e5, rel=1e-12)
+    z = 1e-7  # dq/dz(0) = q_max·a/(2b)
+    assert evans(z, 0.2, 1e5, 3.0) / z == pytest.approx(1e5 * 3.0 / 0.4, rel=1e-6)
+
+
+def test_youssef_ali_reduces_to_reece_for_unit_constants():
+    # a = β = 1: (K1 + B·K2)·(z/B)ⁿ, Reece's dimensional form (Eq 2.14)
+    z = np.linspace(0, 0.1, 5)
+    np.testing.assert_allclose(youssef_ali(z, 0.2, 0.8, 2e3, 3e4, 1.0, 1.0), reece_k1k2(z, 0.2, 0.8, 2e3, 3e4),
+                               rtol=1e-14)
+
+
+def test_wong_muskeg_mat_term_is_quadratic_and_smaller_for_larger_plates():
+    assert wong_muskeg(0.1, 0.0, 1e4, 0.5) == pytest.approx(4 * 1e4 * 0.01 / 0.5, rel=1e-14)
+    assert wong_muskeg(0.1, 2e5, 1e4, 1.0) < wong_muskeg(0.1, 2e5, 1e4, 0.5)
+
+
+def test_kacigin_guskov_inverts_its_printed_sinkage_form_eq_2_22():
+    bi, kz = 2e5, 4e6
+    p = np.array([1e3, 5e4, 1.9e5])
+    z = bi / kz * np.arctanh(p / bi)  # thesis Eq 2.22 as printed
+    np.testing.assert_allclose(kacigin_guskov(z, bi, kz), p, rtol=1e-12)
+
+
+def test_ageikin_hyperbola_limits():
+    # small z: slope 2E/(π·A0·B·J·Q1); large z: the bearing pressure B_H
+    e, bh, b = 10e6, 2e5, 0.2
+    z = 1e-9
+    assert ageikin(z, b, e, bh, 1.0, 0.8, 1.2) / z == pytest.approx(2 * e / (math.pi * b * 0.8 * 1.2), rel=1e-6)
+    assert ageikin(1e6, b, e, bh, 1.0, 0.8, 1.2) == pytest.approx(bh, rel=1e-6)
+
+
+def test_ding_exponent_grows_with_slip():
+    # N = n0 + n1·i: at zero slip the plain power law; for z < 1 m a larger exponent gives a lower pressure
+    assert ding(0.05, 1e6, 1.0, 0.5, 0.0) == pytest.approx(goriatchkin(0.05, 1e6, 1.0), rel=1e-15)
+    assert ding(0.05, 1e6, 1.0, 0.5, 0.6) == pytest.approx(1e6 * 0.05**1.3, rel=1e-14)
+
+
+def test_meirion_griffith_spenko_diameter_power():
+    p1 = meirion_griffith_spenko(0.01, 0.2, 1e6, 1.0, -0.5)
+    assert meirion_griffith_spenko(0.01, 0.8, 1e6, 1.0, -0.5) == pytest.approx(p1 / 2, rel=1e-14)
+    assert meirion_griffith_spenko_width(0.01, 0.2, 0.1, 1e6, 1.0, -0.5, 1.0) == pytest.approx(p1, rel=1e-15)
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: goriatchkin(0.1, 0.0, 0.5), "k"),
+    (lambda: bernstein(-0.1, 1e5), "z"),
+    (lambda: evans(0.1, 0.2, 1e5, 0.0), "a"),
+    (lambda: youssef_ali(0.1, 0.2, 1.0, 1e3, 1e4, 1.0, 0.0), "beta"),
+    (lambda: wong_muskeg(0.1, 1e5, -1.0, 0.5), "mm"),
+    (lambda: kacigin_guskov(0.1, 0.0, 1e6), "bearing_pressure"),
+    (lambda: ageikin(0.1, 0.2, 1e7, 1e5, 1.0, 0.0, 1.0), "j_factor"),
+    (lambda: ding(0.1, 1e5, 0.2, -0.5, 0.5), "n0 + n1*slip"),
+    (lambda: ding(0.1, 1e5, 1.0, 0.5, 1.0), "slip"),
+    (lambda: meirion_griffith_spenko(0.1, 0.0, 1e6, 1.0, 0.5), "diameter"),
+    (lambda: meirion_griffith_spenko_width(0.1, 0.2, 0.1, 1e6, 1.0, 0.5, 0.0), "a"),
+])
+def test_other_laws_bad_input_is_named(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert info.value.name == name and info.value.allowed

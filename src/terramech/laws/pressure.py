@@ -349,3 +349,222 @@ def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
 def reece_for_soil(z, width, soil: ReeceSoil):
     """:func:`reece` with the values of a :class:`~terramech.soil.ReeceSoil` (unit weight ρ·g)."""
     return reece(z, width, soil.n, soil.kc_prime, soil.kphi_prime, soil.cohesion, soil.unit_weight)
+
+
+# ----------------------------------------------------------------------------------- the other chapter-2 laws
+def _power(z, modulus, n, context, modulus_name="k", modulus_unit="N/m^(n+2)"):
+    z = _check_sinkage(z, context)
+    n = _check_exponent(n, context)
+    k = check(modulus_name, modulus, 0.0, None, low_inclusive=False, unit=modulus_unit, context=context)
+    return k * z**n
+
+
+def goriatchkin(z, k, n):
+    """Goriatchkin's power law p = k·zⁿ [Pa] (thesis Eq 2.4).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    k : float
+        Modulus of deformation [N/m^(n+2)], ``> 0``.
+    n : float
+        Exponent [-], ``> 0``.
+    """
+    return _power(z, k, n, "goriatchkin")
+
+
+def bernstein(z, k):
+    """Bernstein's law p = k·z^0.5 [Pa] (thesis Eq 2.3): :func:`goriatchkin` with n = 0.5; k [N/m^2.5]."""
+    return _power(z, k, 0.5, "bernstein", modulus_unit="N/m^2.5")
+
+
+def evans(z, width, q_max, a):
+    """Evans's exponential law q = q_max·(1 − e^(−a·z/(2b))) [Pa] (thesis Eq 2.5).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    width : float or array_like
+        Plate width b [m], ``> 0``.
+    q_max : float
+        Limiting pressure [Pa], ``> 0``.
+    a : float
+        Dimensionless rate constant [-], ``> 0``.
+    """
+    ctx = "evans"
+    z = _check_sinkage(z, ctx)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    q_max = check("q_max", q_max, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+    a = check("a", a, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    return q_max * -np.expm1(-a * z / (2.0 * b))
+
+
+def youssef_ali(z, width, n, k1, k2, a, beta):
+    """Youssef & Ali's law p = (K1 + a·B·K2)·βⁿ·(z/B)ⁿ [Pa] (thesis Eq 2.16).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    width : float or array_like
+        Plate width B [m], ``> 0``.
+    n : float
+        Exponent [-], ``> 0``.
+    k1 : float
+        Shear value K1 [Pa].
+    k2 : float
+        Shear value K2 [Pa/m]; ``K1 + a·B·K2 > 0``.
+    a, beta : float
+        Dimensionless geometric constants [-], ``beta > 0``.
+    """
+    ctx = "youssef_ali"
+    beta = check("beta", beta, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    k = check("k1 + a*width*k2", np.asarray(k1, float) + np.asarray(a, float) * b * np.asarray(k2, float), 0.0,
+              None, low_inclusive=False, unit="Pa", context=ctx)
+    n = _check_exponent(n, ctx)
+    z = _check_sinkage(z, ctx)
+    return k * (beta * z / b) ** n
+
+
+def wong_muskeg(z, kp, mm, plate_diameter):
+    """Wong's law for organic terrain (muskeg) on a mat: p = kp·z + 4·mm·z²/D [Pa] (thesis Eq 2.17).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    kp : float
+        Stiffness of the mat (peat) [Pa/m], ``>= 0``.
+    mm : float
+        Strength parameter of the surface mat [Pa/m], ``>= 0``.
+    plate_diameter : float or array_like
+        Diameter D of the (circular) plate [m], ``> 0``; for a rectangle use the hydraulic diameter 4·A/perimeter.
+    """
+    ctx = "wong_muskeg"
+    z = _check_sinkage(z, ctx)
+    kp = check("kp", kp, 0.0, None, unit="Pa/m", context=ctx)
+    mm = check("mm", mm, 0.0, None, unit="Pa/m", context=ctx)
+    d = check("plate_diameter", plate_diameter, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    return kp * z + 4.0 * mm * z * z / d
+
+
+def kacigin_guskov(z, bearing_pressure, kz):
+    """Kacigin & Guskov's hyperbolic law p = Bi·tanh(kz·z/Bi) [Pa] (thesis Eq 2.22, z = (Bi/kz)·artanh(p/Bi)).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    bearing_pressure : float
+        Bearing capacity Bi [Pa] (the asymptote), ``> 0``.
+    kz : float
+        Initial stiffness [Pa/m] (dp/dz at z = 0), ``> 0``.
+    """
+    ctx = "kacigin_guskov"
+    z = _check_sinkage(z, ctx)
+    bi = check("bearing_pressure", bearing_pressure, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+    kz = check("kz", kz, 0.0, None, low_inclusive=False, unit="Pa/m", context=ctx)
+    return bi * np.tanh(kz * z / bi)
+
+
+def ageikin(z, width, youngs_modulus, bearing_pressure, a0, j_factor, q1):
+    """Ageikin's law p = 2·E·B_H·z / (2·E·z + π·B_H·A0·B·J·Q1) [Pa] (thesis Eq 2.24).
+
+    J is the coefficient of Ageikin's stress distribution σz = J·p/(1 + (z/(A0·B))²) (thesis Eq 2.23) and Q1 a
+    further dimensionless coefficient of his paper; the thesis defines neither, so both are inputs.
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    width : float or array_like
+        Smaller plate side B [m], ``> 0``.
+    youngs_modulus : float
+        E [Pa], ``> 0``.
+    bearing_pressure : float
+        Bearing capacity B_H [Pa] (the asymptote), ``> 0``.
+    a0, j_factor, q1 : float
+        Ageikin's A0, J, Q1 [-], each ``> 0``.
+    """
+    ctx = "ageikin"
+    z = _check_sinkage(z, ctx)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    e = check("youngs_modulus", youngs_modulus, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+    bh = check("bearing_pressure", bearing_pressure, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+    a0 = check("a0", a0, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    jf = check("j_factor", j_factor, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    q1 = check("q1", q1, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    return 2.0 * e * bh * z / (2.0 * e * z + np.pi * bh * a0 * b * jf * q1)
+
+
+def ding(z, ks, n0, n1, slip):
+    """Ding et al.'s slip-dependent power law p = Ks·z^N, N = n0 + n1·i [Pa] (thesis Eq 2.39).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    ks : float
+        Modulus Ks [N/m^(N+2)], ``> 0``.
+    n0, n1 : float
+        Exponent at zero slip [-] and its slip coefficient [-]; ``N = n0 + n1·i > 0``.
+    slip : float or array_like
+        Slip ratio i [-], ``-1 <= i < 1``.
+    """
+    ctx = "ding"
+    i = check("slip", slip, -1.0, 1.0, unit="-", context=ctx)
+    n = check("n0 + n1*slip", np.asarray(n0, float) + np.asarray(n1, float) * i, 0.0, None, low_inclusive=False,
+              unit="-", context=ctx)
+    return _power(z, ks, n, ctx, modulus_name="ks", modulus_unit="N/m^(N+2)")
+
+
+def meirion_griffith_spenko(z, diameter, k_hat, n_hat, m_hat):
+    """Meirion-Griffith & Spenko's small-wheel law p = k̂·z^n̂·D^m̂ [Pa] (thesis Eq 2.40).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    diameter : float or array_like
+        Wheel diameter D [m], ``> 0``.
+    k_hat : float
+        Modulus k̂ [N/m^(n̂+m̂+2)], ``> 0``.
+    n_hat : float
+        Sinkage exponent n̂ [-], ``> 0``.
+    m_hat : float
+        Diameter exponent m̂ [-].
+    """
+    ctx = "meirion_griffith_spenko"
+    d = check("diameter", diameter, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    m_hat = check("m_hat", m_hat, None, None, unit="-", context=ctx)
+    return _power(z, k_hat, n_hat, ctx, modulus_name="k_hat", modulus_unit="N/m^(n+m+2)") * d**m_hat
+
+
+def meirion_griffith_spenko_width(z, diameter, width, k_hat, n_hat, m_hat, a):
+    """Meirion-Griffith & Spenko's width-dependent law p = k̂·z^n̂·D^m̂·a^(D/b) [Pa] (thesis Eq 2.42).
+
+    The exponent of ``a`` is garbled in the thesis OCR ("a^{Q D/b}"); it is read here as D/b, the ratio of
+    diameter to width, and kept a plain multiplicative term so that it can be changed when the 2014 paper is
+    checked.  Along a wheel rim use z = r·(cos θ − cos θ0).
+
+    Parameters
+    ----------
+    z, diameter, k_hat, n_hat, m_hat
+        As :func:`meirion_griffith_spenko`.
+    width : float or array_like
+        Wheel width b [m], ``> 0``.
+    a : float
+        Width coefficient a [-], ``> 0``.
+    """
+    ctx = "meirion_griffith_spenko_width"
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    a = check("a", a, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    d = check("diameter", diameter, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    return meirion_griffith_spenko(z, d, k_hat, n_hat, m_hat) * a ** (d / b)
+
+
+__all__ += ["reece_k1k2", "goriatchkin", "bernstein", "evans", "youssef_ali", "wong_muskeg", "kacigin_guskov",
+            "ageikin", "ding", "meirion_griffith_spenko", "meirion_griffith_spenko_width"]
