@@ -14,6 +14,8 @@ import click
 _COMMANDS: dict[str, str] = {
     "soils": "terramech.cli.soils:soils",
     "fe": "terramech.cli.fe:fe",
+    "mc2dp": "terramech.cli.matching:mc2dp",
+    "dp2mc": "terramech.cli.matching:dp2mc",
 }
 
 
