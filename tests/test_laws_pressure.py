@@ -163,6 +163,19 @@ def test_lsa_sinkage_bad_input_is_named(kw, name):
     assert info.value.name == name
 
 
+@pytest.mark.parametrize("name", ["Sand 1", "Sand 3", "Loam", "Wet Clay 1"])
+@pytest.mark.parametrize("b, l", [(0.005, 0.3), (0.1, 0.1), (0.3, 2.0)])
+def test_lsa_sinkage_recovers_sinkage_over_the_whole_range(name, b, l):
+    # From 1e-9·z_max (elastic) to z_max (next to the plastic limit / hardpan), array and scalar paths;
+    # tolerance 1e-11 relative: the searches stop at a 1e-13 pressure residual or a 1e-15 relative bracket.
+    soil = get_soil(name)
+    z = soil.max_plate_sinkage * np.concatenate([np.logspace(-9, -0.0001, 60), [1.0]])
+    p = lsa_for_soil(z, b, l, soil)
+    np.testing.assert_allclose(lsa_sinkage_for_soil(p, b, l, soil), z, rtol=1e-11)
+    for k in (0, 30, 60):
+        assert lsa_sinkage_for_soil(float(p[k]), b, l, soil) == pytest.approx(z[k], rel=1e-11)
+
+
 def test_lsa_sinkage_for_soil_round_trip():
     soil = get_soil("Wet Clay 1")
     p = lsa_for_soil(0.07, 0.05, 0.5, soil)

@@ -12,8 +12,9 @@ import math
 from functools import lru_cache
 
 import numpy as np
+from scipy.optimize import brentq
 
-from ..errors import ParameterError, SoilFailureError, check_range
+from ..errors import ConvergenceError, ParameterError, SoilFailureError, check_range
 from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
 from ._checks import check, check_angle
 from .bearing import _check_plate, _factors
@@ -124,6 +125,11 @@ def lsa(z, width, length, cohesion, friction_angle, unit_weight, youngs_modulus,
     Limits: small z gives the elastic plate settlement, slope dp/dz = E/(D2·ω·B·ξ); a deep layer tends to the
     bearing capacity Bi; p → ∞ as z → H (the plate lands on the hardpan).  p(0) = 0 exactly.
 
+    Plate length: a longer plate of the same width reaches a deep sinkage at a lower pressure (thesis Fig 6.7:
+    sq and sc fall with B/L, ω grows).  At sinkages below about B/2 in a frictional soil the order reverses,
+    because Vesić's sγ = 1 − 0.4·B/L makes the ½·γ·B·Nγ term of a square smaller than a strip's; this is a
+    property of the reconstructed shape factors of design note §3.
+
     This is the hot function of the wheel solver: all arguments broadcast (typically ``z`` and ``width`` are
     arrays of the wheel's segments, the soil values scalars) and the cost is a dozen NumPy operations.
 
@@ -172,8 +178,10 @@ def lsa_sinkage(pressure, width, length, cohesion, friction_angle, unit_weight, 
                 hardpan_depth, a0=1.0, z_max=None):
     """Sinkage z [m] of a plate under a given pressure: the inverse of :func:`lsa` (design note §3).
 
-    p(z) of the LSA law increases monotonically on (0, H), so the root is bracketed on [0, z_max] and found by
-    vectorised bisection to double precision (53 halvings of z_max; every element of an array at once).
+    p(z) of the LSA law increases monotonically on (0, H), so the root is bracketed on [0, z_max]: for an array,
+    every element at once by a safeguarded regula falsi (Illinois steps, every fourth step a bisection) to a
+    relative residual of 1e-13 in pressure or a relative bracket of 1e-15; for a scalar by
+    :func:`scipy.optimize.brentq` (rtol 1e-15).
 
     Parameters
     ----------
@@ -201,23 +209,68 @@ def lsa_sinkage(pressure, width, length, cohesion, friction_angle, unit_weight, 
                                                       unit="m (below the hardpan depth H)", context=ctx)
     p = check("pressure", pressure, 0.0, None, unit="Pa", context=ctx)
     width, length = _check_plate(width, length, ctx)
-    p, width, length = np.broadcast_arrays(p, width, length)
-    p_max = _lsa_kernel(z_max, width, length, c, phi, gamma, e, nu, h, a0)
+    # Contiguous copies of the broadcast shape: NumPy is ~3x slower on stride-0 broadcast views, so width and
+    # length stay as given (the kernel broadcasts them) and only the target and its limit are expanded.
+    shape = np.broadcast_shapes(np.shape(p), np.shape(width), np.shape(length))
+    p = np.array(np.broadcast_to(p, shape), dtype=float)
+    p_max = np.array(np.broadcast_to(_lsa_kernel(z_max, width, length, c, phi, gamma, e, nu, h, a0), shape))
     if np.any(p > p_max):
         k = int(np.flatnonzero(p > p_max)[0])
         max_load = float(p_max) if p_max.ndim == 0 else p_max
         raise SoilFailureError(
             f"lsa_sinkage: pressure {float(p.flat[k]):.6g} Pa exceeds what the soil carries before the sinkage "
             f"limit z_max = {z_max:.6g} m (p(z_max) = {float(p_max.flat[k]):.6g} Pa)", max_load)
-    lo = np.zeros(p.shape)
-    hi = np.full(p.shape, z_max)
-    for _ in range(53):
+    def kernel(zz):
+        return _lsa_kernel(zz, width, length, c, phi, gamma, e, nu, h, a0)
+
+    if p.ndim == 0:  # one plate: scipy's Brent on Python floats is cheaper than the array loop
+        target = float(p)
+        if target == 0.0:
+            return 0.0
+        if target == float(p_max):
+            return z_max
+        return brentq(lambda zz: float(kernel(zz)) - target, 0.0, z_max, xtol=1e-300, rtol=1e-15)
+    return _monotone_root(kernel, p, z_max, p_max)
+
+
+def _monotone_root(func, target, x_max, f_max, max_iter=400):
+    """x in [0, x_max] with func(x) = target for an increasing func with func(0) = 0, element-wise.
+
+    Illinois regula falsi with a bisection every fourth step (so the bracket at least halves every four steps
+    and convergence is guaranteed); ``f_max`` = func(x_max) >= target.  Elements with target 0 return 0.
+    """
+    lo = np.zeros(target.shape)
+    hi = np.full(target.shape, float(x_max))
+    f_lo = -target
+    f_hi = f_max - target
+    side = np.zeros(target.shape, dtype=np.int8)  # which end moved last: -1 lo, +1 hi
+    x = hi.copy()
+    done = (target == 0.0) | (f_hi == 0.0)
+    x[target == 0.0] = 0.0
+    tol_f = 1e-13 * target
+    tol_x = 1e-15
+    for it in range(max_iter):
+        if done.all():
+            return x
+        denom = f_hi - f_lo
+        with np.errstate(invalid="ignore", divide="ignore"):
+            secant = hi - f_hi * (hi - lo) / denom
         mid = 0.5 * (lo + hi)
-        above = _lsa_kernel(mid, width, length, c, phi, gamma, e, nu, h, a0) > p
-        hi = np.where(above, mid, hi)
-        lo = np.where(above, lo, mid)
-    z = np.where(p == 0.0, 0.0, 0.5 * (lo + hi))
-    return float(z) if z.ndim == 0 else z
+        use_mid = (it % 4 == 3) | ~(secant > lo) | ~(secant < hi)
+        trial = np.where(use_mid, mid, secant)
+        f = func(trial) - target
+        above = f > 0.0
+        # Illinois: when the same end is kept twice, halve its function value so the other end moves next time
+        f_lo = np.where(above & (side == 1), 0.5 * f_lo, f_lo)
+        f_hi = np.where(~above & (side == -1), 0.5 * f_hi, f_hi)
+        hi = np.where(above, trial, hi)
+        f_hi = np.where(above, f, f_hi)
+        lo = np.where(above, lo, trial)
+        f_lo = np.where(above, f_lo, f)
+        side = np.where(above, 1, -1).astype(np.int8)
+        x = np.where(done, x, trial)
+        done |= (np.abs(f) <= tol_f) | (hi - lo <= tol_x * hi)
+    raise ConvergenceError(f"lsa_sinkage: root search did not converge in {max_iter} steps")
 
 
 def lsa_for_soil(z, width, length, soil: Soil, a0=1.0):
