@@ -96,6 +96,7 @@ def test_gazetas_stiffness_scales_with_size_and_modulus():
 @pytest.mark.parametrize("call, name", [
     (lambda: bearing_capacity_factors(math.radians(90.0)), "friction_angle"),
     (lambda: bearing_capacity_factors(-0.1), "friction_angle"),
+    (lambda: bearing_capacity_factors(math.radians(89.8)), "friction_angle"),  # Nq would overflow
     (lambda: bearing_capacity_factors([0.1, float("nan")]), "friction_angle"),
     (lambda: shape_factors(0.3, 2.0, 1.0), "width"),
     (lambda: shape_factors(0.3, 0.0, 1.0), "width"),

@@ -6,12 +6,17 @@ finite-element plate model (thesis Eq 3.1).  All functions are vectorised (NumPy
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from ..errors import ParameterError
 from ._checks import check, check_angle
 
 __all__ = ["bearing_capacity_factors", "shape_factors", "bearing_capacity", "gazetas_vertical_stiffness"]
 
+#: Largest tanφ (φ ≈ 89.71°) for which Nq = e^(π·tanφ)·tan²(π/4 + φ/2) stays well inside double precision.
+_MAX_TAN = 200.0
 #: Below this tanφ, Nc is its limit π + 2 (the next term, 13.2·tanφ, is then below double precision).
 _SMALL_TAN = 1e-17
 
@@ -19,11 +24,15 @@ _SMALL_TAN = 1e-17
 def _factors(phi):
     """Nc, Nq, Nγ of a (validated) friction angle [rad], scalar or array.
 
-    Nq − 1 is evaluated as expm1(π·tanφ + 2·atanh(sinφ)) (ln tan(π/4 + φ/2) = atanh(sinφ)), so that Nc =
+    Nq − 1 is evaluated as expm1(π·tanφ + 2·asinh(tanφ)) (ln tan(π/4 + φ/2) = asinh(tanφ)), so that Nc =
     (Nq − 1)/tanφ keeps full precision as φ → 0 instead of cancelling.
     """
     t = np.tan(phi)
-    nq_minus_1 = np.expm1(np.pi * t + 2.0 * np.arctanh(np.sin(phi)))
+    if np.max(t) > _MAX_TAN:
+        bad = float(np.max(phi))
+        raise ParameterError("friction_angle", bad, f"friction_angle <= {math.degrees(math.atan(_MAX_TAN)):.2f} deg "
+                             f"for bearing capacity factors (Nq = e^(π·tanφ)·… overflows; got {math.degrees(bad):g} deg)")
+    nq_minus_1 = np.expm1(np.pi * t + 2.0 * np.arcsinh(t))
     nq = nq_minus_1 + 1.0
     small = t < _SMALL_TAN
     nc = np.where(small, np.pi + 2.0, nq_minus_1 / np.where(small, 1.0, t))
@@ -73,8 +82,6 @@ def _check_plate(width, length, context="", *, strip_ok=False):
     if np.any(np.asarray(width) > np.asarray(length)):
         w, l_ = np.broadcast_arrays(width, length)
         k = np.flatnonzero(w > l_)[0]
-        from ..errors import ParameterError
-
         raise ParameterError("width", float(w.flat[k]),
                              f"width <= length = {float(l_.flat[k]):g} m (width is the smaller side B)", context)
     return width, length
