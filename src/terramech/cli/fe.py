@@ -5,25 +5,14 @@ Sub-commands load lazily, like the top-level commands; add one line to ``_FE_COM
 
 from __future__ import annotations
 
-import importlib
-
 import click
+
+from . import LazyGroup
 
 _FE_COMMANDS: dict[str, str] = {
 }
 
 
-class _LazyFeGroup(click.Group):
-    def list_commands(self, ctx: click.Context) -> list[str]:
-        return sorted(set(super().list_commands(ctx)) | set(_FE_COMMANDS))
-
-    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
-        if name in _FE_COMMANDS:
-            module, attr = _FE_COMMANDS[name].split(":")
-            return getattr(importlib.import_module(module), attr)
-        return super().get_command(ctx, name)
-
-
-@click.group(cls=_LazyFeGroup)
+@click.group(cls=LazyGroup, lazy_commands=_FE_COMMANDS)
 def fe() -> None:
     """Finite-element workflows: soil plate/footing/indentation, rolling wheel, tyre modal/footprint."""
