@@ -30,8 +30,9 @@ def _factors(phi):
     t = np.tan(phi)
     if np.max(t) > _MAX_TAN:
         bad = float(np.max(phi))
-        raise ParameterError("friction_angle", bad, f"friction_angle <= {math.degrees(math.atan(_MAX_TAN)):.2f} deg "
-                             f"for bearing capacity factors (Nq = e^(π·tanφ)·… overflows; got {math.degrees(bad):g} deg)")
+        limit = math.degrees(math.atan(_MAX_TAN))
+        raise ParameterError("friction_angle", bad, f"friction_angle <= {limit:.2f} deg for bearing capacity factors "
+                             f"(Nq = e^(π·tanφ)·… overflows; got {math.degrees(bad):g} deg)")
     nq_minus_1 = np.expm1(np.pi * t + 2.0 * np.arcsinh(t))
     nq = nq_minus_1 + 1.0
     small = t < _SMALL_TAN
