@@ -12,7 +12,6 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..errors import ConvergenceError, ParameterError, SoilFailureError, check_range
 from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
@@ -229,6 +228,8 @@ def lsa_sinkage(pressure, width, length, cohesion, friction_angle, unit_weight, 
             return 0.0
         if target == float(p_max):
             return z_max
+        from scipy.optimize import brentq  # here, so that importing the laws stays light (~1 s for scipy.optimize)
+
         return brentq(lambda zz: float(kernel(zz)) - target, 0.0, z_max, xtol=1e-300, rtol=1e-15)
     return _monotone_root(kernel, p, z_max, p_max)
 
