@@ -302,3 +302,29 @@ def test_other_laws_bad_input_is_named(call, name):
     with pytest.raises(ParameterError) as info:
         call()
     assert info.value.name == name and info.value.allowed
+
+
+# ---------------------------------------------------------------------------------------------- dispatch
+from terramech.laws.pressure import PLATE_LAWS, plate_pressure  # noqa: E402
+
+
+def test_plate_pressure_dispatches_to_each_law():
+    z = np.array([0.0, 0.02, 0.05])
+    soil = get_soil("Sand 1")
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, soil), lsa_for_soil(z, 0.1, 0.3, soil))
+    bek = BekkerSoil(n=1.1, kc=0.99e3, kphi=1528.43e3, cohesion=1.04e3, friction_angle=math.radians(28))
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, bek, "bekker"), bekker_for_soil(z, 0.1, bek))
+    ree = ReeceSoil(n=0.5, kc_prime=5.0, kphi_prime=100.0, cohesion=2e3, friction_angle=0.4)
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, ree, "reece"), reece_for_soil(z, 0.1, ree))
+    assert set(PLATE_LAWS) == {"lsa", "bekker", "reece"}
+
+
+@pytest.mark.parametrize("args, name", [
+    ((0.01, 0.1, 0.3, get_soil("Sand 1"), "wong"), "law"),
+    ((0.01, 0.1, 0.3, get_soil("Sand 1"), "bekker"), "soil"),
+    ((0.01, 0.4, 0.3, BekkerSoil(n=1.0, kc=1e3, kphi=1e6, cohesion=0.0, friction_angle=0.5), "bekker"), "width"),
+])
+def test_plate_pressure_refuses_unknown_law_and_wrong_soil(args, name):
+    with pytest.raises(ParameterError) as info:
+        plate_pressure(*args)
+    assert info.value.name == name

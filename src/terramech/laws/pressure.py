@@ -622,3 +622,39 @@ def meirion_griffith_spenko_width(z, diameter, width, k_hat, n_hat, m_hat, a):
 
 __all__ += ["reece_k1k2", "goriatchkin", "bernstein", "evans", "youssef_ali", "wong_muskeg", "kacigin_guskov",
             "ageikin", "ding", "meirion_griffith_spenko", "meirion_griffith_spenko_width"]
+
+
+# ---------------------------------------------------------------------------------------------- dispatch
+#: Plate laws that take a soil object: name → (function of (z, width, length, soil), soil type it needs).
+PLATE_LAWS = {
+    "lsa": (lambda z, width, length, soil: lsa_for_soil(z, width, length, soil), Soil),
+    "bekker": (lambda z, width, length, soil: bekker_for_soil(z, width, soil), BekkerSoil),
+    "reece": (lambda z, width, length, soil: reece_for_soil(z, width, soil), ReeceSoil),
+}
+
+
+def plate_pressure(z, width, length, soil, law: str = "lsa"):
+    """Pressure [Pa] of a B × L plate at sinkage z under the named law (pvlib-style ``model=`` dispatch).
+
+    ``lsa`` (thesis Eq 2.25) needs a :class:`~terramech.soil.Soil`; ``bekker`` (Eq 2.6) a
+    :class:`~terramech.soil.BekkerSoil` and ``reece`` (Eq 2.14/2.15) a :class:`~terramech.soil.ReeceSoil`;
+    the classical laws use only the smaller side ``width`` (they are blind to the length, thesis §6.2).
+
+    Raises
+    ------
+    ParameterError
+        For an unknown law or a soil of the wrong kind for it.
+    """
+    try:
+        func, kind = PLATE_LAWS[law]
+    except KeyError:
+        raise ParameterError("law", law, "one of " + ", ".join(repr(k) for k in PLATE_LAWS), "plate_pressure") \
+            from None
+    if not isinstance(soil, kind):
+        raise ParameterError("soil", type(soil).__name__, f"a {kind.__name__} for law {law!r}", "plate_pressure")
+    if law != "lsa":
+        _check_plate(width, length, "plate_pressure")
+    return func(z, width, length, soil)
+
+
+__all__ += ["PLATE_LAWS", "plate_pressure"]
