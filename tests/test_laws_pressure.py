@@ -46,6 +46,12 @@ def test_lsa_is_zero_at_zero_sinkage_without_warning():
     assert _lsa(0.0, 0.1, 0.3) == 0.0
 
 
+def test_rounding_level_negative_sinkage_counts_as_zero():
+    # a wheel's R·(cos θ − cos θ0) can come out at −1e-17 at the entry angle: that is z = 0, not an error
+    np.testing.assert_array_equal(_lsa(np.array([-1e-17, -1e-12, 0.0]), 0.1, 0.3), [0.0, 0.0, 0.0])
+    assert bekker(-1e-16, 0.1, 0.5, 1e3, 1e5) == 0.0
+
+
 def test_lsa_small_sinkage_slope_is_the_elastic_plate_settlement():
     b, l = 0.1, 0.3
     d2 = 2 / math.pi * math.atan(SOIL["hardpan_depth"] / b)
@@ -108,7 +114,8 @@ def test_lsa_for_soil_uses_density_times_gravity():
     assert lsa_for_soil(0.05, 0.1, 0.3, soil) == pytest.approx(_lsa(0.05, 0.1, 0.3), rel=1e-14)
 
 
-@pytest.mark.parametrize("z, name", [(0.5, "z"), (0.6, "z"), (-1e-3, "z"), (np.array([0.1, 0.5]), "z")])
+@pytest.mark.parametrize("z, name", [(0.5, "z"), (0.6, "z"), (-1e-3, "z"), (-2e-12, "z"),
+                                     (np.array([0.1, 0.5]), "z")])
 def test_lsa_refuses_sinkage_outside_zero_to_hardpan(z, name):
     with pytest.raises(ParameterError) as info:
         _lsa(z, 0.1, 0.3)

@@ -18,8 +18,12 @@ from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
 from ._checks import check, check_angle
 from .bearing import _check_plate, _factors
 
+#: Sinkages down to −1e-12 m are taken as rounding noise of a caller's geometry (e.g. R·(cos θ − cos θ0) at the
+#: entry angle) and evaluated as z = 0; anything more negative is refused.
+SINKAGE_ROUNDING = 1e-12
+
 __all__ = [
-    "rigid_plate_factor", "lsa", "lsa_sinkage", "lsa_for_soil", "lsa_sinkage_for_soil",
+    "SINKAGE_ROUNDING", "rigid_plate_factor", "lsa", "lsa_sinkage", "lsa_for_soil", "lsa_sinkage_for_soil",
     "bekker", "bekker_for_soil", "reece", "reece_for_soil",
 ]
 
@@ -168,7 +172,7 @@ def lsa(z, width, length, cohesion, friction_angle, unit_weight, youngs_modulus,
     ctx = "lsa"
     c, phi, gamma, e, nu, h, a0 = _check_soil(cohesion, friction_angle, unit_weight, youngs_modulus,
                                               poisson_ratio, hardpan_depth, a0, ctx)
-    z = check("z", z, 0.0, h, unit="m (sinkage below the hardpan depth H)", context=ctx)
+    z = _check_sinkage(z, ctx, h)
     width, length = _check_plate(width, length, ctx)
     return _lsa_kernel(z, width, length, c, phi, gamma, e, nu, h, a0)
 
@@ -287,8 +291,13 @@ def lsa_sinkage_for_soil(pressure, width, length, soil: Soil, a0=1.0, z_max=None
 
 
 # ------------------------------------------------------------------------------------------ classical power laws
-def _check_sinkage(z, context):
-    return check("z", z, 0.0, None, unit="m", context=context)
+def _check_sinkage(z, context, hardpan_depth=None):
+    """Sinkage [m] in [0, H) (or [0, ∞)); values down to −SINKAGE_ROUNDING are rounding noise and become 0."""
+    unit = "m" if hardpan_depth is None else "m (sinkage below the hardpan depth H)"
+    z = check("z", z, -SINKAGE_ROUNDING, hardpan_depth, unit=unit, context=context)
+    if np.ndim(z):
+        return np.maximum(z, 0.0) if z.min() < 0.0 else z
+    return max(z, 0.0)
 
 
 def _check_exponent(n, context):
