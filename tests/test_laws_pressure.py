@@ -335,3 +335,23 @@ def test_plate_pressure_refuses_unknown_law_and_wrong_soil(args, name):
     with pytest.raises(ParameterError) as info:
         plate_pressure(*args)
     assert info.value.name == name
+
+
+def test_lsa_sinkage_array_beyond_limit_reports_max_load_per_plate():
+    widths = np.array([0.05, 0.1])
+    p_max = _lsa(0.8 * SOIL["hardpan_depth"], widths, 0.3)
+    with pytest.raises(SoilFailureError) as info:
+        lsa_sinkage(np.array([0.5, 1.5]) * p_max, widths, 0.3, **SOIL)
+    np.testing.assert_allclose(info.value.max_load, p_max, rtol=1e-14)
+
+
+@pytest.mark.parametrize("z, width, name", [
+    (np.array([0.1, np.nan]), 0.1, "z"),
+    (0.1, np.array([0.1, np.inf]), "width"),
+    (0.1, np.array([0.1, 0.31]), "width"),
+    (np.array([[0.1], [0.2]]), np.array([0.05, -0.1]), "width"),
+])
+def test_lsa_array_checks_name_the_first_bad_element(z, width, name):
+    with pytest.raises(ParameterError) as info:
+        _lsa(z, width, 0.3)
+    assert info.value.name == name
