@@ -375,11 +375,10 @@ def reece(z, width, n, kc_prime, kphi_prime, cohesion, unit_weight):
     c = check("cohesion", cohesion, 0.0, None, unit="Pa", context=ctx)
     gamma = check("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=ctx)
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
-    return reece_k1k2(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float),
-                      _context=ctx)
+    return _reece(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float), ctx)
 
 
-def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
+def reece_k1k2(z, width, n, k1, k2):
     """Reece's law with dimensional moduli p = (k1 + k2·b)·(z/b)ⁿ [Pa] (thesis Eq 2.14).
 
     Parameters
@@ -400,12 +399,16 @@ def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
     p : float or ndarray
         Pressure [Pa].
     """
-    z = _check_sinkage(z, _context)
-    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=_context)
-    n = _check_exponent(n, _context)
+    return _reece(z, width, n, k1, k2, "reece_k1k2")
+
+
+def _reece(z, width, n, k1, k2, context):
+    z = _check_sinkage(z, context)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=context)
+    n = _check_exponent(n, context)
     k = np.asarray(k1, float) + np.asarray(k2, float) * b
     k = check("k1 + k2*width (c*kc' + gamma*b*kphi')", k, 0.0, None, low_inclusive=False, unit="Pa",
-              context=_context)
+              context=context)
     return k * (z / b) ** n
 
 
