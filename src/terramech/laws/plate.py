@@ -8,9 +8,8 @@ import numpy as np
 
 from ..errors import ParameterError, check_range
 from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
+from .pressure import PLATE_LAWS, plate_pressure
 
-#: the laws a plate curve can use, and the soil description each needs
-PLATE_LAWS = {"lsa": Soil, "bekker": BekkerSoil, "reece": ReeceSoil}
 
 
 @dataclass(frozen=True)
@@ -64,11 +63,9 @@ def plate_curve(
         Largest sinkage [m]; default 0.8·H for LSA (the thesis cap, §6.2.2) and the plate width for the
         classical laws. For LSA it must stay below 0.8·H.
     """
-    from . import pressure  # the laws module; imported here so that this helper stays a thin layer
-
     if law not in PLATE_LAWS:
         raise ParameterError("law", law, f"one of {', '.join(PLATE_LAWS)}")
-    needed = PLATE_LAWS[law]
+    needed = PLATE_LAWS[law][1]
     if not isinstance(soil, needed):
         raise ParameterError("soil", getattr(soil, "name", soil),
                              f"a {needed.__name__} for the {law!r} law (got a {type(soil).__name__})")
@@ -85,10 +82,5 @@ def plate_curve(
         z_max = width if max_sinkage is None else check_range(
             "max_sinkage", max_sinkage, 0.0, None, low_inclusive=False, unit="m")
     z = np.linspace(0.0, z_max, int(points))
-    if law == "lsa":
-        p = pressure.lsa_for_soil(z, width, length, soil)
-    elif law == "bekker":
-        p = pressure.bekker_for_soil(z, width, soil)
-    else:
-        p = pressure.reece_for_soil(z, width, soil)
+    p = plate_pressure(z, width, length, soil, law)
     return PlateCurve(z, np.asarray(p, dtype=float), width, length, law)
