@@ -50,6 +50,7 @@ def least_squares_fit(
     fixed: Mapping[str, float] | None = None,
     relative_error: Callable[[np.ndarray], np.ndarray] | None = None,
     max_relative_error: float = MAX_RELATIVE_ERROR,
+    n_refine: int | None = None,
 ) -> FitResult:
     """Minimise ``Σ residuals(θ)²`` over the box of ``specs`` from every start and report the best.
 
@@ -70,6 +71,9 @@ def least_squares_fit(
         ``θ -> (model − data)/data`` for the ``rms_relative_error`` field; defaults to ``residuals``.
     max_relative_error : float
         Identifiability threshold (see :class:`ParameterSpec`).
+    n_refine : int, optional
+        Run the optimiser only from the ``n_refine`` starts with the smallest initial cost (a cheap screen of a
+        large grid of starts); default: from every start.
 
     Raises
     ------
@@ -86,8 +90,7 @@ def least_squares_fit(
     def fun(x: np.ndarray) -> np.ndarray:
         return residuals(x * scale)
 
-    best = None
-    ends = []
+    screened = []
     for start in starts:
         x0 = np.asarray(start, dtype=float) / scale
         # strictly inside the box (least_squares requires it)
@@ -96,8 +99,14 @@ def least_squares_fit(
             r0 = fun(x0)
         except ValueError:
             continue
-        if not np.all(np.isfinite(r0)):
-            continue
+        if np.all(np.isfinite(r0)):
+            screened.append((float(r0 @ r0), x0))
+    screened.sort(key=lambda t: t[0])
+    if n_refine is not None:
+        screened = screened[:max(1, n_refine)]
+    best = None
+    ends = []
+    for _, x0 in screened:
         sol = least_squares(fun, x0, bounds=(lo_x, hi_x), method="trf", x_scale=1.0, xtol=1e-12, ftol=1e-12,
                             gtol=1e-12, max_nfev=400 * len(specs))
         ends.append((sol.cost, sol.x))

@@ -115,7 +115,8 @@ def fit_lsa(
     weighting : str
         ``"relative"`` (default) or ``"absolute"`` residuals.
     starts : sequence, optional
-        Starting points (c, φ, H[, E]) SI; default a 3 × 2 × 2 grid over φ, c and H.
+        Starting points (c, φ, H[, E]) SI; default a 4 × 3 × 3 grid over φ, c and H, of which the four with the
+        smallest initial residual are refined.
 
     Returns
     -------
@@ -149,8 +150,9 @@ def fit_lsa(
     if starts is None:
         h_lo = specs[2].lower
         starts = [[c0, math.radians(f0), h0] + ([youngs_modulus] if fit_youngs_modulus else [])
-                  for f0 in (5.0, 20.0, 35.0) for c0 in (1e3, 20e3) for h0 in (1.5 * h_lo, 4.0 * h_lo)]
-    return least_squares_fit("lsa", specs, res, starts, fixed=fixed,
+                  for f0 in (2.0, 12.0, 25.0, 38.0) for c0 in (0.5e3, 5e3, 40e3)
+                  for h0 in (1.2 * h_lo, 2.0 * h_lo, 5.0 * h_lo)]
+    return least_squares_fit("lsa", specs, res, starts, fixed=fixed, n_refine=4,
                              relative_error=lambda th: (model(th) - data.p) / data.p)
 
 

@@ -53,7 +53,7 @@ class DataFileError(TerramechError):
     """A test-data file cannot be used.  ``path`` and ``line`` (1-based, 0 when not one line) say where."""
 
     def __init__(self, path: str | Path, line: int, message: str) -> None:
-        self.path, self.line = str(path), line
+        self.path, self.line, self.reason = str(path), line, message
         where = f"{path}, line {line}" if line else f"{path}"
         super().__init__(f"{where}: {message}")
 
@@ -344,7 +344,10 @@ def read_plate_curves(path: str | Path, *, width: float | None = None, length: f
             p = np.array(data["load"]) / area
         size = f"d = {b:g} m" if circle else f"{min(b, ell):g} x {max(b, ell):g} m"
         label = f"{path.name} [{size}{', ' + key[-1] if label_index is not None else ''}]"
-        curves.append(PlateCurve(z, p, b, ell, "circle" if circle else "rectangle", label, tuple(lines)))
+        try:
+            curves.append(PlateCurve(z, p, b, ell, "circle" if circle else "rectangle", label, tuple(lines)))
+        except DataFileError as exc:
+            raise DataFileError(path, exc.line, f"{exc.reason} (curve {size})") from None
     return curves
 
 
@@ -374,8 +377,11 @@ def read_shear_curves(path: str | Path, *, normal_pressure: float | None = None)
     for key, lines, data in _group(path, columns, label_index, rows, "displacement", ("normal_pressure",)):
         sigma = data["normal_pressure"][0] if "normal_pressure" in data else float(normal_pressure)
         label = f"{path.name} [p = {sigma / 1e3:g} kPa{', ' + key[-1] if label_index is not None else ''}]"
-        curves.append(ShearCurve(np.array(data["displacement"]), np.array(data["shear_stress"]), sigma, label,
-                                 tuple(lines)))
+        try:
+            curves.append(ShearCurve(np.array(data["displacement"]), np.array(data["shear_stress"]), sigma, label,
+                                     tuple(lines)))
+        except DataFileError as exc:
+            raise DataFileError(path, exc.line, f"{exc.reason} (curve at {sigma:g} Pa)") from None
     return curves
 
 
