@@ -74,9 +74,9 @@ def _plot(path: Path, curves: Sequence, predict: Callable, x_attr: str, y_attr: 
     for i, c in enumerate(curves):
         x, y = getattr(c, x_attr), getattr(c, y_attr)
         color = f"C{i % 10}"
-        ax.plot(x * 1e3, y / 1e3, "o", ms=4, color=color, label=f"{c.label} data")
-        xx = np.linspace(0.0, x.max(), 200)[1:]
-        ax.plot(xx * 1e3, predict(c, xx) / 1e3, "-", color=color, label="fit")
+        ax.plot(x * 1e3, y / 1e3, "o", ms=4, color=color, label=c.label)
+        xx = x.max() * np.linspace(0.0, 1.0, 301)[1:] ** 2  # dense near zero, where LSA is elastic
+        ax.plot(xx * 1e3, predict(c, xx) / 1e3, "-", color=color, label="fitted law" if i == 0 else None)
     ax.set_xlabel(x_label)
     ax.set_ylabel(y_label)
     ax.set_title(title)
