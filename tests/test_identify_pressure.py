@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from terramech.identify import PlateCurve, fit_bekker, fit_lsa, fit_reece, predict_pressure
-from terramech.identify.result import covariance_from_jacobian
+from terramech.identify.result import coverage_rates, covariance_from_jacobian
 from terramech.laws.pressure import bekker_for_soil, lsa_for_soil, reece
 from terramech.soil import get_soil
 
@@ -34,11 +34,6 @@ def _lsa_curves(soil, z, rng=None, noise=0.02, plates=PLATES):
 def _fit_lsa(soil, curves, **kw):
     return fit_lsa(curves, density=soil.density, youngs_modulus=soil.youngs_modulus,
                    poisson_ratio=soil.poisson_ratio, **kw)
-
-
-def _coverage(truth, fits):
-    d = np.array([np.abs(np.array(f.values) - truth) / np.array(f.standard_errors) for f in fits])
-    return float(np.mean(d <= 1.0)), float(np.mean(d <= 2.0))
 
 
 # ----------------------------------------------------------------------------------------------- statistics
@@ -106,7 +101,7 @@ def test_lsa_standard_errors_cover_the_truth_at_their_nominal_rate():
     rng = np.random.default_rng(2024)
     z = np.linspace(0.02, 0.7 * soil.hardpan_depth, 8)
     fits = [_fit_lsa(soil, _lsa_curves(soil, z, rng)) for _ in range(50)]
-    one, two = _coverage([soil.cohesion, soil.friction_angle, soil.hardpan_depth], fits)
+    one, two = coverage_rates([soil.cohesion, soil.friction_angle, soil.hardpan_depth], fits)
     assert 0.55 <= one <= 0.80
     assert 0.88 <= two <= 1.0
 
@@ -161,7 +156,7 @@ def test_bekker_standard_errors_cover_the_truth_at_their_nominal_rate():
     rng = np.random.default_rng(7)
     z = np.linspace(0.005, 0.1, 8)
     fits = [fit_bekker(_bekker_curves(soil, z, rng)) for _ in range(50)]
-    one, two = _coverage([soil.n, soil.kc, soil.kphi], fits)
+    one, two = coverage_rates([soil.n, soil.kc, soil.kphi], fits)
     assert 0.55 <= one <= 0.80
     assert 0.88 <= two <= 1.0
 
@@ -186,6 +181,18 @@ def test_predicted_pressure_of_a_bekker_fit_follows_the_fitted_law():
 
 
 # ---------------------------------------------------------------------------------------------------- Reece
+def test_reece_standard_errors_cover_the_truth_at_their_nominal_rate():
+    c, rho, truth = 5e3, 1600.0, (0.7, 40.0, 300.0)
+    z = np.linspace(0.005, 0.1, 8)
+    rng = np.random.default_rng(17)
+    clean = [(b, reece(z, b, *truth, c, rho * 9.81)) for b in BEKKER_WIDTHS]
+    fits = [fit_reece([PlateCurve(z, p * (1 + 0.02 * rng.standard_normal(z.size)), b, 2 * b) for b, p in clean],
+                      cohesion=c, density=rho) for _ in range(50)]
+    one, two = coverage_rates(truth, fits)
+    assert 0.55 <= one <= 0.80
+    assert 0.88 <= two <= 1.0
+
+
 def test_reece_fit_round_trip_and_zero_cohesion_makes_kc_prime_unidentifiable():
     c, rho, n, kc1, kphi1 = 5e3, 1600.0, 0.7, 40.0, 300.0
     z = np.linspace(0.005, 0.1, 10)

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from terramech.identify import ShearCurve, fit_shear, predict_shear
+from terramech.identify.result import coverage_rates
 from terramech.laws import shear as shear_laws
 
 C, PHI, K = 5e3, math.radians(30.0), 0.02
@@ -48,9 +49,9 @@ def test_janosi_hanamoto_fit_recovers_k_c_phi():
 def test_janosi_hanamoto_standard_errors_cover_the_truth_at_their_nominal_rate():
     rng = np.random.default_rng(99)
     fits = [fit_shear(_curves(_jh, rng)) for _ in range(50)]
-    d = np.array([np.abs(np.array(f.values) - [K, C, PHI]) / np.array(f.standard_errors) for f in fits])
-    assert 0.55 <= np.mean(d <= 1) <= 0.80
-    assert 0.88 <= np.mean(d <= 2) <= 1.0
+    one, two = coverage_rates([K, C, PHI], fits)
+    assert 0.55 <= one <= 0.80
+    assert 0.88 <= two <= 1.0
 
 
 def test_one_normal_pressure_cannot_separate_cohesion_from_friction():
@@ -106,3 +107,15 @@ def test_wong_oida_fit_recovers_kw_kr():
     assert fit["kw"] == pytest.approx(kw, rel=0.1)
     assert fit["kr"] == pytest.approx(kr, rel=0.05)
     assert fit.identifiable
+
+
+@needs_wong
+@pytest.mark.parametrize("model,own", [("wong_hump", (0.01,)), ("wong_oida", (0.01, 0.6))])
+def test_wong_standard_errors_cover_the_truth_at_their_nominal_rate(model, own):
+    law = getattr(shear_laws, model)
+    rng = np.random.default_rng(5)
+    j = np.linspace(0.002, 0.1, 10)
+    fits = [fit_shear(_curves(lambda jj, p: law(jj, p, C, PHI, *own), rng, j=j), model=model) for _ in range(50)]
+    one, two = coverage_rates([*own, C, PHI], fits)
+    assert 0.55 <= one <= 0.80
+    assert 0.88 <= two <= 1.0

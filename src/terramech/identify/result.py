@@ -185,3 +185,14 @@ def correlation_from_covariance(cov: np.ndarray) -> np.ndarray:
     corr[:, bad] = np.nan
     np.fill_diagonal(corr, np.where(bad, np.nan, 1.0))
     return corr
+
+
+def coverage_rates(truth, fits) -> tuple[float, float]:
+    """Share of (fit, parameter) pairs whose truth lies within one and within two standard errors.
+
+    For a simulation study: fit many synthetic data sets drawn from parameters ``truth`` (same order as each
+    fit's ``names``); honest standard errors give about 0.683 and 0.954 (Gaussian errors, linearised model).
+    """
+    truth = np.asarray(truth, dtype=float)
+    d = np.array([np.abs(np.asarray(f.values) - truth) / np.asarray(f.standard_errors) for f in fits])
+    return float(np.mean(d <= 1.0)), float(np.mean(d <= 2.0))
