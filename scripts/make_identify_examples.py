@@ -44,6 +44,9 @@ def plates_thailand_clay() -> None:
         p = noisy(bekker_for_soil(z, b, soil), rng)
         lines += [f"{zz * 1e3:.1f},{pp / 1e3:.3f},{b * 100:g},{b * 200:g}" for zz, pp in zip(z, p)]
     (OUT / "plates_thailand_clay.csv").write_text("\n".join(lines) + "\n")
+    # the same tests with the 20 cm plate only: kc and kphi cannot be separated
+    one = lines[:2] + [line for line in lines[2:] if line.split(",")[2] == "20"]
+    (OUT / "plates_thailand_clay_20cm.csv").write_text("\n".join(one) + "\n")
 
 
 def shear_curves(name: str, law, header: str) -> None:

@@ -12,7 +12,7 @@ References: thesis §6.2.2 (LSA fitted to virtual bevameter curves, Table 6.1), 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -226,7 +226,8 @@ def fit_bekker(
 
     result = _power_law_fit("bekker", data, columns, law, ("kc", "kphi"), ("N/m^(n+1)", "N/m^(n+2)"), {},
                             weighting, bounds, (0.01, 2.0))
-    return _note_single_width(result, data, "kc/b + kphi")
+    return _note_single_width(result, data, "kc/b + kphi",
+                              result["kc"] / b[0] + result["kphi"], "N/m^(n+2)")
 
 
 def fit_reece(
@@ -269,16 +270,15 @@ def fit_reece(
 
     result = _power_law_fit("reece", data, columns, law, ("kc_prime", "kphi_prime"), ("-", "-"),
                             {"cohesion": c, "unit_weight": gamma}, weighting, bounds, (0.01, 2.0))
-    return _note_single_width(result, data, "c*kc' + gamma*b*kphi'")
+    return _note_single_width(result, data, "c*kc' + gamma*b*kphi'",
+                              c * result["kc_prime"] + gamma * b[0] * result["kphi_prime"], "Pa")
 
 
-def _note_single_width(result: FitResult, data: _Stack, combination: str) -> FitResult:
+def _note_single_width(result: FitResult, data: _Stack, combination: str, value: float, unit: str) -> FitResult:
     if data.n_widths >= 2:
         return result
-    from dataclasses import replace
-
-    note = (f"all curves have the same width b = {data.bekker_width[0]:g} m: only {combination} is determined; "
-            "test at least two plate widths to separate the two moduli")
+    note = (f"all curves have the same width b = {data.bekker_width[0]:g} m: only {combination} = {value:.6g} "
+            f"{unit} is determined; test at least two plate widths to separate the two moduli")
     return replace(result, messages=result.messages + (note,))
 
 
