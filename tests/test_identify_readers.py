@@ -35,6 +35,13 @@ def test_finite_element_bevameter_format_with_two_plates_gives_two_curves(tmp_pa
     assert curves[1].lines == (6, 7, 8, 9)
 
 
+def test_extra_columns_of_a_simulation_output_are_skipped(tmp_path):
+    text = "time_s,sinkage_m,pressure_Pa,plate_width_m,plate_length_m,reaction_N\n0.1,0.01,1e4,0.15,0.3048,457\n" \
+           "0.2,0.02,2e4,0.15,0.3048,914\n"
+    c = read_plate_curves(_write(tmp_path, text))[0]
+    np.testing.assert_allclose(c.pressure, [1e4, 2e4])
+
+
 def test_plate_sides_are_sorted_and_load_becomes_pressure(tmp_path):
     text = "z_cm,load_kN,plate_width_cm,plate_length_cm\n1,1.5,60,30\n2,2.7,60,30\n"
     c = read_plate_curves(_write(tmp_path, text))[0]
@@ -82,7 +89,7 @@ BAD_PLATE_FILES = [
     ("sinkage_furlong,pressure_kPa\n1,10\n", 1, "unknown length unit 'furlong'"),
     ("sinkage_mm,pressure_kg\n1,10\n", 1, "unknown pressure unit 'kg'"),
     ("sinkage,pressure_kPa\n1,10\n", 1, "has no unit"),
-    ("depth_mm,pressure_kPa\n1,10\n", 1, "not a known quantity"),
+    ("depth_mm,pressure_kPa\n1,10\n", 1, "skipped: 'depth_mm'"),
     ("sinkage_mm,pressure_kPa,plate_width_m,plate_length_m\n1,10,0.1,0.2\n3,20,0.1,0.2\n2,25,0.1,0.2\n", 4,
      "does not increase"),
     ("sinkage_mm,pressure_kPa,plate_width_m,plate_length_m\n1,10,0.1,0.2\n2,-5,0.1,0.2\n", 3, "negative"),

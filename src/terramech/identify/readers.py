@@ -27,7 +27,8 @@ normal_pressure    pressure     normal pressure on the shear plate/ring (``norma
 curve (test)       label        optional name that separates curves
 =================  ===========  =======================================================================
 
-Several curves per file: rows are grouped into curves by the plate-size (or normal-pressure) columns and the
+Columns with other names (time, reaction force ...) are skipped; a missing required column is reported together
+with the skipped names, so a misspelt header is easy to spot.  Several curves per file: rows are grouped into curves by the plate-size (or normal-pressure) columns and the
 optional ``curve`` label, in order of first appearance.  Within a curve the independent variable (sinkage or
 shear displacement) must increase strictly; no value may be negative or NaN.  Rows with zero sinkage or zero
 displacement are kept in the curve (they are the origin) but carry no information for a fit.  Every error names
@@ -58,7 +59,7 @@ class DataFileError(TerramechError):
         super().__init__(f"{where}: {message}")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PlateCurve:
     """A plate pressure–sinkage curve (SI units).
 
@@ -106,7 +107,7 @@ class PlateCurve:
         return 0.5 * self.width if self.shape == "circle" else self.width
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ShearCurve:
     """A shear stress – shear displacement curve at one normal pressure (SI units).
 
@@ -187,9 +188,11 @@ class _Column:
     header: str  # the column name as written in the file
 
 
-def _parse_header(path: Path, line_no: int, header: list[str]) -> tuple[dict[str, _Column], int | None]:
+def _parse_header(path: Path, line_no: int, header: list[str]
+                  ) -> tuple[dict[str, _Column], int | None, list[str]]:
     columns: dict[str, _Column] = {}
     label_index = None
+    ignored: list[str] = []
     alias = {a: q for q, (_, aliases) in _QUANTITIES.items() for a in aliases}
     for index, raw in enumerate(header):
         name = raw.strip()
@@ -208,9 +211,8 @@ def _parse_header(path: Path, line_no: int, header: list[str]) -> tuple[dict[str
                 kind = _QUANTITIES[alias[name.lower()]][0]
                 raise DataFileError(path, line_no, f"column {name!r} has no unit: name it {name}_<unit>, e.g. "
                                                    f"{name}_{known_units(kind)[0]}")
-            known = ", ".join(f"{q}_<unit>" for q in _QUANTITIES)
-            raise DataFileError(path, line_no, f"column {name!r} is not a known quantity; expected {known} "
-                                               f"(or a '{_LABELS[0]}' label column)")
+            ignored.append(name)  # extra columns (time, reaction force ...) are allowed and skipped
+            continue
         kind = _QUANTITIES[quantity][0]
         if unit not in UNITS or UNITS[unit][0] != kind:
             raise DataFileError(path, line_no, f"column {name!r}: unknown {kind} unit {unit!r}; known units: "
@@ -218,10 +220,11 @@ def _parse_header(path: Path, line_no: int, header: list[str]) -> tuple[dict[str
         if quantity in columns:
             raise DataFileError(path, line_no, f"column {name!r}: {quantity} is given twice")
         columns[quantity] = _Column(quantity, UNITS[unit][1], index, name)
-    return columns, label_index
+    return columns, label_index, ignored
 
 
-def _read_rows(path: str | Path) -> tuple[Path, int, dict[str, _Column], int | None, list[tuple[int, list[str]]]]:
+def _read_rows(path: str | Path) -> tuple[Path, int, dict[str, _Column], int | None, list[tuple[int, list[str]]],
+                                         str]:
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8-sig")
@@ -245,10 +248,13 @@ def _read_rows(path: str | Path) -> tuple[Path, int, dict[str, _Column], int | N
     if header is None:
         raise DataFileError(path, 0, "is empty: expected a header line naming the columns with units, e.g. "
                                      "sinkage_mm,pressure_kPa")
-    columns, label_index = _parse_header(path, header_line, header)
+    columns, label_index, ignored = _parse_header(path, header_line, header)
     if not rows:
         raise DataFileError(path, header_line, "has a header but no data rows")
-    return path, header_line, columns, label_index, rows
+    known = ", ".join(f"{q}_<unit>" for q in _QUANTITIES)
+    hint = (f" (columns not understood and skipped: {', '.join(repr(n) for n in ignored)}; known: {known})"
+            if ignored else "")
+    return path, header_line, columns, label_index, rows, hint
 
 
 def _number(path: Path, line_no: int, text: str, column: str) -> float:
@@ -263,11 +269,12 @@ def _number(path: Path, line_no: int, text: str, column: str) -> float:
     return value
 
 
-def _require(path: Path, line: int, columns: dict[str, _Column], needed: Iterable[str], example: str) -> None:
+def _require(path: Path, line: int, columns: dict[str, _Column], needed: Iterable[str], example: str,
+             hint: str) -> None:
     missing = [q for q in needed if q not in columns]
     if missing:
         raise DataFileError(path, line, f"missing column(s) {', '.join(m + '_<unit>' for m in missing)}; "
-                                        f"a valid header is e.g. {example}")
+                                        f"a valid header is e.g. {example}{hint}")
 
 
 def _group(path: Path, columns: dict[str, _Column], label_index: int | None, rows: list[tuple[int, list[str]]],
@@ -312,12 +319,12 @@ def read_plate_curves(path: str | Path, *, width: float | None = None, length: f
     DataFileError
         Missing columns, unknown units, non-numeric, NaN, negative or non-increasing values, naming the line.
     """
-    path, header_line, columns, label_index, rows = _read_rows(path)
+    path, header_line, columns, label_index, rows, hint = _read_rows(path)
     example = "sinkage_mm,pressure_kPa,plate_width_m,plate_length_m"
-    _require(path, header_line, columns, ["sinkage"], example)
+    _require(path, header_line, columns, ["sinkage"], example, hint)
     if "pressure" not in columns and "load" not in columns:
         raise DataFileError(path, header_line, f"missing column pressure_<unit> (or load_<unit>); a valid header "
-                                               f"is e.g. {example}")
+                                               f"is e.g. {example}{hint}")
     circle = "plate_diameter" in columns
     if not circle and ("plate_width" in columns) != ("plate_length" in columns):
         raise DataFileError(path, header_line, "give both plate_width_<unit> and plate_length_<unit> (or "
@@ -367,12 +374,12 @@ def read_shear_curves(path: str | Path, *, normal_pressure: float | None = None)
     list of ShearCurve
         One per normal pressure (and ``curve`` label), in order of first appearance.
     """
-    path, header_line, columns, label_index, rows = _read_rows(path)
+    path, header_line, columns, label_index, rows, hint = _read_rows(path)
     example = "displacement_mm,shear_stress_kPa,normal_pressure_kPa"
-    _require(path, header_line, columns, ["displacement", "shear_stress"], example)
+    _require(path, header_line, columns, ["displacement", "shear_stress"], example, hint)
     if "normal_pressure" not in columns and normal_pressure is None:
         raise DataFileError(path, header_line, f"missing column normal_pressure_<unit> (or give the normal "
-                                               f"pressure); a valid header is e.g. {example}")
+                                               f"pressure); a valid header is e.g. {example}{hint}")
     curves = []
     for key, lines, data in _group(path, columns, label_index, rows, "displacement", ("normal_pressure",)):
         sigma = data["normal_pressure"][0] if "normal_pressure" in data else float(normal_pressure)
