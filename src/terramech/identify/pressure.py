@@ -161,12 +161,12 @@ def _power_law_fit(model_name: str, data: _Stack, columns, law, names: tuple[str
                    fixed: dict, weighting: str, bounds, n_bounds: tuple[float, float]) -> FitResult:
     """Fit p = (a·u + b·v)·g(z)ⁿ, linear in (a, b) for a given n: starts from the linear solution at several n.
 
-    ``columns(n) -> (m, 2) array`` gives the design matrix of (a, b) at exponent n (already divided by the data
-    scale); ``law(theta) -> p`` evaluates the law.
+    ``columns(n) -> (m, 2) array`` gives the design matrix of (a, b) at exponent n (pressure per unit of each
+    modulus); ``law(theta) -> p`` evaluates the law.
     """
     s = np.abs(data.p) if weighting == "relative" else np.full(data.p.size, np.max(np.abs(data.p)))
     candidates = []
-    for n0 in (0.3, 0.6, 0.9, 1.2, 1.6):
+    for n0 in (0.15, 0.3, 0.6, 0.9, 1.2, 1.6):
         a = columns(n0) / s[:, None]
         coef, *_ = np.linalg.lstsq(a, data.p / s, rcond=None)
         cost = float(np.sum((a @ coef - data.p / s) ** 2))
