@@ -163,6 +163,19 @@ def test_lsa_sinkage_bad_input_is_named(kw, name):
     assert info.value.name == name
 
 
+@pytest.mark.parametrize("name", ["Sand 1", "Sand 3", "Loam", "Wet Clay 1"])
+@pytest.mark.parametrize("b, l", [(0.005, 0.3), (0.1, 0.1), (0.3, 2.0)])
+def test_lsa_sinkage_recovers_sinkage_over_the_whole_range(name, b, l):
+    # From 1e-9·z_max (elastic) to z_max (next to the plastic limit / hardpan), array and scalar paths;
+    # tolerance 1e-11 relative: the searches stop at a 1e-13 pressure residual or a 1e-15 relative bracket.
+    soil = get_soil(name)
+    z = soil.max_plate_sinkage * np.concatenate([np.logspace(-9, -0.0001, 60), [1.0]])
+    p = lsa_for_soil(z, b, l, soil)
+    np.testing.assert_allclose(lsa_sinkage_for_soil(p, b, l, soil), z, rtol=1e-11)
+    for k in (0, 30, 60):
+        assert lsa_sinkage_for_soil(float(p[k]), b, l, soil) == pytest.approx(z[k], rel=1e-11)
+
+
 def test_lsa_sinkage_for_soil_round_trip():
     soil = get_soil("Wet Clay 1")
     p = lsa_for_soil(0.07, 0.05, 0.5, soil)
@@ -289,3 +302,29 @@ def test_other_laws_bad_input_is_named(call, name):
     with pytest.raises(ParameterError) as info:
         call()
     assert info.value.name == name and info.value.allowed
+
+
+# ---------------------------------------------------------------------------------------------- dispatch
+from terramech.laws.pressure import PLATE_LAWS, plate_pressure  # noqa: E402
+
+
+def test_plate_pressure_dispatches_to_each_law():
+    z = np.array([0.0, 0.02, 0.05])
+    soil = get_soil("Sand 1")
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, soil), lsa_for_soil(z, 0.1, 0.3, soil))
+    bek = BekkerSoil(n=1.1, kc=0.99e3, kphi=1528.43e3, cohesion=1.04e3, friction_angle=math.radians(28))
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, bek, "bekker"), bekker_for_soil(z, 0.1, bek))
+    ree = ReeceSoil(n=0.5, kc_prime=5.0, kphi_prime=100.0, cohesion=2e3, friction_angle=0.4)
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, ree, "reece"), reece_for_soil(z, 0.1, ree))
+    assert set(PLATE_LAWS) == {"lsa", "bekker", "reece"}
+
+
+@pytest.mark.parametrize("args, name", [
+    ((0.01, 0.1, 0.3, get_soil("Sand 1"), "wong"), "law"),
+    ((0.01, 0.1, 0.3, get_soil("Sand 1"), "bekker"), "soil"),
+    ((0.01, 0.4, 0.3, BekkerSoil(n=1.0, kc=1e3, kphi=1e6, cohesion=0.0, friction_angle=0.5), "bekker"), "width"),
+])
+def test_plate_pressure_refuses_unknown_law_and_wrong_soil(args, name):
+    with pytest.raises(ParameterError) as info:
+        plate_pressure(*args)
+    assert info.value.name == name

@@ -15,6 +15,8 @@ _COMMANDS: dict[str, str] = {
     "soils": "terramech.cli.soils:soils",
     "fe": "terramech.cli.fe:fe",
     "fit": "terramech.cli.fit:fit",
+    "mc2dp": "terramech.cli.matching:mc2dp",
+    "dp2mc": "terramech.cli.matching:dp2mc",
 }
 
 
