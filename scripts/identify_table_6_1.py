@@ -3,7 +3,8 @@
 1. LSA curves (thesis Eq 2.25) of the two soils for two plates, 0.15 × 0.3048 m (the thesis's virtual bevameter)
    and 0.3 × 0.6 m, 20 sinkages each from 1 cm to 0.7·H, with 2 % Gaussian noise on the pressure (seed 1), are
    written as CSV files in the virtual-bevameter format and fitted back with the LSA law (c, φ, H; then c, φ, H, E).
-   The same on a shallow range (1-15 cm) shows what a short stroke cannot identify.
+   The same on a shallow range (1-15 cm) shows what a short stroke cannot identify, and the 0.15 m plate alone
+   (the thesis's design) what one plate size cannot.
 2. The forward bridge gives the Bekker sets (n, kc, kφ) of the two soils for the thesis's 0.215 m and 0.315 m
    wheels (Fig 6.16) over the default working range, with the Chrono SCM arguments.
 
@@ -70,6 +71,10 @@ def main(out: Path) -> None:
                 dt = time.perf_counter() - t
                 print(f"- {label}, {'c, φ, H, E' if fit_e else 'c, φ, H'} ({path.name}, {dt:.2f} s): "
                       f"{row(fit, soil)}")
+            # the thesis's own design: the 0.15 x 0.3048 m plate alone
+            fit = fit_lsa(curves[0], density=soil.density, youngs_modulus=soil.youngs_modulus,
+                          poisson_ratio=soil.poisson_ratio)
+            print(f"- {label}, c, φ, H, 0.15 x 0.3048 m plate only: {row(fit, soil)}")
         for b in WHEELS:
             bridge = bekker_from_soil(soil, b)
             s = bridge.soil

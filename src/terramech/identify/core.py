@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from ..errors import ConvergenceError, ParameterError
 from .result import (MAX_RELATIVE_ERROR, FitResult, correlation_from_covariance, covariance_from_jacobian)
@@ -80,6 +79,8 @@ def least_squares_fit(
     ConvergenceError
         If no start gives a finite residual.
     """
+    from scipy.optimize import least_squares  # imported here: `import terramech.identify` stays light
+
     lower = np.array([s.lower for s in specs], dtype=float)
     upper = np.array([s.upper for s in specs], dtype=float)
     scale = np.array([s.scale for s in specs], dtype=float)
