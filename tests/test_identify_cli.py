@@ -80,3 +80,14 @@ def test_fit_bridge_prints_the_chrono_call():
     res = _run("fit", "bridge", "Wet Clay 1", "--width", "21.5cm", "--to", "chrono")
     assert res.exit_code == 0, res.output
     assert "SetSoilParameters(" in res.output and "Mohr_friction [deg]" in res.output
+
+
+def test_bound_option_confines_the_search(sand_file):
+    # H forced into [2, 3] m although the data say 1.4 m: the fit ends on the bound and says so
+    res = _run("fit", "lsa", sand_file, "--density", "1442", "--youngs-modulus", "20MPa", "--json",
+               "--bound", "hardpan_depth=2:3", "--bound", "friction_angle=20:40")
+    fit = json.loads(res.output)["meta"]["fit"]
+    assert fit["parameters"]["hardpan_depth"]["value"] == pytest.approx(2.0, rel=1e-6)
+    assert "hardpan_depth" in fit["at_bounds"]
+    bad = _run("fit", "lsa", sand_file, "--density", "1442", "--youngs-modulus", "20MPa", "--bound", "nothing=1:2")
+    assert bad.exit_code == 2 and "bounds" in bad.output

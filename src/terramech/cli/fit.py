@@ -27,6 +27,30 @@ _DISPLAY: dict[str, tuple[str, float]] = {
 }
 
 
+#: parameter name -> (kind, default unit) for --bound values
+_KINDS: dict[str, tuple[str, str | None]] = {
+    "cohesion": ("pressure", None), "friction_angle": ("angle", "deg"), "hardpan_depth": ("length", None),
+    "youngs_modulus": ("pressure", None), "shear_modulus": ("length", None), "kw": ("length", None),
+}
+
+
+def _parse_bounds(texts: Sequence[str]) -> dict[str, tuple[float, float]] | None:
+    """``["hardpan_depth=0.3:2", "friction_angle=20:40"]`` → SI bounds (angles in degrees unless a unit is given;
+    pressures and lengths may carry units, other parameters are plain SI numbers)."""
+    from ..errors import ParameterError
+    from ..units import parse_quantity
+
+    bounds = {}
+    for text in texts:
+        name, _, rng = text.partition("=")
+        lo, _, hi = rng.partition(":")
+        if not name or not lo or not hi:
+            raise ParameterError("--bound", text, "NAME=LOWER:UPPER, e.g. hardpan_depth=0.3:2 or cohesion=0:20kPa")
+        kind, unit = _KINDS.get(name.strip(), ("ratio", None))
+        bounds[name.strip()] = (parse_quantity(lo, kind, unit), parse_quantity(hi, kind, unit))
+    return bounds or None
+
+
 def _display(name: str, value: float) -> tuple[float, str]:
     unit, factor = _DISPLAY.get(name, ("SI", 1.0))
     return value * factor, unit
@@ -95,8 +119,15 @@ def _plate_curves(files: Sequence[Path], width: float | None, length: float | No
     return curves
 
 
+def _bound_option(func: Callable) -> Callable:
+    return click.option("--bound", "bound_texts", multiple=True, metavar="NAME=LO:HI",
+                        help="Search range of a fitted parameter, e.g. hardpan_depth=0.3:2, friction_angle=20:40 "
+                             "(degrees), cohesion=0:20kPa; repeatable.")(func)
+
+
 def _plate_command(func: Callable) -> Callable:
     func = output_options(func)
+    func = _bound_option(func)
     func = click.option("--weighting", type=click.Choice(["relative", "absolute"]), default="relative",
                         show_default=True, help="Residuals relative to each reading, or to the largest.")(func)
     func = click.option("--length", type=Quantity("length"), default=None,
@@ -135,15 +166,16 @@ def fit() -> None:
 @click.option("--poisson", type=float, default=0.3, show_default=True, help="Poisson's ratio.")
 @click.option("--fit-youngs-modulus", is_flag=True, help="Fit E as well as c, phi, H.")
 @click.option("--a0", type=float, default=1.0, show_default=True, help="Lyasko's A0 of the LSA law.")
-def fit_lsa_cmd(files, width, length, weighting, csv_path, plot_path, as_json, density, youngs_modulus, poisson,
-                fit_youngs_modulus, a0) -> None:
+def fit_lsa_cmd(files, width, length, weighting, bound_texts, csv_path, plot_path, as_json, density,
+                youngs_modulus, poisson, fit_youngs_modulus, a0) -> None:
     """LSA law (thesis Eq 2.25): cohesion, friction angle, hardpan depth [, E] from one or more plate curves."""
     from ..identify import fit_lsa
 
     try:
         curves = _plate_curves(files, width, length)
         result = fit_lsa(curves, density=density, youngs_modulus=youngs_modulus, poisson_ratio=poisson,
-                         fit_youngs_modulus=fit_youngs_modulus, a0=a0, weighting=weighting)
+                         fit_youngs_modulus=fit_youngs_modulus, a0=a0, weighting=weighting,
+                         bounds=_parse_bounds(bound_texts))
     except TerramechError as exc:
         fail(exc)
     _finish_plate(result, curves, csv_path, plot_path, as_json)
@@ -151,13 +183,13 @@ def fit_lsa_cmd(files, width, length, weighting, csv_path, plot_path, as_json, d
 
 @fit.command("bekker")
 @_plate_command
-def fit_bekker_cmd(files, width, length, weighting, csv_path, plot_path, as_json) -> None:
+def fit_bekker_cmd(files, width, length, weighting, bound_texts, csv_path, plot_path, as_json) -> None:
     """Bekker law (thesis Eq 2.6): n, kc, kphi from curves of two or more plate widths."""
     from ..identify import fit_bekker
 
     try:
         curves = _plate_curves(files, width, length)
-        result = fit_bekker(curves, weighting=weighting)
+        result = fit_bekker(curves, weighting=weighting, bounds=_parse_bounds(bound_texts))
     except TerramechError as exc:
         fail(exc)
     _finish_plate(result, curves, csv_path, plot_path, as_json)
@@ -167,13 +199,15 @@ def fit_bekker_cmd(files, width, length, weighting, csv_path, plot_path, as_json
 @_plate_command
 @click.option("--cohesion", type=Quantity("pressure"), required=True, help="Soil cohesion (e.g. 13kPa).")
 @click.option("--density", type=Quantity("density"), required=True, help="Bulk density (e.g. 2100).")
-def fit_reece_cmd(files, width, length, weighting, csv_path, plot_path, as_json, cohesion, density) -> None:
+def fit_reece_cmd(files, width, length, weighting, bound_texts, csv_path, plot_path, as_json, cohesion,
+                  density) -> None:
     """Reece law (thesis Eq 2.14/2.15): n, k'c, k'phi from curves of two or more plate widths."""
     from ..identify import fit_reece
 
     try:
         curves = _plate_curves(files, width, length)
-        result = fit_reece(curves, cohesion=cohesion, density=density, weighting=weighting)
+        result = fit_reece(curves, cohesion=cohesion, density=density, weighting=weighting,
+                           bounds=_parse_bounds(bound_texts))
     except TerramechError as exc:
         fail(exc)
     _finish_plate(result, curves, csv_path, plot_path, as_json)
@@ -189,9 +223,10 @@ def fit_reece_cmd(files, width, length, weighting, csv_path, plot_path, as_json,
 @click.option("--normal-pressure", "normal_pressure", type=Quantity("pressure"), default=None,
               help="Normal pressure for a file without a normal_pressure column.")
 @click.option("--weighting", type=click.Choice(["relative", "absolute"]), default="relative", show_default=True)
+@_bound_option
 @output_options
-def fit_shear_cmd(files, model, cohesion, friction_angle, normal_pressure, weighting, csv_path, plot_path,
-                  as_json) -> None:
+def fit_shear_cmd(files, model, cohesion, friction_angle, normal_pressure, weighting, bound_texts, csv_path,
+                  plot_path, as_json) -> None:
     """Shear law: K (Janosi-Hanamoto) or Kw [, Kr] (Wong), and c, phi from curves under several normal pressures."""
     from ..identify import fit_shear, predict_shear, read_shear_curves
 
@@ -200,7 +235,7 @@ def fit_shear_cmd(files, model, cohesion, friction_angle, normal_pressure, weigh
         for f in files:
             curves.extend(read_shear_curves(f, normal_pressure=normal_pressure))
         result = fit_shear(curves, model=model.replace("-", "_"), cohesion=cohesion, friction_angle=friction_angle,
-                           weighting=weighting)
+                           weighting=weighting, bounds=_parse_bounds(bound_texts))
     except TerramechError as exc:
         fail(exc)
     _report(result, csv_path=csv_path, as_json=as_json)
