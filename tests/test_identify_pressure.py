@@ -16,7 +16,7 @@ import pytest
 from terramech.identify import PlateCurve, fit_bekker, fit_lsa, fit_reece, predict_pressure
 from terramech.identify.result import coverage_rates, covariance_from_jacobian
 from terramech.laws.pressure import bekker_for_soil, lsa_for_soil, reece
-from terramech.soil import get_soil
+from terramech.soil import get_soil, list_soils
 
 PLATES = ((0.15, 0.3048), (0.3, 0.6))  # the thesis's bevameter plate and one twice its size
 
@@ -60,9 +60,10 @@ def test_collinear_jacobian_gives_infinite_errors_for_the_collinear_parameters_o
 
 
 # ------------------------------------------------------------------------------------------------------ LSA
-@pytest.mark.parametrize("name", ["Sand 1", "Wet Clay 1"])
+@pytest.mark.parametrize("name", [r.name for r in list_soils("invariant")])
 def test_lsa_fit_recovers_noise_free_parameters_exactly(name):
-    # no noise: the least-squares optimum is the truth; tolerance 1e-5 relative (optimiser tolerance)
+    # every soil of thesis Table 6.1, no noise: the multi-start search must find the truth (the global optimum);
+    # tolerance 1e-5 relative (optimiser tolerance)
     soil = get_soil(name)
     z = np.linspace(0.02, 0.7 * soil.hardpan_depth, 10)
     fit = _fit_lsa(soil, _lsa_curves(soil, z))
