@@ -9,7 +9,7 @@ import pytest
 from terramech.errors import ParameterError
 from terramech.identify import (bekker_from_soil, chrono_scm_from_soil, chrono_scm_parameters, predict_pressure,
                                 reece_from_soil, soil_from_bekker)
-from terramech.identify.chrono import SCM_ARGUMENTS
+from terramech.identify.chrono import SCM_ARGUMENTS, scm_effective_width
 from terramech.laws.pressure import lsa_for_soil, rigid_plate_factor
 from terramech.soil import BekkerSoil, ReeceSoil, get_soil
 
@@ -119,3 +119,16 @@ def test_chrono_export_warns_when_elastic_stiffness_is_below_kphi():
     assert any("elastic_K" in n for n in scm.notes)
     with pytest.raises(ParameterError):
         chrono_scm_parameters(get_soil("Dry sand (LLL)"), elastic_stiffness=-1.0)
+
+
+def test_patch_length_correction_makes_scm_pressure_equal_bekker_on_that_patch():
+    b = get_soil("Clayey soil 38% (Thailand)")
+    w, ell, z = 0.3, 0.25, 0.05
+    scm = chrono_scm_parameters(b, elastic_stiffness=1e9, patch_length=ell)
+    b_scm = scm_effective_width(w, ell)  # SCM: 1/b = perimeter/(2·area)
+    assert 1 / b_scm == pytest.approx(2 * (w + ell) / (2 * w * ell))
+    p_scm = (scm.Bekker_Kc / b_scm + scm.Bekker_Kphi) * z**scm.Bekker_n
+    assert p_scm == pytest.approx((b.kc / w + b.kphi) * z**b.n, rel=1e-12)
+    # without the correction SCM overestimates by kc/ℓ·zⁿ (kc > 0 here)
+    plain = chrono_scm_parameters(b, elastic_stiffness=1e9)
+    assert (plain.Bekker_Kc / b_scm + plain.Bekker_Kphi) * z**b.n > p_scm

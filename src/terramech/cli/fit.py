@@ -254,8 +254,10 @@ def fit_shear_cmd(files, model, cohesion, friction_angle, normal_pressure, weigh
 @click.option("--zmin", type=Quantity("length"), default=None, help="Working sinkage range start (default 2% b).")
 @click.option("--zmax", type=Quantity("length"), default=None,
               help="Working sinkage range end (default min(40% b, H/2)).")
+@click.option("--patch-length", "patch_length", type=Quantity("length"), default=None,
+              help="Chrono only: typical contact-patch length; corrects Kphi for SCM's b = 2*area/perimeter.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
-def fit_bridge_cmd(soil_name, width, length, target, zmin, zmax, as_json) -> None:
+def fit_bridge_cmd(soil_name, width, length, target, zmin, zmax, patch_length, as_json) -> None:
     """Classical parameter set (Bekker, Reece, Chrono SCM) equivalent to an invariant soil of the database."""
     import json
 
@@ -269,7 +271,8 @@ def fit_bridge_cmd(soil_name, width, length, target, zmin, zmax, as_json) -> Non
         z_range = (zmin if zmin is not None else lo, zmax if zmax is not None else hi)
         chrono = None
         if target == "chrono":
-            chrono, bridge = chrono_scm_from_soil(soil, width, length, sinkage_range=z_range)
+            chrono, bridge = chrono_scm_from_soil(soil, width, length, sinkage_range=z_range,
+                                                  patch_length=patch_length)
         elif target == "bekker":
             bridge = bekker_from_soil(soil, width, length, sinkage_range=z_range)
         else:

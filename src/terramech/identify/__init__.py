@@ -14,7 +14,8 @@ See ``docs/identification.md`` for worked examples.
 
 from .bridges import (BridgeResult, bekker_from_soil, default_sinkage_range, reece_from_soil, soil_from_bekker,
                       soil_from_reece)
-from .chrono import ChronoSCMParameters, chrono_scm_from_soil, chrono_scm_parameters, lsa_elastic_stiffness
+from .chrono import (ChronoSCMParameters, chrono_scm_from_soil, chrono_scm_parameters, lsa_elastic_stiffness,
+                     scm_effective_width)
 from .pressure import fit_bekker, fit_lsa, fit_reece, predict_pressure
 from .readers import (DataFileError, PlateCurve, ShearCurve, read_plate_curves, read_shear_curves,
                       write_plate_curves, write_shear_curves)
@@ -24,7 +25,7 @@ from .shear import fit_shear, predict_shear
 __all__ = [
     "BridgeResult", "bekker_from_soil", "reece_from_soil", "soil_from_bekker", "soil_from_reece",
     "default_sinkage_range", "ChronoSCMParameters", "chrono_scm_from_soil", "chrono_scm_parameters",
-    "lsa_elastic_stiffness", "fit_bekker", "fit_lsa", "fit_reece", "predict_pressure", "DataFileError",
+    "lsa_elastic_stiffness", "scm_effective_width", "fit_bekker", "fit_lsa", "fit_reece", "predict_pressure", "DataFileError",
     "PlateCurve", "ShearCurve", "read_plate_curves", "read_shear_curves", "write_plate_curves",
     "write_shear_curves", "FitResult", "fit_shear", "predict_shear",
 ]

@@ -85,9 +85,19 @@ class ChronoSCMParameters:
         return f"{terrain}.SetSoilParameters(\n{args}\n)"
 
 
+def scm_effective_width(width: float, length: float) -> float:
+    """The b SCM uses for a ``width`` × ``length`` rectangular patch: 2·area/perimeter = w·ℓ/(w + ℓ) [m]."""
+    return width * length / (width + length)
+
+
 def chrono_scm_parameters(bekker: BekkerSoil, *, elastic_stiffness: float, damping: float = 0.0,
-                          notes: tuple[str, ...] = ()) -> ChronoSCMParameters:
+                          patch_length: float | None = None, notes: tuple[str, ...] = ()) -> ChronoSCMParameters:
     """Chrono SCM arguments of a Bekker set (SI in, Chrono's units out: the friction angle in degrees).
+
+    SCM divides Kc by b = 2·area/perimeter of the contact patch, so on a w × ℓ patch it applies
+    (Kc/w + Kc/ℓ + Kphi)·zⁿ where Bekker's law (b = w) gives (kc/w + kφ)·zⁿ.  With ``patch_length = ℓ`` the
+    export sets Kphi = kφ − kc/ℓ so that SCM reproduces the Bekker pressure on a patch of the Bekker set's
+    width and that length (the patch length of a wheel changes with sinkage: use a typical value).
 
     Parameters
     ----------
@@ -98,20 +108,31 @@ def chrono_scm_parameters(bekker: BekkerSoil, *, elastic_stiffness: float, dampi
         from E).
     damping : float
         damping_R [Pa·s/m], ``>= 0`` (0: none).
+    patch_length : float, optional
+        Typical contact-patch length ℓ [m] for the correction above; ``None`` exports kφ unchanged.
+    notes : tuple of str
+        Notes to carry (the export adds its own).
     """
     if not (elastic_stiffness > 0 and math.isfinite(elastic_stiffness)):
         raise ParameterError("elastic_stiffness", elastic_stiffness, "a finite stiffness > 0 [Pa/m]")
     if not (damping >= 0 and math.isfinite(damping)):
         raise ParameterError("damping", damping, "a finite damping >= 0 [Pa s/m]")
     notes = tuple(notes)
-    if elastic_stiffness <= bekker.kphi:
-        notes += (f"elastic_K = {elastic_stiffness:.4g} Pa/m is not larger than Kphi = {bekker.kphi:.4g}: Chrono "
+    kphi = float(bekker.kphi)
+    if patch_length is not None:
+        if not (patch_length > 0 and math.isfinite(patch_length)):
+            raise ParameterError("patch_length", patch_length, "a finite contact-patch length > 0 [m]")
+        kphi -= bekker.kc / patch_length
+        notes += (f"Kphi = kphi - kc/l = {kphi:.6g} so that SCM's b = 2A/P on a patch {patch_length:g} m long "
+                  "gives the Bekker pressure",)
+    if elastic_stiffness <= kphi:
+        notes += (f"elastic_K = {elastic_stiffness:.4g} Pa/m is not larger than Kphi = {kphi:.4g}: Chrono "
                   "asks for elastic_K > Kphi; raise elastic_K",)
     if bekker.kc < 0:
         notes += ("Kc < 0: SCM's pressure (Kc/b + Kphi)·z^n becomes negative for patches with b < -Kc/Kphi "
-                  f"= {-bekker.kc / bekker.kphi:.4g} m",)
+                  f"= {-bekker.kc / kphi:.4g} m",)
     return ChronoSCMParameters(
-        Bekker_Kphi=float(bekker.kphi), Bekker_Kc=float(bekker.kc), Bekker_n=float(bekker.n),
+        Bekker_Kphi=kphi, Bekker_Kc=float(bekker.kc), Bekker_n=float(bekker.n),
         Mohr_cohesion=float(bekker.cohesion), Mohr_friction=math.degrees(bekker.friction_angle),
         Janosi_shear=float(bekker.shear_modulus), elastic_K=float(elastic_stiffness), damping_R=float(damping),
         notes=notes)
@@ -124,12 +145,14 @@ def lsa_elastic_stiffness(soil: Soil, width: float, length: float, a0: float = 1
 
 
 def chrono_scm_from_soil(soil: Soil, width: float, length: float | None = None, *, damping: float = 0.0,
+                         patch_length: float | None = None,
                          **bridge_options) -> tuple[ChronoSCMParameters, BridgeResult]:
     """Chrono SCM arguments equivalent to an invariant soil for a contact of width ``width`` [m].
 
     The Bekker part comes from :func:`~terramech.identify.bridges.bekker_from_soil` (``length`` and
     ``bridge_options`` are passed on), the shear part is the soil's c, φ, K, and elastic_K is
-    :func:`lsa_elastic_stiffness` of the nominal plate.
+    :func:`lsa_elastic_stiffness` of the nominal plate.  ``patch_length`` is passed to
+    :func:`chrono_scm_parameters` (SCM's b = 2·area/perimeter correction).
 
     Returns
     -------
@@ -140,4 +163,5 @@ def chrono_scm_from_soil(soil: Soil, width: float, length: float | None = None, 
     k_e = lsa_elastic_stiffness(soil, width, plate_length)
     note = (f"Bekker part fitted to LSA over z = {bridge.sinkage_range[0]:.4g}..{bridge.sinkage_range[1]:.4g} m "
             f"for b = {width:g} m (largest deviation {bridge.max_relative_deviation:.1%})",)
-    return chrono_scm_parameters(bridge.soil, elastic_stiffness=k_e, damping=damping, notes=note), bridge
+    return chrono_scm_parameters(bridge.soil, elastic_stiffness=k_e, damping=damping, patch_length=patch_length,
+                                 notes=note), bridge
