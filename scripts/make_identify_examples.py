@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from terramech.identify import PlateCurve, ShearCurve, write_plate_curves
+from terramech.identify import PlateCurve, write_plate_curves
 from terramech.laws import shear
 from terramech.laws.pressure import bekker_for_soil, lsa_for_soil
 from terramech.soil import get_soil
