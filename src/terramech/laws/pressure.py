@@ -18,8 +18,12 @@ from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
 from ._checks import check, check_angle
 from .bearing import _check_plate, _factors
 
+#: Sinkages down to −1e-12 m are taken as rounding noise of a caller's geometry (e.g. R·(cos θ − cos θ0) at the
+#: entry angle) and evaluated as z = 0; anything more negative is refused.
+SINKAGE_ROUNDING = 1e-12
+
 __all__ = [
-    "rigid_plate_factor", "lsa", "lsa_sinkage", "lsa_for_soil", "lsa_sinkage_for_soil",
+    "SINKAGE_ROUNDING", "rigid_plate_factor", "lsa", "lsa_sinkage", "lsa_for_soil", "lsa_sinkage_for_soil",
     "bekker", "bekker_for_soil", "reece", "reece_for_soil",
 ]
 
@@ -168,7 +172,7 @@ def lsa(z, width, length, cohesion, friction_angle, unit_weight, youngs_modulus,
     ctx = "lsa"
     c, phi, gamma, e, nu, h, a0 = _check_soil(cohesion, friction_angle, unit_weight, youngs_modulus,
                                               poisson_ratio, hardpan_depth, a0, ctx)
-    z = check("z", z, 0.0, h, unit="m (sinkage below the hardpan depth H)", context=ctx)
+    z = _check_sinkage(z, ctx, h)
     width, length = _check_plate(width, length, ctx)
     return _lsa_kernel(z, width, length, c, phi, gamma, e, nu, h, a0)
 
@@ -287,8 +291,13 @@ def lsa_sinkage_for_soil(pressure, width, length, soil: Soil, a0=1.0, z_max=None
 
 
 # ------------------------------------------------------------------------------------------ classical power laws
-def _check_sinkage(z, context):
-    return check("z", z, 0.0, None, unit="m", context=context)
+def _check_sinkage(z, context, hardpan_depth=None):
+    """Sinkage [m] in [0, H) (or [0, ∞)); values down to −SINKAGE_ROUNDING are rounding noise and become 0."""
+    unit = "m" if hardpan_depth is None else "m (sinkage below the hardpan depth H)"
+    z = check("z", z, -SINKAGE_ROUNDING, hardpan_depth, unit=unit, context=context)
+    if np.ndim(z):
+        return np.maximum(z, 0.0) if z.min() < 0.0 else z
+    return max(z, 0.0)
 
 
 def _check_exponent(n, context):
@@ -366,11 +375,10 @@ def reece(z, width, n, kc_prime, kphi_prime, cohesion, unit_weight):
     c = check("cohesion", cohesion, 0.0, None, unit="Pa", context=ctx)
     gamma = check("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=ctx)
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
-    return reece_k1k2(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float),
-                      _context=ctx)
+    return _reece(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float), ctx)
 
 
-def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
+def reece_k1k2(z, width, n, k1, k2):
     """Reece's law with dimensional moduli p = (k1 + k2·b)·(z/b)ⁿ [Pa] (thesis Eq 2.14).
 
     Parameters
@@ -391,12 +399,16 @@ def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
     p : float or ndarray
         Pressure [Pa].
     """
-    z = _check_sinkage(z, _context)
-    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=_context)
-    n = _check_exponent(n, _context)
+    return _reece(z, width, n, k1, k2, "reece_k1k2")
+
+
+def _reece(z, width, n, k1, k2, context):
+    z = _check_sinkage(z, context)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=context)
+    n = _check_exponent(n, context)
     k = np.asarray(k1, float) + np.asarray(k2, float) * b
     k = check("k1 + k2*width (c*kc' + gamma*b*kphi')", k, 0.0, None, low_inclusive=False, unit="Pa",
-              context=_context)
+              context=context)
     return k * (z / b) ** n
 
 
