@@ -28,6 +28,10 @@ class SolveOptions:
     vertical_balance : str
         ``"thesis"`` (dynamic sinkage from Lyasko's Eq 6.6, Fz reported, not re-balanced) or ``"enforce"`` (the
         dynamic sinkage is solved so that Fz = W at every operating point).
+    rubber_friction : bool
+        Whether rubber surfaces limit the shear to μ·σ (thesis §6.3).
+    void_geometry : str
+        ``"envelope"`` or ``"inner"`` (treaded wheels, :mod:`terramech.wheel.treads`).
     lsa_a0 : float
         The LSA law's finite-layer constant A0.
     tolerance : float
@@ -41,6 +45,8 @@ class SolveOptions:
     a1: float = 0.2
     kr: float = 0.2
     vertical_balance: str = "thesis"
+    rubber_friction: bool = True
+    void_geometry: str = "envelope"
     lsa_a0: float = 1.0
     tolerance: float = 1e-10
 

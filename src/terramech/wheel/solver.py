@@ -23,7 +23,7 @@ from .geometry import PneumaticTyre, RigidWheel, TreadedWheel, tread_of
 from .lateral import bulldozing_force
 from .pneumatic import substitute_radius
 from .result import SolveOptions, StressDistribution, WheelResult
-from .treads import Surface, VoidsNotFilledWarning, surfaces
+from .treads import VOID_GEOMETRIES, Surface, VoidsNotFilledWarning, surfaces
 
 PLATE_MODES = ("segment", "patch", "width")
 VERTICAL_BALANCES = ("thesis", "enforce")
@@ -100,14 +100,14 @@ def static_vertical_force(sinkage: Any, radius: Any, width: float, law: st.Press
 
 # ------------------------------------------------------------------------------------------- one loaded rigid surface
 def surface_forces(radius: float, width: float, sinkage: np.ndarray, slip: np.ndarray, slip_angle: np.ndarray,
-                   law: st.PressureLaw, options: SolveOptions, friction_cap: float | None = None,
+                   law: st.PressureLaw, options: SolveOptions, friction_cap: float | np.ndarray | None = None,
                    keep_stresses: bool = False) -> dict[str, Any]:
     """Forces [N, N·m] and angles of one rigid circle at the given dynamic sinkages (design note §5.4–§5.7).
 
     ``sinkage``, ``slip`` and ``slip_angle`` are 1-D arrays of the operating points.  Returns a dict with the
     force names of :data:`terramech.wheel.stress.INTEGRANDS`, the angles ``entry_angle``, ``max_stress_angle``,
     ``exit_angle`` and, with ``keep_stresses``, a :class:`StressDistribution`.  Points with zero sinkage (no
-    contact) give zero forces.
+    contact) give zero forces.  ``friction_cap`` is μ (or one μ per point, ``inf`` for none) or ``None``.
     """
     n_pts, n = sinkage.shape[0], options.segments
     out: dict[str, Any] = {k: np.zeros(n_pts) for k in _FORCES}
@@ -124,7 +124,8 @@ def surface_forces(radius: float, width: float, sinkage: np.ndarray, slip: np.nd
         jx = st.longitudinal_shear_displacement(mid, t0, i, radius)
         jy = st.lateral_shear_displacement(mid, t0, i, alpha, radius)
         c, phi, kx, ky = _shear_parameters(law.soil)
-        tau_x, tau_y = st.shear_stress(sigma, jx, jy, c, phi, kx, ky, friction_cap)
+        cap = friction_cap if np.ndim(friction_cap) == 0 else np.asarray(friction_cap)[touch, None]
+        tau_x, tau_y = st.shear_stress(sigma, jx, jy, c, phi, kx, ky, cap)
         integrands = st.force_integrands(mid, sigma, tau_x, tau_y)
         for name in _FORCES:
             scale = radius * width * (radius if name == "torque" else 1.0)
@@ -157,6 +158,8 @@ def solve(
     a1: float = 0.2,
     kr: float = 0.2,
     vertical_balance: str = "thesis",
+    rubber_friction: bool = True,
+    void_geometry: str = "envelope",
     lsa_a0: float = 1.0,
     tolerance: float = 1e-10,
     stresses: bool = False,
@@ -195,6 +198,14 @@ def solve(
     vertical_balance : {"thesis", "enforce"}
         ``"thesis"``: dynamic sinkage from Eq 6.6, Fz reported but not re-balanced (thesis).  ``"enforce"``:
         the dynamic sinkage is solved so that Fz = W at every operating point (design note §5.6).
+    rubber_friction : bool
+        Limit the shear on the wheel's rubber surfaces (slick surface, tread blocks) to μ·σ with the soil's
+        ``tyre_friction`` μ (thesis §6.3: the lower of soil shear and rubber friction).  ``False``: soil shear
+        everywhere (a steel wheel; the classical Wong–Reece model).  Soils without μ (Bekker, Reece) use soil
+        shear.
+    void_geometry : {"envelope", "inner"}
+        Treaded wheels: the voids' soil shears on the tread-tip envelope (radius R, sinkage z; default) or on the
+        inner circle (radius R − h, sinkage z − h, design note §6 literally); see :mod:`terramech.wheel.treads`.
     lsa_a0 : float
         The LSA law's finite-layer constant A0 (design note §3; 1).
     tolerance : float
@@ -217,7 +228,8 @@ def solve(
     ConvergenceError
         If a root search misses the tolerance.
     """
-    options = _options(pressure_law, plate, segments, a0, a1, kr, vertical_balance, lsa_a0, tolerance)
+    options = _options(pressure_law, plate, segments, a0, a1, kr, vertical_balance, rubber_friction,
+                       void_geometry, lsa_a0, tolerance)
     law = st.PressureLaw(options.pressure_law, soil, options.lsa_a0)
     if not isinstance(wheel, (RigidWheel, TreadedWheel, PneumaticTyre)):
         raise ParameterError("wheel", type(wheel).__name__, "a RigidWheel, TreadedWheel or PneumaticTyre")
@@ -231,7 +243,8 @@ def solve(
     z_static, radius = _static_sinkage(wheel, load, deflection, law, options, z_cap)
     fz_static = float(static_vertical_force(z_static, radius, wheel.width, law, options.plate, options.segments))
     tread_height, void_ratio = tread_of(wheel)
-    parts = surfaces(radius, tread_height, void_ratio, getattr(soil, "tyre_friction", None))
+    mu = getattr(soil, "tyre_friction", None) if options.rubber_friction else None
+    parts = surfaces(radius, tread_height, void_ratio, mu, options.void_geometry)
 
     def evaluate(z_outer: np.ndarray, keep: bool = False) -> dict[str, Any]:
         return _combine(parts, wheel.width, z_outer, i, alpha, law, options, keep)
@@ -250,7 +263,7 @@ def solve(
         z_dyn = _balance_dynamic(evaluate, load, i.size, wheel.radius, z_cap, options, law, wheel)
 
     res = evaluate(z_dyn, keep=stresses)
-    voids_filled = z_dyn > tread_height
+    voids_filled = z_dyn > tread_height if void_ratio > 0 else np.ones(z_dyn.shape, dtype=bool)
     if void_ratio > 0 and not voids_filled.all():
         bad = i[~voids_filled]
         warnings.warn(
@@ -292,7 +305,14 @@ def _combine(parts: tuple[Surface, ...], width: float, z_outer: np.ndarray, slip
     total["stresses"] = {}
     for k, part in enumerate(parts):
         z = np.maximum(z_outer - part.sinkage_offset, 0.0)
-        res = surface_forces(part.radius, width, z, slip, slip_angle, law, options, part.friction_cap, keep)
+        cap: Any = part.friction_cap
+        if part.fill_depth > 0.0:
+            filled = z_outer > part.fill_depth
+            if part.unfilled_cap is None:
+                z = np.where(filled, z, 0.0)
+            cap = np.where(filled, np.inf if cap is None else cap,
+                           np.inf if part.unfilled_cap is None else part.unfilled_cap)
+        res = surface_forces(part.radius, width, z, slip, slip_angle, law, options, cap, keep)
         for name in _FORCES:
             total[name] += part.weight * res[name]
         if k == 0:
@@ -384,7 +404,8 @@ def _cap_words(law: st.PressureLaw, wheel: Any) -> str:
 
 # ------------------------------------------------------------------------------------------------------- validation
 def _options(pressure_law: str, plate: str | None, segments: int, a0: float, a1: float, kr: float,
-             vertical_balance: str, lsa_a0: float, tolerance: float) -> SolveOptions:
+             vertical_balance: str, rubber_friction: bool, void_geometry: str, lsa_a0: float,
+             tolerance: float) -> SolveOptions:
     if pressure_law not in st.PRESSURE_LAWS:
         raise ParameterError("pressure_law", pressure_law, f"one of {', '.join(st.PRESSURE_LAWS)}")
     plate = _DEFAULT_PLATE[pressure_law] if plate is None else plate
@@ -392,6 +413,10 @@ def _options(pressure_law: str, plate: str | None, segments: int, a0: float, a1:
         raise ParameterError("plate", plate, f"one of {', '.join(PLATE_MODES)}")
     if vertical_balance not in VERTICAL_BALANCES:
         raise ParameterError("vertical_balance", vertical_balance, f"one of {', '.join(VERTICAL_BALANCES)}")
+    if void_geometry not in VOID_GEOMETRIES:
+        raise ParameterError("void_geometry", void_geometry, f"one of {', '.join(VOID_GEOMETRIES)}")
+    if not isinstance(rubber_friction, (bool, np.bool_)):
+        raise ParameterError("rubber_friction", rubber_friction, "True or False")
     if isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) or segments < 2:
         raise ParameterError("segments", segments, "an integer >= 2 (the thesis uses 1000)")
     check_range("a0", a0, 0.0, 1.0, high_inclusive=True, unit="-")
@@ -400,7 +425,7 @@ def _options(pressure_law: str, plate: str | None, segments: int, a0: float, a1:
     check_range("tolerance", tolerance, 0.0, 1e-3, low_inclusive=False, high_inclusive=True, unit="-")
     check_range("lsa_a0", lsa_a0, 0.0, None, low_inclusive=False, unit="-")
     return SolveOptions(pressure_law, plate, int(segments), float(a0), float(a1), float(kr), vertical_balance,
-                        float(lsa_a0), float(tolerance))
+                        bool(rubber_friction), void_geometry, float(lsa_a0), float(tolerance))
 
 
 def _check_array(name: str, value: Any, low: float, high: float, high_inclusive: bool, unit: str) -> np.ndarray:

@@ -157,9 +157,9 @@ def shear_stress(sigma: Any, jx: Any, jy: Any, cohesion: float, friction_angle: 
         c [Pa] and φ [rad] of the soil (or of the sheared interface).
     shear_modulus_x, shear_modulus_y : float
         Kx, Ky [m].
-    friction_cap : float, optional
-        Rubber–soil friction coefficient μ: the resultant shear is limited to μ·σ (tread-block surface, thesis
-        §6.3.3).  ``None``: soil shear only.
+    friction_cap : float or array, optional
+        Rubber–soil friction coefficient μ: the resultant shear is limited to μ·σ (rubber surfaces, thesis
+        §6.3, §6.3.3); may broadcast, ``inf`` meaning no limit.  ``None``: soil shear only.
     """
     sigma = np.asarray(sigma, dtype=float)
     ux = np.asarray(jx, dtype=float) / shear_modulus_x
@@ -167,7 +167,9 @@ def shear_stress(sigma: Any, jx: Any, jy: Any, cohesion: float, friction_angle: 
     u = np.hypot(ux, uy)
     tau = _shear.janosi_hanamoto(u, sigma, cohesion, friction_angle, 1.0)
     if friction_cap is not None:
-        tau = np.minimum(tau, friction_cap * sigma)
+        cap = np.asarray(friction_cap, dtype=float)
+        limited = np.isfinite(cap)
+        tau = np.where(limited, np.minimum(tau, np.where(limited, cap, 0.0) * sigma), tau)
     safe_u = np.where(u > 0.0, u, 1.0)
     return tau * ux / safe_u, tau * uy / safe_u
 
