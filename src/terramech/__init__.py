@@ -5,6 +5,7 @@ The public face of the package (re-exports only).  SI units everywhere: m, N, Pa
 
 from .errors import ConvergenceError, ParameterError, SoilFailureError, TerramechError
 from .soil import BekkerSoil, ReeceSoil, Soil, get_soil, list_soils
+from .wheel import PneumaticTyre, RigidWheel, TreadedWheel, WheelResult, solve
 
 __version__ = "0.1.0"
 
@@ -14,6 +15,11 @@ __all__ = [
     "ReeceSoil",
     "get_soil",
     "list_soils",
+    "RigidWheel",
+    "TreadedWheel",
+    "PneumaticTyre",
+    "WheelResult",
+    "solve",
     "TerramechError",
     "ParameterError",
     "SoilFailureError",

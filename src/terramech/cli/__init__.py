@@ -14,6 +14,7 @@ import click
 _COMMANDS: dict[str, str] = {
     "soils": "terramech.cli.soils:soils",
     "fe": "terramech.cli.fe:fe",
+    "wheel": "terramech.cli.wheel:wheel",
 }
 
 

@@ -6,9 +6,10 @@ once, in :mod:`terramech.wheel.stress`.
 """
 
 from .geometry import PneumaticTyre, RigidWheel, TreadedWheel, stiffness_from_inflation
+from .multipass import multipass, rut_soil
 from .result import SolveOptions, StressDistribution, WheelResult
 from .solver import solve
 from .treads import VoidsNotFilledWarning
 
 __all__ = ["RigidWheel", "TreadedWheel", "PneumaticTyre", "stiffness_from_inflation", "solve", "WheelResult",
-           "SolveOptions", "StressDistribution", "VoidsNotFilledWarning"]
+           "SolveOptions", "StressDistribution", "VoidsNotFilledWarning", "multipass", "rut_soil"]
