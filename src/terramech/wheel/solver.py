@@ -268,8 +268,8 @@ def solve(
         bad = i[~voids_filled]
         warnings.warn(
             f"the dynamic sinkage is at most the tread height {tread_height:g} m at slip {bad.min():g}…"
-            f"{bad.max():g}: the voids are not filled with soil and their part of the response is zero "
-            "(thesis §6.3.3 warns that such results may be invalid)", VoidsNotFilledWarning, stacklevel=2)
+            f"{bad.max():g}: the voids are not filled with soil and take no soil shear there (thesis §6.3.3 warns "
+            "that such results may be invalid)", VoidsNotFilledWarning, stacklevel=2)
     c, phi, _, _ = _shear_parameters(soil)
     bulldozing = bulldozing_force(z_dyn, wheel.width, alpha, c, phi, soil.unit_weight)
 
