@@ -276,7 +276,9 @@ def solve(
     def shaped(a: np.ndarray) -> np.ndarray:
         return np.asarray(a, dtype=float).reshape(shape)
 
-    full = np.ones(shape)
+    def constant(value: float) -> np.ndarray:
+        return np.full(shape, float(value))
+
     return WheelResult(
         slip=shaped(i), slip_angle=shaped(alpha),
         drawbar_pull=shaped(res["thrust"] - res["compaction_resistance"]),
@@ -286,8 +288,8 @@ def solve(
         lateral_force_soil=shaped(res["lateral_force_soil"]), lateral_force_bulldozing=shaped(bulldozing),
         dynamic_sinkage=shaped(z_dyn), entry_angle=shaped(res["entry_angle"]),
         exit_angle=shaped(res["exit_angle"]), max_stress_angle=shaped(res["max_stress_angle"]),
-        voids_filled=voids_filled.reshape(shape), static_sinkage=z_static * full,
-        static_vertical_force=fz_static * full, substitute_radius=radius * full, load=load,
+        voids_filled=voids_filled.reshape(shape), static_sinkage=constant(z_static),
+        static_vertical_force=constant(fz_static), substitute_radius=constant(radius), load=load,
         tyre_deflection=deflection, options=options, wheel=wheel, soil=soil,
         stresses={k: _shape_stress(v, shape) for k, v in res["stresses"].items()} if stresses else None,
     )
