@@ -246,8 +246,10 @@ def solve(
     mu = getattr(soil, "tyre_friction", None) if options.rubber_friction else None
     parts = surfaces(radius, tread_height, void_ratio, mu, options.void_geometry)
 
-    def evaluate(z_outer: np.ndarray, keep: bool = False) -> dict[str, Any]:
-        return _combine(parts, wheel.width, z_outer, i, alpha, law, options, keep)
+    def evaluate(z_outer: np.ndarray, keep: bool = False, where: np.ndarray | None = None) -> dict[str, Any]:
+        if where is None:
+            return _combine(parts, wheel.width, z_outer, i, alpha, law, options, keep)
+        return _combine(parts, wheel.width, z_outer, i[where], alpha[where], law, options, keep)
 
     if options.vertical_balance == "thesis":
         z_dyn = dynamic_sinkage(z_static, i)
@@ -373,27 +375,52 @@ def _max_static_load(wheel: Any, z_allowed: float, law: st.PressureLaw, options:
     return load
 
 
-def _balance_dynamic(evaluate: Callable[[np.ndarray], dict[str, Any]], load: float, n_pts: int, radius: float,
+def _balance_dynamic(evaluate: Callable[..., dict[str, Any]], load: float, n_pts: int, radius: float,
                      z_cap: float, options: SolveOptions, law: st.PressureLaw, wheel: Any) -> np.ndarray:
-    """Dynamic sinkage with Fz = W at every point (vectorised bisection over the operating points)."""
+    """Dynamic sinkage with Fz = W at every point.
+
+    A bracketed regula falsi with the Illinois modification, vectorised over the operating points (each
+    iteration evaluates only the points not yet converged); it keeps the bracket, so it cannot leave (0, z_cap].
+    """
     lo = np.full(n_pts, _Z_FLOOR * radius)
     hi = np.full(n_pts, z_cap)
-    top = evaluate(hi)["vertical_force"]
-    if np.any(top < load):
-        max_load = float(top.min())
+    f_hi = evaluate(hi)["vertical_force"] - load
+    if np.any(f_hi < 0.0):
+        max_load = float((f_hi + load).min())
         raise SoilFailureError(
             f"with vertical_balance='enforce' the soil carries at most {max_load:.6g} N on this wheel at these "
             f"slips (sinkage {z_cap:.4g} m, {_cap_words(law, wheel)}); asked {load:.6g} N", max_load)
+    f_lo = evaluate(lo)["vertical_force"] - load
     tol = options.tolerance * load
-    z = 0.5 * (lo + hi)
+    z = hi.copy()
+    excess = f_hi.copy()
+    active = np.abs(excess) > tol
+    side = np.zeros(n_pts, dtype=int)  # which end was kept last time (Illinois halving)
     for _ in range(200):
-        z = 0.5 * (lo + hi)
-        excess = evaluate(z)["vertical_force"] - load
-        if np.all(np.abs(excess) <= tol):
-            return z
-        lo, hi = np.where(excess < 0.0, z, lo), np.where(excess < 0.0, hi, z)
-        if np.all(hi - lo <= 1e-15 * radius):
+        if not active.any():
             break
+        a, b, fa, fb = lo[active], hi[active], f_lo[active], f_hi[active]
+        trial = b - fb * (b - a) / (fb - fa)
+        narrow = (hi[active] - lo[active]) <= 1e-15 * radius
+        bad = ~np.isfinite(trial) | (trial <= a) | (trial >= b)
+        trial = np.where(bad, 0.5 * (a + b), trial)
+        f = evaluate(trial, where=active)["vertical_force"] - load
+        idx = np.flatnonzero(active)
+        z[idx], excess[idx] = trial, f
+        below = f < 0.0
+        # replace the end with the same sign; halve the other end's value if it was kept twice (Illinois)
+        keep_hi = below
+        f_hi[idx] = np.where(keep_hi & (side[idx] == 1), 0.5 * f_hi[idx], f_hi[idx])
+        f_lo[idx] = np.where(~keep_hi & (side[idx] == -1), 0.5 * f_lo[idx], f_lo[idx])
+        lo[idx] = np.where(below, trial, lo[idx])
+        f_lo[idx] = np.where(below, f, f_lo[idx])
+        hi[idx] = np.where(below, hi[idx], trial)
+        f_hi[idx] = np.where(below, f_hi[idx], f)
+        side[idx] = np.where(below, 1, -1)
+        active[idx] = (np.abs(f) > tol) & ~narrow
+    unmet = np.abs(excess) > tol
+    if not unmet.any():
+        return z
     raise ConvergenceError(f"vertical balance not reached: largest |Fz − W| = {np.abs(excess).max():.3g} N "
                            f"(tolerance {tol:.3g} N); the vertical force may not grow with sinkage here")
 
