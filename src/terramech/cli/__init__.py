@@ -15,6 +15,7 @@ _COMMANDS: dict[str, str] = {
     "soils": "terramech.cli.soils:soils",
     "fe": "terramech.cli.fe:fe",
     "wheel": "terramech.cli.wheel:wheel",
+    "figures": "terramech.cli.figures:figures",
 }
 
 
