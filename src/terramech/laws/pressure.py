@@ -13,13 +13,17 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..errors import ParameterError, SoilFailureError, check_range
+from ..errors import ConvergenceError, ParameterError, SoilFailureError, check_range
 from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
 from ._checks import check, check_angle
 from .bearing import _check_plate, _factors
 
+#: Sinkages down to −1e-12 m are taken as rounding noise of a caller's geometry (e.g. R·(cos θ − cos θ0) at the
+#: entry angle) and evaluated as z = 0; anything more negative is refused.
+SINKAGE_ROUNDING = 1e-12
+
 __all__ = [
-    "rigid_plate_factor", "lsa", "lsa_sinkage", "lsa_for_soil", "lsa_sinkage_for_soil",
+    "SINKAGE_ROUNDING", "rigid_plate_factor", "lsa", "lsa_sinkage", "lsa_for_soil", "lsa_sinkage_for_soil",
     "bekker", "bekker_for_soil", "reece", "reece_for_soil",
 ]
 
@@ -124,6 +128,11 @@ def lsa(z, width, length, cohesion, friction_angle, unit_weight, youngs_modulus,
     Limits: small z gives the elastic plate settlement, slope dp/dz = E/(D2·ω·B·ξ); a deep layer tends to the
     bearing capacity Bi; p → ∞ as z → H (the plate lands on the hardpan).  p(0) = 0 exactly.
 
+    Plate length: a longer plate of the same width reaches a deep sinkage at a lower pressure (thesis Fig 6.7:
+    sq and sc fall with B/L, ω grows).  At sinkages below about B/2 in a frictional soil the order reverses,
+    because Vesić's sγ = 1 − 0.4·B/L makes the ½·γ·B·Nγ term of a square smaller than a strip's; this is a
+    property of the reconstructed shape factors of design note §3.
+
     This is the hot function of the wheel solver: all arguments broadcast (typically ``z`` and ``width`` are
     arrays of the wheel's segments, the soil values scalars) and the cost is a dozen NumPy operations.
 
@@ -163,7 +172,7 @@ def lsa(z, width, length, cohesion, friction_angle, unit_weight, youngs_modulus,
     ctx = "lsa"
     c, phi, gamma, e, nu, h, a0 = _check_soil(cohesion, friction_angle, unit_weight, youngs_modulus,
                                               poisson_ratio, hardpan_depth, a0, ctx)
-    z = check("z", z, 0.0, h, unit="m (sinkage below the hardpan depth H)", context=ctx)
+    z = _check_sinkage(z, ctx, h)
     width, length = _check_plate(width, length, ctx)
     return _lsa_kernel(z, width, length, c, phi, gamma, e, nu, h, a0)
 
@@ -172,8 +181,10 @@ def lsa_sinkage(pressure, width, length, cohesion, friction_angle, unit_weight, 
                 hardpan_depth, a0=1.0, z_max=None):
     """Sinkage z [m] of a plate under a given pressure: the inverse of :func:`lsa` (design note §3).
 
-    p(z) of the LSA law increases monotonically on (0, H), so the root is bracketed on [0, z_max] and found by
-    vectorised bisection to double precision (53 halvings of z_max; every element of an array at once).
+    p(z) of the LSA law increases monotonically on (0, H), so the root is bracketed on [0, z_max]: for an array,
+    every element at once by a safeguarded regula falsi (Illinois steps, every fourth step a bisection) to a
+    relative residual of 1e-13 in pressure or a relative bracket of 1e-15; for a scalar by
+    :func:`scipy.optimize.brentq` (rtol 1e-15).
 
     Parameters
     ----------
@@ -201,23 +212,70 @@ def lsa_sinkage(pressure, width, length, cohesion, friction_angle, unit_weight, 
                                                       unit="m (below the hardpan depth H)", context=ctx)
     p = check("pressure", pressure, 0.0, None, unit="Pa", context=ctx)
     width, length = _check_plate(width, length, ctx)
-    p, width, length = np.broadcast_arrays(p, width, length)
-    p_max = _lsa_kernel(z_max, width, length, c, phi, gamma, e, nu, h, a0)
+    # Contiguous copies of the broadcast shape: NumPy is ~3x slower on stride-0 broadcast views, so width and
+    # length stay as given (the kernel broadcasts them) and only the target and its limit are expanded.
+    shape = np.broadcast_shapes(np.shape(p), np.shape(width), np.shape(length))
+    p = np.array(np.broadcast_to(p, shape), dtype=float)
+    p_max = np.array(np.broadcast_to(_lsa_kernel(z_max, width, length, c, phi, gamma, e, nu, h, a0), shape))
     if np.any(p > p_max):
         k = int(np.flatnonzero(p > p_max)[0])
         max_load = float(p_max) if p_max.ndim == 0 else p_max
         raise SoilFailureError(
             f"lsa_sinkage: pressure {float(p.flat[k]):.6g} Pa exceeds what the soil carries before the sinkage "
             f"limit z_max = {z_max:.6g} m (p(z_max) = {float(p_max.flat[k]):.6g} Pa)", max_load)
-    lo = np.zeros(p.shape)
-    hi = np.full(p.shape, z_max)
-    for _ in range(53):
+    def kernel(zz):
+        return _lsa_kernel(zz, width, length, c, phi, gamma, e, nu, h, a0)
+
+    if p.ndim == 0:  # one plate: scipy's Brent on Python floats is cheaper than the array loop
+        target = float(p)
+        if target == 0.0:
+            return 0.0
+        if target == float(p_max):
+            return z_max
+        from scipy.optimize import brentq  # here, so that importing the laws stays light (~1 s for scipy.optimize)
+
+        return brentq(lambda zz: float(kernel(zz)) - target, 0.0, z_max, xtol=1e-300, rtol=1e-15)
+    return _monotone_root(kernel, p, z_max, p_max)
+
+
+def _monotone_root(func, target, x_max, f_max, max_iter=400):
+    """x in [0, x_max] with func(x) = target for an increasing func with func(0) = 0, element-wise.
+
+    Illinois regula falsi with a bisection every fourth step (so the bracket at least halves every four steps
+    and convergence is guaranteed); ``f_max`` = func(x_max) >= target.  Elements with target 0 return 0.
+    """
+    lo = np.zeros(target.shape)
+    hi = np.full(target.shape, float(x_max))
+    f_lo = -target
+    f_hi = f_max - target
+    side = np.zeros(target.shape, dtype=np.int8)  # which end moved last: -1 lo, +1 hi
+    x = hi.copy()
+    done = (target == 0.0) | (f_hi == 0.0)
+    x[target == 0.0] = 0.0
+    tol_f = 1e-13 * target
+    tol_x = 1e-15
+    for it in range(max_iter):
+        if done.all():
+            return x
+        denom = f_hi - f_lo
+        with np.errstate(invalid="ignore", divide="ignore"):
+            secant = hi - f_hi * (hi - lo) / denom
         mid = 0.5 * (lo + hi)
-        above = _lsa_kernel(mid, width, length, c, phi, gamma, e, nu, h, a0) > p
-        hi = np.where(above, mid, hi)
-        lo = np.where(above, lo, mid)
-    z = np.where(p == 0.0, 0.0, 0.5 * (lo + hi))
-    return float(z) if z.ndim == 0 else z
+        use_mid = (it % 4 == 3) | ~(secant > lo) | ~(secant < hi)
+        trial = np.where(use_mid, mid, secant)
+        f = func(trial) - target
+        above = f > 0.0
+        # Illinois: when the same end is kept twice, halve its function value so the other end moves next time
+        f_lo = np.where(above & (side == 1), 0.5 * f_lo, f_lo)
+        f_hi = np.where(~above & (side == -1), 0.5 * f_hi, f_hi)
+        hi = np.where(above, trial, hi)
+        f_hi = np.where(above, f, f_hi)
+        lo = np.where(above, lo, trial)
+        f_lo = np.where(above, f_lo, f)
+        side = np.where(above, 1, -1).astype(np.int8)
+        x = np.where(done, x, trial)
+        done |= (np.abs(f) <= tol_f) | (hi - lo <= tol_x * hi)
+    raise ConvergenceError(f"lsa_sinkage: root search did not converge in {max_iter} steps")
 
 
 def lsa_for_soil(z, width, length, soil: Soil, a0=1.0):
@@ -233,8 +291,13 @@ def lsa_sinkage_for_soil(pressure, width, length, soil: Soil, a0=1.0, z_max=None
 
 
 # ------------------------------------------------------------------------------------------ classical power laws
-def _check_sinkage(z, context):
-    return check("z", z, 0.0, None, unit="m", context=context)
+def _check_sinkage(z, context, hardpan_depth=None):
+    """Sinkage [m] in [0, H) (or [0, ∞)); values down to −SINKAGE_ROUNDING are rounding noise and become 0."""
+    unit = "m" if hardpan_depth is None else "m (sinkage below the hardpan depth H)"
+    z = check("z", z, -SINKAGE_ROUNDING, hardpan_depth, unit=unit, context=context)
+    if np.ndim(z):
+        return np.maximum(z, 0.0) if z.min() < 0.0 else z
+    return max(z, 0.0)
 
 
 def _check_exponent(n, context):
@@ -312,11 +375,10 @@ def reece(z, width, n, kc_prime, kphi_prime, cohesion, unit_weight):
     c = check("cohesion", cohesion, 0.0, None, unit="Pa", context=ctx)
     gamma = check("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=ctx)
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
-    return reece_k1k2(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float),
-                      _context=ctx)
+    return _reece(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float), ctx)
 
 
-def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
+def reece_k1k2(z, width, n, k1, k2):
     """Reece's law with dimensional moduli p = (k1 + k2·b)·(z/b)ⁿ [Pa] (thesis Eq 2.14).
 
     Parameters
@@ -337,12 +399,16 @@ def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
     p : float or ndarray
         Pressure [Pa].
     """
-    z = _check_sinkage(z, _context)
-    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=_context)
-    n = _check_exponent(n, _context)
+    return _reece(z, width, n, k1, k2, "reece_k1k2")
+
+
+def _reece(z, width, n, k1, k2, context):
+    z = _check_sinkage(z, context)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=context)
+    n = _check_exponent(n, context)
     k = np.asarray(k1, float) + np.asarray(k2, float) * b
     k = check("k1 + k2*width (c*kc' + gamma*b*kphi')", k, 0.0, None, low_inclusive=False, unit="Pa",
-              context=_context)
+              context=context)
     return k * (z / b) ** n
 
 
@@ -568,3 +634,39 @@ def meirion_griffith_spenko_width(z, diameter, width, k_hat, n_hat, m_hat, a):
 
 __all__ += ["reece_k1k2", "goriatchkin", "bernstein", "evans", "youssef_ali", "wong_muskeg", "kacigin_guskov",
             "ageikin", "ding", "meirion_griffith_spenko", "meirion_griffith_spenko_width"]
+
+
+# ---------------------------------------------------------------------------------------------- dispatch
+#: Plate laws that take a soil object: name → (function of (z, width, length, soil), soil type it needs).
+PLATE_LAWS = {
+    "lsa": (lambda z, width, length, soil: lsa_for_soil(z, width, length, soil), Soil),
+    "bekker": (lambda z, width, length, soil: bekker_for_soil(z, width, soil), BekkerSoil),
+    "reece": (lambda z, width, length, soil: reece_for_soil(z, width, soil), ReeceSoil),
+}
+
+
+def plate_pressure(z, width, length, soil, law: str = "lsa"):
+    """Pressure [Pa] of a B × L plate at sinkage z under the named law (pvlib-style ``model=`` dispatch).
+
+    ``lsa`` (thesis Eq 2.25) needs a :class:`~terramech.soil.Soil`; ``bekker`` (Eq 2.6) a
+    :class:`~terramech.soil.BekkerSoil` and ``reece`` (Eq 2.14/2.15) a :class:`~terramech.soil.ReeceSoil`;
+    the classical laws use only the smaller side ``width`` (they are blind to the length, thesis §6.2).
+
+    Raises
+    ------
+    ParameterError
+        For an unknown law or a soil of the wrong kind for it.
+    """
+    try:
+        func, kind = PLATE_LAWS[law]
+    except KeyError:
+        raise ParameterError("law", law, "one of " + ", ".join(repr(k) for k in PLATE_LAWS), "plate_pressure") \
+            from None
+    if not isinstance(soil, kind):
+        raise ParameterError("soil", type(soil).__name__, f"a {kind.__name__} for law {law!r}", "plate_pressure")
+    if law != "lsa":
+        _check_plate(width, length, "plate_pressure")
+    return func(z, width, length, soil)
+
+
+__all__ += ["PLATE_LAWS", "plate_pressure"]
