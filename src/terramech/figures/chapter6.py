@@ -232,8 +232,8 @@ def draw(data: FigureData) -> Any:
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     for c in data.curves:
         ax.plot(c.x, c.y, label=c.label)
-    ax.set(xlabel=data.x_name.replace("_", " "), ylabel=data.y_name.replace("_", " "),
-           title=f"Fig {data.number}: {data.title}")
+    ax.set(xlabel=data.x_name.replace("_", " "), ylabel=data.y_name.replace("_", " "))
+    ax.set_title(f"Fig {data.number}: {data.title}", fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     if data.notes:
@@ -250,7 +250,7 @@ def write(data: FigureData, out_dir: Path) -> tuple[Path, Path]:
     stem = "fig_" + data.number.replace(".", "_")
     png, table = out_dir / f"{stem}.png", out_dir / f"{stem}.csv"
     fig = draw(data)
-    fig.savefig(png, dpi=120)
+    fig.savefig(png, dpi=110, bbox_inches="tight")
     plt.close(fig)
     cols = data.columns()
     with open(table, "w", newline="") as fh:
