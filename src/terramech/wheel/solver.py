@@ -28,7 +28,7 @@ from .treads import VOID_GEOMETRIES, Surface, VoidsNotFilledWarning, surfaces
 PLATE_MODES = ("segment", "patch", "width")
 VERTICAL_BALANCES = ("thesis", "enforce")
 _DEFAULT_PLATE = {"lsa": "segment", "bekker": "width", "reece": "width"}
-_FORCES = ("thrust", "compaction_resistance", "vertical_force", "torque", "lateral_force_soil")
+_FORCES = st.INTEGRANDS
 #: Smallest sinkage of the root brackets, relative to the radius.
 _Z_FLOOR = 1e-12
 
