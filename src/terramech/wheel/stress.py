@@ -108,13 +108,11 @@ class PressureLaw:
         return self.soil.max_plate_sinkage if self.name == "lsa" else np.inf
 
     def __call__(self, z: Any, plate_b: Any, plate_l: Any) -> np.ndarray:
-        s = self.soil
         if self.name == "lsa":
-            return _pressure.lsa(z, plate_b, plate_l, s.cohesion, s.friction_angle, s.unit_weight,
-                                 s.youngs_modulus, s.poisson_ratio, s.hardpan_depth, a0=self.lsa_a0)
+            return _pressure.lsa_for_soil(z, plate_b, plate_l, self.soil, a0=self.lsa_a0)
         if self.name == "bekker":
-            return _pressure.bekker(z, plate_b, s.n, s.kc, s.kphi)
-        return _pressure.reece(z, plate_b, s.n, s.kc_prime, s.kphi_prime, s.cohesion, s.unit_weight)
+            return _pressure.bekker_for_soil(z, plate_b, self.soil)
+        return _pressure.reece_for_soil(z, plate_b, self.soil)
 
 
 def normal_stress(theta: Any, theta0: Any, theta_m: Any, theta_r: Any, radius: Any, plate_b: Any, plate_l: Any,
