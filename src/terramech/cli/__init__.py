@@ -18,6 +18,8 @@ _COMMANDS: dict[str, str] = {
     "fit": "terramech.cli.fit:fit",
     "mc2dp": "terramech.cli.matching:mc2dp",
     "dp2mc": "terramech.cli.matching:dp2mc",
+    "wheel": "terramech.cli.wheel:wheel",
+    "figures": "terramech.cli.figures:figures",
 }
 
 
