@@ -13,7 +13,6 @@ PNG + CSV.  The thesis's wheels and loads are read from the text around each fig
 
 from __future__ import annotations
 
-import csv
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +23,9 @@ import numpy as np
 from ..laws.pressure import lsa_for_soil
 from ..laws.shear import janosi_hanamoto
 from ..soil import get_soil
+from ..tables import write_csv
 from ..wheel import PneumaticTyre, RigidWheel, TreadedWheel, VoidsNotFilledWarning, multipass, solve
+from ._io import new_figure
 
 WHEEL1 = RigidWheel.from_diameter(0.8728, 0.315, name="Wheel 1")
 WHEEL2 = RigidWheel.from_diameter(0.9347, 0.317, name="Wheel 2")
@@ -224,17 +225,10 @@ FIGURES: dict[str, Callable[..., FigureData]] = {
 
 def draw(data: FigureData) -> Any:
     """A matplotlib figure of ``data`` (Agg backend)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    fig, ax = new_figure(f"Fig {data.number}: {data.title}", data.x_name.replace("_", " "),
+                         data.y_name.replace("_", " "))
     for c in data.curves:
         ax.plot(c.x, c.y, label=c.label)
-    ax.set(xlabel=data.x_name.replace("_", " "), ylabel=data.y_name.replace("_", " "))
-    ax.set_title(f"Fig {data.number}: {data.title}", fontsize=9)
-    ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     if data.notes:
         ax.text(0.02, 0.02, "\n".join(data.notes), transform=ax.transAxes, fontsize=7)
@@ -252,12 +246,7 @@ def write(data: FigureData, out_dir: Path) -> tuple[Path, Path]:
     fig = draw(data)
     fig.savefig(png, dpi=110, bbox_inches="tight")
     plt.close(fig)
-    cols = data.columns()
-    with open(table, "w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(cols)
-        for row in zip(*cols.values()):
-            writer.writerow([f"{v:.10g}" if isinstance(v, float) else v for v in row])
+    write_csv(table, data.columns())
     return png, table
 
 
