@@ -355,3 +355,25 @@ def test_lsa_array_checks_name_the_first_bad_element(z, width, name):
     with pytest.raises(ParameterError) as info:
         _lsa(z, width, 0.3)
     assert info.value.name == name
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: bekker(0.1, 0.2, 1.0, "lots", 1e6), "kc"),
+    (lambda: bekker(0.1, 0.2, 1.0, 1e3, float("nan")), "kphi"),
+    (lambda: reece(0.1, 0.2, 1.0, None, 10.0, 1e3, 15e3), "kc_prime"),
+    (lambda: lsa(0.1, 0.2, 0.4, 1e3, np.array([0.5, 0.6]), 15e3, 2e7, 0.3, 1.0), "friction_angle"),
+    (lambda: lsa(0.1, 0.2, 0.4, 1e3, np.array([]), 15e3, 2e7, 0.3, 1.0), "friction_angle"),
+])
+def test_moduli_and_soil_constants_that_are_not_one_finite_number_are_named(call, name):
+    # before: a raw "could not convert string to float" / TypeError, or the composite kc/width + kphi named
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert info.value.name == name and info.value.allowed
+
+
+def test_laws_map_an_empty_sinkage_array_to_an_empty_pressure_array():
+    empty = np.array([])
+    soil = get_soil("Sand 1")
+    assert lsa_for_soil(empty, 0.15, 0.3, soil).shape == (0,)
+    assert bekker(empty, 0.2, 1.0, 1e3, 1e6).shape == (0,)
+    assert reece(empty, 0.2, 1.0, 10.0, 100.0, 1e3, 15e3).shape == (0,)

@@ -142,3 +142,38 @@ def test_other_shear_laws_bad_input_is_named(call, name):
     with pytest.raises(ParameterError) as info:
         call()
     assert info.value.name == name and info.value.allowed
+
+
+NAN, INF = float("nan"), float("inf")
+ONE_BAD = np.array([0.01, NAN, 0.02])
+
+
+@pytest.mark.parametrize("call, name, value", [
+    (lambda: janosi_hanamoto(NAN, P, C, PHI, 0.01), "j", NAN),
+    (lambda: janosi_hanamoto(ONE_BAD, P, C, PHI, 0.01), "j", NAN),
+    (lambda: janosi_hanamoto(0.01, np.array([P, INF]), C, PHI, 0.01), "pressure", INF),
+    (lambda: janosi_hanamoto(0.01, -1.0, C, PHI, 0.01), "pressure", -1.0),
+    (lambda: shear_strength(NAN, C, PHI), "pressure", NAN),
+    (lambda: wong_hump(INF, P, C, PHI, 0.01), "j", INF),
+    (lambda: wong_oida(ONE_BAD, P, C, PHI, 0.01, 0.5), "j", NAN),
+    (lambda: kacigin_guskov(0.01, NAN, 0.6, 0.1, 0.01), "pressure", NAN),
+    (lambda: pokrovsky(0.01, NAN, TMAX, 0.0, 50.0), "c1", NAN),
+    (lambda: pokrovsky(0.01, 0.0, -1.0, 0.0, 50.0), "c2", -1.0),
+    (lambda: shear_displacement(ONE_BAD, 0.3, 0.1, 0.4), "theta", NAN),
+    (lambda: shear_displacement(0.1, INF, 0.1, 0.4), "entry_angle", INF),
+    (lambda: towed_shear_displacement(ONE_BAD, 0.5, 0.1, -0.1, 0.4), "theta", NAN),
+    (lambda: towed_shear_displacement(0.1, NAN, 0.1, -0.1, 0.4), "entry_angle", NAN),
+    (lambda: lyasko_shear_modulus("thirty"), "friction_angle", "thirty"),
+])
+def test_shear_laws_refuse_nan_infinite_and_tensile_input_instead_of_returning_nan(call, name, value):
+    # before: NaN/inf displacements and pressures went straight through to a NaN/inf stress
+    with pytest.raises(ParameterError) as info:
+        call()
+    got = info.value.value
+    assert info.value.name == name and info.value.allowed
+    assert (math.isnan(got) if isinstance(value, float) and math.isnan(value) else got == value)
+
+
+def test_shear_laws_keep_the_shape_of_empty_arrays():
+    assert janosi_hanamoto(np.array([]), P, C, PHI, 0.01).shape == (0,)
+    assert wong_oida(np.array([]), P, C, PHI, 0.01, 0.5).shape == (0,)

@@ -55,8 +55,20 @@ def check(
     return arr
 
 
-def check_angle(name: str, value, *, context: str = "") -> float | np.ndarray:
-    """Friction-type angle [rad], ``0 <= value < π/2``; the message gives the range in degrees."""
+def finite(name: str, value, unit: str = "", context: str = ""):
+    """Return ``value`` (float or float array) after checking that it is a finite number (no range)."""
+    return check(name, value, None, None, unit=unit, context=context)
+
+
+def check_angle(name: str, value, *, context: str = "", scalar: bool = False) -> float | np.ndarray:
+    """Friction-type angle [rad], ``0 <= value < π/2``; the message gives the range in degrees.
+
+    ``scalar=True``: the law takes one angle (a soil constant), returned as a float; an array is refused.
+    """
+    if scalar:
+        if np.size(value) != 1:
+            raise ParameterError(name, value, "one angle in radians (a soil constant, not an array)", context)
+        value = np.asarray(value).item()
     if np.ndim(value) == 0:
         try:
             x = float(value)
@@ -64,8 +76,13 @@ def check_angle(name: str, value, *, context: str = "") -> float | np.ndarray:
             raise ParameterError(name, value, "an angle in radians, 0 <= angle < pi/2", context) from None
         if 0.0 <= x < np.pi / 2:
             return x
-    arr = np.asarray(value, dtype=float)
-    if arr.size and np.isfinite(arr).all() and arr.min() >= 0.0 and arr.max() < np.pi / 2:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(name, value, "angles in radians, 0 <= angle < pi/2", context) from None
+    if arr.size == 0:
+        return arr
+    if np.isfinite(arr).all() and arr.min() >= 0.0 and arr.max() < np.pi / 2:
         return arr
     bad = arr[~(np.isfinite(arr) & (arr >= 0.0) & (arr < np.pi / 2))].flat[0]
     raise ParameterError(name, float(bad), f"0 <= {name} < pi/2 rad (0 <= {name} < 90 deg; got "

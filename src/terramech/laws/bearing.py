@@ -28,7 +28,7 @@ def _factors(phi):
     (Nq − 1)/tanφ keeps full precision as φ → 0 instead of cancelling.
     """
     t = np.tan(phi)
-    if np.max(t) > _MAX_TAN:
+    if np.size(t) and np.max(t) > _MAX_TAN:
         bad = float(np.max(phi))
         limit = math.degrees(math.atan(_MAX_TAN))
         raise ParameterError("friction_angle", bad, f"friction_angle <= {limit:.2f} deg for bearing capacity factors "
@@ -71,10 +71,18 @@ def _shape(phi, width, length, nc, nq):
     return 1.0 + ratio * nq / nc, 1.0 + ratio * np.tan(phi), 1.0 - 0.4 * ratio
 
 
+def _float_or_nan(value):
+    """``value`` as a float (array); NaN for what is not a number (the range check then names it)."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return math.nan
+
+
 def _check_plate(width, length, context="", *, strip_ok=False):
     """Validate plate sides 0 < width <= length [m]; ``strip_ok`` lets ``length`` be ``inf`` (a strip)."""
     width = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=context)
-    if strip_ok and np.any(np.isposinf(length)):
+    if strip_ok and np.any(np.isposinf(_float_or_nan(length))):
         finite = np.where(np.isposinf(length), 1.0, length)
         check("length", finite, 0.0, None, low_inclusive=False, unit="m (or inf for a strip)", context=context)
         length = np.inf if np.ndim(length) == 0 else np.asarray(length, dtype=float)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import check
+from ._checks import check, finite
 
 __all__ = ["CONE_BASE_AREA", "cone_index", "wheel_numeric", "wes_clay_numeric", "wes_sand_numeric",
            "wismer_luth", "WismerLuthResult", "brixius_mobility_number", "brixius", "BrixiusResult"]
@@ -45,7 +45,7 @@ def _wheel(cone_index_, width, diameter, load, context, ci_name="cone_index", ci
 
 def _deflection_ratio(deflection, section_height, context):
     h = check("section_height", section_height, 0.0, None, low_inclusive=False, unit="m", context=context)
-    return check("deflection / section_height", np.asarray(deflection, float) / h, 0.0, 1.0,
+    return check("deflection / section_height", finite("deflection", deflection, "m", context) / h, 0.0, 1.0,
                  low_inclusive=False, unit="-", context=context)
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import ConvergenceError, ParameterError, SoilFailureError, check_range
 from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
-from ._checks import check, check_angle
+from ._checks import check, check_angle, finite
 from .bearing import _check_plate, _factors
 
 #: Sinkages down to −1e-12 m are taken as rounding noise of a caller's geometry (e.g. R·(cos θ − cos θ0) at the
@@ -71,7 +71,7 @@ def _check_soil(*args):
 def _validate_soil(cohesion, friction_angle, unit_weight, youngs_modulus, poisson_ratio, hardpan_depth, a0,
                    context):
     c = check_range("cohesion", cohesion, 0.0, None, unit="Pa", context=context)
-    phi = float(check_angle("friction_angle", friction_angle, context=context))
+    phi = check_angle("friction_angle", friction_angle, context=context, scalar=True)
     gamma = check_range("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=context)
     e = check_range("youngs_modulus", youngs_modulus, 0.0, None, low_inclusive=False, unit="Pa", context=context)
     nu = check_range("poisson_ratio", poisson_ratio, 0.0, 0.5, unit="-", context=context)
@@ -296,7 +296,7 @@ def _check_sinkage(z, context, hardpan_depth=None):
     unit = "m" if hardpan_depth is None else "m (sinkage below the hardpan depth H)"
     z = check("z", z, -SINKAGE_ROUNDING, hardpan_depth, unit=unit, context=context)
     if np.ndim(z):
-        return np.maximum(z, 0.0) if z.min() < 0.0 else z
+        return np.maximum(z, 0.0) if z.size and z.min() < 0.0 else z
     return max(z, 0.0)
 
 
@@ -334,7 +334,7 @@ def bekker(z, width, n, kc, kphi):
     z = _check_sinkage(z, ctx)
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
     n = _check_exponent(n, ctx)
-    k = check("kc/width + kphi", np.asarray(kc, float) / b + np.asarray(kphi, float), 0.0, None,
+    k = check("kc/width + kphi", finite("kc", kc, "N/m^(n+1)", ctx) / b + finite("kphi", kphi, "N/m^(n+2)", ctx), 0.0, None,
               low_inclusive=False, unit="N/m^(n+2)", context=ctx)
     return k * z**n
 
@@ -375,7 +375,8 @@ def reece(z, width, n, kc_prime, kphi_prime, cohesion, unit_weight):
     c = check("cohesion", cohesion, 0.0, None, unit="Pa", context=ctx)
     gamma = check("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=ctx)
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
-    return _reece(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float), ctx)
+    return _reece(z, b, n, c * finite("kc_prime", kc_prime, "-", ctx),
+                  gamma * finite("kphi_prime", kphi_prime, "-", ctx), ctx)
 
 
 def reece_k1k2(z, width, n, k1, k2):
@@ -406,7 +407,7 @@ def _reece(z, width, n, k1, k2, context):
     z = _check_sinkage(z, context)
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=context)
     n = _check_exponent(n, context)
-    k = np.asarray(k1, float) + np.asarray(k2, float) * b
+    k = finite("k1", k1, "Pa", context) + finite("k2", k2, "Pa/m", context) * b
     k = check("k1 + k2*width (c*kc' + gamma*b*kphi')", k, 0.0, None, low_inclusive=False, unit="Pa",
               context=context)
     return k * (z / b) ** n
@@ -488,7 +489,7 @@ def youssef_ali(z, width, n, k1, k2, a, beta):
     ctx = "youssef_ali"
     beta = check("beta", beta, 0.0, None, low_inclusive=False, unit="-", context=ctx)
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
-    k = check("k1 + a*width*k2", np.asarray(k1, float) + np.asarray(a, float) * b * np.asarray(k2, float), 0.0,
+    k = check("k1 + a*width*k2", finite("k1", k1, "Pa", ctx) + finite("a", a, "-", ctx) * b * finite("k2", k2, "Pa/m", ctx), 0.0,
               None, low_inclusive=False, unit="Pa", context=ctx)
     n = _check_exponent(n, ctx)
     z = _check_sinkage(z, ctx)
@@ -582,7 +583,7 @@ def ding(z, ks, n0, n1, slip):
     """
     ctx = "ding"
     i = check("slip", slip, -1.0, 1.0, unit="-", context=ctx)
-    n = check("n0 + n1*slip", np.asarray(n0, float) + np.asarray(n1, float) * i, 0.0, None, low_inclusive=False,
+    n = check("n0 + n1*slip", finite("n0", n0, "-", ctx) + finite("n1", n1, "-", ctx) * i, 0.0, None, low_inclusive=False,
               unit="-", context=ctx)
     return _power(z, ks, n, ctx, modulus_name="ks", modulus_unit="N/m^(N+2)")
 

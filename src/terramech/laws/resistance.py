@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from ._checks import check, check_angle
+from ._checks import check, check_angle, finite
 from .bearing import _factors
 
 __all__ = [
@@ -24,7 +24,7 @@ __all__ = [
 def _bekker_args(width, n, kc, kphi, context):
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=context)
     n = check("n", n, 0.0, None, low_inclusive=False, unit="-", context=context)
-    k = check("kc + width*kphi", np.asarray(kc, float) + b * np.asarray(kphi, float), 0.0, None,
+    k = check("kc + width*kphi", finite("kc", kc, "N/m^(n+1)", context) + b * finite("kphi", kphi, "N/m^(n+2)", context), 0.0, None,
               low_inclusive=False, unit="N/m^(n+1)", context=context)
     return b, n, k
 
@@ -177,11 +177,11 @@ def bulldozing_resistance(sinkage, width, diameter, cohesion, friction_angle, un
     """
     ctx = "bulldozing_resistance"
     d = _check_diameter(diameter, ctx)
-    z = check("sinkage / diameter", np.asarray(sinkage, float) / d, 0.0, 0.5, high_inclusive=True,
+    z = check("sinkage / diameter", finite("sinkage", sinkage, "m", ctx) / d, 0.0, 0.5, high_inclusive=True,
               unit="- (sinkage at most the wheel radius)", context=ctx) * d
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
     c = check("cohesion", cohesion, 0.0, None, unit="Pa", context=ctx)
-    phi = float(check_angle("friction_angle", friction_angle, context=ctx))
+    phi = check_angle("friction_angle", friction_angle, context=ctx, scalar=True)
     gamma = check("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=ctx)
     nc, nq, _ = _factors(phi)
     cos2 = math.cos(phi) ** 2
@@ -220,7 +220,7 @@ def tyre_flexing_resistance(width, diameter, ground_pressure, deflection, sectio
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
     d = _check_diameter(diameter, ctx)
     p = check("ground_pressure", ground_pressure, 0.0, None, unit="Pa", context=ctx)
-    delta = check("deflection / diameter", np.asarray(deflection, float) / d, 0.0, 0.5, low_inclusive=False,
+    delta = check("deflection / diameter", finite("deflection", deflection, "m", ctx) / d, 0.0, 0.5, low_inclusive=False,
                   unit="-", context=ctx) * d
     h = check("section_height", section_height, 0.0, None, low_inclusive=False, unit="m", context=ctx)
     ke = check("ke", ke, 0.0, None, low_inclusive=False, unit="-", context=ctx)

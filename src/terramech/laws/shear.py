@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, check_range
 from ._checks import check, check_angle
 
 __all__ = ["shear_strength", "janosi_hanamoto", "wong_hump", "wong_oida", "kacigin_guskov", "pokrovsky",
@@ -24,7 +24,7 @@ def shear_strength(pressure, cohesion, friction_angle):
     Parameters
     ----------
     pressure : float or array_like
-        Normal pressure p [Pa] (compression positive).
+        Normal pressure p [Pa], ``>= 0`` (compression positive).
     cohesion : float or array_like
         c [Pa], ``>= 0``.
     friction_angle : float or array_like
@@ -37,8 +37,17 @@ def shear_strength(pressure, cohesion, friction_angle):
     """
     c = check("cohesion", cohesion, 0.0, None, unit="Pa", context="shear_strength")
     phi = check_angle("friction_angle", friction_angle, context="shear_strength")
-    return c + np.asarray(pressure, dtype=float) * np.tan(phi) if np.ndim(pressure) else c + float(
-        pressure) * np.tan(phi)
+    return c + _pressure(pressure, "shear_strength") * np.tan(phi)
+
+
+def _pressure(value, context):
+    """Normal pressure [Pa]: finite and ``>= 0`` (compression positive; a contact carries no tension)."""
+    return check("pressure", value, 0.0, None, unit="Pa (compression positive)", context=context)
+
+
+def _finite(name, value, unit, context):
+    """Any finite number (a shear displacement [m], an angle [rad]) as a float array."""
+    return np.asarray(check(name, value, None, None, unit=unit, context=context), dtype=float)
 
 
 def _shear_modulus(name, value, context):
@@ -67,14 +76,14 @@ def janosi_hanamoto(j, pressure, cohesion, friction_angle, shear_modulus):
         Shear stress [Pa], odd in ``j``.
     """
     k = _shear_modulus("shear_modulus", shear_modulus, "janosi_hanamoto")
-    j = np.asarray(j, dtype=float)
+    j = _finite("j", j, "m", "janosi_hanamoto")
     tau = shear_strength(pressure, cohesion, friction_angle) * np.sign(j) * -np.expm1(-np.abs(j) / k)
     return float(tau) if np.ndim(tau) == 0 else tau
 
 
-def _odd(j, shape):
+def _odd(j, shape, context):
     """sign(j)·shape(|j|) as float or array (every shear law here is odd in j, design note §4)."""
-    j = np.asarray(j, dtype=float)
+    j = _finite("j", j, "m", context)
     out = np.sign(j) * shape(np.abs(j))
     return float(out) if np.ndim(out) == 0 else out
 
@@ -95,7 +104,7 @@ def wong_hump(j, pressure, cohesion, friction_angle, shear_modulus_hump):
     """
     kw = _shear_modulus("shear_modulus_hump", shear_modulus_hump, "wong_hump")
     tmax = shear_strength(pressure, cohesion, friction_angle)
-    return _odd(j, lambda a: tmax * (a / kw) * np.exp(1.0 - a / kw))
+    return _odd(j, lambda a: tmax * (a / kw) * np.exp(1.0 - a / kw), "wong_hump")
 
 
 def wong_oida(j, pressure, cohesion, friction_angle, shear_modulus_hump, residual_ratio):
@@ -119,7 +128,7 @@ def wong_oida(j, pressure, cohesion, friction_angle, shear_modulus_hump, residua
                context=ctx)
     tmax = shear_strength(pressure, cohesion, friction_angle)
     amp = 1.0 / (kr * (1.0 - np.exp(-1.0))) - 1.0
-    return _odd(j, lambda a: tmax * kr * (1.0 + amp * np.exp(1.0 - a / kw)) * -np.expm1(-a / kw))
+    return _odd(j, lambda a: tmax * kr * (1.0 + amp * np.exp(1.0 - a / kw)) * -np.expm1(-a / kw), ctx)
 
 
 def kacigin_guskov(j, pressure, fm, fk, k_tau):
@@ -142,8 +151,8 @@ def kacigin_guskov(j, pressure, fm, fk, k_tau):
     fm = check("fm", fm, 0.0, None, low_inclusive=False, unit="-", context=ctx)
     fk = check("fk", fk, 0.0, None, unit="-", context=ctx)
     kt = _shear_modulus("k_tau", k_tau, ctx)
-    p = np.asarray(pressure, dtype=float)
-    return _odd(j, lambda a: fm * p * (1.0 + fk / np.cosh(a / kt)) * np.tanh(a / kt))
+    p = _pressure(pressure, ctx)
+    return _odd(j, lambda a: fm * p * (1.0 + fk / np.cosh(a / kt)) * np.tanh(a / kt), ctx)
 
 
 def pokrovsky(j, c1, c2, c3, c4):
@@ -158,7 +167,7 @@ def pokrovsky(j, c1, c2, c3, c4):
     c1 : float or array_like
         Peak excess C1L [Pa].
     c2 : float or array_like
-        Residual strength C2L [Pa].
+        Residual strength C2L [Pa], ``>= 0``.
     c3 : float
         Decay rate of the peak C3L [1/m], ``>= 0``.
     c4 : float
@@ -167,9 +176,9 @@ def pokrovsky(j, c1, c2, c3, c4):
     ctx = "pokrovsky"
     c3 = check("c3", c3, 0.0, None, unit="1/m", context=ctx)
     c4 = check("c4", c4, 0.0, None, low_inclusive=False, unit="1/m", context=ctx)
-    c1 = np.asarray(c1, dtype=float)
-    c2 = np.asarray(c2, dtype=float)
-    return _odd(j, lambda a: (c1 * np.exp(-c3 * a) + c2) * -np.expm1(-c4 * a))
+    c1 = check("c1", c1, None, None, unit="Pa", context=ctx)
+    c2 = check("c2", c2, 0.0, None, unit="Pa", context=ctx)
+    return _odd(j, lambda a: (c1 * np.exp(-c3 * a) + c2) * -np.expm1(-c4 * a), ctx)
 
 
 def lyasko_shear_modulus(friction_angle):
@@ -193,7 +202,7 @@ def lyasko_shear_modulus(friction_angle):
         If φ is outside 15°–40°.
     """
     lo, hi = LYASKO_K0_RANGE_DEG
-    deg = np.degrees(np.asarray(friction_angle, dtype=float))
+    deg = np.degrees(_finite("friction_angle", friction_angle, "rad", "lyasko_shear_modulus"))
     # 1e-9 deg of slack so that math.radians(15) (= 14.999999999999998 deg back) is accepted
     deg = check("friction_angle [deg]", deg if deg.ndim else float(deg), lo - 1e-9, hi + 1e-9,
                 high_inclusive=True,
@@ -222,10 +231,11 @@ def shear_displacement(theta, entry_angle, slip, radius):
     j : float or ndarray
         Shear displacement [m].
     """
-    r = check("radius", radius, 0.0, None, low_inclusive=False, unit="m", context="shear_displacement")
-    i = check("slip", slip, -1.0, 1.0, unit="-", context="shear_displacement")
-    theta = np.asarray(theta, dtype=float)
-    theta0 = np.asarray(entry_angle, dtype=float)
+    ctx = "shear_displacement"
+    r = check("radius", radius, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    i = check("slip", slip, -1.0, 1.0, unit="-", context=ctx)
+    theta = _finite("theta", theta, "rad", ctx)
+    theta0 = _finite("entry_angle", entry_angle, "rad", ctx)
     j = r * ((theta0 - theta) - (1.0 - i) * (np.sin(theta0) - np.sin(theta)))
     return float(j) if np.ndim(j) == 0 else j
 
@@ -286,13 +296,13 @@ def towed_shear_displacement(theta, entry_angle, max_stress_angle, slip, radius)
     ctx = "towed_shear_displacement"
     r = check("radius", radius, 0.0, None, low_inclusive=False, unit="m", context=ctx)
     i = _skid(slip, ctx)
-    th0 = float(entry_angle)
-    thm = float(max_stress_angle)
+    th0 = check_range("entry_angle", entry_angle, None, None, unit="rad", context=ctx)
+    thm = check_range("max_stress_angle", max_stress_angle, None, None, unit="rad", context=ctx)
     if not th0 > thm:
         raise ParameterError("entry_angle", th0, f"entry_angle > max_stress_angle = {thm:g} rad", ctx)
     f = 1.0 - i
     k_u = (f * (np.sin(th0) - np.sin(thm)) / (th0 - thm) - 1.0) / f
-    theta = np.asarray(theta, dtype=float)
+    theta = _finite("theta", theta, "rad", ctx)
     front = r * ((th0 - theta) * (1.0 + k_u * f) - f * (np.sin(th0) - np.sin(theta)))
     rear = r * ((thm - theta) - f * (np.sin(thm) - np.sin(theta)))
     j = np.where(theta >= thm, front, rear)
