@@ -13,6 +13,7 @@ import math
 import numpy as np
 import pytest
 
+from terramech.errors import ParameterError
 from terramech.identify import PlateCurve, fit_bekker, fit_lsa, fit_reece, predict_pressure
 from terramech.identify.result import coverage_rates, covariance_from_jacobian
 from terramech.laws.pressure import bekker_for_soil, lsa_for_soil, reece
@@ -210,3 +211,23 @@ def test_reece_fit_round_trip_and_zero_cohesion_makes_kc_prime_unidentifiable():
     assert fit.identifiable
     dry = fit_reece(curves(0.0), cohesion=0.0, density=rho)
     assert "kc_prime" in dry.unidentifiable and "kphi_prime" not in dry.unidentifiable
+
+
+# ------------------------------------------------------------------------------------ refused fixed inputs
+@pytest.mark.parametrize("fit, name, value", [
+    (lambda c: fit_lsa(c, density=1442.0, youngs_modulus=math.nan), "youngs_modulus", math.nan),
+    (lambda c: fit_lsa(c, density=1442.0, youngs_modulus=2e7, poisson_ratio=0.7), "poisson_ratio", 0.7),
+    (lambda c: fit_lsa(c, density=1442.0, youngs_modulus=2e7, weighting="loud"), "weighting", "loud"),
+    (lambda c: fit_lsa(c, density=-1.0, youngs_modulus=2e7), "density", -1.0),
+    (lambda c: fit_reece(c, cohesion=math.nan, density=1442.0), "cohesion", math.nan),
+    (lambda c: fit_reece(c, cohesion=100.0, density=0.0), "density", 0.0),
+    (lambda c: fit_bekker(c, weighting="loud"), "weighting", "loud"),
+])
+def test_fits_refuse_bad_fixed_inputs_by_name_instead_of_returning_a_penalty_fit(fit, name, value):
+    # before: the law refused every start, the guard turned that into a flat penalty and a meaningless
+    # "fit" came back (or a LinAlgError from NaN in the linear start of the Reece fit)
+    curves = _lsa_curves(get_soil("Sand 1"), np.linspace(0.01, 0.3, 10))
+    with pytest.raises(ParameterError) as info:
+        fit(curves)
+    got = info.value.value
+    assert info.value.name == name and (got == value or (got != got and value != value))

@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from terramech.errors import ParameterError
 from terramech.identify import ShearCurve, fit_shear, predict_shear
 from terramech.identify.result import coverage_rates
 from terramech.laws import shear as shear_laws
@@ -119,3 +120,15 @@ def test_wong_standard_errors_cover_the_truth_at_their_nominal_rate(model, own):
     one, two = coverage_rates([*own, C, PHI], fits)
     assert 0.55 <= one <= 0.80
     assert 0.88 <= two <= 1.0
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(cohesion=math.nan), "cohesion"),
+    (dict(friction_angle=2.0), "friction_angle"),
+    (dict(weighting="loud"), "weighting"),
+])
+def test_shear_fit_refuses_bad_fixed_inputs_by_name(kw, name):
+    # before: every start was refused by the law, hidden behind the penalty, and a fit was returned
+    with pytest.raises(ParameterError) as info:
+        fit_shear(_curves(_jh), **kw)
+    assert info.value.name == name

@@ -14,7 +14,7 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-from ..errors import ConvergenceError, ParameterError
+from ..errors import ConvergenceError, ParameterError, TerramechError
 from .result import (MAX_RELATIVE_ERROR, FitResult, correlation_from_covariance, covariance_from_jacobian)
 
 
@@ -76,6 +76,9 @@ def least_squares_fit(
 
     Raises
     ------
+    TerramechError
+        The law's own error (e.g. a :class:`~terramech.errors.ParameterError` naming a fixed parameter) when
+        it refuses every start.
     ConvergenceError
         If no start gives a finite residual.
     """
@@ -92,16 +95,25 @@ def least_squares_fit(
         return residuals(x * scale)
 
     screened = []
+    refusal = None  # the last error of a start the law refused (see :func:`guarded`)
     for start in starts:
         x0 = np.asarray(start, dtype=float) / scale
         # strictly inside the box (least_squares requires it)
         x0 = np.clip(x0, lo_x + margin, hi_x - margin)
         try:
             r0 = fun(x0)
-        except ValueError:
+        except ValueError as exc:
+            refusal = exc
+            continue
+        error = getattr(residuals, "last_error", None)
+        if error is not None:  # the guard turned a refusal into a flat penalty: nothing to descend from
+            refusal = error
             continue
         if np.all(np.isfinite(r0)):
             screened.append((float(r0 @ r0), x0))
+    if not screened and isinstance(refusal, TerramechError):
+        # every start refused, e.g. a fixed parameter outside the law's range: say which, as the law does
+        raise refusal
     screened.sort(key=lambda t: t[0])
     if n_refine is not None:
         screened = screened[:max(1, n_refine)]
@@ -185,8 +197,11 @@ def guarded(residuals: Callable[[np.ndarray], np.ndarray], size: int, penalty: f
         try:
             with np.errstate(all="ignore"):
                 r = np.asarray(residuals(theta), dtype=float)
-        except (ValueError, ZeroDivisionError, FloatingPointError, OverflowError):
+        except (ValueError, ZeroDivisionError, FloatingPointError, OverflowError) as exc:
+            wrapped.last_error = exc
             return np.full(size, penalty)
+        wrapped.last_error = None
         return np.where(np.isfinite(r), r, penalty)
 
+    wrapped.last_error = None  # the error of the last call, if the law refused it (read by least_squares_fit)
     return wrapped

@@ -18,7 +18,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..constants import GRAVITY
-from ..errors import ParameterError
+from ..errors import ParameterError, check_range
 from ..laws import pressure as laws
 from .core import ParameterSpec, guarded, least_squares_fit, scaled_residual
 from .readers import PlateCurve
@@ -73,6 +73,11 @@ def _override(specs: list[ParameterSpec], bounds: Mapping[str, tuple[float, floa
             if s.name in bounds else s for s in specs]
 
 
+def _unit_weight(density, context: str) -> float:
+    """γ = ρ·g [N/m³] of a held-fixed density [kg/m³] (finite, > 0)."""
+    return check_range("density", density, 0.0, None, low_inclusive=False, unit="kg/m3", context=context) * GRAVITY
+
+
 # ----------------------------------------------------------------------------------------------------------- LSA
 LSA_FIXED = ("unit_weight", "poisson_ratio", "youngs_modulus", "a0")
 
@@ -125,9 +130,7 @@ def fit_lsa(
         ``unit_weight``, ``poisson_ratio``, ``youngs_modulus`` (when not fitted), ``a0``.
     """
     data = _stack(curves, weighting, need_rectangle=True)
-    gamma = float(density) * GRAVITY
-    if not gamma > 0:
-        raise ParameterError("density", density, "a positive density [kg/m3]")
+    gamma = _unit_weight(density, "fit_lsa")
     z_max = float(data.z.max())
     specs = [
         ParameterSpec("cohesion", "Pa", 0.0, 200e3, 1e4, floor=500.0),
@@ -258,8 +261,8 @@ def fit_reece(
     """
     data = _stack(curves, weighting)
     b = data.bekker_width
-    c = float(cohesion)
-    gamma = float(density) * GRAVITY
+    c = check_range("cohesion", cohesion, 0.0, None, unit="Pa", context="fit_reece")
+    gamma = _unit_weight(density, "fit_reece")
 
     def columns(n: float) -> np.ndarray:
         zn = (data.z / b) ** n
