@@ -36,3 +36,25 @@ def test_check_range_rejects_nan_infinity_and_bounds():
     for bad in (float("nan"), float("inf"), 0.5, -0.1):
         with pytest.raises(ParameterError, match="x"):
             check_range("x", bad, 0.0, 0.5)
+
+
+@pytest.mark.parametrize("text", ["1e999", "-1e999 mm", float("nan"), float("inf"), True])
+def test_non_finite_quantities_are_refused_not_passed_inside(text):
+    # before: "1e999" became inf and float('nan') passed straight through as a length
+    with pytest.raises(ParameterError) as info:
+        parse_quantity(text, "length")
+    assert info.value.name == "quantity"
+
+
+def test_cli_range_expands_inclusively_and_refuses_nan_inf_and_huge_expansions():
+    import click
+    import numpy as np
+
+    from terramech.cli._common import Range
+
+    r = Range()
+    np.testing.assert_allclose(r.convert("-0.5:0.5:0.25", None, None), [-0.5, -0.25, 0.0, 0.25, 0.5])
+    np.testing.assert_allclose(r.convert("0.2", None, None), [0.2])
+    for bad in ("nan", "0:inf:0.1", "nan:1:0.1", "0:1:1e-9", "1:0:0.1", "0:1:0"):
+        with pytest.raises(click.BadParameter):
+            r.convert(bad, None, None)

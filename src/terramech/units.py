@@ -54,6 +54,8 @@ def parse_quantity(text: str | float, kind: str, default_unit: str | None = None
     ParameterError
         If the text is not a number with a known unit of the right kind.
     """
+    if isinstance(text, bool):
+        raise ParameterError("quantity", text, f"a number with an optional {kind} unit, e.g. {_example(kind)}")
     if isinstance(text, (int, float)):
         value, unit = float(text), ""
     else:
@@ -68,6 +70,8 @@ def parse_quantity(text: str | float, kind: str, default_unit: str | None = None
     unit_kind, factor = UNITS[unit]
     if unit_kind != kind and not (unit == "" and kind != "ratio"):
         raise ParameterError("unit", unit, f"a {kind} unit: one of {', '.join(known_units(kind))}")
+    if not math.isfinite(value * factor):  # "1e999", float("nan"): never pass a non-number inside
+        raise ParameterError("quantity", text, f"a finite number with an optional {kind} unit, e.g. {_example(kind)}")
     return value * factor
 
 

@@ -35,6 +35,8 @@ class Range(click.ParamType):
     """``FROM:TO:STEP`` (inclusive of TO within rounding) or a single value, as a NumPy array."""
 
     name = "range"
+    #: most values a range may expand to (a typo such as 0:1:1e-9 must not allocate gigabytes)
+    MAX_POINTS = 100_000
 
     def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> np.ndarray:
         if isinstance(value, np.ndarray):
@@ -44,12 +46,16 @@ class Range(click.ParamType):
             nums = [float(p) for p in parts]
         except ValueError:
             self.fail(f"{value!r} is not a number or FROM:TO:STEP", param, ctx)
+        if not all(np.isfinite(nums)):
+            self.fail(f"{value!r}: every number must be finite (no nan or inf)", param, ctx)
         if len(nums) == 1:
             return np.array(nums)
         if len(nums) != 3 or nums[2] == 0 or (nums[1] - nums[0]) / nums[2] < 0:
             self.fail(f"{value!r}: expected FROM:TO:STEP with a step that goes from FROM towards TO", param, ctx)
         start, stop, step = nums
         count = int(np.floor((stop - start) / step + 1e-9)) + 1
+        if count > self.MAX_POINTS:
+            self.fail(f"{value!r} gives {count} values; at most {self.MAX_POINTS} (use a larger STEP)", param, ctx)
         return start + step * np.arange(count)
 
 
