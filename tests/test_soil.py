@@ -26,12 +26,15 @@ VALID = dict(cohesion=1e3, friction_angle=math.radians(30), density=1500.0, youn
     ("dilation_angle", math.radians(40), "dilation_angle"),
     ("cohesion", float("nan"), "cohesion"),
     ("density", "heavy", "density"),
+    ("friction_angle", "30deg", "friction_angle"),
+    ("friction_angle", float("inf"), "friction_angle"),
+    ("shear_modulus_lateral", -0.01, "shear_modulus_lateral"),
 ])
 def test_invalid_soil_parameter_is_named_with_its_range(name, value, fragment):
     with pytest.raises(ParameterError) as info:
         Soil(**{**VALID, name: value})
-    message = str(info.value)
-    assert fragment in message and "expected" in message
+    assert info.value.name.startswith(fragment) and info.value.allowed
+    assert "expected" in str(info.value)
 
 
 def test_valid_soil_derived_quantities():
@@ -42,13 +45,42 @@ def test_valid_soil_derived_quantities():
     assert soil.with_(shear_modulus_lateral=0.02).lateral_shear_modulus == 0.02
 
 
-def test_bekker_and_reece_validation():
-    with pytest.raises(ParameterError, match="n"):
-        BekkerSoil(n=0.0, kc=1e3, kphi=1e6, cohesion=1e3, friction_angle=0.5)
-    with pytest.raises(ParameterError, match="kc, kphi"):
-        BekkerSoil(n=1.0, kc=-1.0, kphi=0.0, cohesion=1e3, friction_angle=0.5)
-    with pytest.raises(ParameterError, match="n"):
-        ReeceSoil(n=3.0, kc_prime=1.0, kphi_prime=100.0, cohesion=1e3, friction_angle=0.5)
+@pytest.mark.parametrize("make, name", [
+    (lambda: BekkerSoil(n=0.0, kc=1e3, kphi=1e6, cohesion=1e3, friction_angle=0.5), "n"),
+    (lambda: BekkerSoil(n=1.0, kc=-1.0, kphi=0.0, cohesion=1e3, friction_angle=0.5), "kc, kphi"),
+    (lambda: BekkerSoil(n=1.0, kc=float("nan"), kphi=1e6, cohesion=1e3, friction_angle=0.5), "kc"),
+    (lambda: BekkerSoil(n=1.0, kc=1e3, kphi=1e6, cohesion=1e3, friction_angle=0.5, density=0.0), "density"),
+    (lambda: ReeceSoil(n=3.0, kc_prime=1.0, kphi_prime=100.0, cohesion=1e3, friction_angle=0.5), "n"),
+    (lambda: ReeceSoil(n=1.0, kc_prime=0.0, kphi_prime=0.0, cohesion=1e3, friction_angle=0.5),
+     "kc_prime, kphi_prime"),
+    (lambda: ReeceSoil(n=1.0, kc_prime=50.0, kphi_prime=-1.0, cohesion=0.0, friction_angle=0.5),
+     "kc_prime, kphi_prime"),
+])
+def test_bekker_and_reece_validation_names_the_parameter(make, name):
+    # a Reece set with c·k'c <= 0 and k'φ <= 0 gives p <= 0 on every plate (thesis Eq 2.15): refused up front
+    with pytest.raises(ParameterError) as info:
+        make()
+    assert info.value.name == name and info.value.allowed
+
+
+# thesis Table 6.1: c [kPa], phi [deg], K [mm], mew, H [m], unit weight (density) [kg/m3], moisture [%]
+TABLE_6_1 = {
+    "Sand 1": (0.1, 32.5, 25, 0.8, 1.4, 1442, 2.3), "Sand 2": (0.25, 33, 10, 0.8, 0.95, 1773, 2.3),
+    "Sand 3": (2.4, 32, 10, 0.8, 0.25, 1773, 2.3), "Sand 4": (0.7, 30, 10, 0.8, 1.22, 2000, 2.3),
+    "Loam": (1.95, 32.5, 10, 0.6, 0.33, 1330, 11.4), "Sandy Loam": (1, 32, 10, 0.7, 0.52, 1350, 2),
+    "Wet Loam": (20.5, 28.5, 10, 0.55, 0.35, 1153, 23.4), "Wet Clay 1": (13.05, 1, 6, 0.5, 0.58, 2100, 22),
+    "Wet Clay 2": (7.58, 6.5, 6, 0.5, 0.71, 1912, 31), "Wet Clay 3": (10, 1, 6, 0.5, 0.51, 2000, 22),
+}
+
+
+@pytest.mark.parametrize("name", sorted(TABLE_6_1))
+def test_every_thesis_soil_carries_its_table_6_1_values_in_si(name):
+    c, phi, k, mew, h, rho, w = TABLE_6_1[name]
+    soil = get_invariant_soil(name)
+    assert soil.cohesion == pytest.approx(c * 1e3, rel=1e-12)
+    assert soil.friction_angle == pytest.approx(math.radians(phi), rel=1e-12)
+    assert soil.shear_modulus == pytest.approx(k * 1e-3, rel=1e-12)
+    assert (soil.tyre_friction, soil.hardpan_depth, soil.density, soil.moisture) == (mew, h, rho, w)
 
 
 def test_database_holds_all_ten_thesis_soils_with_table_values():

@@ -19,8 +19,9 @@ from ..errors import ParameterError, check_range
 def _check_common(obj: Any, kind: str) -> None:
     ctx = f"{kind} {obj.name!r}" if obj.name else kind
     check_range("cohesion", obj.cohesion, 0.0, None, unit="Pa", context=ctx)
-    if not 0.0 <= float(obj.friction_angle) < math.pi / 2 or not math.isfinite(obj.friction_angle):
-        check_range("friction_angle [deg]", math.degrees(obj.friction_angle), 0.0, 90.0, unit="deg", context=ctx)
+    phi = check_range("friction_angle", obj.friction_angle, unit="rad", context=ctx)
+    if not 0.0 <= phi < math.pi / 2:
+        check_range("friction_angle [deg]", math.degrees(phi), 0.0, 90.0, unit="deg", context=ctx)
     check_range("density", obj.density, 0.0, None, low_inclusive=False, unit="kg/m3", context=ctx)
     check_range("shear_modulus", obj.shear_modulus, 0.0, None, low_inclusive=False, unit="m", context=ctx)
 
@@ -190,7 +191,7 @@ class BekkerSoil:
 
 @dataclass(frozen=True)
 class ReeceSoil:
-    """Reece's dimensionless pressure–sinkage moduli (thesis Eq 2.14), SI units.
+    """Reece's dimensionless pressure–sinkage moduli (thesis Eq 2.15, "Reece model II"), SI units.
 
     p = (c·k'c + γ·b·k'φ)·(z/b)^n.
 
@@ -220,6 +221,9 @@ class ReeceSoil:
         check_range("n", self.n, 0.0, 2.0, low_inclusive=False, high_inclusive=True, unit="-", context=ctx)
         check_range("kc_prime", self.kc_prime, None, None, unit="-", context=ctx)
         check_range("kphi_prime", self.kphi_prime, None, None, unit="-", context=ctx)
+        if self.cohesion * self.kc_prime <= 0 and self.kphi_prime <= 0:
+            raise ParameterError("kc_prime, kphi_prime", (self.kc_prime, self.kphi_prime),
+                                 "cohesion*kc_prime > 0 or kphi_prime > 0 (else p <= 0 on every plate)", ctx)
 
     @property
     def unit_weight(self) -> float:
