@@ -89,6 +89,14 @@ def test_reverse_bridge_needs_two_widths_and_forward_bridge_respects_the_sinkage
         bekker_from_soil(get_soil("Sand 3"), 0.3, sinkage_range=(0.01, 0.21))  # H = 0.25 m
 
 
+@pytest.mark.parametrize("bridge", [bekker_from_soil, reece_from_soil])
+def test_forward_bridge_needs_an_invariant_soil(bridge):
+    # before: AttributeError 'BekkerSoil' object has no attribute 'hardpan_depth'
+    with pytest.raises(ParameterError) as info:
+        bridge(get_soil("Dry sand (LLL)"), 0.2)
+    assert info.value.name == "soil" and "invariant" in info.value.allowed
+
+
 # ---------------------------------------------------------------------------------------------------- Chrono
 def test_chrono_arguments_are_in_set_soil_parameters_order_and_units():
     b = get_soil("Dry sand (LLL)")

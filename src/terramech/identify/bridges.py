@@ -130,17 +130,7 @@ def bekker_from_soil(soil: Soil, width: float, length: float | None = None, *,
     BridgeResult
         ``soil`` is a :class:`~terramech.soil.BekkerSoil` with the soil's c, φ, K and density.
     """
-    widths, lengths = _sizes(width, length, width_factors)
-    z_range = _check_range(sinkage_range or default_sinkage_range(width, soil.hardpan_depth), soil.hardpan_depth)
-    curves = _curves(lambda z, b, ell: laws.lsa_for_soil(z, b, ell, soil, a0), widths, lengths, z_range, n_points)
-    fit = fit_bekker(curves)
-    q = fit.params
-    bekker = BekkerSoil(n=q["n"], kc=q["kc"], kphi=q["kphi"], cohesion=soil.cohesion,
-                        friction_angle=soil.friction_angle, shear_modulus=soil.shear_modulus, density=soil.density,
-                        name=f"{soil.name} (Bekker, b = {width:g} m)" if soil.name else "",
-                        source=f"LSA bridge: Bekker law fitted to LSA curves, b = {width:g} m, "
-                               f"z = {z_range[0]:g}..{z_range[1]:g} m")
-    return BridgeResult(bekker, fit, widths, lengths, z_range, _deviation(fit, curves))
+    return _classical_from_soil(BekkerSoil, soil, width, length, sinkage_range, width_factors, n_points, a0)
 
 
 def reece_from_soil(soil: Soil, width: float, length: float | None = None, *,
@@ -151,17 +141,28 @@ def reece_from_soil(soil: Soil, width: float, length: float | None = None, *,
 
     As :func:`bekker_from_soil`; Reece's law uses the soil's own c and γ (thesis Eq 2.14/2.15).
     """
+    return _classical_from_soil(ReeceSoil, soil, width, length, sinkage_range, width_factors, n_points, a0)
+
+
+def _classical_from_soil(kind: type, soil: Soil, width: float, length: float | None,
+                         sinkage_range: tuple[float, float] | None, width_factors: Sequence[float], n_points: int,
+                         a0: float) -> BridgeResult:
+    """The forward bridge: fit the classical law ``kind`` (BekkerSoil or ReeceSoil) to LSA curves of ``soil``."""
+    if not isinstance(soil, Soil):
+        raise ParameterError("soil", getattr(soil, "name", soil), f"an invariant Soil (LSA parameters) to bridge "
+                             f"to a {kind.__name__}, got a {type(soil).__name__}")
     widths, lengths = _sizes(width, length, width_factors)
     z_range = _check_range(sinkage_range or default_sinkage_range(width, soil.hardpan_depth), soil.hardpan_depth)
     curves = _curves(lambda z, b, ell: laws.lsa_for_soil(z, b, ell, soil, a0), widths, lengths, z_range, n_points)
-    fit = fit_reece(curves, cohesion=soil.cohesion, density=soil.density)
-    q = fit.params
-    reece = ReeceSoil(n=q["n"], kc_prime=q["kc_prime"], kphi_prime=q["kphi_prime"], cohesion=soil.cohesion,
-                      friction_angle=soil.friction_angle, shear_modulus=soil.shear_modulus, density=soil.density,
-                      name=f"{soil.name} (Reece, b = {width:g} m)" if soil.name else "",
-                      source=f"LSA bridge: Reece law fitted to LSA curves, b = {width:g} m, "
-                             f"z = {z_range[0]:g}..{z_range[1]:g} m")
-    return BridgeResult(reece, fit, widths, lengths, z_range, _deviation(fit, curves))
+    label = "Bekker" if kind is BekkerSoil else "Reece"
+    fit = fit_bekker(curves) if kind is BekkerSoil else fit_reece(curves, cohesion=soil.cohesion,
+                                                                   density=soil.density)
+    classical = kind(**fit.params, cohesion=soil.cohesion, friction_angle=soil.friction_angle,
+                     shear_modulus=soil.shear_modulus, density=soil.density,
+                     name=f"{soil.name} ({label}, b = {width:g} m)" if soil.name else "",
+                     source=f"LSA bridge: {label} law fitted to LSA curves, b = {width:g} m, "
+                            f"z = {z_range[0]:g}..{z_range[1]:g} m")
+    return BridgeResult(classical, fit, widths, lengths, z_range, _deviation(fit, curves))
 
 
 def _soil_from_classical(law, source: BekkerSoil | ReeceSoil, kind: str, widths: Sequence[float],
