@@ -91,3 +91,20 @@ def test_bound_option_confines_the_search(sand_file):
     assert "hardpan_depth" in fit["at_bounds"]
     bad = _run("fit", "lsa", sand_file, "--density", "1442", "--youngs-modulus", "20MPa", "--bound", "nothing=1:2")
     assert bad.exit_code == 2 and "bounds" in bad.output
+
+
+def _strict(token):
+    raise ValueError(f"non-standard JSON token {token}")
+
+
+def test_fit_json_of_an_unidentifiable_fit_is_strict_json_with_null_errors(tmp_path):
+    # before: the infinite standard errors of kc and kphi were printed as the non-JSON token Infinity
+    soil = get_soil("Dry sand (LLL)")
+    z = np.linspace(0.01, 0.1, 8)
+    path = tmp_path / "one.csv"
+    write_plate_curves(path, [PlateCurve(z, bekker_for_soil(z, 0.2, soil), 0.2, 0.4)])
+    res = _run("fit", "bekker", path, "--json")
+    assert res.exit_code == 0, res.output
+    obj = json.loads(res.output, parse_constant=_strict)
+    assert obj["identified"] == ["yes", "no", "no"]
+    assert obj["std_error"][1] is None and obj["std_error"][2] is None and obj["std_error"][0] > 0

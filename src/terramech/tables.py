@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -23,11 +24,20 @@ def write_csv(path: str | Path, columns: Mapping[str, Sequence[float]]) -> None:
 
 
 def to_jsonable(obj: Any) -> Any:
-    """NumPy arrays and scalars → lists and floats, recursively."""
+    """NumPy arrays and scalars → lists and floats, recursively; NaN and ±inf → ``None``.
+
+    JSON has no NaN or Infinity (``json.dumps`` would write the non-standard tokens ``NaN``/``Infinity``, which
+    strict parsers refuse), so a value that is not a finite number, e.g. the infinite standard error of an
+    unidentifiable parameter, becomes ``null``.
+    """
     if isinstance(obj, np.ndarray):
-        return obj.tolist()
+        if obj.dtype.kind == "f" and not np.isfinite(obj).all():
+            return to_jsonable(obj.astype(object))
+        return [to_jsonable(v) for v in obj] if obj.dtype == object else obj.tolist()
     if isinstance(obj, (np.floating, np.integer)):
-        return obj.item()
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
     if isinstance(obj, Mapping):
         return {k: to_jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):

@@ -88,7 +88,7 @@ def emit_table(
         obj = {k: to_jsonable(np.asarray(v)) for k, v in columns.items()}
         if meta:
             obj["meta"] = to_jsonable(dict(meta))
-        click.echo(json.dumps(obj))
+        click.echo(json.dumps(obj, allow_nan=False))
         return
     if meta:
         for k, v in meta.items():
