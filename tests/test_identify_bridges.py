@@ -122,6 +122,16 @@ def test_chrono_elastic_stiffness_is_the_elastic_slope_of_lsa():
     assert scm.elastic_K > scm.Bekker_Kphi
 
 
+def test_chrono_elastic_stiffness_uses_the_bridge_a0():
+    # before: elastic_K always used A0 = 1 even when the Bekker part was fitted with another a0
+    soil = get_soil("Wet Clay 1")
+    b, a0 = 0.215, 2.0
+    scm, bridge = chrono_scm_from_soil(soil, b, a0=a0)
+    d2 = 2 / math.pi * math.atan(soil.hardpan_depth / (a0 * b))
+    expected = soil.youngs_modulus / (d2 * rigid_plate_factor(b, bridge.lengths[1]) * b * (1 - soil.poisson_ratio**2))
+    assert scm.elastic_K == pytest.approx(expected, rel=1e-5)
+
+
 def test_chrono_export_warns_when_elastic_stiffness_is_below_kphi():
     scm = chrono_scm_parameters(get_soil("Dry sand (LLL)"), elastic_stiffness=1e5)
     assert any("elastic_K" in n for n in scm.notes)

@@ -151,7 +151,7 @@ def chrono_scm_from_soil(soil: Soil, width: float, length: float | None = None, 
 
     The Bekker part comes from :func:`~terramech.identify.bridges.bekker_from_soil` (``length`` and
     ``bridge_options`` are passed on), the shear part is the soil's c, φ, K, and elastic_K is
-    :func:`lsa_elastic_stiffness` of the nominal plate.  ``patch_length`` is passed to
+    :func:`lsa_elastic_stiffness` of the nominal plate (with the same LSA ``a0``).  ``patch_length`` is passed to
     :func:`chrono_scm_parameters` (SCM's b = 2·area/perimeter correction).
 
     Returns
@@ -160,7 +160,7 @@ def chrono_scm_from_soil(soil: Soil, width: float, length: float | None = None, 
     """
     bridge = bekker_from_soil(soil, width, length, **bridge_options)
     plate_length = bridge.lengths[list(bridge.widths).index(min(bridge.widths, key=lambda b: abs(b - width)))]
-    k_e = lsa_elastic_stiffness(soil, width, plate_length)
+    k_e = lsa_elastic_stiffness(soil, width, plate_length, bridge_options.get("a0", 1.0))
     note = (f"Bekker part fitted to LSA over z = {bridge.sinkage_range[0]:.4g}..{bridge.sinkage_range[1]:.4g} m "
             f"for b = {width:g} m (largest deviation {bridge.max_relative_deviation:.1%})",)
     return chrono_scm_parameters(bridge.soil, elastic_stiffness=k_e, damping=damping, patch_length=patch_length,
