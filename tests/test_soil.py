@@ -116,3 +116,13 @@ def test_bekker_rows_are_converted_to_si():
     assert dry.kc == pytest.approx(990.0) and dry.kphi == pytest.approx(1528430.0) and dry.n == 1.1
     with pytest.raises(ParameterError, match="invariant parameters"):
         get_invariant_soil("Dry sand (LLL)")
+
+
+def test_lookup_refuses_a_non_text_name_and_an_unknown_kind():
+    # before: get_soil(None) raised AttributeError and list_soils("bekkers") silently returned []
+    with pytest.raises(ParameterError) as info:
+        get_soil(None)
+    assert info.value.name == "soil"
+    with pytest.raises(ParameterError) as info:
+        list_soils("bekkers")
+    assert info.value.name == "kind" and "invariant" in info.value.allowed

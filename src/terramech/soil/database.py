@@ -79,11 +79,15 @@ def _records() -> dict[str, SoilRecord]:
 
 def list_soils(kind: str | None = None) -> list[SoilRecord]:
     """All database rows, optionally only ``kind`` = ``"invariant"`` or ``"bekker"``."""
+    if kind not in (None, "invariant", "bekker"):
+        raise ParameterError("kind", kind, "'invariant', 'bekker' or None (all)")
     return [r for r in _records().values() if kind is None or r.kind == kind]
 
 
 def get_record(name: str) -> SoilRecord:
     """The database row called ``name`` (case-insensitive); a miss raises with the closest names."""
+    if not isinstance(name, str):
+        raise ParameterError("soil", name, "a soil name (text), e.g. 'Sand 1'; see `terramech soils`")
     records = _records()
     key = _key(name)
     if key in records:
