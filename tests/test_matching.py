@@ -205,6 +205,14 @@ def test_soil_conveniences_use_the_soil_values():
     (lambda: DruckerPrager(0.5, -1.0), "d"),
     (lambda: MohrCoulomb(1e3, 0.3, dilation_angle=0.4), "dilation_angle [deg]"),
     (lambda: DruckerPrager(math.radians(75), 1e3).compression_yield_stress, "beta [deg]"),
+    # non-numbers and NaN: before, raw ValueError/TypeError or a silent NaN
+    (lambda: dp_to_mc("steep", 1e3), "beta"),
+    (lambda: dp_to_mc(0.5, 1e3, dilation_angle="x"), "dilation_angle"),
+    (lambda: mc_to_dp(1e3, 0.5, "triaxial_compression", dilation_angle="x"), "dilation_angle"),
+    (lambda: dp_to_alpha_k(math.nan, 1e3), "beta"),
+    (lambda: alpha_k_to_dp(-0.1, 1e3), "alpha"),
+    (lambda: drucker_prager_yield([math.nan, 0.0, 0.0], 0.5, 1e3), "principal_stresses"),
+    (lambda: mohr_coulomb_yield(np.array([[1.0, 2.0, np.inf]]), 1e3, 0.5), "principal_stresses"),
 ])
 def test_matching_bad_input_is_named(call, name):
     with pytest.raises(ParameterError) as info:

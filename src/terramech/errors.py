@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 
 class TerramechError(ValueError):
     """Base class of the errors terramech raises for bad input or impossible operating points."""
@@ -86,3 +88,48 @@ def check_range(
     if high is not None and (x > high or (x == high and not high_inclusive)):
         raise ParameterError(name, value, allowed, context)
     return x
+
+
+def check_values(
+    name: str,
+    value,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    low_inclusive: bool = True,
+    high_inclusive: bool = False,
+    unit: str = "",
+    context: str = "",
+):
+    """Return ``value`` (float or float array) after checking ``low <= value < high`` element-wise.
+
+    The vectorised :func:`check_range`: one ``min``/``max`` pass for an array; NaN and infinities always fail.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``name``, the first offending value and the allowed range.
+    """
+    kw = dict(low_inclusive=low_inclusive, high_inclusive=high_inclusive, unit=unit, context=context)
+    if np.ndim(value) == 0:
+        return check_range(name, value, low, high, **kw)
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(name, value, "numbers", context) from None
+    if arr.size == 0:
+        return arr
+    lo, hi = arr.min(), arr.max()
+    ok = np.isfinite(lo) and np.isfinite(hi)
+    if ok and low is not None:
+        ok = lo > low or (low_inclusive and lo == low)
+    if ok and high is not None:
+        ok = hi < high or (high_inclusive and hi == high)
+    if not ok:
+        bad = ~np.isfinite(arr)
+        if low is not None:
+            bad |= (arr < low) if low_inclusive else (arr <= low)
+        if high is not None:
+            bad |= (arr > high) if high_inclusive else (arr >= high)
+        check_range(name, arr[bad].flat[0], low, high, **kw)
+    return arr

@@ -54,7 +54,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..errors import ParameterError, check_range
+from ..errors import ParameterError, check_range, check_values
 
 __all__ = ["DruckerPrager", "MohrCoulomb", "MATCHES", "MAX_BETA", "mc_to_dp", "dp_to_mc", "mc_to_dp_for_soil",
            "dp_to_alpha_k", "alpha_k_to_dp", "drucker_prager_yield", "mohr_coulomb_yield"]
@@ -233,6 +233,8 @@ def _check_mc(cohesion, friction_angle, context):
 
 def _dilation_for(match: str, phi: float, dilation_angle, context: str, what: str = "friction_angle") -> float:
     """Resolve the (MC or DP) dilation angle a match implies; ``phi`` is the matching friction-type angle."""
+    if dilation_angle is not None:
+        dilation_angle = check_range("dilation_angle", dilation_angle, unit="rad", context=context)
     if match == "plane_strain_associated":
         if dilation_angle is not None and not math.isclose(float(dilation_angle), phi, rel_tol=1e-12,
                                                            abs_tol=1e-15):
@@ -247,7 +249,8 @@ def _dilation_for(match: str, phi: float, dilation_angle, context: str, what: st
         return 0.0
     if dilation_angle is None:
         return 0.0
-    psi = check_range("dilation_angle [deg]", math.degrees(float(dilation_angle)), 0.0, math.degrees(phi),
+    dilation_angle = check_range("dilation_angle", dilation_angle, unit="rad", context=context)
+    psi = check_range("dilation_angle [deg]", math.degrees(dilation_angle), 0.0, math.degrees(phi),
                       high_inclusive=True, unit=f"deg (0 <= dilation_angle <= {what})", context=context)
     return math.radians(psi)
 
@@ -325,7 +328,8 @@ def dp_to_mc(beta: float, d: float, match: str = "thesis", *, dilation_angle: fl
         raise ParameterError("K", K, "K = 1 (every Mohr-Coulomb match here assumes a circular deviatoric section)",
                              ctx)
     beta_max = math.degrees(MAX_BETA[match])
-    b = check_range("beta [deg]", math.degrees(float(beta)), 0.0, beta_max,
+    beta = check_range("beta", beta, unit="rad", context=ctx)
+    b = check_range("beta [deg]", math.degrees(beta), 0.0, beta_max,
                     unit=f"deg (largest β the {match!r} match reaches, φ → 90°)", context=ctx)
     d = check_range("d", d, 0.0, None, unit="Pa", context=ctx)
     t = math.tan(math.radians(b))
@@ -357,19 +361,23 @@ def mc_to_dp_for_soil(soil, match: str = "thesis") -> DruckerPrager:
 def dp_to_alpha_k(beta, d):
     """(α, k) of sqrt(J2) = α·I1 + k (I1 = 3p, compression positive) for the DP cone q = p·tanβ + d.
 
-    α = tanβ/(3·√3) [-], k = d/√3 [Pa].
+    α = tanβ/(3·√3) [-], k = d/√3 [Pa]; β [rad] in [0, π/2), d [Pa] >= 0.
     """
+    beta = check_values("beta", beta, 0.0, math.pi / 2, unit="rad", context="dp_to_alpha_k")
+    d = check_values("d", d, 0.0, None, unit="Pa", context="dp_to_alpha_k")
     return np.tan(beta) / (3.0 * _SQRT3), d / _SQRT3
 
 
 def alpha_k_to_dp(alpha, k):
-    """(β [rad], d [Pa]) of the DP cone from α, k of sqrt(J2) = α·I1 + k: tanβ = 3·√3·α, d = √3·k."""
-    return np.arctan(3.0 * _SQRT3 * np.asarray(alpha, dtype=float)), _SQRT3 * np.asarray(k, dtype=float)
+    """(β [rad], d [Pa]) of the DP cone from α, k of sqrt(J2) = α·I1 + k: tanβ = 3·√3·α, d = √3·k (α, k >= 0)."""
+    alpha = check_values("alpha", alpha, 0.0, None, unit="-", context="alpha_k_to_dp")
+    k = check_values("k", k, 0.0, None, unit="Pa", context="alpha_k_to_dp")
+    return np.arctan(3.0 * _SQRT3 * alpha), _SQRT3 * k
 
 
 def _invariants(principal_stresses):
-    s = np.asarray(principal_stresses, dtype=float)
-    if s.shape[-1] != 3:
+    s = np.asarray(check_values("principal_stresses", principal_stresses, unit="Pa"), dtype=float)
+    if s.ndim == 0 or s.shape[-1] != 3:
         raise ParameterError("principal_stresses", s.shape, "an array whose last axis holds the 3 principal "
                              "stresses")
     p = -s.mean(axis=-1)
