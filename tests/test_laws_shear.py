@@ -77,10 +77,27 @@ def test_wong_hump_peaks_at_kw_with_full_strength():
     assert wong_hump(-kw, P, C, PHI, kw) == pytest.approx(-TMAX, rel=1e-14)
 
 
-def test_wong_oida_peak_at_kw_and_residual_kr():
+def test_wong_oida_passes_through_strength_at_kw_and_falls_to_residual_kr():
     kw, kr = 0.01, 0.6
     assert wong_oida(kw, P, C, PHI, kw, kr) == pytest.approx(TMAX, rel=1e-14)
     assert wong_oida(1.0, P, C, PHI, kw, kr) == pytest.approx(kr * TMAX, rel=1e-10)
+
+
+
+@pytest.mark.parametrize("kr", [0.3, 0.6, 0.9, 1.0])
+def test_wong_oida_maximum_is_near_kw_on_the_side_its_slope_there_says(kr):
+    # Kw is near, not at, the maximum of the published form: with x = j/Kw and A = 1/(Kr(1 − 1/e)) − 1,
+    # (dτ/dx)/τmax at x = 1 is Kr·[1/e − A·(1 − 2/e)], so the maximum lies before Kw where that is negative and
+    # after it where positive; it exceeds τmax by a few per cent at most (5.4 % at Kr = 1).
+    kw = 0.01
+    a = 1 / (kr * (1 - math.exp(-1))) - 1
+    slope = kr * (math.exp(-1) - a * (1 - 2 * math.exp(-1)))
+    j = np.linspace(1e-6, 0.05, 20001)
+    tau = wong_oida(j, P, C, PHI, kw, kr)
+    j_max = j[np.argmax(tau)]
+    assert (j_max < kw) if slope < 0 else (j_max > kw)
+    assert 0.5 * kw < j_max < 2 * kw
+    assert TMAX <= tau.max() <= 1.06 * TMAX
     j = np.linspace(-0.2, 0.2, 41)
     tau = wong_oida(j, P, C, PHI, kw, kr)
     np.testing.assert_allclose(tau, -tau[::-1], atol=1e-9)

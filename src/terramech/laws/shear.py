@@ -108,17 +108,18 @@ def wong_hump(j, pressure, cohesion, friction_angle, shear_modulus_hump):
 
 
 def wong_oida(j, pressure, cohesion, friction_angle, shear_modulus_hump, residual_ratio):
-    """Wong–Oida law: a peak τmax at j = Kw that falls to the residual Kr·τmax [Pa] (thesis Eq 2.21).
+    """Wong–Oida law: a hump through τmax at j = Kw that falls to the residual Kr·τmax [Pa] (thesis Eq 2.21).
 
     τ = τmax·Kr·{1 + [1/(Kr·(1 − 1/e)) − 1]·e^(1 − j/Kw)}·(1 − e^(−j/Kw)), odd in j; this is the form of design
-    note §4 (the thesis OCR swaps the exponents).
+    note §4 (the thesis OCR swaps the exponents).  τ(Kw) = τmax exactly, but Kw is only near the maximum: for
+    0.3 <= Kr <= 1 the maximum lies at 0.78…1.7·Kw and exceeds τmax by up to 5 % (Kr = 1 still has a hump).
 
     Parameters
     ----------
     j, pressure, cohesion, friction_angle
         As :func:`janosi_hanamoto`.
     shear_modulus_hump : float
-        Kw [m], the displacement at the peak, ``> 0``.
+        Kw [m], the displacement where τ = τmax (near the peak), ``> 0``.
     residual_ratio : float
         Kr = τ_residual/τmax [-], ``0 < Kr <= 1``.
     """
