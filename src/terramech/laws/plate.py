@@ -8,8 +8,7 @@ import numpy as np
 
 from ..errors import ParameterError, check_range
 from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
-from .pressure import PLATE_LAWS, plate_pressure
-
+from .pressure import PLATE_LAWS, plate_law, plate_pressure  # noqa: F401  (PLATE_LAWS: the CLI's choices)
 
 
 @dataclass(frozen=True)
@@ -56,19 +55,14 @@ def plate_curve(
     width, length : float
         Plate sides [m]; they are sorted so that B ≤ L.
     law : {"lsa", "bekker", "reece"}
-        Pressure–sinkage law: LSA (thesis Eq 2.25, design note §3), Bekker (Eq 2.6), Reece (Eq 2.14).
+        Pressure–sinkage law: LSA (thesis Eq 2.25, design note §3), Bekker (Eq 2.6), Reece (Eq 2.15).
     points : int
         Number of sinkage points (≥ 2), evenly spaced from 0.
     max_sinkage : float, optional
         Largest sinkage [m]; default 0.8·H for LSA (the thesis cap, §6.2.2) and the plate width for the
         classical laws. For LSA it must stay below 0.8·H.
     """
-    if law not in PLATE_LAWS:
-        raise ParameterError("law", law, f"one of {', '.join(PLATE_LAWS)}")
-    needed = PLATE_LAWS[law][1]
-    if not isinstance(soil, needed):
-        raise ParameterError("soil", getattr(soil, "name", soil),
-                             f"a {needed.__name__} for the {law!r} law (got a {type(soil).__name__})")
+    plate_law(law, soil, "plate_curve")
     width = check_range("width", width, 0.0, None, low_inclusive=False, unit="m")
     length = check_range("length", length, 0.0, None, low_inclusive=False, unit="m")
     width, length = min(width, length), max(width, length)

@@ -658,16 +658,29 @@ def plate_pressure(z, width, length, soil, law: str = "lsa"):
     ParameterError
         For an unknown law or a soil of the wrong kind for it.
     """
-    try:
-        func, kind = PLATE_LAWS[law]
-    except KeyError:
-        raise ParameterError("law", law, "one of " + ", ".join(repr(k) for k in PLATE_LAWS), "plate_pressure") \
-            from None
-    if not isinstance(soil, kind):
-        raise ParameterError("soil", type(soil).__name__, f"a {kind.__name__} for law {law!r}", "plate_pressure")
+    func = plate_law(law, soil, "plate_pressure")
     if law != "lsa":
         _check_plate(width, length, "plate_pressure")
     return func(z, width, length, soil)
 
 
-__all__ += ["PLATE_LAWS", "plate_pressure"]
+def plate_law(law: str, soil, context: str = ""):
+    """The function ``(z, width, length, soil) -> p`` of the named law, after checking that ``soil`` suits it.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown law, or a soil of the wrong kind (``lsa`` needs a Soil, ``bekker`` a BekkerSoil,
+        ``reece`` a ReeceSoil).
+    """
+    try:
+        func, kind = PLATE_LAWS[law]
+    except KeyError:
+        raise ParameterError("law", law, "one of " + ", ".join(repr(k) for k in PLATE_LAWS), context) from None
+    if not isinstance(soil, kind):
+        raise ParameterError("soil", getattr(soil, "name", "") or type(soil).__name__,
+                             f"a {kind.__name__} for the {law!r} law (got a {type(soil).__name__})", context)
+    return func
+
+
+__all__ += ["PLATE_LAWS", "plate_pressure", "plate_law"]
