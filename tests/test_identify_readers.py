@@ -5,8 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from terramech.identify import (DataFileError, PlateCurve, ShearCurve, read_plate_curves, read_shear_curves,
-                                write_plate_curves)
+from terramech.errors import ParameterError, TerramechError
+from terramech.identify import (DataFileError, PlateCurve, ShearCurve, fit_bekker, predict_pressure,
+                                read_plate_curves, read_shear_curves, write_plate_curves)
 
 
 def _write(tmp_path, text, name="data.csv"):
@@ -136,3 +137,14 @@ def test_curves_built_in_code_are_checked_too():
         PlateCurve([0.0, 0.02, 0.01], [0.0, 1.0, 2.0], 0.1, 0.2)
     with pytest.raises(DataFileError, match="normal pressure"):
         ShearCurve([0.01, 0.02], [1.0, 2.0], -5.0)
+
+
+def test_an_unknown_plate_shape_is_refused_not_taken_for_a_rectangle():
+    # before: shape="square" (or a typo) was silently treated as a rectangle
+    with pytest.raises(TerramechError, match="plate shape 'square'"):
+        PlateCurve(np.array([0.0, 0.01]), np.array([0.0, 1e3]), 0.2, 0.2, shape="square")
+    fit = fit_bekker([PlateCurve(np.linspace(0.01, 0.1, 5), 1e5 * np.linspace(0.01, 0.1, 5) ** 0.8, b, 2 * b)
+                      for b in (0.1, 0.2)])
+    with pytest.raises(ParameterError) as info:
+        predict_pressure(fit, 0.05, 0.2, shape="cirlce")
+    assert info.value.name == "shape"

@@ -21,7 +21,7 @@ from ..constants import GRAVITY
 from ..errors import ParameterError, check_range
 from ..laws import pressure as laws
 from .core import ParameterSpec, guarded, least_squares_fit, scaled_residual
-from .readers import PlateCurve
+from .readers import PLATE_SHAPES, PlateCurve
 from .result import FitResult
 
 
@@ -292,6 +292,8 @@ def predict_pressure(result: FitResult, sinkage, width: float, length: float | N
 
     Bekker's and Reece's b is ``min(width, length)`` (half the diameter for ``shape="circle"``).
     """
+    if shape not in PLATE_SHAPES:
+        raise ParameterError("shape", shape, f"one of {', '.join(repr(x) for x in PLATE_SHAPES)}")
     q = result.all_params()
     z = np.asarray(sinkage, dtype=float)
     length = width if length is None else length

@@ -59,6 +59,10 @@ class DataFileError(TerramechError):
         super().__init__(f"{where}: {message}")
 
 
+#: plate shapes a curve may have ("circle": width = length = diameter)
+PLATE_SHAPES = ("rectangle", "circle")
+
+
 @dataclass(frozen=True, eq=False)
 class PlateCurve:
     """A plate pressure–sinkage curve (SI units).
@@ -96,6 +100,9 @@ class PlateCurve:
         b, ell = sorted((float(self.width), float(self.length)))
         object.__setattr__(self, "width", b)
         object.__setattr__(self, "length", ell)
+        if self.shape not in PLATE_SHAPES:
+            raise DataFileError(self.label or "plate curve", 0, f"plate shape {self.shape!r}: expected one of "
+                                f"{', '.join(repr(x) for x in PLATE_SHAPES)}")
         _check_curve(self.label or "plate curve", z, p, ("sinkage", "pressure"), self.lines)
         if not (b > 0 and math.isfinite(ell)):
             raise DataFileError(self.label or "plate curve", self.lines[0] if self.lines else 0,
