@@ -150,3 +150,21 @@ def test_patch_length_correction_makes_scm_pressure_equal_bekker_on_that_patch()
     # without the correction SCM overestimates by kc/ℓ·zⁿ (kc > 0 here)
     plain = chrono_scm_parameters(b, elastic_stiffness=1e9)
     assert (plain.Bekker_Kc / b_scm + plain.Bekker_Kphi) * z**b.n > p_scm
+
+
+_DRY = get_soil("Dry sand (LLL)")
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: bekker_from_soil(get_soil("Sand 1"), 0.0), "width"),
+    (lambda: bekker_from_soil(get_soil("Sand 1"), 0.2, 0.1), "length"),
+    (lambda: reece_from_soil(get_soil("Sand 1"), 0.2, sinkage_range=(0.05, 0.01)), "sinkage_range"),
+    (lambda: soil_from_bekker(_DRY, [0.1, 0.2], [0.2], sinkage_range=(0.01, 0.05), youngs_modulus=1e7), "lengths"),
+    (lambda: chrono_scm_parameters(_DRY, elastic_stiffness=math.nan), "elastic_stiffness"),
+    (lambda: chrono_scm_parameters(_DRY, elastic_stiffness=1e8, damping=-1.0), "damping"),
+    (lambda: chrono_scm_parameters(_DRY, elastic_stiffness=1e8, patch_length=0.0), "patch_length"),
+])
+def test_bridge_and_chrono_bad_input_is_named(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert info.value.name == name and info.value.allowed

@@ -108,3 +108,10 @@ def test_fit_json_of_an_unidentifiable_fit_is_strict_json_with_null_errors(tmp_p
     obj = json.loads(res.output, parse_constant=_strict)
     assert obj["identified"] == ["yes", "no", "no"]
     assert obj["std_error"][1] is None and obj["std_error"][2] is None and obj["std_error"][0] > 0
+
+
+@pytest.mark.parametrize("bound, fragment", [("cohesion=1", "NAME=LOWER:UPPER"), ("hardpan_depth=2:1", "lower < upper"),
+                                             ("friction=20:40", "bounds for the fitted parameters")])
+def test_malformed_bound_is_a_clean_usage_error(sand_file, bound, fragment):
+    res = _run("fit", "lsa", sand_file, "--density", "1442", "--youngs-modulus", "20MPa", "--bound", bound)
+    assert res.exit_code == 2 and fragment in res.output

@@ -132,3 +132,24 @@ def test_shear_fit_refuses_bad_fixed_inputs_by_name(kw, name):
     with pytest.raises(ParameterError) as info:
         fit_shear(_curves(_jh), **kw)
     assert info.value.name == name
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: fit_shear([]), "curves"),
+    (lambda: fit_shear(ShearCurve(J[:3], _jh(J[:3], 20e3), 20e3)), "number of data points"),
+    (lambda: fit_shear(_curves(_jh), bounds={"shear_modulus": (0.02, 0.01)}), "bounds of shear_modulus"),
+])
+def test_shear_fit_bad_input_is_named(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert info.value.name == name and info.value.allowed
+
+
+def test_predict_shear_refuses_a_pressure_fit():
+    from terramech.identify import PlateCurve, fit_bekker
+
+    z = np.linspace(0.01, 0.1, 5)
+    fit = fit_bekker([PlateCurve(z, 1e5 * z**0.8, b, 2 * b) for b in (0.1, 0.2)])
+    with pytest.raises(ParameterError) as info:
+        predict_shear(fit, J, 20e3)
+    assert info.value.name == "model"

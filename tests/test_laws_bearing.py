@@ -113,3 +113,16 @@ def test_bad_input_names_the_parameter_and_its_range(call, name):
     assert info.value.name == name
     assert info.value.allowed  # the allowed range is stated
     assert name in str(info.value)
+
+
+@pytest.mark.parametrize("value", ["steep", ["a", "b"], None])
+def test_non_numeric_friction_angles_are_named(value):
+    with pytest.raises(ParameterError) as info:
+        bearing_capacity_factors(value)
+    assert info.value.name == "friction_angle" and info.value.allowed
+
+
+def test_non_numeric_widths_in_an_array_are_named():
+    with pytest.raises(ParameterError) as info:
+        bearing_capacity(1e3, 0.5, 15e3, ["wide", "narrow"], 1.0)
+    assert info.value.name == "width" and info.value.allowed == "numbers"

@@ -277,3 +277,14 @@ def test_cli_errors_name_the_parameter_and_exit_2():
     assert res.exit_code == 2 and "beta [deg]" in res.output and "63.4" in res.output
     res = _run("mc2dp", "-c", "-1kPa", "--phi", "30")
     assert res.exit_code == 2 and "cohesion" in res.output
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: mc_to_dp(1e3, "thirty"), "friction_angle"),
+    (lambda: drucker_prager_yield(np.zeros((4, 2)), 0.5, 1e3), "principal_stresses"),
+    (lambda: mohr_coulomb_yield(1.0, 1e3, 0.5), "principal_stresses"),
+])
+def test_matching_refuses_non_numbers_and_stress_arrays_without_three_principal_values(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert info.value.name == name and info.value.allowed
