@@ -231,3 +231,13 @@ def test_fits_refuse_bad_fixed_inputs_by_name_instead_of_returning_a_penalty_fit
         fit(curves)
     got = info.value.value
     assert info.value.name == name and (got == value or (got != got and value != value))
+
+
+def test_pressure_fits_need_curves_and_four_informative_points():
+    with pytest.raises(ParameterError) as info:
+        fit_bekker([])
+    assert info.value.name == "curves"
+    z = np.array([0.0, 0.01, 0.02, 0.03])  # the origin carries no information: three points left
+    with pytest.raises(ParameterError) as info:
+        fit_bekker(PlateCurve(z, 1e5 * z, 0.1, 0.2))
+    assert info.value.name == "number of data points"

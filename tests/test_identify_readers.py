@@ -100,6 +100,9 @@ BAD_PLATE_FILES = [
     ("sinkage_mm,pressure_kPa,plate_width_m,plate_length_m\n1,10,0.1,0.2\n2,20,0.1,0.2\n5,20,0.3,0.4\n", 4,
      "at least 2 points"),
     ("sinkage_mm,pressure_kPa,plate_width_m,plate_length_m\n1,10,0,0.2\n2,20,0,0.2\n", 2, "positive"),
+    ("sinkage_mm,z_m,pressure_kPa\n1,0.001,10\n", 1, "sinkage is given twice"),
+    ("# header only\nsinkage_mm,pressure_kPa,plate_width_m,plate_length_m\n", 2, "no data rows"),
+    ("sinkage_mm,pressure_kPa,plate_width_m\n1,10,0.1\n2,20,0.1\n", 1, "give both plate_width"),
 ]
 
 
@@ -118,6 +121,7 @@ def test_bad_plate_file_error_names_the_line(tmp_path, text, line, words):
     ("displacement_mm,shear_stress_kPa,normal_pressure_kPa\n1,2,10\n1,3,10\n", 3, "does not increase"),
     ("displacement_mm,shear_stress_kPa,normal_pressure_kPa\n1,2,10\n2,inf,10\n", 3, "finite"),
     ("displacement_mm,shear_stress_kN,normal_pressure_kPa\n1,2,10\n", 1, "unknown pressure unit 'kN'"),
+    ("displacement_mm,shear_stress_kPa,normal_pressure_kPa\n1,2,10\n2,3,10\n1,2,20\n", 4, "at least 2 points"),
 ])
 def test_bad_shear_file_error_names_the_line(tmp_path, text, line, words):
     with pytest.raises(DataFileError) as info:
@@ -135,6 +139,14 @@ def test_empty_and_missing_files_are_reported(tmp_path):
 def test_curves_built_in_code_are_checked_too():
     with pytest.raises(DataFileError, match="increase"):
         PlateCurve([0.0, 0.02, 0.01], [0.0, 1.0, 2.0], 0.1, 0.2)
+    with pytest.raises(DataFileError, match="pressure is nan: expected a finite number"):
+        PlateCurve([0.0, 0.01], [0.0, math.nan], 0.1, 0.2)
+    with pytest.raises(DataFileError, match="sinkage is -0.01"):
+        PlateCurve([-0.01, 0.01], [0.0, 1.0], 0.1, 0.2)
+    with pytest.raises(DataFileError, match="equal length"):
+        PlateCurve([0.0, 0.01, 0.02], [0.0, 1.0], 0.1, 0.2)
+    with pytest.raises(DataFileError, match="positive, finite sides"):
+        PlateCurve([0.0, 0.01], [0.0, 1.0], 0.1, math.inf)
     with pytest.raises(DataFileError, match="normal pressure"):
         ShearCurve([0.01, 0.02], [1.0, 2.0], -5.0)
 
