@@ -250,9 +250,9 @@ def _dilation_for(match: str, phi: float, dilation_angle, context: str, what: st
     if dilation_angle is None:
         return 0.0
     dilation_angle = check_range("dilation_angle", dilation_angle, unit="rad", context=context)
-    psi = check_range("dilation_angle [deg]", math.degrees(dilation_angle), 0.0, math.degrees(phi),
-                      high_inclusive=True, unit=f"deg (0 <= dilation_angle <= {what})", context=context)
-    return math.radians(psi)
+    check_range("dilation_angle [deg]", math.degrees(dilation_angle), 0.0, math.degrees(phi),
+                high_inclusive=True, unit=f"deg (0 <= dilation_angle <= {what})", context=context)
+    return dilation_angle  # radians as given: the degrees are for the message only
 
 
 def mc_to_dp(cohesion: float, friction_angle: float, match: str = "thesis", *,
@@ -332,8 +332,8 @@ def dp_to_mc(beta: float, d: float, match: str = "thesis", *, dilation_angle: fl
     b = check_range("beta [deg]", math.degrees(beta), 0.0, beta_max,
                     unit=f"deg (largest β the {match!r} match reaches, φ → 90°)", context=ctx)
     d = check_range("d", d, 0.0, None, unit="Pa", context=ctx)
-    t = math.tan(math.radians(b))
-    psi_dp = _dilation_for(match, math.radians(b), dilation_angle, ctx, what="beta")
+    t = math.tan(beta)
+    psi_dp = _dilation_for(match, beta, dilation_angle, ctx, what="beta")
     # The dilation angle inverts with the friction-angle formula of the match.
     sin_psi = m.inverse(math.tan(psi_dp))
     if match == "plane_strain":
