@@ -58,3 +58,10 @@ def test_cli_range_expands_inclusively_and_refuses_nan_inf_and_huge_expansions()
     for bad in ("nan", "0:inf:0.1", "nan:1:0.1", "0:1:1e-9", "1:0:0.1", "0:1:0"):
         with pytest.raises(click.BadParameter):
             r.convert(bad, None, None)
+
+
+def test_check_range_refuses_booleans():
+    # before: hardpan_depth=True passed as 1.0 m
+    for flag in (True, False):
+        with pytest.raises(ParameterError, match="True/False"):
+            check_range("hardpan_depth", flag, 0.0, None, low_inclusive=False)

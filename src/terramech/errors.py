@@ -68,6 +68,8 @@ def check_range(
 
     NaN, infinities and non-numbers always fail.  The error names the parameter, its value and the range.
     """
+    if isinstance(value, (bool, np.bool_)):  # float(True) is 1.0: a flag passed where a quantity belongs
+        raise ParameterError(name, value, "a number, not True/False", context)
     try:
         x = float(value)
     except (TypeError, ValueError):
