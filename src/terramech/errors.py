@@ -74,22 +74,18 @@ def check_range(
         x = float(value)
     except (TypeError, ValueError):
         raise ParameterError(name, value, "a number", context) from None
-    lo_op = "<=" if low_inclusive else "<"
-    hi_op = "<=" if high_inclusive else "<"
+    finite = math.isfinite(x)
+    if (finite and (low is None or x > low or (x == low and low_inclusive))
+            and (high is None or x < high or (x == high and high_inclusive))):
+        return x  # the common case: no message is built
     parts = []
     if low is not None:
-        parts.append(f"{low:g} {lo_op}")
+        parts.append(f"{low:g} {'<=' if low_inclusive else '<'}")
     parts.append(name)
     if high is not None:
-        parts.append(f"{hi_op} {high:g}")
+        parts.append(f"{'<=' if high_inclusive else '<'} {high:g}")
     allowed = " ".join(parts) + (f" [{unit}]" if unit else "")
-    if not math.isfinite(x):
-        raise ParameterError(name, value, "a finite number, " + allowed, context)
-    if low is not None and (x < low or (x == low and not low_inclusive)):
-        raise ParameterError(name, value, allowed, context)
-    if high is not None and (x > high or (x == high and not high_inclusive)):
-        raise ParameterError(name, value, allowed, context)
-    return x
+    raise ParameterError(name, value, allowed if finite else "a finite number, " + allowed, context)
 
 
 def check_values(

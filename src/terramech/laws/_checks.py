@@ -26,21 +26,11 @@ def check_angle(name: str, value, *, context: str = "", scalar: bool = False) ->
         if np.size(value) != 1:
             raise ParameterError(name, value, "one angle in radians (a soil constant, not an array)", context)
         value = np.asarray(value).item()
-    if np.ndim(value) == 0:
-        try:
-            x = float(value)
-        except (TypeError, ValueError):
-            raise ParameterError(name, value, "an angle in radians, 0 <= angle < pi/2", context) from None
-        if 0.0 <= x < np.pi / 2:
-            return x
     try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(name, value, "angles in radians, 0 <= angle < pi/2", context) from None
-    if arr.size == 0:
-        return arr
-    if np.isfinite(arr).all() and arr.min() >= 0.0 and arr.max() < np.pi / 2:
-        return arr
-    bad = arr[~(np.isfinite(arr) & (arr >= 0.0) & (arr < np.pi / 2))].flat[0]
-    raise ParameterError(name, float(bad), f"0 <= {name} < pi/2 rad (0 <= {name} < 90 deg; got "
-                         f"{np.degrees(bad):g} deg)", context)
+        return check(name, value, 0.0, np.pi / 2, unit="rad", context=context)
+    except ParameterError as exc:
+        bad = exc.value
+        if isinstance(bad, (int, float, np.floating)) and not isinstance(bad, bool):
+            raise ParameterError(name, float(bad), f"0 <= {name} < pi/2 rad (0 <= {name} < 90 deg; got "
+                                 f"{np.degrees(bad):g} deg)", context) from None
+        raise ParameterError(name, bad, "an angle in radians, 0 <= angle < pi/2", context) from None
