@@ -163,3 +163,18 @@ def test_resistance_bad_input_is_named(call, name):
     with pytest.raises(ParameterError) as info:
         call()
     assert info.value.name == name and info.value.allowed
+
+
+@pytest.mark.parametrize("skid, leading", [(gee_clough_skid_cohesive, 1 / 4), (gee_clough_skid_frictional, 7 / 30)])
+def test_gee_clough_skid_near_ninety_degrees_follows_its_series_without_nan(skid, leading):
+    # The printed forms are 0/0 at θe = π/2; by hand, the cohesive numerator is exactly u²/2 (u = π/2 − θe) over a
+    # denominator u·sin u − (1 − cos u) = u²/2 − u⁴/8 + ..., so i → u²/4; the frictional form gives 7u²/30.
+    # Before: NaN (frictional) and −1 (cohesive) within 1e-4 rad of π/2.
+    u = np.array([1e-2, 1e-4, 1e-6, 1e-8, 1e-12])
+    i = skid(np.pi / 2 - u)
+    assert np.all(np.isfinite(i)) and np.all(i > 0)
+    np.testing.assert_allclose(i / (leading * u**2), 1.0, rtol=1e-3)  # next term: relative O(u²) <= 2e-4
+    # the series and the printed form meet where the evaluation switches (0.1 rad): continuous to 1e-8 (the
+    # printed form's rounding there, ~1e-15/u⁶)
+    below, above = skid(np.pi / 2 - 0.1 * (1 - 1e-12)), skid(np.pi / 2 - 0.1 * (1 + 1e-12))
+    assert below == pytest.approx(above, rel=1e-8)

@@ -268,7 +268,8 @@ def _entry_angle(theta, context):
 def gee_clough_skid_cohesive(entry_angle):
     """Skid (slip) of a towed rigid wheel on a purely cohesive soil, as printed in thesis Eq 2.35 (Gee-Clough).
 
-    i = [π²/8 − (θe/2)·(π − θe)] / [(π/2 − θe)·cos θe − (1 − sin θe)] − 1.
+    i = [π²/8 − (θe/2)·(π − θe)] / [(π/2 − θe)·cos θe − (1 − sin θe)] − 1; within 0.1 rad of π/2, where that
+    is 0/0, its series i = u²/4 + 7u⁴/144 + 13u⁶/1440 + ..., u = π/2 − θe.
 
     Parameters
     ----------
@@ -276,13 +277,32 @@ def gee_clough_skid_cohesive(entry_angle):
         θe [rad], ``0 < θe < π/2``.
     """
     th = _entry_angle(entry_angle, "gee_clough_skid_cohesive")
-    return (np.pi**2 / 8 - 0.5 * th * (np.pi - th)) / ((np.pi / 2 - th) * np.cos(th) - (1.0 - np.sin(th))) - 1.0
+    with np.errstate(invalid="ignore", divide="ignore"):  # 0/0 at θe → π/2: the series takes over there
+        closed = (np.pi**2 / 8 - 0.5 * th * (np.pi - th)) / ((np.pi / 2 - th) * np.cos(th) - (1.0 - np.sin(th))) - 1.0
+    return _near_right_angle(th, closed, (1 / 4, 7 / 144, 13 / 1440, 6037 / 3628800, 6667 / 21772800))
+
+
+#: Below this distance u = π/2 − θe [rad] the Gee-Clough skids are evaluated by their series in u (five terms,
+#: relative error < 1e-11 there): the printed forms are 0/0 at θe = π/2, lose digits as ~1e-15/u⁶ (frictional)
+#: and every digit within about 1e-4 rad of it.
+_SERIES_BELOW = 0.1
+
+
+def _near_right_angle(theta, closed, coefficients):
+    """``closed`` where θe is clearly below π/2, else the series Σ c_k·u^(2k+2), u = π/2 − θe."""
+    u2 = (np.pi / 2 - theta) ** 2
+    series = 0.0
+    for c in reversed(coefficients):  # Horner in u²
+        series = (series + c) * u2
+    out = np.where(np.pi / 2 - theta < _SERIES_BELOW, series, closed)
+    return float(out) if np.ndim(out) == 0 else out
 
 
 def gee_clough_skid_frictional(entry_angle):
     """Skid (slip) of a towed rigid wheel on a purely frictional soil, as printed in thesis Eq 2.36 (Gee-Clough).
 
-    i = {sin θe·[π²/8 + 1 − (θe/2)·(π − θe)] − 1} / {sin θe·[(π/2 − θe)·cos θe + (3/2)·sin θe − 1] − 1/2} − 1.
+    i = {sin θe·[π²/8 + 1 − (θe/2)·(π − θe)] − 1} / {sin θe·[(π/2 − θe)·cos θe + (3/2)·sin θe − 1] − 1/2} − 1;
+    within 0.1 rad of π/2, where that is 0/0, its series i = 7u²/30 + 371u⁴/9000 + ..., u = π/2 − θe.
 
     Parameters
     ----------
@@ -293,7 +313,10 @@ def gee_clough_skid_frictional(entry_angle):
     s = np.sin(th)
     num = s * (np.pi**2 / 8 + 1.0 - 0.5 * th * (np.pi - th)) - 1.0
     den = s * ((np.pi / 2 - th) * np.cos(th) + 1.5 * s - 1.0) - 0.5
-    return num / den - 1.0
+    with np.errstate(invalid="ignore", divide="ignore"):  # 0/0 at θe → π/2: the series takes over there
+        closed = num / den - 1.0
+    return _near_right_angle(th, closed, (7 / 30, 371 / 9000, 64853 / 9450000, 2132371 / 1890000000,
+                                          12114977999 / 65488500000000))
 
 
 def hetherington_littleton_resistance(load, width, diameter, unit_weight, friction_angle):
