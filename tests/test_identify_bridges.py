@@ -89,6 +89,14 @@ def test_reverse_bridge_needs_two_widths_and_forward_bridge_respects_the_sinkage
         bekker_from_soil(get_soil("Sand 3"), 0.3, sinkage_range=(0.01, 0.21))  # H = 0.25 m
 
 
+@pytest.mark.parametrize("bridge", [bekker_from_soil, reece_from_soil])
+def test_forward_bridge_needs_an_invariant_soil(bridge):
+    # before: AttributeError 'BekkerSoil' object has no attribute 'hardpan_depth'
+    with pytest.raises(ParameterError) as info:
+        bridge(get_soil("Dry sand (LLL)"), 0.2)
+    assert info.value.name == "soil" and "invariant" in info.value.allowed
+
+
 # ---------------------------------------------------------------------------------------------------- Chrono
 def test_chrono_arguments_are_in_set_soil_parameters_order_and_units():
     b = get_soil("Dry sand (LLL)")
@@ -114,6 +122,16 @@ def test_chrono_elastic_stiffness_is_the_elastic_slope_of_lsa():
     assert scm.elastic_K > scm.Bekker_Kphi
 
 
+def test_chrono_elastic_stiffness_uses_the_bridge_a0():
+    # before: elastic_K always used A0 = 1 even when the Bekker part was fitted with another a0
+    soil = get_soil("Wet Clay 1")
+    b, a0 = 0.215, 2.0
+    scm, bridge = chrono_scm_from_soil(soil, b, a0=a0)
+    d2 = 2 / math.pi * math.atan(soil.hardpan_depth / (a0 * b))
+    expected = soil.youngs_modulus / (d2 * rigid_plate_factor(b, bridge.lengths[1]) * b * (1 - soil.poisson_ratio**2))
+    assert scm.elastic_K == pytest.approx(expected, rel=1e-5)
+
+
 def test_chrono_export_warns_when_elastic_stiffness_is_below_kphi():
     scm = chrono_scm_parameters(get_soil("Dry sand (LLL)"), elastic_stiffness=1e5)
     assert any("elastic_K" in n for n in scm.notes)
@@ -132,3 +150,21 @@ def test_patch_length_correction_makes_scm_pressure_equal_bekker_on_that_patch()
     # without the correction SCM overestimates by kc/ℓ·zⁿ (kc > 0 here)
     plain = chrono_scm_parameters(b, elastic_stiffness=1e9)
     assert (plain.Bekker_Kc / b_scm + plain.Bekker_Kphi) * z**b.n > p_scm
+
+
+_DRY = get_soil("Dry sand (LLL)")
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: bekker_from_soil(get_soil("Sand 1"), 0.0), "width"),
+    (lambda: bekker_from_soil(get_soil("Sand 1"), 0.2, 0.1), "length"),
+    (lambda: reece_from_soil(get_soil("Sand 1"), 0.2, sinkage_range=(0.05, 0.01)), "sinkage_range"),
+    (lambda: soil_from_bekker(_DRY, [0.1, 0.2], [0.2], sinkage_range=(0.01, 0.05), youngs_modulus=1e7), "lengths"),
+    (lambda: chrono_scm_parameters(_DRY, elastic_stiffness=math.nan), "elastic_stiffness"),
+    (lambda: chrono_scm_parameters(_DRY, elastic_stiffness=1e8, damping=-1.0), "damping"),
+    (lambda: chrono_scm_parameters(_DRY, elastic_stiffness=1e8, patch_length=0.0), "patch_length"),
+])
+def test_bridge_and_chrono_bad_input_is_named(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert info.value.name == name and info.value.allowed

@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from terramech.errors import ParameterError
 from terramech.identify import ShearCurve, fit_shear, predict_shear
 from terramech.identify.result import coverage_rates
 from terramech.laws import shear as shear_laws
@@ -119,3 +120,36 @@ def test_wong_standard_errors_cover_the_truth_at_their_nominal_rate(model, own):
     one, two = coverage_rates([*own, C, PHI], fits)
     assert 0.55 <= one <= 0.80
     assert 0.88 <= two <= 1.0
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(cohesion=math.nan), "cohesion"),
+    (dict(friction_angle=2.0), "friction_angle"),
+    (dict(weighting="loud"), "weighting"),
+])
+def test_shear_fit_refuses_bad_fixed_inputs_by_name(kw, name):
+    # before: every start was refused by the law, hidden behind the penalty, and a fit was returned
+    with pytest.raises(ParameterError) as info:
+        fit_shear(_curves(_jh), **kw)
+    assert info.value.name == name
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: fit_shear([]), "curves"),
+    (lambda: fit_shear(ShearCurve(J[:3], _jh(J[:3], 20e3), 20e3)), "number of data points"),
+    (lambda: fit_shear(_curves(_jh), bounds={"shear_modulus": (0.02, 0.01)}), "bounds of shear_modulus"),
+])
+def test_shear_fit_bad_input_is_named(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert info.value.name == name and info.value.allowed
+
+
+def test_predict_shear_refuses_a_pressure_fit():
+    from terramech.identify import PlateCurve, fit_bekker
+
+    z = np.linspace(0.01, 0.1, 5)
+    fit = fit_bekker([PlateCurve(z, 1e5 * z**0.8, b, 2 * b) for b in (0.1, 0.2)])
+    with pytest.raises(ParameterError) as info:
+        predict_shear(fit, J, 20e3)
+    assert info.value.name == "model"

@@ -18,10 +18,10 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..constants import GRAVITY
-from ..errors import ParameterError
+from ..errors import ParameterError, check_range
 from ..laws import pressure as laws
 from .core import ParameterSpec, guarded, least_squares_fit, scaled_residual
-from .readers import PlateCurve
+from .readers import PLATE_SHAPES, PlateCurve
 from .result import FitResult
 
 
@@ -71,6 +71,11 @@ def _override(specs: list[ParameterSpec], bounds: Mapping[str, tuple[float, floa
         raise ParameterError("bounds", sorted(unknown), f"bounds for the fitted parameters {sorted(names)}")
     return [ParameterSpec(s.name, s.unit, float(bounds[s.name][0]), float(bounds[s.name][1]), s.scale, s.floor)
             if s.name in bounds else s for s in specs]
+
+
+def _unit_weight(density, context: str) -> float:
+    """γ = ρ·g [N/m³] of a held-fixed density [kg/m³] (finite, > 0)."""
+    return check_range("density", density, 0.0, None, low_inclusive=False, unit="kg/m3", context=context) * GRAVITY
 
 
 # ----------------------------------------------------------------------------------------------------------- LSA
@@ -125,9 +130,7 @@ def fit_lsa(
         ``unit_weight``, ``poisson_ratio``, ``youngs_modulus`` (when not fitted), ``a0``.
     """
     data = _stack(curves, weighting, need_rectangle=True)
-    gamma = float(density) * GRAVITY
-    if not gamma > 0:
-        raise ParameterError("density", density, "a positive density [kg/m3]")
+    gamma = _unit_weight(density, "fit_lsa")
     z_max = float(data.z.max())
     specs = [
         ParameterSpec("cohesion", "Pa", 0.0, 200e3, 1e4, floor=500.0),
@@ -258,8 +261,8 @@ def fit_reece(
     """
     data = _stack(curves, weighting)
     b = data.bekker_width
-    c = float(cohesion)
-    gamma = float(density) * GRAVITY
+    c = check_range("cohesion", cohesion, 0.0, None, unit="Pa", context="fit_reece")
+    gamma = _unit_weight(density, "fit_reece")
 
     def columns(n: float) -> np.ndarray:
         zn = (data.z / b) ** n
@@ -289,6 +292,8 @@ def predict_pressure(result: FitResult, sinkage, width: float, length: float | N
 
     Bekker's and Reece's b is ``min(width, length)`` (half the diameter for ``shape="circle"``).
     """
+    if shape not in PLATE_SHAPES:
+        raise ParameterError("shape", shape, f"one of {', '.join(repr(x) for x in PLATE_SHAPES)}")
     q = result.all_params()
     z = np.asarray(sinkage, dtype=float)
     length = width if length is None else length
