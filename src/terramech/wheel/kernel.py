@@ -1,0 +1,550 @@
+"""Fast wheel-force kernel: Gauss–Legendre panels instead of 1000 segments (design note §5–§7, issue 5).
+
+The thesis scheme (:func:`terramech.wheel.solve`) samples the force integrands of :mod:`terramech.wheel.stress`
+at the mid points of N = 1000 equal segments and bisects (here: Brent) on the load.  The integrands are smooth on
+each side of the angle of maximum stress θM, except near the two ends of the contact, where the local sinkage
+goes to zero and the pressure law has a boundary layer (LSA: the elastic term, a near pole a few µm of sinkage
+away; Bekker/Reece: zⁿ).  This module integrates the *same* integrands with
+
+- two intervals per rigid circle, [θr, θM] and [θM, θ0] (one for the static distribution, [0, θs]), each with
+  Gauss–Legendre panels geometrically graded towards the end where the local sinkage vanishes (hp-grading:
+  exponential convergence for end-point singularities and near poles, :func:`graded_rule`);
+- in the thesis's ``segment`` plate mode the plate size is part of the integrand: a segment of the N-segment
+  scheme centred on θ has the length B(θ) = R·(sin(θ + Δ/2) − sin(θ − Δ/2)), Δ = span/N, so the kernel integrates
+  ∫ f(θ; B(θ)) dθ with the N of the scheme (``segments``) as a parameter, i.e. it converges to what the
+  N-segment scheme approximates, not to a different model;
+- a bracketed, safeguarded secant (Newton with secant slope, bisection fall-back) on ln Fz(ln z) for the static
+  (and, with ``vertical_balance="enforce"``, the dynamic) sinkage, with an optional warm start;
+- batch evaluation over arrays of loads, slips, slip angles (and soils) with no Python loop per operating point.
+
+Two back-ends give the same numbers (to rounding): ``"numpy"`` evaluates the stress functions of
+:mod:`terramech.wheel.stress` on arrays (points × nodes); ``"numba"`` (optional extra ``fast``) runs compiled
+copies of the same functions (:mod:`terramech.wheel._compiled`, each tested against its :mod:`~.stress`
+original) in a loop over points; it is what makes one operating point cost microseconds.
+
+The accuracy parameter ``accuracy`` is the target relative error of the integrals (default 1e-7); it sets the
+grading depth and the number of nodes.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from ..errors import ConvergenceError, ParameterError, SoilFailureError, check_range
+from . import stress as st
+from . import solver as _solver
+from .geometry import PneumaticTyre, RigidWheel, TreadedWheel, tread_of
+from .lateral import bulldozing_force
+from .pneumatic import substitute_radius
+from .result import SolveOptions, WheelResult
+from .treads import VoidsNotFilledWarning, surfaces
+
+BACKENDS = ("auto", "numpy", "numba")
+DEFAULT_ACCURACY = 1e-7
+_FORCES = st.INTEGRANDS
+_TINY = np.finfo(float).tiny
+_Z_FLOOR = 1e-12  # smallest sinkage of the root bracket, relative to the radius (as the solver)
+
+
+# ------------------------------------------------------------------------------------------------------ quadrature
+@dataclass(frozen=True)
+class Rule:
+    """A quadrature rule on [0, 1] graded towards x = 1: nodes ``x`` and weights ``w`` (sum 1).
+
+    Attributes
+    ----------
+    x, w : ndarray
+        Nodes and weights, float arrays of the same length (read-only).
+    accuracy : float
+        The target relative error the rule was built for.
+    """
+
+    x: np.ndarray
+    w: np.ndarray
+    accuracy: float
+
+    @property
+    def size(self) -> int:
+        """Number of nodes."""
+        return int(self.x.size)
+
+
+def _rule_parameters(accuracy: float) -> tuple[int, int, float, int]:
+    """(nodes on the bulk panel, number of graded panels, grading ratio σ, fewest nodes on a panel).
+
+    Tuned on the thesis soils and wheels (benchmarks/bench_kernel.py prints the achieved errors): the bulk panel
+    needs ~log(1/accuracy)/(2 ln ρ) nodes (ρ ≈ 2.3 for a singularity at the graded end and σ = 0.15); the graded
+    panels go down to a relative size ~accuracy, below which whatever the integrand does contributes at most
+    ~accuracy of the integral (it is bounded).
+    """
+    digits = -math.log10(accuracy)
+    sigma = 0.15
+    levels = max(1, int(math.ceil(math.log(accuracy) / math.log(sigma))))
+    n_bulk = max(3, int(math.ceil(0.9 * digits + 2)))
+    n_min = 2 if digits <= 6 else 3
+    return n_bulk, levels, sigma, n_min
+
+
+@lru_cache(maxsize=32)
+def graded_rule(accuracy: float = DEFAULT_ACCURACY) -> Rule:
+    """Composite Gauss–Legendre rule on [0, 1], geometrically graded towards x = 1 (hp-grading).
+
+    With s = 1 − x the panels are [σ^(k+1), σ^k] (k = 0 … K−1) and [0, σ^K]; the node count falls by one per
+    level from the bulk panel's.  This resolves an end-point singularity (zⁿ of Bekker's law) or a near pole
+    (the LSA law's elastic term at small local sinkage) at a cost that grows with log(1/accuracy) only.
+
+    Parameters
+    ----------
+    accuracy : float
+        Target relative error, ``1e-14 <= accuracy <= 1e-2``.
+    """
+    accuracy = check_range("accuracy", accuracy, 1e-14, 1e-2, high_inclusive=True, unit="- (relative error)")
+    n_bulk, levels, sigma, n_min = _rule_parameters(accuracy)
+    xs, ws = [], []
+    edges = [sigma ** k for k in range(levels + 1)] + [0.0]  # s-edges, decreasing: 1, σ, σ², …, σ^K, 0
+    for k in range(levels + 1):
+        s_hi, s_lo = edges[k], edges[k + 1]
+        n = max(n_min, n_bulk - k)
+        t, wt = np.polynomial.legendre.leggauss(n)
+        s = s_lo + (s_hi - s_lo) * 0.5 * (t + 1.0)
+        xs.append(1.0 - s)
+        ws.append(0.5 * (s_hi - s_lo) * wt)
+    x, w = np.concatenate(xs), np.concatenate(ws)
+    order = np.argsort(x)
+    x, w = x[order], w[order]
+    x.setflags(write=False)
+    w.setflags(write=False)
+    return Rule(x, w, accuracy)
+
+
+# ---------------------------------------------------------------------------------------------- integrand (NumPy)
+def plate_at(mode: str, theta: np.ndarray, step: Any, theta0: Any, theta_r: Any, radius: Any,
+             width: float) -> tuple[np.ndarray, np.ndarray]:
+    """Plate sides (B, L) [m] the pressure law gets at angle θ (design note §5.2).
+
+    ``segment``: the segment of the N-segment scheme centred on θ, B = R·(sin(θ + Δ/2) − sin(θ − Δ/2)) with
+    Δ = ``step`` = span/N (:func:`~.stress.segment_length`, as the solver's segments); ``patch``: the contact
+    patch; ``width``: B = wheel width.  The solver's plate choice, written for a continuous θ.
+    """
+    if mode == "segment":
+        half = 0.5 * np.asarray(step, dtype=float)
+        length = st.segment_length(theta - half, theta + half, radius)
+        # At θ → π/2 (sinkage = radius, only reached by the failure check at the cap) B(θ) rounds to 0.
+        return st.plate_sides(np.maximum(length, _TINY), width)
+    patch = st.patch_length(theta0, theta_r, radius)
+    if mode == "patch":
+        return st.plate_sides(patch, width)
+    return np.full_like(patch, width), np.maximum(patch, width)
+
+
+def _col(a: Any) -> np.ndarray:
+    return np.asarray(a, dtype=float)[:, None]
+
+
+def static_force_numpy(z: np.ndarray, radius: np.ndarray, width: float, law: st.PressureLaw, plate: str,
+                       segments: int, rule: Rule) -> np.ndarray:
+    """Static vertical force Fz [N] (thesis Eq 6.4) of rigid circles ``radius`` sunk ``z``, 1-D arrays."""
+    theta_s = st.contact_angle(z, radius)
+    ts, r = _col(theta_s), _col(radius)
+    theta = ts * rule.x
+    b_side, l_side = plate_at(plate, theta, ts / segments, ts, -ts, r, width)
+    sigma = st.normal_stress(theta, ts, 0.0, -ts, r, b_side, l_side, law)
+    f = st.force_integrands(theta, sigma, 0.0, 0.0)["vertical_force"]
+    return 2.0 * radius * width * theta_s * (f @ rule.w)
+
+
+def surface_forces_numpy(radius: np.ndarray, width: float, z: np.ndarray, slip: np.ndarray, alpha: np.ndarray,
+                         law: st.PressureLaw, options: SolveOptions, friction_cap: float | None,
+                         rule: Rule) -> dict[str, np.ndarray]:
+    """Forces [N, N·m] and angles of one rigid circle at dynamic sinkages ``z`` (1-D arrays of points).
+
+    The kernel counterpart of :func:`terramech.wheel.solver.surface_forces`: same stress functions, Gauss–
+    Legendre panels on [θr, θM] and [θM, θ0].  Points with ``z <= 0`` give zero forces.
+    """
+    radius = np.broadcast_to(np.asarray(radius, dtype=float), z.shape)
+    theta0, theta_m, theta_r = _solver.contact_angles(z, slip, radius, options.a0, options.a1, options.kr)
+    out = {k: np.zeros(z.shape) for k in _FORCES}
+    out.update(entry_angle=theta0, max_stress_angle=theta_m, exit_angle=theta_r)
+    touch = z > 0.0
+    if not touch.any():
+        return out
+    t0, tm, tr, r = (_col(a[touch]) for a in (theta0, theta_m, theta_r, radius))
+    i, a = _col(slip[touch]), _col(alpha[touch])
+    x, w = rule.x, rule.w
+    theta = np.concatenate((tm - (tm - tr) * x, tm + (t0 - tm) * x), axis=1)
+    weight = np.concatenate(((tm - tr) * w, (t0 - tm) * w), axis=1)
+    b_side, l_side = plate_at(options.plate, theta, (t0 - tr) / options.segments, t0, tr, r, width)
+    sigma = st.normal_stress(theta, t0, tm, tr, r, b_side, l_side, law)
+    jx = st.longitudinal_shear_displacement(theta, t0, i, r)
+    jy = st.lateral_shear_displacement(theta, t0, i, a, r)
+    c, phi, kx, ky = _solver._shear_parameters(law.soil)
+    tau_x, tau_y = st.shear_stress(sigma, jx, jy, c, phi, kx, ky, friction_cap)
+    f = st.force_integrands(theta, sigma, tau_x, tau_y)
+    rb = r[:, 0] * width
+    for name in _FORCES:
+        scale = rb * (r[:, 0] if name == "torque" else 1.0)
+        out[name][touch] = scale * np.sum(f[name] * weight, axis=1)
+    return out
+
+
+# ------------------------------------------------------------------------------------------------- root (vectorised)
+def solve_sinkage(force: Callable[[np.ndarray, np.ndarray], np.ndarray], load: np.ndarray, z_low: np.ndarray,
+                  z_high: np.ndarray, guess: np.ndarray | None = None, rtol: float = 1e-13,
+                  max_iter: int = 100, force_high: np.ndarray | None = None) -> np.ndarray:
+    """Sinkages z with ``force(z, idx) = load`` for every point, bracketed in [z_low, z_high] (vectorised).
+
+    Safeguarded secant (Newton with the secant slope) on g(u) = ln F(e^u) − ln W, u = ln z, which is nearly
+    linear for every pressure law (F grows like a power of z); a step that leaves the bracket, or does not halve
+    it in two steps, is replaced by bisection, so convergence is guaranteed for a monotonic F.  ``force`` takes
+    the sinkages of the still active points and their indices.  The caller checks F(z_high) >= W.
+
+    Parameters
+    ----------
+    force : callable
+        ``force(z, idx) -> F`` [N] for the points ``idx`` (1-D int array) at sinkages ``z`` [m].
+    load : ndarray
+        Target forces W [N], ``> 0``.
+    z_low, z_high : ndarray
+        Bracket [m], F(z_low) < W <= F(z_high).
+    guess : ndarray, optional
+        Start values (warm start, e.g. the neighbouring operating point's sinkage); default: a power-law guess
+        from F(z_high).
+    force_high : ndarray, optional
+        F(z_high) if the caller has it.
+    rtol : float
+        Stop when |F − W| <= rtol·W or the bracket is below rtol relative.
+    """
+    n = load.shape[0]
+    lo, hi = np.log(z_low) * np.ones(n), np.log(z_high) * np.ones(n)
+    f_hi = force(np.exp(hi), np.arange(n)) if force_high is None else force_high
+    g_hi = np.log(f_hi) - np.log(load)
+    if guess is None:
+        u = np.clip(hi - g_hi / 1.5, lo, hi)
+    else:
+        u = np.clip(np.log(np.asarray(guess, dtype=float) * np.ones(n)), lo, hi)
+    u_prev, g_prev = hi.copy(), g_hi.copy()
+    width_before = hi - lo
+    active = np.arange(n)
+    z = np.exp(u)
+    tol = math.log1p(rtol)
+    for it in range(max_iter):
+        g = np.log(force(np.exp(u[active]), active)) - np.log(load[active])
+        idx = active
+        done = np.abs(g) <= tol
+        below = g < 0.0
+        lo[idx] = np.where(below, u[idx], lo[idx])
+        hi[idx] = np.where(below, hi[idx], u[idx])
+        g_hi[idx] = np.where(below, g_hi[idx], g)
+        z[idx] = np.exp(u[idx])
+        narrow = (hi[idx] - lo[idx]) <= tol
+        keep = ~(done | narrow)
+        if not keep.any():
+            return z
+        idx, g = idx[keep], g[keep]
+        du = u[idx] - u_prev[idx]
+        dg = g - g_prev[idx]
+        slope = np.where((du != 0.0) & (dg * du > 0.0), dg / np.where(du != 0.0, du, 1.0), 1.5)
+        new = u[idx] - g / slope
+        bad = ~((new > lo[idx]) & (new < hi[idx]))
+        if it % 3 == 2:  # guarantee progress: bisect where the bracket did not halve over the last steps
+            bad |= (hi[idx] - lo[idx]) > 0.5 * width_before[idx]
+            width_before[idx] = hi[idx] - lo[idx]
+        mid = 0.5 * (lo[idx] + hi[idx])
+        new = np.where(bad, mid, new)
+        u_prev[idx], g_prev[idx] = u[idx], g
+        u[idx] = new
+        active = idx
+    raise ConvergenceError(f"sinkage search did not converge in {max_iter} iterations "
+                           f"(largest |ln F − ln W| = {np.max(np.abs(g)):.3g}); the force may not grow with sinkage")
+
+
+# ---------------------------------------------------------------------------------------------------- the problem
+@dataclass(frozen=True)
+class Problem:
+    """Everything about one wheel on one soil that does not change between operating points.
+
+    Built once by :func:`problem` (validation, the pressure law, the quadrature rule, the surfaces); the batch
+    solver and :class:`terramech.wheel.stepping.WheelStepper` take it.
+
+    Attributes
+    ----------
+    wheel, soil : object
+        The inputs.
+    options : SolveOptions
+        The resolved model options (as :func:`terramech.wheel.solve` reports them).
+    law : PressureLaw
+        The pressure–sinkage law bound to the soil.
+    rule : Rule
+        The quadrature rule (per interval).
+    accuracy : float
+        Target relative error of the integrals.
+    z_cap : float
+        Largest allowed sinkage [m] (0.8·H for LSA, the radius).
+    """
+
+    wheel: Any
+    soil: Any
+    options: SolveOptions
+    law: st.PressureLaw
+    rule: Rule
+    accuracy: float
+    z_cap: float
+
+    @property
+    def is_tyre(self) -> bool:
+        """Whether the wheel is a pneumatic tyre (substitute circle, design note §7)."""
+        return isinstance(self.wheel, PneumaticTyre)
+
+    def deflection(self, load: Any) -> np.ndarray:
+        """Tyre deflection δ = W/Cz [m] (0 for rigid wheels) of loads W [N]."""
+        load = np.asarray(load, dtype=float)
+        return load / self.wheel.stiffness if self.is_tyre else np.zeros(load.shape)
+
+    def radius_of(self, z: Any, deflection: Any) -> np.ndarray:
+        """Radius [m] of the rigid circle solved at sinkage z: R, or R*(δ, z) for a tyre (thesis Eq 6.19)."""
+        z = np.asarray(z, dtype=float)
+        if not self.is_tyre:
+            return np.full(z.shape, self.wheel.radius)
+        d = np.asarray(deflection, dtype=float)
+        return np.where(d > 0.0, substitute_radius(self.wheel.radius, np.where(d > 0, d, 1.0), z),
+                        self.wheel.radius)
+
+
+def problem(wheel: Any, soil: Any, *, pressure_law: str = "lsa", plate: str | None = None, segments: int = 1000,
+            a0: float = 0.4, a1: float = 0.2, kr: float = 0.2, vertical_balance: str = "thesis",
+            lsa_a0: float = 1.0, accuracy: float = DEFAULT_ACCURACY) -> Problem:
+    """Validate a wheel, a soil and the model options once (arguments as :func:`terramech.wheel.solve`).
+
+    ``accuracy`` is the target relative error of the force integrals (:func:`graded_rule`).
+    """
+    options = _solver._options(pressure_law, plate, segments, a0, a1, kr, vertical_balance, lsa_a0, 1e-10)
+    law = st.PressureLaw(options.pressure_law, soil, options.lsa_a0)
+    if not isinstance(wheel, (RigidWheel, TreadedWheel, PneumaticTyre)):
+        raise ParameterError("wheel", type(wheel).__name__, "a RigidWheel, TreadedWheel or PneumaticTyre")
+    rule = graded_rule(float(accuracy))
+    return Problem(wheel, soil, options, law, rule, float(accuracy), float(min(law.max_sinkage, wheel.radius)))
+
+
+# ----------------------------------------------------------------------------------------------- NumPy back-end
+def _combine_numpy(pb: Problem, radius: np.ndarray, z_outer: np.ndarray, slip: np.ndarray,
+                   alpha: np.ndarray) -> dict[str, np.ndarray]:
+    """Weighted sum over the wheel's surfaces (thesis §6.3.3), angles of the outer one; 1-D point arrays."""
+    h, v = tread_of(pb.wheel)
+    parts = surfaces(radius, h, v, getattr(pb.soil, "tyre_friction", None))
+    total = {k: np.zeros(z_outer.shape) for k in _FORCES}
+    for k, part in enumerate(parts):
+        z = np.maximum(z_outer - part.sinkage_offset, 0.0)
+        res = surface_forces_numpy(part.radius, pb.wheel.width, z, slip, alpha, pb.law, pb.options,
+                                   part.friction_cap, pb.rule)
+        for name in _FORCES:
+            total[name] += part.weight * res[name]
+        if k == 0:
+            for name in ("entry_angle", "max_stress_angle", "exit_angle"):
+                total[name] = res[name]
+    return total
+
+
+def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Static sinkage [m] and solved radius [m] for each load (thesis Eq 6.4; tyre: Eq 6.19–6.20)."""
+    defl = pb.deflection(load)
+    width, law, opt = pb.wheel.width, pb.law, pb.options
+
+    def force(z: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        return static_force_numpy(z, pb.radius_of(z, defl[idx]), width, law, opt.plate, opt.segments, pb.rule)
+
+    top = force(np.full(load.shape, pb.z_cap), np.arange(load.size))
+    if np.any(top < load):
+        k = int(np.argmax(load - top))
+        max_load = _solver._max_static_load(pb.wheel, pb.z_cap, law, opt)
+        raise SoilFailureError(
+            f"the soil cannot carry {load[k]:.6g} N on this wheel: at the largest allowed sinkage {pb.z_cap:.4g} m "
+            f"({_solver._cap_words(law, pb.wheel)}) it carries {top[k]:.6g} N; the largest load it carries for "
+            f"this wheel is {max_load:.6g} N", max_load)
+    z = solve_sinkage(force, load, np.full(load.shape, _Z_FLOOR * pb.wheel.radius), np.full(load.shape, pb.z_cap),
+                      guess, force_high=top)
+    return z, pb.radius_of(z, defl)
+
+
+def _dynamic_numpy(pb: Problem, load: np.ndarray, z_static: np.ndarray, radius: np.ndarray, slip: np.ndarray,
+                   alpha: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Dynamic sinkage (thesis Eq 6.6, or Fz = W under ``enforce``) and the wheel forces at it."""
+    if pb.options.vertical_balance == "thesis":
+        z_dyn = _solver.dynamic_sinkage(z_static, slip)
+        _check_dig_in(pb, z_dyn, slip, load)
+    else:
+        def force(z: np.ndarray, idx: np.ndarray) -> np.ndarray:
+            return _combine_numpy(pb, radius[idx], z, slip[idx], alpha[idx])["vertical_force"]
+
+        top = force(np.full(load.shape, pb.z_cap), np.arange(load.size))
+        if np.any(top < load):
+            raise SoilFailureError(
+                f"with vertical_balance='enforce' the soil carries at most {float(top.min()):.6g} N on this wheel at "
+                f"these slips (sinkage {pb.z_cap:.4g} m, {_solver._cap_words(pb.law, pb.wheel)}); asked "
+                f"{float(load.max()):.6g} N", float(top.min()))
+        start = _solver.dynamic_sinkage(z_static, slip) if guess is None else guess
+        z_dyn = solve_sinkage(force, load, np.full(load.shape, _Z_FLOOR * pb.wheel.radius),
+                              np.full(load.shape, pb.z_cap), np.minimum(start, pb.z_cap), force_high=top)
+    return z_dyn, _combine_numpy(pb, radius, z_dyn, slip, alpha)
+
+
+def _check_dig_in(pb: Problem, z_dyn: np.ndarray, slip: np.ndarray, load: np.ndarray) -> None:
+    """Refuse dynamic sinkages above the cap, as the solver does (thesis Eq 6.6 digs the wheel in)."""
+    if np.any(z_dyn > pb.z_cap):
+        k = int(np.argmax(z_dyn))
+        worst = float(slip[k])
+        z_allowed = pb.z_cap / float(_solver.dynamic_sinkage(1.0, worst))
+        max_load = _solver._max_static_load(pb.wheel, z_allowed, pb.law, pb.options)
+        raise SoilFailureError(
+            f"at slip {worst:g} (load {float(load[k]):.6g} N) the dynamic sinkage {float(z_dyn[k]):.4g} m (Eq 6.6) "
+            f"passes the largest allowed sinkage {pb.z_cap:.4g} m ({_solver._cap_words(pb.law, pb.wheel)}): the "
+            f"wheel digs in; the soil carries at most {max_load:.6g} N on this wheel at this slip", max_load)
+
+
+# ------------------------------------------------------------------------------------------------------ public API
+def _backend(name: str) -> str:
+    if name not in BACKENDS:
+        raise ParameterError("backend", name, f"one of {', '.join(BACKENDS)}")
+    if name == "numpy":
+        return name
+    from . import _compiled
+
+    if _compiled.AVAILABLE:
+        return "numba"
+    if name == "numba":
+        raise ParameterError("backend", name, "'numpy' or 'auto': numba is not installed (pip install "
+                             "'terramech[fast]')")
+    return "numpy"
+
+
+def _points(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tuple[np.ndarray, ...]:
+    i, alpha = _solver._operating_points(slip, slip_angle, options)
+    w = np.asarray(load, dtype=float)
+    if not np.all(np.isfinite(w)) or np.any(w <= 0.0):
+        bad = w[~(np.isfinite(w) & (w > 0.0))].flat[0] if w.ndim else w
+        check_range("load", bad, 0.0, None, low_inclusive=False, unit="N")
+    try:
+        w, i, alpha = np.broadcast_arrays(w, i, alpha)
+    except ValueError:
+        raise ParameterError("load, slip, slip_angle", (w.shape, i.shape, alpha.shape),
+                             "shapes that broadcast together") from None
+    return w.shape, w.ravel().astype(float), i.ravel().astype(float), alpha.ravel().astype(float)
+
+
+def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backend: str = "auto",
+             warm_start: Any = None) -> WheelResult:
+    """Wheel result for a batch of operating points of one wheel and soil (see :func:`solve`).
+
+    Parameters
+    ----------
+    pb : Problem
+        From :func:`problem`.
+    load, slip, slip_angle : float or array_like
+        Vertical loads W [N] (> 0), slips i [-] (−1 <= i < 1), slip angles α [rad] (|α| < π/2), broadcast.
+    backend : {"auto", "numpy", "numba"}
+        ``auto``: numba when installed.
+    warm_start : float or array_like, optional
+        Start values [m] of the static sinkage search (for example the previous call's ``static_sinkage``).
+    """
+    shape, w, i, alpha = _points(load, slip, slip_angle, pb.options)
+    which = _backend(backend)
+    if which == "numba":
+        from . import _compiled
+
+        arrays = _compiled.evaluate(pb, w, i, alpha, warm_start)
+    else:
+        arrays = _evaluate_numpy(pb, w, i, alpha, warm_start)
+    return _result(pb, shape, w, i, alpha, arrays)
+
+
+def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
+                    warm_start: Any) -> dict[str, np.ndarray]:
+    loads, inverse = np.unique(w, return_inverse=True)  # the static sinkage depends on the load only
+    guess = None
+    if warm_start is not None:
+        guess = np.broadcast_to(np.asarray(warm_start, dtype=float), w.shape)
+        guess = np.array([guess[inverse == k][0] for k in range(loads.size)]) if loads.size < w.size else guess
+    z_s, r_s = _static_numpy(pb, loads, guess)
+    z_static, radius = z_s[inverse], r_s[inverse]
+    z_dyn, res = _dynamic_numpy(pb, w, z_static, radius, i, alpha, None)
+    c, phi, _, _ = _solver._shear_parameters(pb.soil)
+    bulldozing = bulldozing_force(z_dyn, pb.wheel.width, alpha, c, phi, pb.soil.unit_weight)
+    fz_static = static_force_numpy(z_static, radius, pb.wheel.width, pb.law, pb.options.plate,
+                                   pb.options.segments, pb.rule)
+    return dict(res, dynamic_sinkage=z_dyn, static_sinkage=z_static, substitute_radius=radius,
+                lateral_force_bulldozing=bulldozing, static_vertical_force=fz_static)
+
+
+def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
+            a: dict[str, np.ndarray]) -> WheelResult:
+    h, v = tread_of(pb.wheel)
+    voids_filled = a["dynamic_sinkage"] > h
+    if v > 0 and not voids_filled.all():
+        bad = i[~voids_filled]
+        warnings.warn(
+            f"the dynamic sinkage is at most the tread height {h:g} m at slip {bad.min():g}…{bad.max():g}: the voids "
+            "are not filled with soil and their part of the response is zero (thesis §6.3.3 warns that such "
+            "results may be invalid)", VoidsNotFilledWarning, stacklevel=3)
+
+    def shaped(x: np.ndarray) -> np.ndarray:
+        return np.asarray(x, dtype=float).reshape(shape)
+
+    lat_soil = a["lateral_force_soil"]
+    defl = pb.deflection(w)
+    return WheelResult(
+        slip=shaped(i), slip_angle=shaped(alpha),
+        drawbar_pull=shaped(a["thrust"] - a["compaction_resistance"]), thrust=shaped(a["thrust"]),
+        compaction_resistance=shaped(a["compaction_resistance"]), torque=shaped(a["torque"]),
+        vertical_force=shaped(a["vertical_force"]),
+        lateral_force=shaped(lat_soil + a["lateral_force_bulldozing"]), lateral_force_soil=shaped(lat_soil),
+        lateral_force_bulldozing=shaped(a["lateral_force_bulldozing"]), dynamic_sinkage=shaped(a["dynamic_sinkage"]),
+        entry_angle=shaped(a["entry_angle"]), exit_angle=shaped(a["exit_angle"]),
+        max_stress_angle=shaped(a["max_stress_angle"]), voids_filled=voids_filled.reshape(shape),
+        static_sinkage=shaped(a["static_sinkage"]), static_vertical_force=shaped(a["static_vertical_force"]),
+        substitute_radius=shaped(a["substitute_radius"]),
+        load=float(w[0]) if np.all(w == w[0]) else shaped(w),
+        tyre_deflection=float(defl[0]) if np.all(defl == defl[0]) else shaped(defl),
+        options=pb.options, wheel=pb.wheel, soil=pb.soil)
+
+
+def solve(wheel: Any, soil: Any, load: Any, slip: Any, slip_angle: Any = 0.0, *, pressure_law: str = "lsa",
+          plate: str | None = None, segments: int = 1000, a0: float = 0.4, a1: float = 0.2, kr: float = 0.2,
+          vertical_balance: str = "thesis", lsa_a0: float = 1.0, accuracy: float = DEFAULT_ACCURACY,
+          backend: str = "auto", warm_start: Any = None) -> WheelResult:
+    """Fast wheel result: the model of :func:`terramech.wheel.solve` by Gauss–Legendre panels (issue 5).
+
+    Same wheels, soils, options and result as :func:`terramech.wheel.solve` (thesis §6.3–6.4, design note
+    §5–§7), and in addition vectorised over the load: ``load``, ``slip`` and ``slip_angle`` broadcast together
+    (the static sinkage is solved once per distinct load).  ``segments`` is the N of the thesis scheme whose
+    integrand is integrated (it sets the plate size in ``segment`` mode and nothing else).  The result's ``load``
+    and ``tyre_deflection`` are arrays when the loads differ.
+
+    Parameters
+    ----------
+    wheel, soil, load, slip, slip_angle, pressure_law, plate, segments, a0, a1, kr, vertical_balance, lsa_a0
+        As :func:`terramech.wheel.solve`.
+    accuracy : float
+        Target relative error of the force integrals, 1e-14 … 1e-2 (default 1e-7; achieved errors on the thesis
+        soils are 10–100× smaller, see benchmarks/bench_kernel.py).
+    backend : {"auto", "numpy", "numba"}
+        ``numba`` needs the ``fast`` extra; ``auto`` uses it when installed.  Both give the same numbers.
+    warm_start : float or array_like, optional
+        Start value(s) [m] of the static sinkage search (e.g. the neighbouring operating point's).
+
+    Returns
+    -------
+    WheelResult
+
+    Raises
+    ------
+    ParameterError, SoilFailureError, ConvergenceError
+        As :func:`terramech.wheel.solve`.
+    """
+    pb = problem(wheel, soil, pressure_law=pressure_law, plate=plate, segments=segments, a0=a0, a1=a1, kr=kr,
+                 vertical_balance=vertical_balance, lsa_a0=lsa_a0, accuracy=accuracy)
+    return evaluate(pb, load, slip, slip_angle, backend=backend, warm_start=warm_start)
