@@ -1,6 +1,494 @@
-"""Compiled (numba) copies of the stress functions and the kernel loop (optional extra ``fast``)."""
+"""Compiled (numba) back-end of the fast kernel (optional extra ``fast``; issue 5).
+
+Scalar, allocation-free copies of the functions of :mod:`terramech.wheel.stress` (and of the pressure laws and
+the kinematics they call), compiled by numba, and the per-operating-point flow of :mod:`terramech.wheel.kernel`
+(static sinkage root, dynamic sinkage, surfaces, bulldozing).  The formulas are NOT defined here: each function
+names the original it compiles, and ``tests/test_kernel_compiled.py`` checks every one against that original on
+random inputs (to rounding), so that :mod:`~terramech.wheel.stress` stays the one place of the model.
+
+Without numba, :data:`AVAILABLE` is False and the kernel uses its NumPy back-end (same numbers).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
 try:
-    import numba  # noqa: F401
+    import numba
+
+    AVAILABLE = True
+except ImportError:  # pragma: no cover - exercised where numba is absent
+    numba = None
     AVAILABLE = False
-except ImportError:  # pragma: no cover
-    AVAILABLE = False
+
+LAW_IDS = {"lsa": 0, "bekker": 1, "reece": 2}
+PLATE_IDS = {"segment": 0, "patch": 1, "width": 2}
+BALANCE_IDS = {"thesis": 0, "enforce": 1}
+
+# Layout of the parameter vector P (one float64 array per problem).
+(P_LAW, P_PLATE, P_SEGMENTS, P_A0, P_A1, P_KR, P_BALANCE, P_RADIUS, P_WIDTH, P_STIFFNESS, P_ZCAP, P_C, P_PHI, P_KX,
+ P_KY, P_GAMMA, P_NPARTS) = range(17)
+P_PARTS = 17  # per part: weight, radius offset (R − r_part), sinkage offset, friction cap (< 0: none)
+P_LAWPAR = P_PARTS + 8  # LSA: k_c, k_cr, k_z, k_zr, k_b, k_el, H, A0; Bekker: n, kc, kphi; Reece: n, k1, k2
+P_SIZE = P_LAWPAR + 8
+
+# Outputs per point (columns of the output array).
+OUT = ("thrust", "compaction_resistance", "vertical_force", "torque", "lateral_force_soil", "entry_angle",
+       "max_stress_angle", "exit_angle", "dynamic_sinkage", "static_sinkage", "substitute_radius",
+       "lateral_force_bulldozing", "static_vertical_force", "status")
+O = {name: k for k, name in enumerate(OUT)}
+N_OUT = len(OUT)
+#: status codes
+OK, FAIL_STATIC, FAIL_DIG_IN, FAIL_ENFORCE, FAIL_CONVERGENCE = 0, 1, 2, 3, 4
+_Z_FLOOR = 1e-12
+
+
+def _njit(fn):
+    return numba.njit(cache=True, error_model="numpy")(fn) if AVAILABLE else fn
+
+
+# ---------------------------------------------------------------------------- compiled copies of stress.py
+@_njit
+def contact_angle(z, radius):
+    """:func:`terramech.wheel.stress.contact_angle`."""
+    q = z / (2.0 * radius)
+    q = min(max(q, 0.0), 0.5)
+    return 2.0 * math.asin(math.sqrt(q))
+
+
+@_njit
+def local_sinkage(theta, theta0, theta_m, theta_r, radius):
+    """:func:`terramech.wheel.stress.local_sinkage`."""
+    span = theta_m - theta_r
+    safe_span = span if span > 0.0 else 1.0
+    if theta >= theta_m:
+        angle = theta
+    else:
+        angle = theta0 - (theta - theta_r) / safe_span * (theta0 - theta_m)
+    z = 2.0 * radius * (math.sin(0.5 * theta0) ** 2 - math.sin(0.5 * angle) ** 2)
+    return max(z, 0.0)
+
+
+@_njit
+def pressure(law, z, plate_b, plate_l, p):
+    """:class:`terramech.wheel.stress.PressureLaw` (LSA: ``laws.pressure._lsa_kernel``; Bekker; Reece)."""
+    k = P_LAWPAR
+    if law == 0:
+        k_c, k_cr, k_z, k_zr, k_b, k_el, h, a0 = p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], p[k + 5], \
+            p[k + 6], p[k + 7]
+        ratio = plate_b / plate_l
+        bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * plate_b
+        depth_ratio = (h - z) / plate_b
+        a1 = math.atan((0.5 * math.pi) * depth_ratio)
+        a2 = math.atan(depth_ratio / a0)
+        omega_w = (math.asinh(ratio) / ratio + math.asinh(1.0 / ratio)) * plate_b
+        ez = z / k_el
+        return (0.5 * math.pi) * ez * bi / (a1 * ez + a2 * omega_w * bi)
+    n, k1, k2 = p[k], p[k + 1], p[k + 2]
+    if law == 1:
+        return (k1 / plate_b + k2) * z ** n
+    return (k1 + k2 * plate_b) * (z / plate_b) ** n
+
+
+@_njit
+def plate(mode, theta, step, theta0, theta_r, radius, width):
+    """(B, L) of :func:`terramech.wheel.kernel.plate_at` (``stress.segment_length`` / ``patch_length``)."""
+    if mode == 0:
+        half = 0.5 * step
+        length = max(radius * (math.sin(theta + half) - math.sin(theta - half)), 2.2250738585072014e-308)
+    else:
+        length = radius * (math.sin(theta0) - math.sin(theta_r))
+        if mode == 2:
+            return width, max(length, width)
+    return min(length, width), max(length, width)
+
+
+@_njit
+def shear(sigma, jx, jy, c, tan_phi, kx, ky, cap):
+    """:func:`terramech.wheel.stress.shear_stress` (Janosi–Hanamoto, combined slip); ``cap < 0``: none."""
+    ux = jx / kx
+    uy = jy / ky
+    u = math.hypot(ux, uy)
+    if u == 0.0:
+        return 0.0, 0.0
+    tau = (c + sigma * tan_phi) * -math.expm1(-u)
+    if cap >= 0.0:
+        tau = min(tau, cap * sigma)
+    return tau * ux / u, tau * uy / u
+
+
+@_njit
+def bulldozing(z, width, alpha, c, phi, gamma):
+    """:func:`terramech.wheel.lateral.bulldozing_force`."""
+    n_phi = math.tan(0.25 * math.pi + 0.5 * phi) ** 2
+    per_width = 0.5 * gamma * z * z * n_phi + 2.0 * c * z * math.sqrt(n_phi)
+    s = math.sin(alpha)
+    sign = 1.0 if alpha > 0 else (-1.0 if alpha < 0 else 0.0)
+    return 2.0 * width * per_width * s * s * sign
+
+
+@_njit
+def dynamic_factor(slip):
+    """z_dynamic / z_static of :func:`terramech.wheel.solver.dynamic_sinkage` (thesis Eq 6.6)."""
+    return (1.0 + slip) / (1.0 - 0.5 * slip) if slip > 0.0 else 1.0
+
+
+@_njit
+def substitute(radius, deflection, z):
+    """:func:`terramech.wheel.pneumatic.substitute_radius` (δ = 0: the radius)."""
+    if deflection <= 0.0:
+        return radius
+    ratio = deflection / z
+    return radius * (math.sqrt(1.0 + ratio) + math.sqrt(ratio)) ** 2
+
+
+# ------------------------------------------------------------------------------------------- integrals
+@_njit
+def static_force(z, radius, p, x, w):
+    """Static Fz [N] (thesis Eq 6.4) by the graded rule: ``kernel.static_force_numpy`` for one sinkage."""
+    law, mode, n_seg, width = int(p[P_LAW]), int(p[P_PLATE]), p[P_SEGMENTS], p[P_WIDTH]
+    ts = contact_angle(z, radius)
+    step = ts / n_seg
+    total = 0.0
+    for k in range(x.shape[0]):
+        theta = ts * x[k]
+        b_side, l_side = plate(mode, theta, step, ts, -ts, radius, width)
+        sigma = pressure(law, local_sinkage(theta, ts, 0.0, -ts, radius), b_side, l_side, p)
+        total += w[k] * sigma * math.cos(theta)
+    return 2.0 * radius * width * ts * total
+
+
+KINK_STEPS = 40  # as kernel.KINK_STEPS
+KINK_MAX = 4  # as kernel.KINK_MAX
+
+
+@_njit
+def _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+    """σ, τx, τy and the two kink switches (jx; τ_soil − μσ) at θ (``kernel._Stresses.at`` / ``switches``)."""
+    b_side, l_side = plate(int(p[P_PLATE]), theta, step, t0, tr, radius, p[P_WIDTH])
+    sigma = pressure(int(p[P_LAW]), local_sinkage(theta, t0, tm, tr, radius), b_side, l_side, p)
+    jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - math.sin(theta)))
+    jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
+    sx, sy = shear(sigma, jx, jy, p[P_C], math.tan(p[P_PHI]), p[P_KX], p[P_KY], -1.0)
+    if cap >= 0.0:
+        tau_soil = math.hypot(sx, sy)
+        tx, ty = shear(sigma, jx, jy, p[P_C], math.tan(p[P_PHI]), p[P_KX], p[P_KY], cap)
+        return sigma, tx, ty, jx, tau_soil - cap * sigma
+    return sigma, sx, sy, jx, 1.0
+
+
+@_njit
+def _sign(v):
+    return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+
+
+@_njit
+def _piece(a, b, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, kinks):
+    """Add the graded-rule integrals of [a, b] to ``sums``; with ``kinks`` not None, record sign changes."""
+    length = b - a
+    prev_jx = prev_cap = prev_theta = 0.0
+    n_k = 0
+    for k in range(x.shape[0]):
+        kk = k if toward_hi else x.shape[0] - 1 - k  # θ ascending in both orientations
+        theta = a + length * x[kk] if toward_hi else b - length * x[kk]
+        sigma, tx, ty, jx, sw_cap = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        wk = length * w[kk]
+        sin_th, cos_th = math.sin(theta), math.cos(theta)
+        sums[0] += wk * tx * cos_th
+        sums[1] += wk * sigma * sin_th
+        sums[2] += wk * (sigma * cos_th + tx * sin_th)
+        sums[3] += wk * tx
+        sums[4] += wk * ty * cos_th
+        if kinks.shape[0] > 0 and k > 0:
+            for kind in range(2):
+                now, before = (jx, prev_jx) if kind == 0 else (sw_cap, prev_cap)
+                if _sign(now) * _sign(before) < 0.0 and n_k < kinks.shape[0]:
+                    kinks[n_k, 0], kinks[n_k, 1], kinks[n_k, 2] = prev_theta, theta, kind
+                    n_k += 1
+        prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
+    return n_k
+
+
+@_njit
+def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, work):
+    """Integrals over [lo, hi] split at the kinks (``kernel._interval``); ``work`` (2·KINK_MAX, 3) scratch."""
+    for k in range(5):
+        sums[k] = 0.0
+    found = work[:2 * KINK_MAX]
+    n_k = _piece(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, found)
+    if n_k == 0:
+        return
+    for j in range(n_k):
+        a, b, kind = found[j, 0], found[j, 1], int(found[j, 2])
+        s_a = _node(a, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+        for _ in range(KINK_STEPS):
+            mid = 0.5 * (a + b)
+            s_mid = _node(mid, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+            if _sign(s_mid) * _sign(s_a) <= 0.0:
+                b = mid
+            else:
+                a, s_a = mid, s_mid
+        found[j, 0] = 0.5 * (a + b)
+    # sort the kinks and keep the first KINK_MAX (as the NumPy back-end)
+    for j in range(1, n_k):
+        v = found[j, 0]
+        m = j - 1
+        while m >= 0 and found[m, 0] > v:
+            found[m + 1, 0] = found[m, 0]
+            m -= 1
+        found[m + 1, 0] = v
+    n_k = min(n_k, KINK_MAX)
+    for k in range(5):
+        sums[k] = 0.0
+    none = work[:0]
+    left = lo
+    for j in range(n_k + 1):
+        right = found[j, 0] if j < n_k else hi
+        _piece(left, right, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, none)
+        left = right
+
+
+@_njit
+def surface(radius, z, slip, alpha, cap, p, x, w, acc):
+    """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
+
+    Returns (θ0, θM, θr).
+    """
+    t0 = contact_angle(z, radius)
+    tm = (p[P_A0] + p[P_A1] * slip) * t0
+    tr = -contact_angle(p[P_KR] * z, radius)
+    for k in range(5):
+        acc[k] = 0.0
+    if z <= 0.0:
+        return t0, tm, tr
+    step = (t0 - tr) / p[P_SEGMENTS]
+    sin_t0, tan_a = math.sin(t0), math.tan(alpha)
+    sums = np.empty(5)
+    work = np.empty((2 * KINK_MAX, 3))
+    for zone in range(2):
+        lo, hi = (tr, tm) if zone == 0 else (tm, t0)
+        _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, work)
+        for k in range(5):
+            acc[k] += sums[k]
+    rb = radius * p[P_WIDTH]
+    for k in range(5):
+        acc[k] *= rb
+    acc[3] *= radius
+    return t0, tm, tr
+
+
+@_njit
+def wheel_forces(radius, z_outer, slip, alpha, p, x, w, acc, tmp):
+    """Weighted sum over the surfaces (``kernel._combine_numpy``) into ``acc[0:5]``; angles of the outer one."""
+    for k in range(5):
+        acc[k] = 0.0
+    t0 = tm = tr = 0.0
+    for part in range(int(p[P_NPARTS])):
+        q = P_PARTS + 4 * part
+        weight, r_off, z_off, cap = p[q], p[q + 1], p[q + 2], p[q + 3]
+        a, b, c = surface(radius - r_off, max(z_outer - z_off, 0.0), slip, alpha, cap, p, x, w, tmp)
+        if part == 0:
+            t0, tm, tr = a, b, c
+        for k in range(5):
+            acc[k] += weight * tmp[k]
+    return t0, tm, tr
+
+
+# ----------------------------------------------------------------------------------------------- roots
+@_njit
+def _static_residual(u, load, deflection, p, x, w):
+    z = math.exp(u)
+    return math.log(static_force(z, substitute(p[P_RADIUS], deflection, z), p, x, w)) - math.log(load)
+
+
+@_njit
+def _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, tmp):
+    wheel_forces(radius, math.exp(u), slip, alpha, p, x, w, acc, tmp)
+    return math.log(acc[2]) - math.log(load)
+
+
+@_njit
+def _secant(kind, load, deflection, radius, slip, alpha, guess, g_hi, p, x, w, acc, tmp):
+    """Safeguarded secant on ln F(ln z) in [z_floor, z_cap] (``kernel.solve_sinkage`` for one point).
+
+    ``kind`` 0: static force, 1: dynamic vertical force.  Returns z, or −1 without convergence.
+    """
+    lo = math.log(_Z_FLOOR * p[P_RADIUS])
+    hi = math.log(p[P_ZCAP])
+    tol = math.log1p(1e-13)
+    if guess > 0.0:
+        u = min(max(math.log(guess), lo), hi)
+    else:
+        u = min(max(hi - g_hi / 1.5, lo), hi)
+    u_prev, g_prev = hi, g_hi
+    width_before = hi - lo
+    for it in range(100):
+        if kind == 0:
+            g = _static_residual(u, load, deflection, p, x, w)
+        else:
+            g = _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, tmp)
+        if g < 0.0:
+            lo = u
+        else:
+            hi = u
+        if abs(g) <= tol or hi - lo <= tol:
+            return math.exp(u)
+        du, dg = u - u_prev, g - g_prev
+        slope = dg / du if (du != 0.0 and dg * du > 0.0) else 1.5
+        new = u - g / slope
+        bad = not (lo < new < hi)
+        if it % 3 == 2:
+            if hi - lo > 0.5 * width_before:
+                bad = True
+            width_before = hi - lo
+        u_prev, g_prev = u, g
+        u = 0.5 * (lo + hi) if bad else new
+    return -1.0
+
+
+# ------------------------------------------------------------------------------------------ one point
+@_njit
+def point(load, slip, alpha, z_static_known, guess, p, x, w, out, acc, tmp):
+    """The whole kernel flow for one operating point, into ``out`` (columns :data:`OUT`).
+
+    ``z_static_known > 0`` skips the static root (same load as the previous point); ``guess > 0`` warm-starts
+    it.  ``out[status]`` is 0, or a FAIL_* code (the caller raises the error with the NumPy back-end's message).
+    """
+    out[O_STATUS] = OK
+    radius0 = p[P_RADIUS]
+    deflection = load / p[P_STIFFNESS] if p[P_STIFFNESS] > 0.0 else 0.0
+    z_cap = p[P_ZCAP]
+    if z_static_known > 0.0:
+        z_s = z_static_known
+    else:
+        top = static_force(z_cap, substitute(radius0, deflection, z_cap), p, x, w)
+        if top < load:
+            out[O_STATUS] = FAIL_STATIC
+            return
+        z_s = _secant(0, load, deflection, radius0, slip, alpha, guess,
+                      math.log(top) - math.log(load), p, x, w, acc, tmp)
+        if z_s < 0.0:
+            out[O_STATUS] = FAIL_CONVERGENCE
+            return
+    radius = substitute(radius0, deflection, z_s)
+    if p[P_BALANCE] == 0.0:
+        z_dyn = z_s * dynamic_factor(slip)
+        if z_dyn > z_cap:
+            out[O_STATUS] = FAIL_DIG_IN
+            return
+    else:
+        wheel_forces(radius, z_cap, slip, alpha, p, x, w, acc, tmp)
+        if acc[2] < load:
+            out[O_STATUS] = FAIL_ENFORCE
+            return
+        start = min(z_s * dynamic_factor(slip), z_cap)
+        z_dyn = _secant(1, load, deflection, radius, slip, alpha, start, math.log(acc[2]) - math.log(load),
+                        p, x, w, acc, tmp)
+        if z_dyn < 0.0:
+            out[O_STATUS] = FAIL_CONVERGENCE
+            return
+    t0, tm, tr = wheel_forces(radius, z_dyn, slip, alpha, p, x, w, acc, tmp)
+    for k in range(5):
+        out[k] = acc[k]
+    out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
+    out[O_ZDYN], out[O_ZS], out[O_RADIUS] = z_dyn, z_s, radius
+    out[O_BULL] = bulldozing(z_dyn, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
+    out[O_FZS] = static_force(z_s, radius, p, x, w)
+
+
+@_njit
+def batch(load, slip, alpha, guess, p, x, w, out):
+    """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused and the
+    previous point's is the warm start of the next search."""
+    acc = np.zeros(5)
+    tmp = np.zeros(5)
+    prev_load, prev_z = -1.0, -1.0
+    for k in range(load.shape[0]):
+        known = prev_z if load[k] == prev_load else -1.0
+        start = guess[k] if guess[k] > 0.0 else prev_z
+        point(load[k], slip[k], alpha[k], known, start, p, x, w, out[k], acc, tmp)
+        if out[k, O_STATUS] != OK:
+            return k
+        prev_load, prev_z = load[k], out[k, O_ZS]
+    return -1
+
+
+O_STATUS, O_T0, O_TM, O_TR = O["status"], O["entry_angle"], O["max_stress_angle"], O["exit_angle"]
+O_ZDYN, O_ZS, O_RADIUS, O_BULL, O_FZS = (O["dynamic_sinkage"], O["static_sinkage"], O["substitute_radius"],
+                                         O["lateral_force_bulldozing"], O["static_vertical_force"])
+
+
+# ----------------------------------------------------------------------------------------------- Python side
+def parameters(pb: Any) -> np.ndarray:
+    """The parameter vector P of a :class:`terramech.wheel.kernel.Problem` (layout ``P_*`` above)."""
+    from ..laws.pressure import _lsa_constants
+    from . import solver as _solver
+    from .geometry import PneumaticTyre, tread_of
+    from .treads import surfaces
+
+    opt, soil, wheel = pb.options, pb.soil, pb.wheel
+    p = np.zeros(P_SIZE)
+    p[P_LAW], p[P_PLATE], p[P_SEGMENTS] = LAW_IDS[opt.pressure_law], PLATE_IDS[opt.plate], opt.segments
+    p[P_A0], p[P_A1], p[P_KR], p[P_BALANCE] = opt.a0, opt.a1, opt.kr, BALANCE_IDS[opt.vertical_balance]
+    p[P_RADIUS], p[P_WIDTH] = wheel.radius, wheel.width
+    p[P_STIFFNESS] = wheel.stiffness if isinstance(wheel, PneumaticTyre) else 0.0
+    p[P_ZCAP] = pb.z_cap
+    p[P_C], p[P_PHI], p[P_KX], p[P_KY] = _solver._shear_parameters(soil)
+    p[P_GAMMA] = soil.unit_weight
+    h, v = tread_of(wheel)
+    parts = surfaces(wheel.radius, h, v, getattr(soil, "tyre_friction", None))
+    p[P_NPARTS] = len(parts)
+    for k, part in enumerate(parts):
+        q = P_PARTS + 4 * k
+        p[q:q + 4] = (part.weight, wheel.radius - part.radius, part.sinkage_offset,
+                      -1.0 if part.friction_cap is None else part.friction_cap)
+    k = P_LAWPAR
+    if opt.pressure_law == "lsa":
+        p[k:k + 6] = _lsa_constants(soil.cohesion, soil.friction_angle, soil.unit_weight, soil.youngs_modulus,
+                                    soil.poisson_ratio)
+        p[k + 6], p[k + 7] = soil.hardpan_depth, opt.lsa_a0
+    elif opt.pressure_law == "bekker":
+        p[k:k + 3] = soil.n, soil.kc, soil.kphi
+    else:
+        p[k:k + 3] = soil.n, soil.cohesion * soil.kc_prime, soil.unit_weight * soil.kphi_prime
+    p.setflags(write=False)
+    return p
+
+
+def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, warm_start: Any) -> dict[str, Any]:
+    """Batch evaluation with the compiled loop; the arrays :func:`terramech.wheel.kernel.evaluate` needs.
+
+    On a failure (soil cannot carry the load, digging in, no convergence) the NumPy back-end is run on the
+    failing point, so that the error raised is exactly the NumPy back-end's.
+    """
+    guess = np.full(load.shape, -1.0) if warm_start is None else \
+        np.ascontiguousarray(np.broadcast_to(np.asarray(warm_start, dtype=float), load.shape))
+    out = np.empty((load.size, N_OUT))
+    bad = batch(load, slip, alpha, guess, pb_parameters(pb), pb.rule.x, pb.rule.w, out)
+    if bad >= 0:
+        from .kernel import _evaluate_numpy
+
+        _evaluate_numpy(pb, load[bad:bad + 1], slip[bad:bad + 1], alpha[bad:bad + 1], None)
+        from ..errors import ConvergenceError
+
+        raise ConvergenceError(f"compiled kernel failed at operating point {bad} (status "
+                               f"{int(out[bad, O_STATUS])}) where the NumPy back-end succeeds")
+    return {name: out[:, k] for k, name in enumerate(OUT[:-1])}
+
+
+_PARAMS: dict[int, tuple[Any, np.ndarray]] = {}
+
+
+def pb_parameters(pb: Any) -> np.ndarray:
+    """:func:`parameters`, cached per problem object (problems are immutable)."""
+    hit = _PARAMS.get(id(pb))
+    if hit is not None and hit[0] is pb:
+        return hit[1]
+    p = parameters(pb)
+    if len(_PARAMS) > 64:
+        _PARAMS.clear()
+    _PARAMS[id(pb)] = (pb, p)
+    return p

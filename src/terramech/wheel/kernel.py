@@ -159,13 +159,113 @@ def static_force_numpy(z: np.ndarray, radius: np.ndarray, width: float, law: st.
     return 2.0 * radius * width * theta_s * (f @ rule.w)
 
 
+#: Bisection steps that locate a kink (interval / 2**40 ≈ 1e-12 of the interval).
+KINK_STEPS = 40
+#: Most kinks looked for in one interval.
+KINK_MAX = 4
+
+
+class _Stresses:
+    """The stress functions of :mod:`~.stress` at angles θ of one rigid circle (points × nodes arrays)."""
+
+    def __init__(self, radius: np.ndarray, width: float, t0: np.ndarray, tm: np.ndarray, tr: np.ndarray,
+                 slip: np.ndarray, alpha: np.ndarray, law: st.PressureLaw, options: SolveOptions,
+                 friction_cap: float | None) -> None:
+        self.r, self.width, self.t0, self.tm, self.tr = radius, width, t0, tm, tr
+        self.slip, self.alpha, self.law, self.options, self.cap = slip, alpha, law, options, friction_cap
+        self.shear_par = _solver._shear_parameters(law.soil)
+
+    def take(self, rows: np.ndarray) -> "_Stresses":
+        """The same circle for a subset of the points."""
+        return _Stresses(*(a[rows] for a in (self.r,)), self.width, *(a[rows] for a in (
+            self.t0, self.tm, self.tr, self.slip, self.alpha)), self.law, self.options, self.cap)
+
+    def at(self, theta: np.ndarray, cap: bool = True) -> tuple[np.ndarray, ...]:
+        """(σ, jx, τx, τy) at θ (shape (points, m)); ``cap=False``: soil shear without the friction cap."""
+        b_side, l_side = plate_at(self.options.plate, theta, (self.t0 - self.tr) / self.options.segments, self.t0,
+                                  self.tr, self.r, self.width)
+        sigma = st.normal_stress(theta, self.t0, self.tm, self.tr, self.r, b_side, l_side, self.law)
+        jx = st.longitudinal_shear_displacement(theta, self.t0, self.slip, self.r)
+        jy = st.lateral_shear_displacement(theta, self.t0, self.slip, self.alpha, self.r)
+        c, phi, kx, ky = self.shear_par
+        tau_x, tau_y = st.shear_stress(sigma, jx, jy, c, phi, kx, ky, self.cap if cap else None)
+        return sigma, jx, tau_x, tau_y
+
+    def switches(self, theta: np.ndarray) -> np.ndarray:
+        """Functions whose sign changes are the integrand's kinks, shape (2, points, m).
+
+        jx (|jx| in the shear law: a skidding wheel's shear changes sign inside the contact) and, with a friction
+        cap, τ_soil − μ·σ (the min of the cap, tread-block surface).
+        """
+        sigma, jx, tx, ty = self.at(theta, cap=False)
+        cap = np.hypot(tx, ty) - self.cap * sigma if self.cap is not None else np.ones_like(sigma)
+        return np.stack((jx, cap))
+
+
+def _pieces(bps: np.ndarray, toward_hi: bool, rule: Rule) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes and weights (points × pieces·n) of the graded rule on each piece between breakpoints ``bps``.
+
+    Each piece is graded towards the end nearer the interval's vanishing-sinkage end (``toward_hi``: the upper).
+    """
+    a, b = bps[:, :-1, None], bps[:, 1:, None]
+    length = b - a
+    theta = a + length * rule.x if toward_hi else b - length * rule.x
+    return theta.reshape(bps.shape[0], -1), (length * rule.w).reshape(bps.shape[0], -1)
+
+
+def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray | None:
+    """Kinks inside [lo, hi] (points × k, sorted, padded with NaN), or None: sign changes of the switch
+    functions between neighbouring nodes ``theta`` (sorted per point), refined by bisection."""
+    order = np.argsort(theta, axis=1)
+    th = np.take_along_axis(theta, order, axis=1)
+    sw = fields.switches(th)
+    change = (np.sign(sw[:, :, 1:]) * np.sign(sw[:, :, :-1])) < 0.0  # (2, points, m-1)
+    if not change.any():
+        return None
+    found = [[] for _ in range(th.shape[0])]
+    kind, rows, cols = np.nonzero(change)
+    a, b = th[rows, cols], th[rows, cols + 1]
+    s_a = sw[kind, rows, cols]
+    sub = fields.take(rows)
+    for _ in range(KINK_STEPS):  # vectorised over all the kinks of all the points
+        mid = 0.5 * (a + b)
+        s_mid = sub.switches(mid[:, None])[kind, np.arange(mid.size), 0]
+        left = np.sign(s_mid) * np.sign(s_a) <= 0.0
+        b = np.where(left, mid, b)
+        s_a = np.where(left, s_a, s_mid)
+        a = np.where(left, a, mid)
+    for r, k in zip(rows, 0.5 * (a + b)):
+        found[r].append(k)
+    width = min(KINK_MAX, max(len(f) for f in found))
+    out = np.full((th.shape[0], width), np.nan)
+    for r, f in enumerate(found):
+        f = sorted(f)[:width]
+        out[r, :len(f)] = f
+    return out
+
+
+def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool, rule: Rule
+              ) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...]]:
+    """Nodes, weights and stresses of one interval [lo, hi], split at the integrand's kinks."""
+    bps = np.stack((lo, hi), axis=1)
+    theta, weight = _pieces(bps, toward_hi, rule)
+    kinks = _kinks(fields, theta, lo, hi)
+    if kinks is not None:
+        pad = lo if toward_hi else hi  # absent kinks: zero-length pieces away from the graded end
+        kinks = np.where(np.isnan(kinks), pad[:, None], kinks)
+        bps = np.sort(np.concatenate((lo[:, None], kinks, hi[:, None]), axis=1), axis=1)
+        theta, weight = _pieces(bps, toward_hi, rule)
+    return theta, weight, fields.at(theta)
+
+
 def surface_forces_numpy(radius: np.ndarray, width: float, z: np.ndarray, slip: np.ndarray, alpha: np.ndarray,
                          law: st.PressureLaw, options: SolveOptions, friction_cap: float | None,
                          rule: Rule) -> dict[str, np.ndarray]:
     """Forces [N, N·m] and angles of one rigid circle at dynamic sinkages ``z`` (1-D arrays of points).
 
-    The kernel counterpart of :func:`terramech.wheel.solver.surface_forces`: same stress functions, Gauss–
-    Legendre panels on [θr, θM] and [θM, θ0].  Points with ``z <= 0`` give zero forces.
+    The kernel counterpart of :func:`terramech.wheel.solver.surface_forces`: same stress functions, graded
+    Gauss–Legendre panels on [θr, θM] and [θM, θ0], each split where the integrand has a kink (zero of the shear
+    displacement under skid, the friction cap of a tread block).  Points with ``z <= 0`` give zero forces.
     """
     radius = np.broadcast_to(np.asarray(radius, dtype=float), z.shape)
     theta0, theta_m, theta_r = _solver.contact_angles(z, slip, radius, options.a0, options.a1, options.kr)
@@ -174,22 +274,16 @@ def surface_forces_numpy(radius: np.ndarray, width: float, z: np.ndarray, slip: 
     touch = z > 0.0
     if not touch.any():
         return out
-    t0, tm, tr, r = (_col(a[touch]) for a in (theta0, theta_m, theta_r, radius))
-    i, a = _col(slip[touch]), _col(alpha[touch])
-    x, w = rule.x, rule.w
-    theta = np.concatenate((tm - (tm - tr) * x, tm + (t0 - tm) * x), axis=1)
-    weight = np.concatenate(((tm - tr) * w, (t0 - tm) * w), axis=1)
-    b_side, l_side = plate_at(options.plate, theta, (t0 - tr) / options.segments, t0, tr, r, width)
-    sigma = st.normal_stress(theta, t0, tm, tr, r, b_side, l_side, law)
-    jx = st.longitudinal_shear_displacement(theta, t0, i, r)
-    jy = st.lateral_shear_displacement(theta, t0, i, a, r)
-    c, phi, kx, ky = _solver._shear_parameters(law.soil)
-    tau_x, tau_y = st.shear_stress(sigma, jx, jy, c, phi, kx, ky, friction_cap)
-    f = st.force_integrands(theta, sigma, tau_x, tau_y)
+    t0, tm, tr, r, i, a = (_col(v[touch]) for v in (theta0, theta_m, theta_r, radius, slip, alpha))
+    fields = _Stresses(r, width, t0, tm, tr, i, a, law, options, friction_cap)
+    rear = _interval(fields, tr[:, 0], tm[:, 0], False, rule)
+    front = _interval(fields, tm[:, 0], t0[:, 0], True, rule)
     rb = r[:, 0] * width
-    for name in _FORCES:
-        scale = rb * (r[:, 0] if name == "torque" else 1.0)
-        out[name][touch] = scale * np.sum(f[name] * weight, axis=1)
+    for theta, weight, (sigma, _, tau_x, tau_y) in (rear, front):
+        f = st.force_integrands(theta, sigma, tau_x, tau_y)
+        for name in _FORCES:
+            scale = rb * (r[:, 0] if name == "torque" else 1.0)
+            out[name][touch] += scale * np.sum(f[name] * weight, axis=1)
     return out
 
 
