@@ -30,8 +30,8 @@ BALANCE_IDS = {"thesis": 0, "enforce": 1}
 
 # Layout of the parameter vector P (one float64 array per problem).
 (P_LAW, P_PLATE, P_SEGMENTS, P_A0, P_A1, P_KR, P_BALANCE, P_RADIUS, P_WIDTH, P_STIFFNESS, P_ZCAP, P_C, P_PHI, P_KX,
- P_KY, P_GAMMA, P_NPARTS) = range(17)
-P_PARTS = 17  # per part: weight, radius offset (R − r_part), sinkage offset, friction cap (< 0: none)
+ P_KY, P_GAMMA, P_NPARTS, P_TANPHI) = range(18)
+P_PARTS = 18  # per part: weight, radius offset (R − r_part), sinkage offset, friction cap (< 0: none)
 P_LAWPAR = P_PARTS + 8  # LSA: k_c, k_cr, k_z, k_zr, k_b, k_el, H, A0; Bekker: n, kc, kphi; Reece: n, k1, k2
 P_SIZE = P_LAWPAR + 8
 
@@ -43,7 +43,8 @@ O = {name: k for k, name in enumerate(OUT)}
 N_OUT = len(OUT)
 #: status codes
 OK, FAIL_STATIC, FAIL_DIG_IN, FAIL_ENFORCE, FAIL_CONVERGENCE = 0, 1, 2, 3, 4
-_Z_FLOOR = 1e-12
+_Z_FLOOR = 1e-12  # as kernel._Z_FLOOR
+ROOT_RTOL = 1e-12  # as kernel.ROOT_RTOL
 
 
 def _njit(fn):
@@ -70,6 +71,25 @@ def local_sinkage(theta, theta0, theta_m, theta_r, radius):
         angle = theta0 - (theta - theta_r) / safe_span * (theta0 - theta_m)
     z = 2.0 * radius * (math.sin(0.5 * theta0) ** 2 - math.sin(0.5 * angle) ** 2)
     return max(z, 0.0)
+
+
+@_njit
+def local_sinkage_hoisted(theta, sin2_half_theta0, theta0, theta_m, theta_r, radius):
+    """:func:`local_sinkage` with sin²(θ0/2) computed once per contact."""
+    span = theta_m - theta_r
+    safe_span = span if span > 0.0 else 1.0
+    if theta >= theta_m:
+        angle = theta
+    else:
+        angle = theta0 - (theta - theta_r) / safe_span * (theta0 - theta_m)
+    return max(2.0 * radius * (sin2_half_theta0 - math.sin(0.5 * angle) ** 2), 0.0)
+
+
+@_njit
+def segment_plate(cos_theta, sin_half_step, radius, width):
+    """(B, L) of the segment centred on θ: R·(sin(θ + Δ/2) − sin(θ − Δ/2)) = 2R·cos θ·sin(Δ/2)."""
+    length = max(2.0 * radius * cos_theta * sin_half_step, 2.2250738585072014e-308)
+    return min(length, width), max(length, width)
 
 
 @_njit
@@ -149,15 +169,23 @@ def substitute(radius, deflection, z):
 @_njit
 def static_force(z, radius, p, x, w):
     """Static Fz [N] (thesis Eq 6.4) by the graded rule: ``kernel.static_force_numpy`` for one sinkage."""
-    law, mode, n_seg, width = int(p[P_LAW]), int(p[P_PLATE]), p[P_SEGMENTS], p[P_WIDTH]
+    law, mode, width = int(p[P_LAW]), int(p[P_PLATE]), p[P_WIDTH]
     ts = contact_angle(z, radius)
-    step = ts / n_seg
+    sin_half_step = math.sin(0.5 * ts / p[P_SEGMENTS])
+    s0 = math.sin(0.5 * ts) ** 2
+    patch = 2.0 * radius * math.sin(ts)
     total = 0.0
     for k in range(x.shape[0]):
         theta = ts * x[k]
-        b_side, l_side = plate(mode, theta, step, ts, -ts, radius, width)
-        sigma = pressure(law, local_sinkage(theta, ts, 0.0, -ts, radius), b_side, l_side, p)
-        total += w[k] * sigma * math.cos(theta)
+        cos_th = math.cos(theta)
+        if mode == 0:
+            b_side, l_side = segment_plate(cos_th, sin_half_step, radius, width)
+        elif mode == 1:
+            b_side, l_side = min(patch, width), max(patch, width)
+        else:
+            b_side, l_side = width, max(patch, width)
+        sigma = pressure(law, local_sinkage_hoisted(theta, s0, ts, 0.0, -ts, radius), b_side, l_side, p)
+        total += w[k] * sigma * cos_th
     return 2.0 * radius * width * ts * total
 
 
@@ -167,17 +195,28 @@ KINK_MAX = 4  # as kernel.KINK_MAX
 
 @_njit
 def _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
-    """σ, τx, τy and the two kink switches (jx; τ_soil − μσ) at θ (``kernel._Stresses.at`` / ``switches``)."""
-    b_side, l_side = plate(int(p[P_PLATE]), theta, step, t0, tr, radius, p[P_WIDTH])
-    sigma = pressure(int(p[P_LAW]), local_sinkage(theta, t0, tm, tr, radius), b_side, l_side, p)
-    jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - math.sin(theta)))
+    """σ, τx, τy, the two kink switches (jx; τ_soil − μσ), sin θ, cos θ at θ (``kernel._Stresses.at`` and
+    ``switches``).  ``step`` is (sin(Δ/2) of the segment, sin²(θ0/2), the patch length)."""
+    sin_half_step, s0, patch = step
+    width = p[P_WIDTH]
+    sin_th, cos_th = math.sin(theta), math.cos(theta)
+    mode = int(p[P_PLATE])
+    if mode == 0:
+        b_side, l_side = segment_plate(cos_th, sin_half_step, radius, width)
+    elif mode == 1:
+        b_side, l_side = min(patch, width), max(patch, width)
+    else:
+        b_side, l_side = width, max(patch, width)
+    sigma = pressure(int(p[P_LAW]), local_sinkage_hoisted(theta, s0, t0, tm, tr, radius), b_side, l_side, p)
+    jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
     jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
-    sx, sy = shear(sigma, jx, jy, p[P_C], math.tan(p[P_PHI]), p[P_KX], p[P_KY], -1.0)
+    tan_phi = p[P_TANPHI]
+    sx, sy = shear(sigma, jx, jy, p[P_C], tan_phi, p[P_KX], p[P_KY], -1.0)
     if cap >= 0.0:
         tau_soil = math.hypot(sx, sy)
-        tx, ty = shear(sigma, jx, jy, p[P_C], math.tan(p[P_PHI]), p[P_KX], p[P_KY], cap)
-        return sigma, tx, ty, jx, tau_soil - cap * sigma
-    return sigma, sx, sy, jx, 1.0
+        tx, ty = shear(sigma, jx, jy, p[P_C], tan_phi, p[P_KX], p[P_KY], cap)
+        return sigma, tx, ty, jx, tau_soil - cap * sigma, sin_th, cos_th
+    return sigma, sx, sy, jx, 1.0, sin_th, cos_th
 
 
 @_njit
@@ -194,9 +233,9 @@ def _piece(a, b, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, 
     for k in range(x.shape[0]):
         kk = k if toward_hi else x.shape[0] - 1 - k  # θ ascending in both orientations
         theta = a + length * x[kk] if toward_hi else b - length * x[kk]
-        sigma, tx, ty, jx, sw_cap = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step,
+                                                          sin_t0, p)
         wk = length * w[kk]
-        sin_th, cos_th = math.sin(theta), math.cos(theta)
         sums[0] += wk * tx * cos_th
         sums[1] += wk * sigma * sin_th
         sums[2] += wk * (sigma * cos_th + tx * sin_th)
@@ -264,7 +303,8 @@ def surface(radius, z, slip, alpha, cap, p, x, w, acc):
         acc[k] = 0.0
     if z <= 0.0:
         return t0, tm, tr
-    step = (t0 - tr) / p[P_SEGMENTS]
+    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2,
+            radius * (math.sin(t0) - math.sin(tr)))
     sin_t0, tan_a = math.sin(t0), math.tan(alpha)
     sums = np.empty(5)
     work = np.empty((2 * KINK_MAX, 3))
@@ -311,19 +351,16 @@ def _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, tmp):
 
 
 @_njit
-def _secant(kind, load, deflection, radius, slip, alpha, guess, g_hi, p, x, w, acc, tmp):
+def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w, acc, tmp):
     """Safeguarded secant on ln F(ln z) in [z_floor, z_cap] (``kernel.solve_sinkage`` for one point).
 
     ``kind`` 0: static force, 1: dynamic vertical force.  Returns z, or −1 without convergence.
     """
     lo = math.log(_Z_FLOOR * p[P_RADIUS])
     hi = math.log(p[P_ZCAP])
-    tol = math.log1p(1e-13)
-    if guess > 0.0:
-        u = min(max(math.log(guess), lo), hi)
-    else:
-        u = min(max(hi - g_hi / 1.5, lo), hi)
-    u_prev, g_prev = hi, g_hi
+    tol = math.log1p(ROOT_RTOL)
+    u = min(max(math.log(guess), lo), hi)
+    u_prev = g_prev = math.nan
     width_before = hi - lo
     for it in range(100):
         if kind == 0:
@@ -337,8 +374,8 @@ def _secant(kind, load, deflection, radius, slip, alpha, guess, g_hi, p, x, w, a
         if abs(g) <= tol or hi - lo <= tol:
             return math.exp(u)
         du, dg = u - u_prev, g - g_prev
-        slope = dg / du if (du != 0.0 and dg * du > 0.0) else 1.5
-        new = u - g / slope
+        secant = math.isfinite(du) and du != 0.0 and dg * du > 0.0
+        new = u - g / (dg / du if secant else slope0)
         bad = not (lo < new < hi)
         if it % 3 == 2:
             if hi - lo > 0.5 * width_before:
@@ -349,13 +386,25 @@ def _secant(kind, load, deflection, radius, slip, alpha, guess, g_hi, p, x, w, a
     return -1.0
 
 
+@_njit
+def _table_guess(table, load):
+    """``kernel.guess_from_table`` for one load: (start value [m], slope)."""
+    lf = math.log(load)
+    n = table.shape[1]
+    k = np.searchsorted(table[1], lf) - 1
+    k = min(max(k, 0), n - 2)
+    slope = (table[1, k + 1] - table[1, k]) / (table[0, k + 1] - table[0, k])
+    return math.exp(table[0, k] + (lf - table[1, k]) / slope), slope
+
+
 # ------------------------------------------------------------------------------------------ one point
 @_njit
-def point(load, slip, alpha, z_static_known, guess, p, x, w, out, acc, tmp):
+def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, tmp):
     """The whole kernel flow for one operating point, into ``out`` (columns :data:`OUT`).
 
     ``z_static_known > 0`` skips the static root (same load as the previous point); ``guess > 0`` warm-starts
-    it.  ``out[status]`` is 0, or a FAIL_* code (the caller raises the error with the NumPy back-end's message).
+    it (else the start value comes from ``table``, ``kernel.guess_from_table``).  ``out[status]`` is 0, or a
+    FAIL_* code (the caller raises the error with the NumPy back-end's message).
     """
     out[O_STATUS] = OK
     radius0 = p[P_RADIUS]
@@ -364,12 +413,16 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, out, acc, tmp):
     if z_static_known > 0.0:
         z_s = z_static_known
     else:
-        top = static_force(z_cap, substitute(radius0, deflection, z_cap), p, x, w)
+        top = math.exp(table[1, table.shape[1] - 1])
+        if deflection > 0.0:
+            top = static_force(z_cap, substitute(radius0, deflection, z_cap), p, x, w)
         if top < load:
             out[O_STATUS] = FAIL_STATIC
             return
-        z_s = _secant(0, load, deflection, radius0, slip, alpha, guess,
-                      math.log(top) - math.log(load), p, x, w, acc, tmp)
+        start, slope = _table_guess(table, load)
+        if guess > 0.0:
+            start = guess
+        z_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, acc, tmp)
         if z_s < 0.0:
             out[O_STATUS] = FAIL_CONVERGENCE
             return
@@ -385,8 +438,7 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, out, acc, tmp):
             out[O_STATUS] = FAIL_ENFORCE
             return
         start = min(z_s * dynamic_factor(slip), z_cap)
-        z_dyn = _secant(1, load, deflection, radius, slip, alpha, start, math.log(acc[2]) - math.log(load),
-                        p, x, w, acc, tmp)
+        z_dyn = _secant(1, load, deflection, radius, slip, alpha, start, 1.0, p, x, w, acc, tmp)
         if z_dyn < 0.0:
             out[O_STATUS] = FAIL_CONVERGENCE
             return
@@ -400,16 +452,14 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, out, acc, tmp):
 
 
 @_njit
-def batch(load, slip, alpha, guess, p, x, w, out):
-    """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused and the
-    previous point's is the warm start of the next search."""
+def batch(load, slip, alpha, guess, p, x, w, table, out):
+    """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused."""
     acc = np.zeros(5)
     tmp = np.zeros(5)
     prev_load, prev_z = -1.0, -1.0
     for k in range(load.shape[0]):
         known = prev_z if load[k] == prev_load else -1.0
-        start = guess[k] if guess[k] > 0.0 else prev_z
-        point(load[k], slip[k], alpha[k], known, start, p, x, w, out[k], acc, tmp)
+        point(load[k], slip[k], alpha[k], known, guess[k], p, x, w, table, out[k], acc, tmp)
         if out[k, O_STATUS] != OK:
             return k
         prev_load, prev_z = load[k], out[k, O_ZS]
@@ -438,6 +488,7 @@ def parameters(pb: Any) -> np.ndarray:
     p[P_ZCAP] = pb.z_cap
     p[P_C], p[P_PHI], p[P_KX], p[P_KY] = _solver._shear_parameters(soil)
     p[P_GAMMA] = soil.unit_weight
+    p[P_TANPHI] = math.tan(soil.friction_angle)
     h, v = tread_of(wheel)
     parts = surfaces(wheel.radius, h, v, getattr(soil, "tyre_friction", None))
     p[P_NPARTS] = len(parts)
@@ -467,7 +518,7 @@ def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, war
     guess = np.full(load.shape, -1.0) if warm_start is None else \
         np.ascontiguousarray(np.broadcast_to(np.asarray(warm_start, dtype=float), load.shape))
     out = np.empty((load.size, N_OUT))
-    bad = batch(load, slip, alpha, guess, pb_parameters(pb), pb.rule.x, pb.rule.w, out)
+    bad = batch(load, slip, alpha, guess, pb_parameters(pb), pb.rule.x, pb.rule.w, pb.guess_table, out)
     if bad >= 0:
         from .kernel import _evaluate_numpy
 

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from typing import Any, Callable, Sequence
 
@@ -46,9 +46,11 @@ from .result import SolveOptions, WheelResult
 from .treads import VoidsNotFilledWarning, surfaces
 
 BACKENDS = ("auto", "numpy", "numba")
-DEFAULT_ACCURACY = 1e-7
+DEFAULT_ACCURACY = 1e-5
 _FORCES = st.INTEGRANDS
 _TINY = np.finfo(float).tiny
+ROOT_RTOL = 1e-12  # relative tolerance |F − W|/W of the sinkage searches
+GUESS_POINTS = 12  # sinkages in the table of the static force (start values)
 _Z_FLOOR = 1e-12  # smallest sinkage of the root bracket, relative to the radius (as the solver)
 
 
@@ -289,14 +291,15 @@ def surface_forces_numpy(radius: np.ndarray, width: float, z: np.ndarray, slip: 
 
 # ------------------------------------------------------------------------------------------------- root (vectorised)
 def solve_sinkage(force: Callable[[np.ndarray, np.ndarray], np.ndarray], load: np.ndarray, z_low: np.ndarray,
-                  z_high: np.ndarray, guess: np.ndarray | None = None, rtol: float = 1e-13,
-                  max_iter: int = 100, force_high: np.ndarray | None = None) -> np.ndarray:
+                  z_high: np.ndarray, guess: np.ndarray, slope: np.ndarray | float = 1.0,
+                  rtol: float = ROOT_RTOL, max_iter: int = 100) -> np.ndarray:
     """Sinkages z with ``force(z, idx) = load`` for every point, bracketed in [z_low, z_high] (vectorised).
 
-    Safeguarded secant (Newton with the secant slope) on g(u) = ln F(e^u) − ln W, u = ln z, which is nearly
-    linear for every pressure law (F grows like a power of z); a step that leaves the bracket, or does not halve
-    it in two steps, is replaced by bisection, so convergence is guaranteed for a monotonic F.  ``force`` takes
-    the sinkages of the still active points and their indices.  The caller checks F(z_high) >= W.
+    Safeguarded secant (Newton with the secant slope, the first step with ``slope``) on g(u) = ln F(e^u) − ln W,
+    u = ln z, which is nearly linear for every pressure law (F grows like a power of z); a step that leaves the
+    bracket, or does not halve it in three steps, is replaced by bisection, so convergence is guaranteed for a
+    monotonic F.  ``force`` takes the sinkages of the still active points and their indices.  The caller checks
+    F(z_high) >= W.
 
     Parameters
     ----------
@@ -306,56 +309,61 @@ def solve_sinkage(force: Callable[[np.ndarray, np.ndarray], np.ndarray], load: n
         Target forces W [N], ``> 0``.
     z_low, z_high : ndarray
         Bracket [m], F(z_low) < W <= F(z_high).
-    guess : ndarray, optional
-        Start values (warm start, e.g. the neighbouring operating point's sinkage); default: a power-law guess
-        from F(z_high).
-    force_high : ndarray, optional
-        F(z_high) if the caller has it.
+    guess : ndarray
+        Start values [m] (warm start: the neighbouring operating point's sinkage, or :func:`guess_from_table`).
+    slope : ndarray or float
+        d ln F / d ln z at the guess (first Newton step).
     rtol : float
         Stop when |F − W| <= rtol·W or the bracket is below rtol relative.
     """
     n = load.shape[0]
     lo, hi = np.log(z_low) * np.ones(n), np.log(z_high) * np.ones(n)
-    f_hi = force(np.exp(hi), np.arange(n)) if force_high is None else force_high
-    g_hi = np.log(f_hi) - np.log(load)
-    if guess is None:
-        u = np.clip(hi - g_hi / 1.5, lo, hi)
-    else:
-        u = np.clip(np.log(np.asarray(guess, dtype=float) * np.ones(n)), lo, hi)
-    u_prev, g_prev = hi.copy(), g_hi.copy()
+    u = np.clip(np.log(np.asarray(guess, dtype=float) * np.ones(n)), lo, hi)
+    first = np.asarray(slope, dtype=float) * np.ones(n)
+    u_prev, g_prev = np.full(n, np.nan), np.full(n, np.nan)
     width_before = hi - lo
     active = np.arange(n)
     z = np.exp(u)
     tol = math.log1p(rtol)
+    g = np.zeros(0)
     for it in range(max_iter):
         g = np.log(force(np.exp(u[active]), active)) - np.log(load[active])
         idx = active
-        done = np.abs(g) <= tol
         below = g < 0.0
         lo[idx] = np.where(below, u[idx], lo[idx])
         hi[idx] = np.where(below, hi[idx], u[idx])
-        g_hi[idx] = np.where(below, g_hi[idx], g)
         z[idx] = np.exp(u[idx])
-        narrow = (hi[idx] - lo[idx]) <= tol
-        keep = ~(done | narrow)
+        keep = ~((np.abs(g) <= tol) | ((hi[idx] - lo[idx]) <= tol))
         if not keep.any():
             return z
         idx, g = idx[keep], g[keep]
         du = u[idx] - u_prev[idx]
         dg = g - g_prev[idx]
-        slope = np.where((du != 0.0) & (dg * du > 0.0), dg / np.where(du != 0.0, du, 1.0), 1.5)
-        new = u[idx] - g / slope
+        secant = np.isfinite(du) & (du != 0.0) & (dg * du > 0.0)
+        step_slope = np.where(secant, dg / np.where(secant, du, 1.0), first[idx])
+        new = u[idx] - g / step_slope
         bad = ~((new > lo[idx]) & (new < hi[idx]))
         if it % 3 == 2:  # guarantee progress: bisect where the bracket did not halve over the last steps
             bad |= (hi[idx] - lo[idx]) > 0.5 * width_before[idx]
             width_before[idx] = hi[idx] - lo[idx]
-        mid = 0.5 * (lo[idx] + hi[idx])
-        new = np.where(bad, mid, new)
+        new = np.where(bad, 0.5 * (lo[idx] + hi[idx]), new)
         u_prev[idx], g_prev[idx] = u[idx], g
         u[idx] = new
         active = idx
     raise ConvergenceError(f"sinkage search did not converge in {max_iter} iterations "
                            f"(largest |ln F − ln W| = {np.max(np.abs(g)):.3g}); the force may not grow with sinkage")
+
+
+def guess_from_table(table: np.ndarray, load: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Start value [m] and slope d ln F/d ln z of the static sinkage search from a (ln z, ln F) table.
+
+    Linear interpolation of ln z against ln F (both increasing); outside the table, the end segment's slope.
+    """
+    ln_z, ln_f = table
+    lf = np.log(load)
+    k = np.clip(np.searchsorted(ln_f, lf) - 1, 0, ln_f.size - 2)
+    slope = (ln_f[k + 1] - ln_f[k]) / (ln_z[k + 1] - ln_z[k])
+    return np.exp(ln_z[k] + (lf - ln_f[k]) / slope), slope
 
 
 # ---------------------------------------------------------------------------------------------------- the problem
@@ -380,6 +388,9 @@ class Problem:
         Target relative error of the integrals.
     z_cap : float
         Largest allowed sinkage [m] (0.8·H for LSA, the radius).
+    guess_table : ndarray
+        (ln z, ln Fz) of the static force of the rigid circle at GUESS_POINTS sinkages up to ``z_cap``: start
+        values of the static sinkage search (:func:`guess_from_table`).
     """
 
     wheel: Any
@@ -389,6 +400,7 @@ class Problem:
     rule: Rule
     accuracy: float
     z_cap: float
+    guess_table: np.ndarray = field(repr=False, default=None)
 
     @property
     def is_tyre(self) -> bool:
@@ -422,7 +434,14 @@ def problem(wheel: Any, soil: Any, *, pressure_law: str = "lsa", plate: str | No
     if not isinstance(wheel, (RigidWheel, TreadedWheel, PneumaticTyre)):
         raise ParameterError("wheel", type(wheel).__name__, "a RigidWheel, TreadedWheel or PneumaticTyre")
     rule = graded_rule(float(accuracy))
-    return Problem(wheel, soil, options, law, rule, float(accuracy), float(min(law.max_sinkage, wheel.radius)))
+    pb = Problem(wheel, soil, options, law, rule, float(accuracy), float(min(law.max_sinkage, wheel.radius)))
+    # Static force of the rigid circle (no tyre deflection) at sinkages z_cap·10^(−4…0): start values of the
+    # static sinkage search; its last entry is F(z_cap) itself for rigid wheels.
+    z = pb.z_cap * np.logspace(-4.0, 0.0, GUESS_POINTS)
+    f = static_force_numpy(z, np.full(z.shape, wheel.radius), wheel.width, law, options.plate, options.segments, rule)
+    table = np.log(np.stack((z, f)))
+    table.setflags(write=False)
+    return replace(pb, guess_table=table)
 
 
 # ----------------------------------------------------------------------------------------------- NumPy back-end
@@ -452,7 +471,9 @@ def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None) -> tu
     def force(z: np.ndarray, idx: np.ndarray) -> np.ndarray:
         return static_force_numpy(z, pb.radius_of(z, defl[idx]), width, law, opt.plate, opt.segments, pb.rule)
 
-    top = force(np.full(load.shape, pb.z_cap), np.arange(load.size))
+    top = np.exp(pb.guess_table[1, -1]) * np.ones(load.shape)
+    if pb.is_tyre:
+        top = force(np.full(load.shape, pb.z_cap), np.arange(load.size))
     if np.any(top < load):
         k = int(np.argmax(load - top))
         max_load = _solver._max_static_load(pb.wheel, pb.z_cap, law, opt)
@@ -460,8 +481,11 @@ def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None) -> tu
             f"the soil cannot carry {load[k]:.6g} N on this wheel: at the largest allowed sinkage {pb.z_cap:.4g} m "
             f"({_solver._cap_words(law, pb.wheel)}) it carries {top[k]:.6g} N; the largest load it carries for "
             f"this wheel is {max_load:.6g} N", max_load)
+    start, slope = guess_from_table(pb.guess_table, load)
+    if guess is not None:
+        start = guess
     z = solve_sinkage(force, load, np.full(load.shape, _Z_FLOOR * pb.wheel.radius), np.full(load.shape, pb.z_cap),
-                      guess, force_high=top)
+                      start, slope)
     return z, pb.radius_of(z, defl)
 
 
@@ -483,7 +507,7 @@ def _dynamic_numpy(pb: Problem, load: np.ndarray, z_static: np.ndarray, radius: 
                 f"{float(load.max()):.6g} N", float(top.min()))
         start = _solver.dynamic_sinkage(z_static, slip) if guess is None else guess
         z_dyn = solve_sinkage(force, load, np.full(load.shape, _Z_FLOOR * pb.wheel.radius),
-                              np.full(load.shape, pb.z_cap), np.minimum(start, pb.z_cap), force_high=top)
+                              np.full(load.shape, pb.z_cap), np.minimum(start, pb.z_cap))
     return z_dyn, _combine_numpy(pb, radius, z_dyn, slip, alpha)
 
 
