@@ -191,6 +191,7 @@ def static_force(z, radius, p, x, w):
 
 KINK_STEPS = 40  # as kernel.KINK_STEPS
 KINK_MAX = 4  # as kernel.KINK_MAX
+SCRATCH_ROWS = 2 * KINK_MAX + 2  # rows of the work array of surface() / wheel_forces()
 
 
 @_njit
@@ -291,10 +292,10 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
 
 
 @_njit
-def surface(radius, z, slip, alpha, cap, p, x, w, acc):
+def surface(radius, z, slip, alpha, cap, p, x, w, acc, scratch):
     """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
 
-    Returns (θ0, θM, θr).
+    ``scratch``: (:data:`SCRATCH_ROWS`, 5) work array.  Returns (θ0, θM, θr).
     """
     t0 = contact_angle(z, radius)
     tm = (p[P_A0] + p[P_A1] * slip) * t0
@@ -306,8 +307,8 @@ def surface(radius, z, slip, alpha, cap, p, x, w, acc):
     step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2,
             radius * (math.sin(t0) - math.sin(tr)))
     sin_t0, tan_a = math.sin(t0), math.tan(alpha)
-    sums = np.empty(5)
-    work = np.empty((2 * KINK_MAX, 3))
+    sums = scratch[2 * KINK_MAX]
+    work = scratch[:2 * KINK_MAX]
     for zone in range(2):
         lo, hi = (tr, tm) if zone == 0 else (tm, t0)
         _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, work)
@@ -321,15 +322,16 @@ def surface(radius, z, slip, alpha, cap, p, x, w, acc):
 
 
 @_njit
-def wheel_forces(radius, z_outer, slip, alpha, p, x, w, acc, tmp):
+def wheel_forces(radius, z_outer, slip, alpha, p, x, w, acc, scratch):
     """Weighted sum over the surfaces (``kernel._combine_numpy``) into ``acc[0:5]``; angles of the outer one."""
+    tmp = scratch[2 * KINK_MAX + 1]
     for k in range(5):
         acc[k] = 0.0
     t0 = tm = tr = 0.0
     for part in range(int(p[P_NPARTS])):
         q = P_PARTS + 4 * part
         weight, r_off, z_off, cap = p[q], p[q + 1], p[q + 2], p[q + 3]
-        a, b, c = surface(radius - r_off, max(z_outer - z_off, 0.0), slip, alpha, cap, p, x, w, tmp)
+        a, b, c = surface(radius - r_off, max(z_outer - z_off, 0.0), slip, alpha, cap, p, x, w, tmp, scratch)
         if part == 0:
             t0, tm, tr = a, b, c
         for k in range(5):
@@ -345,13 +347,13 @@ def _static_residual(u, load, deflection, p, x, w):
 
 
 @_njit
-def _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, tmp):
-    wheel_forces(radius, math.exp(u), slip, alpha, p, x, w, acc, tmp)
+def _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, scratch):
+    wheel_forces(radius, math.exp(u), slip, alpha, p, x, w, acc, scratch)
     return math.log(acc[2]) - math.log(load)
 
 
 @_njit
-def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w, acc, tmp):
+def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w, acc, scratch):
     """Safeguarded secant on ln F(ln z) in [z_floor, z_cap] (``kernel.solve_sinkage`` for one point).
 
     ``kind`` 0: static force, 1: dynamic vertical force.  Returns z, or −1 without convergence.
@@ -366,7 +368,7 @@ def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w,
         if kind == 0:
             g = _static_residual(u, load, deflection, p, x, w)
         else:
-            g = _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, tmp)
+            g = _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, scratch)
         if g < 0.0:
             lo = u
         else:
@@ -399,7 +401,7 @@ def _table_guess(table, load):
 
 # ------------------------------------------------------------------------------------------ one point
 @_njit
-def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, tmp):
+def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, scratch):
     """The whole kernel flow for one operating point, into ``out`` (columns :data:`OUT`).
 
     ``z_static_known > 0`` skips the static root (same load as the previous point); ``guess > 0`` warm-starts
@@ -422,7 +424,7 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, tm
         start, slope = _table_guess(table, load)
         if guess > 0.0:
             start = guess
-        z_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, acc, tmp)
+        z_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, acc, scratch)
         if z_s < 0.0:
             out[O_STATUS] = FAIL_CONVERGENCE
             return
@@ -433,33 +435,55 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, tm
             out[O_STATUS] = FAIL_DIG_IN
             return
     else:
-        wheel_forces(radius, z_cap, slip, alpha, p, x, w, acc, tmp)
+        wheel_forces(radius, z_cap, slip, alpha, p, x, w, acc, scratch)
         if acc[2] < load:
             out[O_STATUS] = FAIL_ENFORCE
             return
         start = min(z_s * dynamic_factor(slip), z_cap)
-        z_dyn = _secant(1, load, deflection, radius, slip, alpha, start, 1.0, p, x, w, acc, tmp)
+        z_dyn = _secant(1, load, deflection, radius, slip, alpha, start, 1.0, p, x, w, acc, scratch)
         if z_dyn < 0.0:
             out[O_STATUS] = FAIL_CONVERGENCE
             return
-    t0, tm, tr = wheel_forces(radius, z_dyn, slip, alpha, p, x, w, acc, tmp)
+    t0, tm, tr = wheel_forces(radius, z_dyn, slip, alpha, p, x, w, acc, scratch)
     for k in range(5):
         out[k] = acc[k]
     out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
-    out[O_ZDYN], out[O_ZS], out[O_RADIUS] = z_dyn, z_s, radius
+    out[O_ZDYN] = z_dyn
     out[O_BULL] = bulldozing(z_dyn, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
-    out[O_FZS] = static_force(z_s, radius, p, x, w)
+    if z_static_known <= 0.0 or z_static_known != out[O_ZS] or out[O_RADIUS] != radius:
+        out[O_FZS] = static_force(z_s, radius, p, x, w)
+    out[O_ZS], out[O_RADIUS] = z_s, radius
+
+
+@_njit
+def at_sinkage(z, slip, alpha, deflection, p, x, w, out, acc, scratch):
+    """Forces at a given dynamic sinkage z [m] (no root search), into ``out`` (columns :data:`OUT`).
+
+    The circle is the wheel's (a tyre's substitute circle R*(δ, z), δ the given deflection).  The static columns
+    are left unchanged.
+    """
+    out[O_STATUS] = OK
+    radius = substitute(p[P_RADIUS], deflection, z)
+    t0, tm, tr = wheel_forces(radius, z, slip, alpha, p, x, w, acc, scratch)
+    for k in range(5):
+        out[k] = acc[k]
+    out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
+    out[O_ZDYN], out[O_RADIUS] = z, radius
+    out[O_BULL] = bulldozing(z, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
 
 
 @_njit
 def batch(load, slip, alpha, guess, p, x, w, table, out):
     """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused."""
     acc = np.zeros(5)
-    tmp = np.zeros(5)
+    scratch = np.zeros((SCRATCH_ROWS, 5))
     prev_load, prev_z = -1.0, -1.0
     for k in range(load.shape[0]):
         known = prev_z if load[k] == prev_load else -1.0
-        point(load[k], slip[k], alpha[k], known, guess[k], p, x, w, table, out[k], acc, tmp)
+        if known > 0.0:  # same static state as the previous row: point() keeps its static force
+            out[k, O_ZS], out[k, O_RADIUS], out[k, O_FZS] = out[k - 1, O_ZS], out[k - 1, O_RADIUS], \
+                out[k - 1, O_FZS]
+        point(load[k], slip[k], alpha[k], known, guess[k], p, x, w, table, out[k], acc, scratch)
         if out[k, O_STATUS] != OK:
             return k
         prev_load, prev_z = load[k], out[k, O_ZS]
