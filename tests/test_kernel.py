@@ -1,0 +1,215 @@
+"""The fast wheel kernel (issue 5): quadrature, agreement with the thesis scheme, back-ends, batches, errors.
+
+Tolerances: the kernel's target is 1e-4 relative on drawbar pull, torque and sinkage.  The thesis scheme itself
+(midpoint sums over N segments) has a first-order error ~0.2/N relative (boundary layer of the pressure law at
+the ends of the contact: 1.5e-4 at N = 1000 on the thesis clays), so kernel and solver are compared at a larger
+N of the same scheme (the kernel integrates the integrand of that N), where the solver's own error is < 3e-5.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as hs
+from scipy.integrate import quad_vec
+
+from terramech.errors import ParameterError, SoilFailureError
+from terramech.soil import ReeceSoil
+from terramech.soil.database import get_soil
+from terramech.wheel import PneumaticTyre, RigidWheel, TreadedWheel, solve
+from terramech.wheel import kernel as K
+from terramech.wheel import stress as st
+from terramech.wheel.result import SolveOptions
+from terramech.wheel.solver import contact_angles
+
+WHEEL = RigidWheel(0.4364, 0.215)  # thesis wheel, d = 0.8728 m
+REECE = ReeceSoil(n=0.8, kc_prime=20.0, kphi_prime=700.0, cohesion=1e3, friction_angle=math.radians(30),
+                  shear_modulus=0.02, density=1600.0, name="test sand (Reece)")
+
+
+def rel(a, b, scale=None):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return np.max(np.abs(a - b) / (np.abs(b) if scale is None else scale))
+
+
+# ------------------------------------------------------------------------------------------------- quadrature
+def test_graded_rule_is_exact_for_polynomials_and_resolves_an_end_point_singularity():
+    rule = K.graded_rule(1e-5)
+    assert np.all(np.diff(rule.x) > 0) and 0 < rule.x[0] and rule.x[-1] < 1
+    for k in range(6):  # every panel has >= 2 Gauss nodes: exact for cubics, near-exact above
+        assert abs(rule.w @ rule.x ** k - 1 / (k + 1)) < 1e-13
+    # (1 − x)^0.1: Bekker's z^n at the end of the contact (n = 0.11 for heavy clay); exact 1/1.1
+    assert abs(rule.w @ (1 - rule.x) ** 0.1 - 1 / 1.1) < 1e-5
+    # s/(s + d), s = 1 − x, pole 1e-6 of the interval beyond its end: the shape of the LSA law at small local
+    # sinkage (elastic p ∝ z below z ~ d, plastic above); exact 1 − d·ln(1 + 1/d)
+    for d in (1e-3, 1e-6, 1e-9):
+        s = 1 - rule.x
+        assert abs(rule.w @ (s / (s + d)) - (1 - d * math.log1p(1 / d))) < 1e-5
+
+
+def test_graded_rule_refuses_an_accuracy_out_of_range():
+    with pytest.raises(ParameterError, match="accuracy"):
+        K.graded_rule(0.5)
+
+
+@pytest.mark.parametrize("law, soil_name, plate, cap", [("lsa", "Loam", "segment", None),
+                                                         ("lsa", "Wet Clay 1", "patch", 0.5),
+                                                         ("bekker", "Dry sand (LLL)", "width", 0.5)])
+def test_converged_reference_matches_adaptive_quadrature_of_the_stress_functions(law, soil_name, plate, cap):
+    """The kernel at accuracy 1e-13 (the benchmark's reference) against scipy's adaptive quad on stress.py."""
+    soil = get_soil(soil_name)
+    pl = st.PressureLaw(law, soil)
+    opt = SolveOptions(law, plate, 1000)
+    radius, width, z, i, alpha = 0.4364, 0.215, 0.04, -0.2, 0.1
+    ref = K.surface_forces_numpy(radius, width, np.array([z]), np.array([i]), np.array([alpha]), pl, opt, cap,
+                                 K.graded_rule(1e-13))
+    t0, tm, tr = (float(a) for a in contact_angles(z, i, radius))
+    c, phi = soil.cohesion, soil.friction_angle
+
+    names = ("vertical_force", "torque", "thrust", "compaction_resistance", "lateral_force_soil")
+
+    def integrand(theta: float) -> np.ndarray:
+        th = np.array([theta])
+        b_side, l_side = K.plate_at(plate, th, (t0 - tr) / 1000, t0, tr, radius, width)
+        sigma = st.normal_stress(th, t0, tm, tr, radius, b_side, l_side, pl)
+        jx = st.longitudinal_shear_displacement(th, t0, i, radius)
+        jy = st.lateral_shear_displacement(th, t0, i, alpha, radius)
+        tx, ty = st.shear_stress(sigma, jx, jy, c, phi, soil.shear_modulus, soil.shear_modulus, cap)
+        f = st.force_integrands(th, sigma, tx, ty)
+        return np.array([f[name][0] for name in names])
+
+    # breakpoints: θM, geometric towards both ends, and a grid (kinks of the cap and of the shear reversal)
+    pts = sorted({tm, *np.linspace(tr, t0, 21)[1:-1], *(tr + (tm - tr) * 10.0 ** -np.arange(1, 10)),
+                  *(t0 - (t0 - tm) * 10.0 ** -np.arange(1, 10))})
+    q, _ = quad_vec(integrand, tr, t0, epsabs=0, epsrel=1e-11, points=pts, limit=2000)
+    for name, value in zip(names, q):
+        value *= radius * width * (radius if name == "torque" else 1.0)
+        assert abs(ref[name][0] - value) <= 1e-9 * abs(value), name
+
+
+def test_kernel_integrates_the_integrand_the_n_segment_scheme_samples():
+    """solver(N) − kernel(segments=N) is the midpoint rule's error of the SAME integrand: it falls like 1/N."""
+    soil = get_soil("Wet Clay 1")
+    diffs = []
+    for n in (500, 2000):
+        r = solve(WHEEL, soil, 3000.0, 0.2, segments=n)
+        k = K.solve(WHEEL, soil, 3000.0, 0.2, segments=n, accuracy=1e-10)
+        diffs.append(abs(float(k.static_sinkage) / float(r.static_sinkage) - 1))
+    assert diffs[1] < diffs[0] / 3  # first order: ratio 4 expected
+    assert diffs[1] < 1e-4
+
+
+# ---------------------------------------------------------------------------------- agreement with the solver
+def _soil(kind: str):
+    return {"lsa-sand": get_soil("Sand 2"), "lsa-loam": get_soil("Sandy Loam"), "lsa-clay": get_soil("Wet Clay 2"),
+            "bekker": get_soil("Sandy loam 15% (LLL)"), "reece": REECE}[kind]
+
+
+@pytest.mark.filterwarnings("ignore::terramech.wheel.VoidsNotFilledWarning")
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(soil_kind=hs.sampled_from(["lsa-sand", "lsa-loam", "lsa-clay", "bekker", "reece"]),
+       plate=hs.sampled_from([None, "segment", "patch"]),
+       wheel_kind=hs.sampled_from(["rigid", "treaded", "tyre"]),
+       balance=hs.sampled_from(["thesis", "thesis", "enforce"]),
+       load=hs.floats(1000.0, 4000.0),
+       slip=hs.floats(-0.5, 0.9),
+       slip_angle=hs.sampled_from([0.0, 0.0, 0.1, -0.3]),
+       width=hs.floats(0.15, 0.35))
+def test_kernel_agrees_with_the_thesis_scheme_over_random_valid_inputs(soil_kind, plate, wheel_kind, balance,
+                                                                        load, slip, slip_angle, width):
+    soil = _soil(soil_kind)
+    law = soil_kind.split("-")[0]
+    wheel = {"rigid": RigidWheel(0.4364, width), "treaded": TreadedWheel(0.4364, width, 0.02, 0.3),
+             "tyre": PneumaticTyre(0.4364, width, vertical_stiffness=3e5)}[wheel_kind]
+    n = 8000 if balance == "thesis" else 4000  # the scheme's own error ~0.2/N relative (module docstring)
+    kw = dict(pressure_law=law, plate=plate, segments=n, vertical_balance=balance)
+    try:
+        ref = solve(wheel, soil, load, slip, slip_angle, **kw)
+    except SoilFailureError:
+        with pytest.raises(SoilFailureError):
+            K.solve(wheel, soil, load, slip, slip_angle, **kw)
+        return
+    got = K.solve(wheel, soil, load, slip, slip_angle, **kw)
+    tol = 1e-4 if balance == "thesis" else 2e-4
+    force_scale = float(abs(ref.thrust) + abs(ref.compaction_resistance))
+    assert rel(got.drawbar_pull, ref.drawbar_pull, force_scale) < tol
+    assert rel(got.torque, ref.torque, max(abs(float(ref.torque)), wheel.radius * force_scale)) < tol
+    assert rel(got.static_sinkage, ref.static_sinkage) < tol
+    assert rel(got.dynamic_sinkage, ref.dynamic_sinkage) < tol
+    assert rel(got.vertical_force, ref.vertical_force) < tol
+    if slip_angle:
+        assert rel(got.lateral_force, ref.lateral_force, abs(float(ref.lateral_force)) + 1e-3 * force_scale) < tol
+
+
+# ------------------------------------------------------------------------------------------- back-ends, batches
+CASES = [
+    (WHEEL, "Loam", {}),
+    (RigidWheel(0.4364, 0.315), "Sand 1", {"plate": "patch"}),
+    (TreadedWheel(0.4364, 0.215, 0.03, 0.3), "Sandy Loam", {}),
+    (PneumaticTyre(0.4364, 0.215, vertical_stiffness=2e5), "Loam", {}),
+    (WHEEL, "Wet Clay 1", {"vertical_balance": "enforce"}),
+    (WHEEL, "Dry sand (LLL)", {"pressure_law": "bekker"}),
+]
+
+
+@pytest.mark.parametrize("wheel, soil_name, kw", CASES)
+def test_numpy_and_numba_back_ends_give_the_same_results(wheel, soil_name, kw):
+    pytest.importorskip("numba")
+    soil = get_soil(soil_name)
+    slips = np.linspace(-0.5, 0.9, 15)
+    a = K.solve(wheel, soil, 3000.0, slips, 0.2, backend="numpy", **kw)
+    b = K.solve(wheel, soil, 3000.0, slips, 0.2, backend="numba", **kw)
+    for name in ("drawbar_pull", "torque", "vertical_force", "lateral_force", "dynamic_sinkage", "static_sinkage",
+                 "entry_angle", "exit_angle", "static_vertical_force", "substitute_radius"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.allclose(x, y, rtol=1e-12, atol=1e-12 * np.max(np.abs(x))), name
+
+
+def test_batch_over_loads_equals_one_load_at_a_time():
+    soil = get_soil("Sandy Loam")
+    loads, slips = np.array([1500.0, 3000.0, 4500.0]), np.array([0.1, -0.3, 0.6])
+    batch = K.solve(WHEEL, soil, loads, slips)
+    assert batch.load.shape == (3,)
+    for k in range(3):
+        one = K.solve(WHEEL, soil, loads[k], slips[k])
+        assert rel(batch.drawbar_pull[k], one.drawbar_pull) < 1e-11
+        assert rel(batch.static_sinkage[k], one.static_sinkage) < 1e-11
+
+
+def test_heavier_load_sinks_deeper_and_static_force_balances_the_load():
+    soil = get_soil("Loam")
+    res = K.solve(WHEEL, soil, np.array([1000.0, 2000.0, 4000.0]), 0.2)
+    assert np.all(np.diff(res.static_sinkage) > 0)
+    assert np.allclose(res.static_vertical_force, res.load, rtol=1e-9)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_warm_start_does_not_change_the_result(backend):
+    if backend == "numba":
+        pytest.importorskip("numba")
+    soil = get_soil("Wet Loam")
+    cold = K.solve(WHEEL, soil, 2500.0, 0.3, backend=backend)
+    for guess in (1e-6, float(cold.static_sinkage) * 1.3, 0.2):
+        warm = K.solve(WHEEL, soil, 2500.0, 0.3, backend=backend, warm_start=guess)
+        assert rel(warm.static_sinkage, cold.static_sinkage) < 1e-11
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_kernel_raises_the_solvers_errors(backend):
+    if backend == "numba":
+        pytest.importorskip("numba")
+    soil = get_soil("Wet Clay 1")
+    with pytest.raises(SoilFailureError) as too_heavy:
+        K.solve(WHEEL, soil, 1e6, 0.2, backend=backend)
+    assert 0 < too_heavy.value.max_load < 1e6
+    with pytest.raises(SoilFailureError, match="digs in"):
+        K.solve(RigidWheel(0.3, 0.15), get_soil("Sand 1"), 4000.0, 0.9, backend=backend)
+    with pytest.raises(ParameterError, match="backend"):
+        K.solve(WHEEL, soil, 1000.0, 0.2, backend="fortran")
+    with pytest.raises(ParameterError, match="load"):
+        K.solve(WHEEL, soil, -1.0, 0.2, backend=backend)
+    with pytest.raises(ParameterError, match="slip"):
+        K.solve(WHEEL, soil, 1000.0, 1.2, backend=backend)

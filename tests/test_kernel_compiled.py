@@ -1,0 +1,108 @@
+"""The compiled copies in terramech.wheel._compiled equal their originals in stress.py (one integrand, one place).
+
+Each compiled scalar function is evaluated on random inputs and compared with the NumPy function of
+:mod:`terramech.wheel.stress` (or the law / kinematics module) it copies; agreement to rounding (rtol 1e-12) is
+what "the kernel compiles the stress functions but does not re-derive them" means in a test.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("numba")
+
+from terramech.soil import ReeceSoil  # noqa: E402
+from terramech.soil.database import get_soil  # noqa: E402
+from terramech.wheel import RigidWheel, TreadedWheel  # noqa: E402
+from terramech.wheel import _compiled as C  # noqa: E402
+from terramech.wheel import kernel as K  # noqa: E402
+from terramech.wheel import stress as st  # noqa: E402
+from terramech.wheel.lateral import bulldozing_force  # noqa: E402
+from terramech.wheel.pneumatic import substitute_radius  # noqa: E402
+from terramech.wheel.solver import dynamic_sinkage  # noqa: E402
+
+RNG = np.random.default_rng(5)
+N = 200
+
+
+def close(a, b, rtol=1e-12):
+    return abs(a - b) <= rtol * max(abs(a), abs(b)) + 1e-300
+
+
+def test_contact_angle_and_local_sinkage_equal_stress_py():
+    for _ in range(N):
+        r = RNG.uniform(0.1, 1.0)
+        z = RNG.uniform(0, 0.5) * r
+        assert close(C.contact_angle(z, r), float(st.contact_angle(z, r)))
+        t0 = float(st.contact_angle(z, r))
+        tm = RNG.uniform(0, 1) * t0
+        tr = -RNG.uniform(0, 1) * t0
+        th = RNG.uniform(tr, t0)
+        ref = float(st.local_sinkage(th, t0, tm, tr, r))
+        assert close(C.local_sinkage(th, t0, tm, tr, r), ref, 1e-10)
+        assert close(C.local_sinkage_hoisted(th, math.sin(0.5 * t0) ** 2, t0, tm, tr, r), ref, 1e-10)
+
+
+@pytest.mark.parametrize("law, soil", [("lsa", get_soil("Loam")), ("lsa", get_soil("Wet Clay 1")),
+                                       ("bekker", get_soil("Dry sand (LLL)")),
+                                       ("reece", ReeceSoil(0.8, 20.0, 700.0, 1e3, 0.5, 0.02, 1600.0))])
+def test_pressure_laws_equal_stress_py(law, soil):
+    pb = K.problem(RigidWheel(0.4, 0.2), soil, pressure_law=law, plate="patch")
+    p = C.parameters(pb)
+    pl = st.PressureLaw(law, soil)
+    for _ in range(N):
+        z = RNG.uniform(0, 0.5) * pb.z_cap
+        b = 10 ** RNG.uniform(-5, -0.5)
+        length = b * 10 ** RNG.uniform(0, 3)
+        assert close(C.pressure(C.LAW_IDS[law], z, b, length, p), float(pl(z, b, length)), 1e-11)
+
+
+def test_plate_sides_equal_the_kernels_segment_and_patch_plates():
+    for _ in range(N):
+        r, width = RNG.uniform(0.2, 0.8), RNG.uniform(0.1, 0.4)
+        t0, tr = RNG.uniform(0.05, 1.0), -RNG.uniform(0.0, 0.5)
+        th, step = RNG.uniform(tr, t0), (t0 - tr) / 1000
+        for mode, mid in C.PLATE_IDS.items():
+            b_ref, l_ref = (float(np.ravel(a)[0])
+                            for a in K.plate_at(mode, np.array([th]), step, t0, tr, r, width))
+            b, length = C.plate(mid, th, step, t0, tr, r, width)
+            assert close(b, b_ref, 1e-9) and close(length, l_ref, 1e-12)
+        b, length = C.segment_plate(math.cos(th), math.sin(0.5 * step), r, width)
+        b_ref, _ = (float(np.ravel(a)[0]) for a in K.plate_at("segment", np.array([th]), step, t0, tr, r,
+                                                               width))
+        assert close(b, b_ref, 1e-9)  # the solver's sin difference cancels: ~1e-13 relative of rounding
+
+
+def test_shear_bulldozing_and_kinematics_equal_their_originals():
+    for _ in range(N):
+        sigma, c, phi = RNG.uniform(0, 2e5), RNG.uniform(0, 2e4), RNG.uniform(0, 0.7)
+        jx, jy, kx, ky = RNG.normal(0, 0.05), RNG.normal(0, 0.02), RNG.uniform(0.005, 0.03), RNG.uniform(0.005, 0.03)
+        cap = RNG.choice([None, RNG.uniform(0.3, 0.9)])
+        tx, ty = (float(a) for a in st.shear_stress(sigma, jx, jy, c, phi, kx, ky, cap))
+        gx, gy = C.shear(sigma, jx, jy, c, math.tan(phi), kx, ky, -1.0 if cap is None else cap)
+        assert close(gx, tx) and close(gy, ty)
+        z, b, alpha, gamma = RNG.uniform(0, 0.2), RNG.uniform(0.1, 0.4), RNG.uniform(-1.5, 1.5), RNG.uniform(1e4, 2e4)
+        assert close(C.bulldozing(z, b, alpha, c, phi, gamma), float(bulldozing_force(z, b, alpha, c, phi, gamma)))
+        i = RNG.uniform(-1, 0.99)
+        assert close(C.dynamic_factor(i) * z, float(dynamic_sinkage(z, i)))
+        r, d = RNG.uniform(0.2, 0.8), RNG.uniform(0, 0.05)
+        assert close(C.substitute(r, d, z + 1e-3), float(substitute_radius(r, d, z + 1e-3)))
+
+
+def test_compiled_surface_forces_equal_the_numpy_kernel_with_kinks():
+    """The compiled loop and the NumPy back-end integrate the same stresses on the same split intervals."""
+    soil = get_soil("Sandy Loam")
+    pb = K.problem(TreadedWheel(0.4364, 0.215, 0.03, 0.3), soil)
+    p = C.parameters(pb)
+    acc, scratch = np.zeros(5), np.zeros((C.SCRATCH_ROWS, 5))
+    for slip, alpha in ((-0.5, 0.0), (-0.1, 0.2), (0.3, 0.0), (0.9, -0.4)):
+        for cap in (None, soil.tyre_friction):
+            ref = K.surface_forces_numpy(0.4364, 0.215, np.array([0.05]), np.array([slip]), np.array([alpha]),
+                                         pb.law, pb.options, cap, pb.rule)
+            C.surface(0.4364, 0.05, slip, alpha, -1.0 if cap is None else cap, p, pb.rule.x, pb.rule.w, acc,
+                      scratch)
+            for k, name in enumerate(C.OUT[:5]):
+                assert close(acc[k], float(ref[name][0]), 1e-11), (name, slip, alpha, cap)
