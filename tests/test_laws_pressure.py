@@ -46,6 +46,12 @@ def test_lsa_is_zero_at_zero_sinkage_without_warning():
     assert _lsa(0.0, 0.1, 0.3) == 0.0
 
 
+def test_rounding_level_negative_sinkage_counts_as_zero():
+    # a wheel's R·(cos θ − cos θ0) can come out at −1e-17 at the entry angle: that is z = 0, not an error
+    np.testing.assert_array_equal(_lsa(np.array([-1e-17, -1e-12, 0.0]), 0.1, 0.3), [0.0, 0.0, 0.0])
+    assert bekker(-1e-16, 0.1, 0.5, 1e3, 1e5) == 0.0
+
+
 def test_lsa_small_sinkage_slope_is_the_elastic_plate_settlement():
     b, l = 0.1, 0.3
     d2 = 2 / math.pi * math.atan(SOIL["hardpan_depth"] / b)
@@ -108,7 +114,8 @@ def test_lsa_for_soil_uses_density_times_gravity():
     assert lsa_for_soil(0.05, 0.1, 0.3, soil) == pytest.approx(_lsa(0.05, 0.1, 0.3), rel=1e-14)
 
 
-@pytest.mark.parametrize("z, name", [(0.5, "z"), (0.6, "z"), (-1e-3, "z"), (np.array([0.1, 0.5]), "z")])
+@pytest.mark.parametrize("z, name", [(0.5, "z"), (0.6, "z"), (-1e-3, "z"), (-2e-12, "z"),
+                                     (np.array([0.1, 0.5]), "z")])
 def test_lsa_refuses_sinkage_outside_zero_to_hardpan(z, name):
     with pytest.raises(ParameterError) as info:
         _lsa(z, 0.1, 0.3)
@@ -163,6 +170,19 @@ def test_lsa_sinkage_bad_input_is_named(kw, name):
     assert info.value.name == name
 
 
+@pytest.mark.parametrize("name", ["Sand 1", "Sand 3", "Loam", "Wet Clay 1"])
+@pytest.mark.parametrize("b, l", [(0.005, 0.3), (0.1, 0.1), (0.3, 2.0)])
+def test_lsa_sinkage_recovers_sinkage_over_the_whole_range(name, b, l):
+    # From 1e-9·z_max (elastic) to z_max (next to the plastic limit / hardpan), array and scalar paths;
+    # tolerance 1e-11 relative: the searches stop at a 1e-13 pressure residual or a 1e-15 relative bracket.
+    soil = get_soil(name)
+    z = soil.max_plate_sinkage * np.concatenate([np.logspace(-9, -0.0001, 60), [1.0]])
+    p = lsa_for_soil(z, b, l, soil)
+    np.testing.assert_allclose(lsa_sinkage_for_soil(p, b, l, soil), z, rtol=1e-11)
+    for k in (0, 30, 60):
+        assert lsa_sinkage_for_soil(float(p[k]), b, l, soil) == pytest.approx(z[k], rel=1e-11)
+
+
 def test_lsa_sinkage_for_soil_round_trip():
     soil = get_soil("Wet Clay 1")
     p = lsa_for_soil(0.07, 0.05, 0.5, soil)
@@ -212,3 +232,126 @@ def test_power_law_bad_input_is_named(call, name):
     with pytest.raises(ParameterError) as info:
         call()
     assert info.value.name == name and info.value.allowed
+
+
+# ------------------------------------------------------------------------------------ other chapter-2 laws
+from terramech.laws.pressure import (ageikin, bernstein, ding, evans, goriatchkin, kacigin_guskov,  # noqa: E402
+                                     meirion_griffith_spenko, meirion_griffith_spenko_width, wong_muskeg,
+                                     youssef_ali)
+
+
+def test_bernstein_is_goriatchkin_with_half_power():
+    z = np.linspace(0, 0.1, 6)
+    np.testing.assert_allclose(bernstein(z, 3e5), goriatchkin(z, 3e5, 0.5), rtol=1e-15)
+    assert goriatchkin(0.04, 1e5, 0.5) == pytest.approx(1e5 * 0.2, rel=1e-14)
+
+
+def test_evans_saturates_at_q_max_with_initial_slope():
+    assert evans(0.0, 0.2, 1e5, 3.0) == 0.0
+    assert evans(10.0, 0.2, 1e5, 3.0) == pytest.approx(1e5, rel=1e-12)
+    z = 1e-7  # dq/dz(0) = q_max·a/(2b)
+    assert evans(z, 0.2, 1e5, 3.0) / z == pytest.approx(1e5 * 3.0 / 0.4, rel=1e-6)
+
+
+def test_youssef_ali_reduces_to_reece_for_unit_constants():
+    # a = β = 1: (K1 + B·K2)·(z/B)ⁿ, Reece's dimensional form (Eq 2.14)
+    z = np.linspace(0, 0.1, 5)
+    np.testing.assert_allclose(youssef_ali(z, 0.2, 0.8, 2e3, 3e4, 1.0, 1.0), reece_k1k2(z, 0.2, 0.8, 2e3, 3e4),
+                               rtol=1e-14)
+
+
+def test_wong_muskeg_mat_term_is_quadratic_and_smaller_for_larger_plates():
+    assert wong_muskeg(0.1, 0.0, 1e4, 0.5) == pytest.approx(4 * 1e4 * 0.01 / 0.5, rel=1e-14)
+    assert wong_muskeg(0.1, 2e5, 1e4, 1.0) < wong_muskeg(0.1, 2e5, 1e4, 0.5)
+
+
+def test_kacigin_guskov_inverts_its_printed_sinkage_form_eq_2_22():
+    bi, kz = 2e5, 4e6
+    p = np.array([1e3, 5e4, 1.9e5])
+    z = bi / kz * np.arctanh(p / bi)  # thesis Eq 2.22 as printed
+    np.testing.assert_allclose(kacigin_guskov(z, bi, kz), p, rtol=1e-12)
+
+
+def test_ageikin_hyperbola_limits():
+    # small z: slope 2E/(π·A0·B·J·Q1); large z: the bearing pressure B_H
+    e, bh, b = 10e6, 2e5, 0.2
+    z = 1e-9
+    assert ageikin(z, b, e, bh, 1.0, 0.8, 1.2) / z == pytest.approx(2 * e / (math.pi * b * 0.8 * 1.2), rel=1e-6)
+    assert ageikin(1e6, b, e, bh, 1.0, 0.8, 1.2) == pytest.approx(bh, rel=1e-6)
+
+
+def test_ding_exponent_grows_with_slip():
+    # N = n0 + n1·i: at zero slip the plain power law; for z < 1 m a larger exponent gives a lower pressure
+    assert ding(0.05, 1e6, 1.0, 0.5, 0.0) == pytest.approx(goriatchkin(0.05, 1e6, 1.0), rel=1e-15)
+    assert ding(0.05, 1e6, 1.0, 0.5, 0.6) == pytest.approx(1e6 * 0.05**1.3, rel=1e-14)
+
+
+def test_meirion_griffith_spenko_diameter_power():
+    p1 = meirion_griffith_spenko(0.01, 0.2, 1e6, 1.0, -0.5)
+    assert meirion_griffith_spenko(0.01, 0.8, 1e6, 1.0, -0.5) == pytest.approx(p1 / 2, rel=1e-14)
+    assert meirion_griffith_spenko_width(0.01, 0.2, 0.1, 1e6, 1.0, -0.5, 1.0) == pytest.approx(p1, rel=1e-15)
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: goriatchkin(0.1, 0.0, 0.5), "k"),
+    (lambda: bernstein(-0.1, 1e5), "z"),
+    (lambda: evans(0.1, 0.2, 1e5, 0.0), "a"),
+    (lambda: youssef_ali(0.1, 0.2, 1.0, 1e3, 1e4, 1.0, 0.0), "beta"),
+    (lambda: wong_muskeg(0.1, 1e5, -1.0, 0.5), "mm"),
+    (lambda: kacigin_guskov(0.1, 0.0, 1e6), "bearing_pressure"),
+    (lambda: ageikin(0.1, 0.2, 1e7, 1e5, 1.0, 0.0, 1.0), "j_factor"),
+    (lambda: ding(0.1, 1e5, 0.2, -0.5, 0.5), "n0 + n1*slip"),
+    (lambda: ding(0.1, 1e5, 1.0, 0.5, 1.0), "slip"),
+    (lambda: meirion_griffith_spenko(0.1, 0.0, 1e6, 1.0, 0.5), "diameter"),
+    (lambda: meirion_griffith_spenko_width(0.1, 0.2, 0.1, 1e6, 1.0, 0.5, 0.0), "a"),
+])
+def test_other_laws_bad_input_is_named(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert info.value.name == name and info.value.allowed
+
+
+# ---------------------------------------------------------------------------------------------- dispatch
+from terramech.laws.pressure import PLATE_LAWS, plate_pressure  # noqa: E402
+
+
+def test_plate_pressure_dispatches_to_each_law():
+    z = np.array([0.0, 0.02, 0.05])
+    soil = get_soil("Sand 1")
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, soil), lsa_for_soil(z, 0.1, 0.3, soil))
+    bek = BekkerSoil(n=1.1, kc=0.99e3, kphi=1528.43e3, cohesion=1.04e3, friction_angle=math.radians(28))
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, bek, "bekker"), bekker_for_soil(z, 0.1, bek))
+    ree = ReeceSoil(n=0.5, kc_prime=5.0, kphi_prime=100.0, cohesion=2e3, friction_angle=0.4)
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, ree, "reece"), reece_for_soil(z, 0.1, ree))
+    assert set(PLATE_LAWS) == {"lsa", "bekker", "reece"}
+
+
+@pytest.mark.parametrize("args, name", [
+    ((0.01, 0.1, 0.3, get_soil("Sand 1"), "wong"), "law"),
+    ((0.01, 0.1, 0.3, get_soil("Sand 1"), "bekker"), "soil"),
+    ((0.01, 0.4, 0.3, BekkerSoil(n=1.0, kc=1e3, kphi=1e6, cohesion=0.0, friction_angle=0.5), "bekker"), "width"),
+])
+def test_plate_pressure_refuses_unknown_law_and_wrong_soil(args, name):
+    with pytest.raises(ParameterError) as info:
+        plate_pressure(*args)
+    assert info.value.name == name
+
+
+def test_lsa_sinkage_array_beyond_limit_reports_max_load_per_plate():
+    widths = np.array([0.05, 0.1])
+    p_max = _lsa(0.8 * SOIL["hardpan_depth"], widths, 0.3)
+    with pytest.raises(SoilFailureError) as info:
+        lsa_sinkage(np.array([0.5, 1.5]) * p_max, widths, 0.3, **SOIL)
+    np.testing.assert_allclose(info.value.max_load, p_max, rtol=1e-14)
+
+
+@pytest.mark.parametrize("z, width, name", [
+    (np.array([0.1, np.nan]), 0.1, "z"),
+    (0.1, np.array([0.1, np.inf]), "width"),
+    (0.1, np.array([0.1, 0.31]), "width"),
+    (np.array([[0.1], [0.2]]), np.array([0.05, -0.1]), "width"),
+])
+def test_lsa_array_checks_name_the_first_bad_element(z, width, name):
+    with pytest.raises(ParameterError) as info:
+        _lsa(z, width, 0.3)
+    assert info.value.name == name

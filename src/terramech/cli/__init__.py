@@ -15,6 +15,10 @@ _COMMANDS: dict[str, str] = {
     "soils": "terramech.cli.soils:soils",
     "fe": "terramech.cli.fe:fe",
     "plate": "terramech.cli.plate:plate",
+    "mc2dp": "terramech.cli.matching:mc2dp",
+    "dp2mc": "terramech.cli.matching:dp2mc",
+    "wheel": "terramech.cli.wheel:wheel",
+    "figures": "terramech.cli.figures:figures",
 }
 
 

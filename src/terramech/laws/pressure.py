@@ -13,13 +13,17 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..errors import ParameterError, SoilFailureError, check_range
+from ..errors import ConvergenceError, ParameterError, SoilFailureError, check_range
 from ..soil.parameters import BekkerSoil, ReeceSoil, Soil
 from ._checks import check, check_angle
 from .bearing import _check_plate, _factors
 
+#: Sinkages down to −1e-12 m are taken as rounding noise of a caller's geometry (e.g. R·(cos θ − cos θ0) at the
+#: entry angle) and evaluated as z = 0; anything more negative is refused.
+SINKAGE_ROUNDING = 1e-12
+
 __all__ = [
-    "rigid_plate_factor", "lsa", "lsa_sinkage", "lsa_for_soil", "lsa_sinkage_for_soil",
+    "SINKAGE_ROUNDING", "rigid_plate_factor", "lsa", "lsa_sinkage", "lsa_for_soil", "lsa_sinkage_for_soil",
     "bekker", "bekker_for_soil", "reece", "reece_for_soil",
 ]
 
@@ -124,6 +128,11 @@ def lsa(z, width, length, cohesion, friction_angle, unit_weight, youngs_modulus,
     Limits: small z gives the elastic plate settlement, slope dp/dz = E/(D2·ω·B·ξ); a deep layer tends to the
     bearing capacity Bi; p → ∞ as z → H (the plate lands on the hardpan).  p(0) = 0 exactly.
 
+    Plate length: a longer plate of the same width reaches a deep sinkage at a lower pressure (thesis Fig 6.7:
+    sq and sc fall with B/L, ω grows).  At sinkages below about B/2 in a frictional soil the order reverses,
+    because Vesić's sγ = 1 − 0.4·B/L makes the ½·γ·B·Nγ term of a square smaller than a strip's; this is a
+    property of the reconstructed shape factors of design note §3.
+
     This is the hot function of the wheel solver: all arguments broadcast (typically ``z`` and ``width`` are
     arrays of the wheel's segments, the soil values scalars) and the cost is a dozen NumPy operations.
 
@@ -163,7 +172,7 @@ def lsa(z, width, length, cohesion, friction_angle, unit_weight, youngs_modulus,
     ctx = "lsa"
     c, phi, gamma, e, nu, h, a0 = _check_soil(cohesion, friction_angle, unit_weight, youngs_modulus,
                                               poisson_ratio, hardpan_depth, a0, ctx)
-    z = check("z", z, 0.0, h, unit="m (sinkage below the hardpan depth H)", context=ctx)
+    z = _check_sinkage(z, ctx, h)
     width, length = _check_plate(width, length, ctx)
     return _lsa_kernel(z, width, length, c, phi, gamma, e, nu, h, a0)
 
@@ -172,8 +181,10 @@ def lsa_sinkage(pressure, width, length, cohesion, friction_angle, unit_weight, 
                 hardpan_depth, a0=1.0, z_max=None):
     """Sinkage z [m] of a plate under a given pressure: the inverse of :func:`lsa` (design note §3).
 
-    p(z) of the LSA law increases monotonically on (0, H), so the root is bracketed on [0, z_max] and found by
-    vectorised bisection to double precision (53 halvings of z_max; every element of an array at once).
+    p(z) of the LSA law increases monotonically on (0, H), so the root is bracketed on [0, z_max]: for an array,
+    every element at once by a safeguarded regula falsi (Illinois steps, every fourth step a bisection) to a
+    relative residual of 1e-13 in pressure or a relative bracket of 1e-15; for a scalar by
+    :func:`scipy.optimize.brentq` (rtol 1e-15).
 
     Parameters
     ----------
@@ -201,23 +212,70 @@ def lsa_sinkage(pressure, width, length, cohesion, friction_angle, unit_weight, 
                                                       unit="m (below the hardpan depth H)", context=ctx)
     p = check("pressure", pressure, 0.0, None, unit="Pa", context=ctx)
     width, length = _check_plate(width, length, ctx)
-    p, width, length = np.broadcast_arrays(p, width, length)
-    p_max = _lsa_kernel(z_max, width, length, c, phi, gamma, e, nu, h, a0)
+    # Contiguous copies of the broadcast shape: NumPy is ~3x slower on stride-0 broadcast views, so width and
+    # length stay as given (the kernel broadcasts them) and only the target and its limit are expanded.
+    shape = np.broadcast_shapes(np.shape(p), np.shape(width), np.shape(length))
+    p = np.array(np.broadcast_to(p, shape), dtype=float)
+    p_max = np.array(np.broadcast_to(_lsa_kernel(z_max, width, length, c, phi, gamma, e, nu, h, a0), shape))
     if np.any(p > p_max):
         k = int(np.flatnonzero(p > p_max)[0])
         max_load = float(p_max) if p_max.ndim == 0 else p_max
         raise SoilFailureError(
             f"lsa_sinkage: pressure {float(p.flat[k]):.6g} Pa exceeds what the soil carries before the sinkage "
             f"limit z_max = {z_max:.6g} m (p(z_max) = {float(p_max.flat[k]):.6g} Pa)", max_load)
-    lo = np.zeros(p.shape)
-    hi = np.full(p.shape, z_max)
-    for _ in range(53):
+    def kernel(zz):
+        return _lsa_kernel(zz, width, length, c, phi, gamma, e, nu, h, a0)
+
+    if p.ndim == 0:  # one plate: scipy's Brent on Python floats is cheaper than the array loop
+        target = float(p)
+        if target == 0.0:
+            return 0.0
+        if target == float(p_max):
+            return z_max
+        from scipy.optimize import brentq  # here, so that importing the laws stays light (~1 s for scipy.optimize)
+
+        return brentq(lambda zz: float(kernel(zz)) - target, 0.0, z_max, xtol=1e-300, rtol=1e-15)
+    return _monotone_root(kernel, p, z_max, p_max)
+
+
+def _monotone_root(func, target, x_max, f_max, max_iter=400):
+    """x in [0, x_max] with func(x) = target for an increasing func with func(0) = 0, element-wise.
+
+    Illinois regula falsi with a bisection every fourth step (so the bracket at least halves every four steps
+    and convergence is guaranteed); ``f_max`` = func(x_max) >= target.  Elements with target 0 return 0.
+    """
+    lo = np.zeros(target.shape)
+    hi = np.full(target.shape, float(x_max))
+    f_lo = -target
+    f_hi = f_max - target
+    side = np.zeros(target.shape, dtype=np.int8)  # which end moved last: -1 lo, +1 hi
+    x = hi.copy()
+    done = (target == 0.0) | (f_hi == 0.0)
+    x[target == 0.0] = 0.0
+    tol_f = 1e-13 * target
+    tol_x = 1e-15
+    for it in range(max_iter):
+        if done.all():
+            return x
+        denom = f_hi - f_lo
+        with np.errstate(invalid="ignore", divide="ignore"):
+            secant = hi - f_hi * (hi - lo) / denom
         mid = 0.5 * (lo + hi)
-        above = _lsa_kernel(mid, width, length, c, phi, gamma, e, nu, h, a0) > p
-        hi = np.where(above, mid, hi)
-        lo = np.where(above, lo, mid)
-    z = np.where(p == 0.0, 0.0, 0.5 * (lo + hi))
-    return float(z) if z.ndim == 0 else z
+        use_mid = (it % 4 == 3) | ~(secant > lo) | ~(secant < hi)
+        trial = np.where(use_mid, mid, secant)
+        f = func(trial) - target
+        above = f > 0.0
+        # Illinois: when the same end is kept twice, halve its function value so the other end moves next time
+        f_lo = np.where(above & (side == 1), 0.5 * f_lo, f_lo)
+        f_hi = np.where(~above & (side == -1), 0.5 * f_hi, f_hi)
+        hi = np.where(above, trial, hi)
+        f_hi = np.where(above, f, f_hi)
+        lo = np.where(above, lo, trial)
+        f_lo = np.where(above, f_lo, f)
+        side = np.where(above, 1, -1).astype(np.int8)
+        x = np.where(done, x, trial)
+        done |= (np.abs(f) <= tol_f) | (hi - lo <= tol_x * hi)
+    raise ConvergenceError(f"lsa_sinkage: root search did not converge in {max_iter} steps")
 
 
 def lsa_for_soil(z, width, length, soil: Soil, a0=1.0):
@@ -233,8 +291,13 @@ def lsa_sinkage_for_soil(pressure, width, length, soil: Soil, a0=1.0, z_max=None
 
 
 # ------------------------------------------------------------------------------------------ classical power laws
-def _check_sinkage(z, context):
-    return check("z", z, 0.0, None, unit="m", context=context)
+def _check_sinkage(z, context, hardpan_depth=None):
+    """Sinkage [m] in [0, H) (or [0, ∞)); values down to −SINKAGE_ROUNDING are rounding noise and become 0."""
+    unit = "m" if hardpan_depth is None else "m (sinkage below the hardpan depth H)"
+    z = check("z", z, -SINKAGE_ROUNDING, hardpan_depth, unit=unit, context=context)
+    if np.ndim(z):
+        return np.maximum(z, 0.0) if z.min() < 0.0 else z
+    return max(z, 0.0)
 
 
 def _check_exponent(n, context):
@@ -312,11 +375,10 @@ def reece(z, width, n, kc_prime, kphi_prime, cohesion, unit_weight):
     c = check("cohesion", cohesion, 0.0, None, unit="Pa", context=ctx)
     gamma = check("unit_weight", unit_weight, 0.0, None, unit="N/m3", context=ctx)
     b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
-    return reece_k1k2(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float),
-                      _context=ctx)
+    return _reece(z, b, n, c * np.asarray(kc_prime, float), gamma * np.asarray(kphi_prime, float), ctx)
 
 
-def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
+def reece_k1k2(z, width, n, k1, k2):
     """Reece's law with dimensional moduli p = (k1 + k2·b)·(z/b)ⁿ [Pa] (thesis Eq 2.14).
 
     Parameters
@@ -337,15 +399,274 @@ def reece_k1k2(z, width, n, k1, k2, *, _context="reece_k1k2"):
     p : float or ndarray
         Pressure [Pa].
     """
-    z = _check_sinkage(z, _context)
-    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=_context)
-    n = _check_exponent(n, _context)
+    return _reece(z, width, n, k1, k2, "reece_k1k2")
+
+
+def _reece(z, width, n, k1, k2, context):
+    z = _check_sinkage(z, context)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=context)
+    n = _check_exponent(n, context)
     k = np.asarray(k1, float) + np.asarray(k2, float) * b
     k = check("k1 + k2*width (c*kc' + gamma*b*kphi')", k, 0.0, None, low_inclusive=False, unit="Pa",
-              context=_context)
+              context=context)
     return k * (z / b) ** n
 
 
 def reece_for_soil(z, width, soil: ReeceSoil):
     """:func:`reece` with the values of a :class:`~terramech.soil.ReeceSoil` (unit weight ρ·g)."""
     return reece(z, width, soil.n, soil.kc_prime, soil.kphi_prime, soil.cohesion, soil.unit_weight)
+
+
+# ----------------------------------------------------------------------------------- the other chapter-2 laws
+def _power(z, modulus, n, context, modulus_name="k", modulus_unit="N/m^(n+2)"):
+    z = _check_sinkage(z, context)
+    n = _check_exponent(n, context)
+    k = check(modulus_name, modulus, 0.0, None, low_inclusive=False, unit=modulus_unit, context=context)
+    return k * z**n
+
+
+def goriatchkin(z, k, n):
+    """Goriatchkin's power law p = k·zⁿ [Pa] (thesis Eq 2.4).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    k : float
+        Modulus of deformation [N/m^(n+2)], ``> 0``.
+    n : float
+        Exponent [-], ``> 0``.
+    """
+    return _power(z, k, n, "goriatchkin")
+
+
+def bernstein(z, k):
+    """Bernstein's law p = k·z^0.5 [Pa] (thesis Eq 2.3): :func:`goriatchkin` with n = 0.5; k [N/m^2.5]."""
+    return _power(z, k, 0.5, "bernstein", modulus_unit="N/m^2.5")
+
+
+def evans(z, width, q_max, a):
+    """Evans's exponential law q = q_max·(1 − e^(−a·z/(2b))) [Pa] (thesis Eq 2.5).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    width : float or array_like
+        Plate width b [m], ``> 0``.
+    q_max : float
+        Limiting pressure [Pa], ``> 0``.
+    a : float
+        Dimensionless rate constant [-], ``> 0``.
+    """
+    ctx = "evans"
+    z = _check_sinkage(z, ctx)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    q_max = check("q_max", q_max, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+    a = check("a", a, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    return q_max * -np.expm1(-a * z / (2.0 * b))
+
+
+def youssef_ali(z, width, n, k1, k2, a, beta):
+    """Youssef & Ali's law p = (K1 + a·B·K2)·βⁿ·(z/B)ⁿ [Pa] (thesis Eq 2.16).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    width : float or array_like
+        Plate width B [m], ``> 0``.
+    n : float
+        Exponent [-], ``> 0``.
+    k1 : float
+        Shear value K1 [Pa].
+    k2 : float
+        Shear value K2 [Pa/m]; ``K1 + a·B·K2 > 0``.
+    a, beta : float
+        Dimensionless geometric constants [-], ``beta > 0``.
+    """
+    ctx = "youssef_ali"
+    beta = check("beta", beta, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    k = check("k1 + a*width*k2", np.asarray(k1, float) + np.asarray(a, float) * b * np.asarray(k2, float), 0.0,
+              None, low_inclusive=False, unit="Pa", context=ctx)
+    n = _check_exponent(n, ctx)
+    z = _check_sinkage(z, ctx)
+    return k * (beta * z / b) ** n
+
+
+def wong_muskeg(z, kp, mm, plate_diameter):
+    """Wong's law for organic terrain (muskeg) on a mat: p = kp·z + 4·mm·z²/D [Pa] (thesis Eq 2.17).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    kp : float
+        Stiffness of the mat (peat) [Pa/m], ``>= 0``.
+    mm : float
+        Strength parameter of the surface mat [Pa/m], ``>= 0``.
+    plate_diameter : float or array_like
+        Diameter D of the (circular) plate [m], ``> 0``; for a rectangle use the hydraulic diameter 4·A/perimeter.
+    """
+    ctx = "wong_muskeg"
+    z = _check_sinkage(z, ctx)
+    kp = check("kp", kp, 0.0, None, unit="Pa/m", context=ctx)
+    mm = check("mm", mm, 0.0, None, unit="Pa/m", context=ctx)
+    d = check("plate_diameter", plate_diameter, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    return kp * z + 4.0 * mm * z * z / d
+
+
+def kacigin_guskov(z, bearing_pressure, kz):
+    """Kacigin & Guskov's hyperbolic law p = Bi·tanh(kz·z/Bi) [Pa] (thesis Eq 2.22, z = (Bi/kz)·artanh(p/Bi)).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    bearing_pressure : float
+        Bearing capacity Bi [Pa] (the asymptote), ``> 0``.
+    kz : float
+        Initial stiffness [Pa/m] (dp/dz at z = 0), ``> 0``.
+    """
+    ctx = "kacigin_guskov"
+    z = _check_sinkage(z, ctx)
+    bi = check("bearing_pressure", bearing_pressure, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+    kz = check("kz", kz, 0.0, None, low_inclusive=False, unit="Pa/m", context=ctx)
+    return bi * np.tanh(kz * z / bi)
+
+
+def ageikin(z, width, youngs_modulus, bearing_pressure, a0, j_factor, q1):
+    """Ageikin's law p = 2·E·B_H·z / (2·E·z + π·B_H·A0·B·J·Q1) [Pa] (thesis Eq 2.24).
+
+    J is the coefficient of Ageikin's stress distribution σz = J·p/(1 + (z/(A0·B))²) (thesis Eq 2.23) and Q1 a
+    further dimensionless coefficient of his paper; the thesis defines neither, so both are inputs.
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    width : float or array_like
+        Smaller plate side B [m], ``> 0``.
+    youngs_modulus : float
+        E [Pa], ``> 0``.
+    bearing_pressure : float
+        Bearing capacity B_H [Pa] (the asymptote), ``> 0``.
+    a0, j_factor, q1 : float
+        Ageikin's A0, J, Q1 [-], each ``> 0``.
+    """
+    ctx = "ageikin"
+    z = _check_sinkage(z, ctx)
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    e = check("youngs_modulus", youngs_modulus, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+    bh = check("bearing_pressure", bearing_pressure, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+    a0 = check("a0", a0, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    jf = check("j_factor", j_factor, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    q1 = check("q1", q1, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    return 2.0 * e * bh * z / (2.0 * e * z + np.pi * bh * a0 * b * jf * q1)
+
+
+def ding(z, ks, n0, n1, slip):
+    """Ding et al.'s slip-dependent power law p = Ks·z^N, N = n0 + n1·i [Pa] (thesis Eq 2.39).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    ks : float
+        Modulus Ks [N/m^(N+2)], ``> 0``.
+    n0, n1 : float
+        Exponent at zero slip [-] and its slip coefficient [-]; ``N = n0 + n1·i > 0``.
+    slip : float or array_like
+        Slip ratio i [-], ``-1 <= i < 1``.
+    """
+    ctx = "ding"
+    i = check("slip", slip, -1.0, 1.0, unit="-", context=ctx)
+    n = check("n0 + n1*slip", np.asarray(n0, float) + np.asarray(n1, float) * i, 0.0, None, low_inclusive=False,
+              unit="-", context=ctx)
+    return _power(z, ks, n, ctx, modulus_name="ks", modulus_unit="N/m^(N+2)")
+
+
+def meirion_griffith_spenko(z, diameter, k_hat, n_hat, m_hat):
+    """Meirion-Griffith & Spenko's small-wheel law p = k̂·z^n̂·D^m̂ [Pa] (thesis Eq 2.40).
+
+    Parameters
+    ----------
+    z : float or array_like
+        Sinkage [m], ``>= 0``.
+    diameter : float or array_like
+        Wheel diameter D [m], ``> 0``.
+    k_hat : float
+        Modulus k̂ [N/m^(n̂+m̂+2)], ``> 0``.
+    n_hat : float
+        Sinkage exponent n̂ [-], ``> 0``.
+    m_hat : float
+        Diameter exponent m̂ [-].
+    """
+    ctx = "meirion_griffith_spenko"
+    d = check("diameter", diameter, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    m_hat = check("m_hat", m_hat, None, None, unit="-", context=ctx)
+    return _power(z, k_hat, n_hat, ctx, modulus_name="k_hat", modulus_unit="N/m^(n+m+2)") * d**m_hat
+
+
+def meirion_griffith_spenko_width(z, diameter, width, k_hat, n_hat, m_hat, a):
+    """Meirion-Griffith & Spenko's width-dependent law p = k̂·z^n̂·D^m̂·a^(D/b) [Pa] (thesis Eq 2.42).
+
+    The exponent of ``a`` is garbled in the thesis OCR ("a^{Q D/b}"); it is read here as D/b, the ratio of
+    diameter to width, and kept a plain multiplicative term so that it can be changed when the 2014 paper is
+    checked.  Along a wheel rim use z = r·(cos θ − cos θ0).
+
+    Parameters
+    ----------
+    z, diameter, k_hat, n_hat, m_hat
+        As :func:`meirion_griffith_spenko`.
+    width : float or array_like
+        Wheel width b [m], ``> 0``.
+    a : float
+        Width coefficient a [-], ``> 0``.
+    """
+    ctx = "meirion_griffith_spenko_width"
+    b = check("width", width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    a = check("a", a, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+    d = check("diameter", diameter, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+    return meirion_griffith_spenko(z, d, k_hat, n_hat, m_hat) * a ** (d / b)
+
+
+__all__ += ["reece_k1k2", "goriatchkin", "bernstein", "evans", "youssef_ali", "wong_muskeg", "kacigin_guskov",
+            "ageikin", "ding", "meirion_griffith_spenko", "meirion_griffith_spenko_width"]
+
+
+# ---------------------------------------------------------------------------------------------- dispatch
+#: Plate laws that take a soil object: name → (function of (z, width, length, soil), soil type it needs).
+PLATE_LAWS = {
+    "lsa": (lambda z, width, length, soil: lsa_for_soil(z, width, length, soil), Soil),
+    "bekker": (lambda z, width, length, soil: bekker_for_soil(z, width, soil), BekkerSoil),
+    "reece": (lambda z, width, length, soil: reece_for_soil(z, width, soil), ReeceSoil),
+}
+
+
+def plate_pressure(z, width, length, soil, law: str = "lsa"):
+    """Pressure [Pa] of a B × L plate at sinkage z under the named law (pvlib-style ``model=`` dispatch).
+
+    ``lsa`` (thesis Eq 2.25) needs a :class:`~terramech.soil.Soil`; ``bekker`` (Eq 2.6) a
+    :class:`~terramech.soil.BekkerSoil` and ``reece`` (Eq 2.14/2.15) a :class:`~terramech.soil.ReeceSoil`;
+    the classical laws use only the smaller side ``width`` (they are blind to the length, thesis §6.2).
+
+    Raises
+    ------
+    ParameterError
+        For an unknown law or a soil of the wrong kind for it.
+    """
+    try:
+        func, kind = PLATE_LAWS[law]
+    except KeyError:
+        raise ParameterError("law", law, "one of " + ", ".join(repr(k) for k in PLATE_LAWS), "plate_pressure") \
+            from None
+    if not isinstance(soil, kind):
+        raise ParameterError("soil", type(soil).__name__, f"a {kind.__name__} for law {law!r}", "plate_pressure")
+    if law != "lsa":
+        _check_plate(width, length, "plate_pressure")
+    return func(z, width, length, soil)
+
+
+__all__ += ["PLATE_LAWS", "plate_pressure"]

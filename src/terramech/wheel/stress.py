@@ -108,13 +108,11 @@ class PressureLaw:
         return self.soil.max_plate_sinkage if self.name == "lsa" else np.inf
 
     def __call__(self, z: Any, plate_b: Any, plate_l: Any) -> np.ndarray:
-        s = self.soil
         if self.name == "lsa":
-            return _pressure.lsa(z, plate_b, plate_l, s.cohesion, s.friction_angle, s.unit_weight,
-                                 s.youngs_modulus, s.poisson_ratio, s.hardpan_depth, a0=self.lsa_a0)
+            return _pressure.lsa_for_soil(z, plate_b, plate_l, self.soil, a0=self.lsa_a0)
         if self.name == "bekker":
-            return _pressure.bekker(z, plate_b, s.n, s.kc, s.kphi)
-        return _pressure.reece(z, plate_b, s.n, s.kc_prime, s.kphi_prime, s.cohesion, s.unit_weight)
+            return _pressure.bekker_for_soil(z, plate_b, self.soil)
+        return _pressure.reece_for_soil(z, plate_b, self.soil)
 
 
 def normal_stress(theta: Any, theta0: Any, theta_m: Any, theta_r: Any, radius: Any, plate_b: Any, plate_l: Any,
@@ -157,9 +155,9 @@ def shear_stress(sigma: Any, jx: Any, jy: Any, cohesion: float, friction_angle: 
         c [Pa] and φ [rad] of the soil (or of the sheared interface).
     shear_modulus_x, shear_modulus_y : float
         Kx, Ky [m].
-    friction_cap : float, optional
-        Rubber–soil friction coefficient μ: the resultant shear is limited to μ·σ (tread-block surface, thesis
-        §6.3.3).  ``None``: soil shear only.
+    friction_cap : float or array, optional
+        Rubber–soil friction coefficient μ: the resultant shear is limited to μ·σ (rubber surfaces, thesis
+        §6.3, §6.3.3); may broadcast, ``inf`` meaning no limit.  ``None``: soil shear only.
     """
     sigma = np.asarray(sigma, dtype=float)
     ux = np.asarray(jx, dtype=float) / shear_modulus_x
@@ -167,7 +165,9 @@ def shear_stress(sigma: Any, jx: Any, jy: Any, cohesion: float, friction_angle: 
     u = np.hypot(ux, uy)
     tau = _shear.janosi_hanamoto(u, sigma, cohesion, friction_angle, 1.0)
     if friction_cap is not None:
-        tau = np.minimum(tau, friction_cap * sigma)
+        cap = np.asarray(friction_cap, dtype=float)
+        limited = np.isfinite(cap)
+        tau = np.where(limited, np.minimum(tau, np.where(limited, cap, 0.0) * sigma), tau)
     safe_u = np.where(u > 0.0, u, 1.0)
     return tau * ux / safe_u, tau * uy / safe_u
 
