@@ -117,15 +117,19 @@ def _soil(kind: str):
        load=hs.floats(1000.0, 4000.0),
        slip=hs.floats(-0.5, 0.9),
        slip_angle=hs.sampled_from([0.0, 0.0, 0.1, -0.3]),
-       width=hs.floats(0.15, 0.35))
+       width=hs.floats(0.15, 0.35),
+       rubber=hs.booleans(),
+       voids=hs.sampled_from(["envelope", "inner"]))
 def test_kernel_agrees_with_the_thesis_scheme_over_random_valid_inputs(soil_kind, plate, wheel_kind, balance,
-                                                                        load, slip, slip_angle, width):
+                                                                        load, slip, slip_angle, width, rubber,
+                                                                        voids):
     soil = _soil(soil_kind)
     law = soil_kind.split("-")[0]
     wheel = {"rigid": RigidWheel(0.4364, width), "treaded": TreadedWheel(0.4364, width, 0.02, 0.3),
              "tyre": PneumaticTyre(0.4364, width, vertical_stiffness=3e5)}[wheel_kind]
     n = 8000 if balance == "thesis" else 4000  # the scheme's own error ~0.2/N relative (module docstring)
-    kw = dict(pressure_law=law, plate=plate, segments=n, vertical_balance=balance)
+    kw = dict(pressure_law=law, plate=plate, segments=n, vertical_balance=balance, rubber_friction=rubber,
+              void_geometry=voids)
     try:
         ref = solve(wheel, soil, load, slip, slip_angle, **kw)
     except SoilFailureError:
@@ -147,6 +151,8 @@ def test_kernel_agrees_with_the_thesis_scheme_over_random_valid_inputs(soil_kind
 # ------------------------------------------------------------------------------------------- back-ends, batches
 CASES = [
     (WHEEL, "Loam", {}),
+    (WHEEL, "Loam", {"rubber_friction": False}),
+    (TreadedWheel(0.4364, 0.215, 0.03, 0.3), "Sandy Loam", {"void_geometry": "inner"}),
     (RigidWheel(0.4364, 0.315), "Sand 1", {"plate": "patch"}),
     (TreadedWheel(0.4364, 0.215, 0.03, 0.3), "Sandy Loam", {}),
     (PneumaticTyre(0.4364, 0.215, vertical_stiffness=2e5), "Loam", {}),

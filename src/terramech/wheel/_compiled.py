@@ -31,8 +31,10 @@ BALANCE_IDS = {"thesis": 0, "enforce": 1}
 # Layout of the parameter vector P (one float64 array per problem).
 (P_LAW, P_PLATE, P_SEGMENTS, P_A0, P_A1, P_KR, P_BALANCE, P_RADIUS, P_WIDTH, P_STIFFNESS, P_ZCAP, P_C, P_PHI, P_KX,
  P_KY, P_GAMMA, P_NPARTS, P_TANPHI) = range(18)
-P_PARTS = 18  # per part: weight, radius offset (R − r_part), sinkage offset, friction cap (< 0: none)
-P_LAWPAR = P_PARTS + 8  # LSA: k_c, k_cr, k_z, k_zr, k_b, k_el, H, A0; Bekker: n, kc, kphi; Reece: n, k1, k2
+P_PARTS = 18  # per part (PART_SIZE): weight, radius offset R − r, sinkage offset, friction cap, fill depth,
+# cap where not filled (caps < 0: none; unfilled cap < −1.5: no contact where not filled), see treads.Surface
+PART_SIZE = 6
+P_LAWPAR = P_PARTS + 2 * PART_SIZE  # LSA: k_c, k_cr, k_z, k_zr, k_b, k_el, H, A0; Bekker: n, kc, kphi; Reece: n, k1, k2
 P_SIZE = P_LAWPAR + 8
 
 # Outputs per point (columns of the output array).
@@ -329,9 +331,14 @@ def wheel_forces(radius, z_outer, slip, alpha, p, x, w, acc, scratch):
         acc[k] = 0.0
     t0 = tm = tr = 0.0
     for part in range(int(p[P_NPARTS])):
-        q = P_PARTS + 4 * part
-        weight, r_off, z_off, cap = p[q], p[q + 1], p[q + 2], p[q + 3]
-        a, b, c = surface(radius - r_off, max(z_outer - z_off, 0.0), slip, alpha, cap, p, x, w, tmp, scratch)
+        q = P_PARTS + PART_SIZE * part
+        weight, r_off, z_off, cap, fill, unfilled = p[q], p[q + 1], p[q + 2], p[q + 3], p[q + 4], p[q + 5]
+        z = max(z_outer - z_off, 0.0)
+        if fill > 0.0 and not z_outer > fill:  # voids not filled (treads.Surface.fill_depth)
+            if unfilled < -1.5:
+                z = 0.0
+            cap = unfilled if unfilled >= 0.0 else -1.0
+        a, b, c = surface(radius - r_off, z, slip, alpha, cap, p, x, w, tmp, scratch)
         if part == 0:
             t0, tm, tr = a, b, c
         for k in range(5):
@@ -500,8 +507,8 @@ def parameters(pb: Any) -> np.ndarray:
     """The parameter vector P of a :class:`terramech.wheel.kernel.Problem` (layout ``P_*`` above)."""
     from ..laws.pressure import _lsa_constants
     from . import solver as _solver
-    from .geometry import PneumaticTyre, tread_of
-    from .treads import surfaces
+    from .geometry import PneumaticTyre
+    from .kernel import surfaces_of
 
     opt, soil, wheel = pb.options, pb.soil, pb.wheel
     p = np.zeros(P_SIZE)
@@ -513,13 +520,13 @@ def parameters(pb: Any) -> np.ndarray:
     p[P_C], p[P_PHI], p[P_KX], p[P_KY] = _solver._shear_parameters(soil)
     p[P_GAMMA] = soil.unit_weight
     p[P_TANPHI] = math.tan(soil.friction_angle)
-    h, v = tread_of(wheel)
-    parts = surfaces(wheel.radius, h, v, getattr(soil, "tyre_friction", None))
+    parts = surfaces_of(pb, wheel.radius)
     p[P_NPARTS] = len(parts)
     for k, part in enumerate(parts):
-        q = P_PARTS + 4 * k
-        p[q:q + 4] = (part.weight, wheel.radius - part.radius, part.sinkage_offset,
-                      -1.0 if part.friction_cap is None else part.friction_cap)
+        q = P_PARTS + PART_SIZE * k
+        p[q:q + PART_SIZE] = (part.weight, wheel.radius - part.radius, part.sinkage_offset,
+                              -1.0 if part.friction_cap is None else part.friction_cap, part.fill_depth,
+                              -2.0 if part.unfilled_cap is None else part.unfilled_cap)
     k = P_LAWPAR
     if opt.pressure_law == "lsa":
         p[k:k + 6] = _lsa_constants(soil.cohesion, soil.friction_angle, soil.unit_weight, soil.youngs_modulus,

@@ -174,13 +174,16 @@ class _Stresses:
                  slip: np.ndarray, alpha: np.ndarray, law: st.PressureLaw, options: SolveOptions,
                  friction_cap: float | None) -> None:
         self.r, self.width, self.t0, self.tm, self.tr = radius, width, t0, tm, tr
-        self.slip, self.alpha, self.law, self.options, self.cap = slip, alpha, law, options, friction_cap
+        self.slip, self.alpha, self.law, self.options = slip, alpha, law, options
+        # friction cap μ per point, (points, 1), inf: none (the solver's convention)
+        self.cap = np.full(slip.shape, np.inf) if friction_cap is None else \
+            np.broadcast_to(np.asarray(friction_cap, dtype=float).reshape(-1, 1), slip.shape)
         self.shear_par = _solver._shear_parameters(law.soil)
 
     def take(self, rows: np.ndarray) -> "_Stresses":
         """The same circle for a subset of the points."""
-        return _Stresses(*(a[rows] for a in (self.r,)), self.width, *(a[rows] for a in (
-            self.t0, self.tm, self.tr, self.slip, self.alpha)), self.law, self.options, self.cap)
+        return _Stresses(self.r[rows], self.width, *(a[rows] for a in (
+            self.t0, self.tm, self.tr, self.slip, self.alpha)), self.law, self.options, self.cap[rows])
 
     def at(self, theta: np.ndarray, cap: bool = True) -> tuple[np.ndarray, ...]:
         """(σ, jx, τx, τy) at θ (shape (points, m)); ``cap=False``: soil shear without the friction cap."""
@@ -200,8 +203,9 @@ class _Stresses:
         cap, τ_soil − μ·σ (the min of the cap, tread-block surface).
         """
         sigma, jx, tx, ty = self.at(theta, cap=False)
-        cap = np.hypot(tx, ty) - self.cap * sigma if self.cap is not None else np.ones_like(sigma)
-        return np.stack((jx, cap))
+        limited = np.isfinite(self.cap)
+        cap = np.where(limited, np.hypot(tx, ty) - np.where(limited, self.cap, 0.0) * sigma, 1.0)
+        return np.stack(np.broadcast_arrays(jx, cap))
 
 
 def _pieces(bps: np.ndarray, toward_hi: bool, rule: Rule) -> tuple[np.ndarray, np.ndarray]:
@@ -261,13 +265,14 @@ def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool
 
 
 def surface_forces_numpy(radius: np.ndarray, width: float, z: np.ndarray, slip: np.ndarray, alpha: np.ndarray,
-                         law: st.PressureLaw, options: SolveOptions, friction_cap: float | None,
+                         law: st.PressureLaw, options: SolveOptions, friction_cap: Any,
                          rule: Rule) -> dict[str, np.ndarray]:
     """Forces [N, N·m] and angles of one rigid circle at dynamic sinkages ``z`` (1-D arrays of points).
 
     The kernel counterpart of :func:`terramech.wheel.solver.surface_forces`: same stress functions, graded
     Gauss–Legendre panels on [θr, θM] and [θM, θ0], each split where the integrand has a kink (zero of the shear
-    displacement under skid, the friction cap of a tread block).  Points with ``z <= 0`` give zero forces.
+    displacement under skid, the rubber friction cap).  Points with ``z <= 0`` give zero forces.
+    ``friction_cap``: μ, one μ per point (``inf``: none) or ``None``, as the solver's.
     """
     radius = np.broadcast_to(np.asarray(radius, dtype=float), z.shape)
     theta0, theta_m, theta_r = _solver.contact_angles(z, slip, radius, options.a0, options.a1, options.kr)
@@ -277,7 +282,8 @@ def surface_forces_numpy(radius: np.ndarray, width: float, z: np.ndarray, slip: 
     if not touch.any():
         return out
     t0, tm, tr, r, i, a = (_col(v[touch]) for v in (theta0, theta_m, theta_r, radius, slip, alpha))
-    fields = _Stresses(r, width, t0, tm, tr, i, a, law, options, friction_cap)
+    cap = None if friction_cap is None else np.broadcast_to(np.asarray(friction_cap, dtype=float), z.shape)[touch]
+    fields = _Stresses(r, width, t0, tm, tr, i, a, law, options, cap)
     rear = _interval(fields, tr[:, 0], tm[:, 0], False, rule)
     front = _interval(fields, tm[:, 0], t0[:, 0], True, rule)
     rb = r[:, 0] * width
@@ -424,12 +430,14 @@ class Problem:
 
 def problem(wheel: Any, soil: Any, *, pressure_law: str = "lsa", plate: str | None = None, segments: int = 1000,
             a0: float = 0.4, a1: float = 0.2, kr: float = 0.2, vertical_balance: str = "thesis",
-            lsa_a0: float = 1.0, accuracy: float = DEFAULT_ACCURACY) -> Problem:
+            rubber_friction: bool = True, void_geometry: str = "envelope", lsa_a0: float = 1.0,
+            accuracy: float = DEFAULT_ACCURACY) -> Problem:
     """Validate a wheel, a soil and the model options once (arguments as :func:`terramech.wheel.solve`).
 
     ``accuracy`` is the target relative error of the force integrals (:func:`graded_rule`).
     """
-    options = _solver._options(pressure_law, plate, segments, a0, a1, kr, vertical_balance, lsa_a0, 1e-10)
+    options = _solver._options(pressure_law, plate, segments, a0, a1, kr, vertical_balance, rubber_friction,
+                               void_geometry, lsa_a0, 1e-10)
     law = st.PressureLaw(options.pressure_law, soil, options.lsa_a0)
     if not isinstance(wheel, (RigidWheel, TreadedWheel, PneumaticTyre)):
         raise ParameterError("wheel", type(wheel).__name__, "a RigidWheel, TreadedWheel or PneumaticTyre")
@@ -445,16 +453,27 @@ def problem(wheel: Any, soil: Any, *, pressure_law: str = "lsa", plate: str | No
 
 
 # ----------------------------------------------------------------------------------------------- NumPy back-end
+def surfaces_of(pb: "Problem", radius: Any) -> tuple:
+    """The wheel's loaded surfaces (:func:`terramech.wheel.treads.surfaces`) with the solver's μ choice."""
+    h, v = tread_of(pb.wheel)
+    mu = getattr(pb.soil, "tyre_friction", None) if pb.options.rubber_friction else None
+    return surfaces(radius, h, v, mu, pb.options.void_geometry)
+
+
 def _combine_numpy(pb: Problem, radius: np.ndarray, z_outer: np.ndarray, slip: np.ndarray,
                    alpha: np.ndarray) -> dict[str, np.ndarray]:
-    """Weighted sum over the wheel's surfaces (thesis §6.3.3), angles of the outer one; 1-D point arrays."""
-    h, v = tread_of(pb.wheel)
-    parts = surfaces(radius, h, v, getattr(pb.soil, "tyre_friction", None))
+    """Weighted sum over the wheel's surfaces (thesis §6.3.3; ``solver._combine``), angles of the outer one."""
     total = {k: np.zeros(z_outer.shape) for k in _FORCES}
-    for k, part in enumerate(parts):
+    for k, part in enumerate(surfaces_of(pb, radius)):
         z = np.maximum(z_outer - part.sinkage_offset, 0.0)
-        res = surface_forces_numpy(part.radius, pb.wheel.width, z, slip, alpha, pb.law, pb.options,
-                                   part.friction_cap, pb.rule)
+        cap: Any = part.friction_cap
+        if part.fill_depth > 0.0:  # voids interlock only where filled (treads.py)
+            filled = z_outer > part.fill_depth
+            if part.unfilled_cap is None:
+                z = np.where(filled, z, 0.0)
+            cap = np.where(filled, np.inf if cap is None else cap,
+                           np.inf if part.unfilled_cap is None else part.unfilled_cap)
+        res = surface_forces_numpy(part.radius, pb.wheel.width, z, slip, alpha, pb.law, pb.options, cap, pb.rule)
         for name in _FORCES:
             total[name] += part.weight * res[name]
         if k == 0:
@@ -601,13 +620,13 @@ def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray
 def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
             a: dict[str, np.ndarray]) -> WheelResult:
     h, v = tread_of(pb.wheel)
-    voids_filled = a["dynamic_sinkage"] > h
+    voids_filled = a["dynamic_sinkage"] > h if v > 0 else np.ones(a["dynamic_sinkage"].shape, dtype=bool)
     if v > 0 and not voids_filled.all():
         bad = i[~voids_filled]
         warnings.warn(
             f"the dynamic sinkage is at most the tread height {h:g} m at slip {bad.min():g}…{bad.max():g}: the voids "
-            "are not filled with soil and their part of the response is zero (thesis §6.3.3 warns that such "
-            "results may be invalid)", VoidsNotFilledWarning, stacklevel=3)
+            "are not filled with soil and take no soil shear there (thesis §6.3.3 warns that such results may be "
+            "invalid)", VoidsNotFilledWarning, stacklevel=3)
 
     def shaped(x: np.ndarray) -> np.ndarray:
         return np.asarray(x, dtype=float).reshape(shape)
@@ -632,8 +651,9 @@ def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, a
 
 def solve(wheel: Any, soil: Any, load: Any, slip: Any, slip_angle: Any = 0.0, *, pressure_law: str = "lsa",
           plate: str | None = None, segments: int = 1000, a0: float = 0.4, a1: float = 0.2, kr: float = 0.2,
-          vertical_balance: str = "thesis", lsa_a0: float = 1.0, accuracy: float = DEFAULT_ACCURACY,
-          backend: str = "auto", warm_start: Any = None) -> WheelResult:
+          vertical_balance: str = "thesis", rubber_friction: bool = True, void_geometry: str = "envelope",
+          lsa_a0: float = 1.0, accuracy: float = DEFAULT_ACCURACY, backend: str = "auto",
+          warm_start: Any = None) -> WheelResult:
     """Fast wheel result: the model of :func:`terramech.wheel.solve` by Gauss–Legendre panels (issue 5).
 
     Same wheels, soils, options and result as :func:`terramech.wheel.solve` (thesis §6.3–6.4, design note
@@ -644,7 +664,9 @@ def solve(wheel: Any, soil: Any, load: Any, slip: Any, slip_angle: Any = 0.0, *,
 
     Parameters
     ----------
-    wheel, soil, load, slip, slip_angle, pressure_law, plate, segments, a0, a1, kr, vertical_balance, lsa_a0
+    wheel, soil, load, slip, slip_angle, pressure_law, plate, segments, a0, a1, kr, vertical_balance
+        As :func:`terramech.wheel.solve`.
+    rubber_friction, void_geometry, lsa_a0
         As :func:`terramech.wheel.solve`.
     accuracy : float
         Target relative error of the force integrals, 1e-14 … 1e-2 (default 1e-7; achieved errors on the thesis
@@ -664,5 +686,6 @@ def solve(wheel: Any, soil: Any, load: Any, slip: Any, slip_angle: Any = 0.0, *,
         As :func:`terramech.wheel.solve`.
     """
     pb = problem(wheel, soil, pressure_law=pressure_law, plate=plate, segments=segments, a0=a0, a1=a1, kr=kr,
-                 vertical_balance=vertical_balance, lsa_a0=lsa_a0, accuracy=accuracy)
+                 vertical_balance=vertical_balance, rubber_friction=rubber_friction, void_geometry=void_geometry,
+                 lsa_a0=lsa_a0, accuracy=accuracy)
     return evaluate(pb, load, slip, slip_angle, backend=backend, warm_start=warm_start)
