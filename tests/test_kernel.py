@@ -181,8 +181,8 @@ def test_batch_over_loads_equals_one_load_at_a_time():
     assert batch.load.shape == (3,)
     for k in range(3):
         one = K.solve(WHEEL, soil, loads[k], slips[k])
-        assert rel(batch.drawbar_pull[k], one.drawbar_pull) < 1e-11
-        assert rel(batch.static_sinkage[k], one.static_sinkage) < 1e-11
+        assert rel(batch.drawbar_pull[k], one.drawbar_pull) < 1e-10
+        assert rel(batch.static_sinkage[k], one.static_sinkage) < 1e-10
 
 
 def test_heavier_load_sinks_deeper_and_static_force_balances_the_load():
@@ -200,7 +200,7 @@ def test_warm_start_does_not_change_the_result(backend):
     cold = K.solve(WHEEL, soil, 2500.0, 0.3, backend=backend)
     for guess in (1e-6, float(cold.static_sinkage) * 1.3, 0.2):
         warm = K.solve(WHEEL, soil, 2500.0, 0.3, backend=backend, warm_start=guess)
-        assert rel(warm.static_sinkage, cold.static_sinkage) < 1e-11
+        assert rel(warm.static_sinkage, cold.static_sinkage) < 1e-10  # root tolerance 1e-11 on Fz
 
 
 @pytest.mark.parametrize("backend", ["numpy", "numba"])

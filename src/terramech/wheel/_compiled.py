@@ -46,7 +46,7 @@ N_OUT = len(OUT)
 #: status codes
 OK, FAIL_STATIC, FAIL_DIG_IN, FAIL_ENFORCE, FAIL_CONVERGENCE = 0, 1, 2, 3, 4
 _Z_FLOOR = 1e-12  # as kernel._Z_FLOOR
-ROOT_RTOL = 1e-12  # as kernel.ROOT_RTOL
+ROOT_RTOL = 1e-11  # as kernel.ROOT_RTOL
 
 
 def _njit(fn):
@@ -191,7 +191,8 @@ def static_force(z, radius, p, x, w):
     return 2.0 * radius * width * ts * total
 
 
-KINK_STEPS = 40  # as kernel.KINK_STEPS
+KINK_RTOL = 1e-12  # as kernel.KINK_RTOL
+KINK_ITER = 60  # as kernel.KINK_ITER
 KINK_MAX = 4  # as kernel.KINK_MAX
 SCRATCH_ROWS = 2 * KINK_MAX + 2  # rows of the work array of surface() / wheel_forces()
 
@@ -215,10 +216,13 @@ def _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
     jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
     tan_phi = p[P_TANPHI]
     sx, sy = shear(sigma, jx, jy, p[P_C], tan_phi, p[P_KX], p[P_KY], -1.0)
-    if cap >= 0.0:
+    if cap >= 0.0:  # shear() with the cap, from the uncapped components (one exp instead of two)
         tau_soil = math.hypot(sx, sy)
-        tx, ty = shear(sigma, jx, jy, p[P_C], tan_phi, p[P_KX], p[P_KY], cap)
-        return sigma, tx, ty, jx, tau_soil - cap * sigma, sin_th, cos_th
+        limit = cap * sigma
+        if tau_soil > limit:
+            scale = limit / tau_soil
+            return sigma, sx * scale, sy * scale, jx, tau_soil - limit, sin_th, cos_th
+        return sigma, sx, sy, jx, tau_soil - limit, sin_th, cos_th
     return sigma, sx, sy, jx, 1.0, sin_th, cos_th
 
 
@@ -263,17 +267,22 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
     n_k = _piece(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, found)
     if n_k == 0:
         return
-    for j in range(n_k):
+    tol = KINK_RTOL * (hi - lo)
+    for j in range(n_k):  # Illinois on the switch function (kernel._kinks)
         a, b, kind = found[j, 0], found[j, 1], int(found[j, 2])
-        s_a = _node(a, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
-        for _ in range(KINK_STEPS):
-            mid = 0.5 * (a + b)
-            s_mid = _node(mid, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
-            if _sign(s_mid) * _sign(s_a) <= 0.0:
-                b = mid
+        fa = _node(a, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+        fb = _node(b, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+        for _ in range(KINK_ITER):
+            c = b - fb * (b - a) / (fb - fa)
+            fc = _node(c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+            if _sign(fc) == _sign(fb):
+                fa = 0.5 * fa
             else:
-                a, s_a = mid, s_mid
-        found[j, 0] = 0.5 * (a + b)
+                a, fa = b, fb
+            b, fb = c, fc
+            if abs(b - a) <= tol or fc == 0.0:
+                break
+        found[j, 0] = b
     # sort the kinks and keep the first KINK_MAX (as the NumPy back-end)
     for j in range(1, n_k):
         v = found[j, 0]
@@ -363,7 +372,8 @@ def _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, scratch):
 def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w, acc, scratch):
     """Safeguarded secant on ln F(ln z) in [z_floor, z_cap] (``kernel.solve_sinkage`` for one point).
 
-    ``kind`` 0: static force, 1: dynamic vertical force.  Returns z, or −1 without convergence.
+    ``kind`` 0: static force, 1: dynamic vertical force.  Returns (z, ln F(z) − ln W), z = −1 without
+    convergence.
     """
     lo = math.log(_Z_FLOOR * p[P_RADIUS])
     hi = math.log(p[P_ZCAP])
@@ -381,7 +391,7 @@ def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w,
         else:
             hi = u
         if abs(g) <= tol or hi - lo <= tol:
-            return math.exp(u)
+            return math.exp(u), g
         du, dg = u - u_prev, g - g_prev
         secant = math.isfinite(du) and du != 0.0 and dg * du > 0.0
         new = u - g / (dg / du if secant else slope0)
@@ -392,7 +402,7 @@ def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w,
             width_before = hi - lo
         u_prev, g_prev = u, g
         u = 0.5 * (lo + hi) if bad else new
-    return -1.0
+    return -1.0, 0.0
 
 
 @_njit
@@ -400,10 +410,22 @@ def _table_guess(table, load):
     """``kernel.guess_from_table`` for one load: (start value [m], slope)."""
     lf = math.log(load)
     n = table.shape[1]
-    k = np.searchsorted(table[1], lf) - 1
-    k = min(max(k, 0), n - 2)
-    slope = (table[1, k + 1] - table[1, k]) / (table[0, k + 1] - table[0, k])
-    return math.exp(table[0, k] + (lf - table[1, k]) / slope), slope
+    ln_z, ln_f = table[0], table[1]
+    k = np.searchsorted(ln_f, lf)
+    m = min(max(k, 1), n - 2)
+    x0, x1, x2 = ln_f[m - 1], ln_f[m], ln_f[m + 1]
+    y0, y1, y2 = ln_z[m - 1], ln_z[m], ln_z[m + 1]
+    d0, d1, d2 = lf - x0, lf - x1, lf - x2
+    y = (y0 * d1 * d2 / ((x0 - x1) * (x0 - x2)) + y1 * d0 * d2 / ((x1 - x0) * (x1 - x2))
+         + y2 * d0 * d1 / ((x2 - x0) * (x2 - x1)))
+    dy = (y0 * (d1 + d2) / ((x0 - x1) * (x0 - x2)) + y1 * (d0 + d2) / ((x1 - x0) * (x1 - x2))
+          + y2 * (d0 + d1) / ((x2 - x0) * (x2 - x1)))
+    lin = (ln_z[1] - ln_z[0]) / (ln_f[1] - ln_f[0])
+    if k == 0:
+        y = ln_z[0] + d0 * lin
+    if k == 0 or not dy > 0.0:
+        dy = lin
+    return math.exp(y), 1.0 / dy
 
 
 # ------------------------------------------------------------------------------------------ one point
@@ -419,6 +441,7 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, sc
     radius0 = p[P_RADIUS]
     deflection = load / p[P_STIFFNESS] if p[P_STIFFNESS] > 0.0 else 0.0
     z_cap = p[P_ZCAP]
+    fz_static = 0.0
     if z_static_known > 0.0:
         z_s = z_static_known
     else:
@@ -431,7 +454,8 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, sc
         start, slope = _table_guess(table, load)
         if guess > 0.0:
             start = guess
-        z_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, acc, scratch)
+        z_s, g_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, acc, scratch)
+        fz_static = math.exp(g_s + math.log(load))  # the static force at z_s, from the last root evaluation
         if z_s < 0.0:
             out[O_STATUS] = FAIL_CONVERGENCE
             return
@@ -447,7 +471,7 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, sc
             out[O_STATUS] = FAIL_ENFORCE
             return
         start = min(z_s * dynamic_factor(slip), z_cap)
-        z_dyn = _secant(1, load, deflection, radius, slip, alpha, start, 1.0, p, x, w, acc, scratch)
+        z_dyn, _ = _secant(1, load, deflection, radius, slip, alpha, start, 1.0, p, x, w, acc, scratch)
         if z_dyn < 0.0:
             out[O_STATUS] = FAIL_CONVERGENCE
             return
@@ -457,7 +481,9 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, sc
     out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
     out[O_ZDYN] = z_dyn
     out[O_BULL] = bulldozing(z_dyn, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
-    if z_static_known <= 0.0 or z_static_known != out[O_ZS] or out[O_RADIUS] != radius:
+    if z_static_known <= 0.0:
+        out[O_FZS] = fz_static
+    elif z_static_known != out[O_ZS] or out[O_RADIUS] != radius:
         out[O_FZS] = static_force(z_s, radius, p, x, w)
     out[O_ZS], out[O_RADIUS] = z_s, radius
 

@@ -49,8 +49,8 @@ BACKENDS = ("auto", "numpy", "numba")
 DEFAULT_ACCURACY = 1e-5
 _FORCES = st.INTEGRANDS
 _TINY = np.finfo(float).tiny
-ROOT_RTOL = 1e-12  # relative tolerance |F − W|/W of the sinkage searches
-GUESS_POINTS = 12  # sinkages in the table of the static force (start values)
+ROOT_RTOL = 1e-11  # relative tolerance |F − W|/W of the sinkage searches
+GUESS_POINTS = 24  # sinkages in the table of the static force (start values)
 _Z_FLOOR = 1e-12  # smallest sinkage of the root bracket, relative to the radius (as the solver)
 
 
@@ -161,8 +161,9 @@ def static_force_numpy(z: np.ndarray, radius: np.ndarray, width: float, law: st.
     return 2.0 * radius * width * theta_s * (f @ rule.w)
 
 
-#: Bisection steps that locate a kink (interval / 2**40 ≈ 1e-12 of the interval).
-KINK_STEPS = 40
+#: A kink is located by Illinois (regula falsi) iterations to this fraction of its interval (at most KINK_ITER).
+KINK_RTOL = 1e-12
+KINK_ITER = 60
 #: Most kinks looked for in one interval.
 KINK_MAX = 4
 
@@ -221,7 +222,7 @@ def _pieces(bps: np.ndarray, toward_hi: bool, rule: Rule) -> tuple[np.ndarray, n
 
 def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray | None:
     """Kinks inside [lo, hi] (points × k, sorted, padded with NaN), or None: sign changes of the switch
-    functions between neighbouring nodes ``theta`` (sorted per point), refined by bisection."""
+    functions between neighbouring nodes ``theta`` (sorted per point), refined by Illinois iterations."""
     order = np.argsort(theta, axis=1)
     th = np.take_along_axis(theta, order, axis=1)
     sw = fields.switches(th)
@@ -231,16 +232,21 @@ def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray)
     found = [[] for _ in range(th.shape[0])]
     kind, rows, cols = np.nonzero(change)
     a, b = th[rows, cols], th[rows, cols + 1]
-    s_a = sw[kind, rows, cols]
+    fa, fb = sw[kind, rows, cols], sw[kind, rows, cols + 1]
+    tol = KINK_RTOL * (hi - lo)[rows]
     sub = fields.take(rows)
-    for _ in range(KINK_STEPS):  # vectorised over all the kinks of all the points
-        mid = 0.5 * (a + b)
-        s_mid = sub.switches(mid[:, None])[kind, np.arange(mid.size), 0]
-        left = np.sign(s_mid) * np.sign(s_a) <= 0.0
-        b = np.where(left, mid, b)
-        s_a = np.where(left, s_a, s_mid)
-        a = np.where(left, a, mid)
-    for r, k in zip(rows, 0.5 * (a + b)):
+    done = np.zeros(a.shape, dtype=bool)
+    for _ in range(KINK_ITER):  # Illinois, vectorised over all the kinks of all the points
+        c = np.where(done, b, b - fb * (b - a) / np.where(done, 1.0, fb - fa))
+        fc = sub.switches(c[:, None])[kind, np.arange(c.size), 0]
+        same = np.sign(fc) == np.sign(fb)
+        live = ~done
+        a, fa = np.where(live & ~same, b, a), np.where(live, np.where(same, 0.5 * fa, fb), fa)
+        b, fb = np.where(live, c, b), np.where(live, fc, fb)
+        done |= (np.abs(b - a) <= tol) | (fc == 0.0)
+        if done.all():
+            break
+    for r, k in zip(rows, b):
         found[r].append(k)
     width = min(KINK_MAX, max(len(f) for f in found))
     out = np.full((th.shape[0], width), np.nan)
@@ -363,13 +369,25 @@ def solve_sinkage(force: Callable[[np.ndarray, np.ndarray], np.ndarray], load: n
 def guess_from_table(table: np.ndarray, load: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Start value [m] and slope d ln F/d ln z of the static sinkage search from a (ln z, ln F) table.
 
-    Linear interpolation of ln z against ln F (both increasing); outside the table, the end segment's slope.
+    Quadratic (Lagrange) interpolation of ln z against ln F (both increasing) through the three table points
+    around ln W; below the table, the first segment's straight line.
     """
     ln_z, ln_f = table
     lf = np.log(load)
-    k = np.clip(np.searchsorted(ln_f, lf) - 1, 0, ln_f.size - 2)
-    slope = (ln_f[k + 1] - ln_f[k]) / (ln_z[k + 1] - ln_z[k])
-    return np.exp(ln_z[k] + (lf - ln_f[k]) / slope), slope
+    k = np.searchsorted(ln_f, lf)
+    m = np.clip(k, 1, ln_f.size - 2)
+    x0, x1, x2 = ln_f[m - 1], ln_f[m], ln_f[m + 1]
+    y0, y1, y2 = ln_z[m - 1], ln_z[m], ln_z[m + 1]
+    d0, d1, d2 = lf - x0, lf - x1, lf - x2
+    y = (y0 * d1 * d2 / ((x0 - x1) * (x0 - x2)) + y1 * d0 * d2 / ((x1 - x0) * (x1 - x2))
+         + y2 * d0 * d1 / ((x2 - x0) * (x2 - x1)))
+    dy = (y0 * (d1 + d2) / ((x0 - x1) * (x0 - x2)) + y1 * (d0 + d2) / ((x1 - x0) * (x1 - x2))
+          + y2 * (d0 + d1) / ((x2 - x0) * (x2 - x1)))
+    below = k == 0
+    lin = (ln_z[1] - ln_z[0]) / (ln_f[1] - ln_f[0])
+    y = np.where(below, ln_z[0] + d0 * lin, y)
+    dy = np.where(below | ~(dy > 0.0), lin, dy)
+    return np.exp(y), 1.0 / dy
 
 
 # ---------------------------------------------------------------------------------------------------- the problem
