@@ -97,12 +97,12 @@ def test_compiled_surface_forces_equal_the_numpy_kernel_with_kinks():
     soil = get_soil("Sandy Loam")
     pb = K.problem(TreadedWheel(0.4364, 0.215, 0.03, 0.3), soil)
     p = C.parameters(pb)
-    acc, scratch = np.zeros(5), np.zeros((C.SCRATCH_ROWS, 5))
+    acc, scratch = np.zeros(5), C.scratch_for(pb.rule)
     for slip, alpha in ((-0.5, 0.0), (-0.1, 0.2), (0.3, 0.0), (0.9, -0.4)):
         for cap in (None, soil.tyre_friction):
             ref = K.surface_forces_numpy(0.4364, 0.215, np.array([0.05]), np.array([slip]), np.array([alpha]),
                                          pb.law, pb.options, cap, pb.rule)
-            C.surface(0.4364, 0.05, slip, alpha, -1.0 if cap is None else cap, p, pb.rule.x, pb.rule.w, acc,
+            C.surface(0.4364, 0.05, slip, alpha, -1.0 if cap is None else cap, p, pb.rule.x, pb.rule.w, pb.rule.panels, acc,
                       scratch)
             for k, name in enumerate(C.OUT[:5]):
                 assert close(acc[k], float(ref[name][0]), 1e-11), (name, slip, alpha, cap)

@@ -194,7 +194,7 @@ def static_force(z, radius, p, x, w):
 KINK_RTOL = 1e-12  # as kernel.KINK_RTOL
 KINK_ITER = 60  # as kernel.KINK_ITER
 KINK_MAX = 4  # as kernel.KINK_MAX
-SCRATCH_ROWS = 2 * KINK_MAX + 2  # rows of the work array of surface() / wheel_forces()
+SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(), + one per rule node
 
 
 @_njit
@@ -232,39 +232,45 @@ def _sign(v):
 
 
 @_njit
-def _piece(a, b, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, kinks):
-    """Add the graded-rule integrals of [a, b] to ``sums``; with ``kinks`` not None, record sign changes."""
-    length = b - a
-    prev_jx = prev_cap = prev_theta = 0.0
-    n_k = 0
-    for k in range(x.shape[0]):
-        kk = k if toward_hi else x.shape[0] - 1 - k  # θ ascending in both orientations
-        theta = a + length * x[kk] if toward_hi else b - length * x[kk]
-        sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step,
-                                                          sin_t0, p)
-        wk = length * w[kk]
-        sums[0] += wk * tx * cos_th
-        sums[1] += wk * sigma * sin_th
-        sums[2] += wk * (sigma * cos_th + tx * sin_th)
-        sums[3] += wk * tx
-        sums[4] += wk * ty * cos_th
-        if kinks.shape[0] > 0 and k > 0:
-            for kind in range(2):
-                now, before = (jx, prev_jx) if kind == 0 else (sw_cap, prev_cap)
-                if _sign(now) * _sign(before) < 0.0 and n_k < kinks.shape[0]:
-                    kinks[n_k, 0], kinks[n_k, 1], kinks[n_k, 2] = prev_theta, theta, kind
-                    n_k += 1
-        prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
-    return n_k
+def _add_node(theta, wk, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, sums, row):
+    """Add one node's weighted force integrands to ``sums`` (and store them in ``row``); return the switches."""
+    sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+    row[0] = wk * tx * cos_th
+    row[1] = wk * sigma * sin_th
+    row[2] = wk * (sigma * cos_th + tx * sin_th)
+    row[3] = wk * tx
+    row[4] = wk * ty * cos_th
+    for k in range(5):
+        sums[k] += row[k]
+    return jx, sw_cap
 
 
 @_njit
-def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, work):
-    """Integrals over [lo, hi] split at the kinks (``kernel._interval``); ``work`` (2·KINK_MAX, 3) scratch."""
+def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
+              work, contrib):
+    """Integrals over [lo, hi] into ``sums`` (``kernel._interval``): graded rule, and the Gauss panels that
+    contain a kink replaced by Gauss rules of the same order on their pieces.  ``work`` (2·KINK_MAX+1, 5) and
+    ``contrib`` (nodes, 5) are scratch."""
     for k in range(5):
         sums[k] = 0.0
+    length = hi - lo
+    n = x.shape[0]
     found = work[:2 * KINK_MAX]
-    n_k = _piece(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, found)
+    row = work[2 * KINK_MAX]
+    n_k = 0
+    prev_jx = prev_cap = prev_theta = 0.0
+    for j in range(n):  # θ ascending in both orientations
+        kk = j if toward_hi else n - 1 - j
+        theta = lo + length * x[kk] if toward_hi else hi - length * x[kk]
+        jx, sw_cap = _add_node(theta, length * w[kk], radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p,
+                               sums, contrib[kk])
+        if j > 0:
+            for kind in range(2):
+                now, before = (jx, prev_jx) if kind == 0 else (sw_cap, prev_cap)
+                if _sign(now) * _sign(before) < 0.0 and n_k < found.shape[0]:
+                    found[n_k, 0], found[n_k, 1], found[n_k, 2] = prev_theta, theta, kind
+                    n_k += 1
+        prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
     if n_k == 0:
         return
     tol = KINK_RTOL * (hi - lo)
@@ -283,8 +289,7 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             if abs(b - a) <= tol or fc == 0.0:
                 break
         found[j, 0] = b
-    # sort the kinks and keep the first KINK_MAX (as the NumPy back-end)
-    for j in range(1, n_k):
+    for j in range(1, n_k):  # sort the kinks in θ and keep the first KINK_MAX (as the NumPy back-end)
         v = found[j, 0]
         m = j - 1
         while m >= 0 and found[m, 0] > v:
@@ -292,21 +297,41 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             m -= 1
         found[m + 1, 0] = v
     n_k = min(n_k, KINK_MAX)
-    for k in range(5):
-        sums[k] = 0.0
-    none = work[:0]
-    left = lo
-    for j in range(n_k + 1):
-        right = found[j, 0] if j < n_k else hi
-        _piece(left, right, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, none)
-        left = right
+    for j in range(n_k):  # panel of each kink
+        xk = (found[j, 0] - lo) / length if toward_hi else (hi - found[j, 0]) / length
+        q = 0
+        while q + 1 < panels.shape[0] and panels[q + 1, 0] <= xk:
+            q += 1
+        found[j, 1] = q
+    n_max = (panels.shape[1] - 4) // 2
+    j = 0
+    while j < n_k:  # one group of kinks per panel
+        q = int(found[j, 1])
+        j_end = j
+        while j_end + 1 < n_k and int(found[j_end + 1, 1]) == q:
+            j_end += 1
+        x_lo, x_hi, first, size = panels[q, 0], panels[q, 1], int(panels[q, 2]), int(panels[q, 3])
+        for i in range(first, first + size):  # drop the panel's scan contribution
+            for k in range(5):
+                sums[k] -= contrib[i, k]
+        p_lo = lo + length * x_lo if toward_hi else hi - length * x_hi
+        p_hi = lo + length * x_hi if toward_hi else hi - length * x_lo
+        left = p_lo
+        for m in range(j, j_end + 2):
+            right = found[m, 0] if m <= j_end else p_hi
+            piece = right - left
+            for i in range(size):
+                _add_node(left + piece * panels[q, 4 + i], piece * panels[q, 4 + n_max + i], radius, t0, tm, tr,
+                          slip, tan_a, cap, step, sin_t0, p, sums, row)
+            left = right
+        j = j_end + 1
 
 
 @_njit
-def surface(radius, z, slip, alpha, cap, p, x, w, acc, scratch):
+def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch):
     """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
 
-    ``scratch``: (:data:`SCRATCH_ROWS`, 5) work array.  Returns (θ0, θM, θr).
+    ``scratch``: (:data:`SCRATCH_ROWS` + nodes, 5) work array (:func:`scratch_for`).  Returns (θ0, θM, θr).
     """
     t0 = contact_angle(z, radius)
     tm = (p[P_A0] + p[P_A1] * slip) * t0
@@ -318,11 +343,13 @@ def surface(radius, z, slip, alpha, cap, p, x, w, acc, scratch):
     step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2,
             radius * (math.sin(t0) - math.sin(tr)))
     sin_t0, tan_a = math.sin(t0), math.tan(alpha)
-    sums = scratch[2 * KINK_MAX]
-    work = scratch[:2 * KINK_MAX]
+    sums = scratch[2 * KINK_MAX + 1]
+    work = scratch[:2 * KINK_MAX + 1]
+    contrib = scratch[SCRATCH_ROWS:]
     for zone in range(2):
         lo, hi = (tr, tm) if zone == 0 else (tm, t0)
-        _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, sums, work)
+        _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
+                  work, contrib)
         for k in range(5):
             acc[k] += sums[k]
     rb = radius * p[P_WIDTH]
@@ -333,9 +360,9 @@ def surface(radius, z, slip, alpha, cap, p, x, w, acc, scratch):
 
 
 @_njit
-def wheel_forces(radius, z_outer, slip, alpha, p, x, w, acc, scratch):
+def wheel_forces(radius, z_outer, slip, alpha, p, x, w, panels, acc, scratch):
     """Weighted sum over the surfaces (``kernel._combine_numpy``) into ``acc[0:5]``; angles of the outer one."""
-    tmp = scratch[2 * KINK_MAX + 1]
+    tmp = scratch[2 * KINK_MAX + 2]
     for k in range(5):
         acc[k] = 0.0
     t0 = tm = tr = 0.0
@@ -347,7 +374,7 @@ def wheel_forces(radius, z_outer, slip, alpha, p, x, w, acc, scratch):
             if unfilled < -1.5:
                 z = 0.0
             cap = unfilled if unfilled >= 0.0 else -1.0
-        a, b, c = surface(radius - r_off, z, slip, alpha, cap, p, x, w, tmp, scratch)
+        a, b, c = surface(radius - r_off, z, slip, alpha, cap, p, x, w, panels, tmp, scratch)
         if part == 0:
             t0, tm, tr = a, b, c
         for k in range(5):
@@ -363,13 +390,13 @@ def _static_residual(u, load, deflection, p, x, w):
 
 
 @_njit
-def _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, scratch):
-    wheel_forces(radius, math.exp(u), slip, alpha, p, x, w, acc, scratch)
+def _dynamic_residual(u, load, radius, slip, alpha, p, x, w, panels, acc, scratch):
+    wheel_forces(radius, math.exp(u), slip, alpha, p, x, w, panels, acc, scratch)
     return math.log(acc[2]) - math.log(load)
 
 
 @_njit
-def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w, acc, scratch):
+def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w, panels, acc, scratch):
     """Safeguarded secant on ln F(ln z) in [z_floor, z_cap] (``kernel.solve_sinkage`` for one point).
 
     ``kind`` 0: static force, 1: dynamic vertical force.  Returns (z, ln F(z) − ln W), z = −1 without
@@ -385,7 +412,7 @@ def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w,
         if kind == 0:
             g = _static_residual(u, load, deflection, p, x, w)
         else:
-            g = _dynamic_residual(u, load, radius, slip, alpha, p, x, w, acc, scratch)
+            g = _dynamic_residual(u, load, radius, slip, alpha, p, x, w, panels, acc, scratch)
         if g < 0.0:
             lo = u
         else:
@@ -430,7 +457,7 @@ def _table_guess(table, load):
 
 # ------------------------------------------------------------------------------------------ one point
 @_njit
-def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, scratch):
+def point(load, slip, alpha, z_static_known, guess, p, x, w, panels, table, out, acc, scratch):
     """The whole kernel flow for one operating point, into ``out`` (columns :data:`OUT`).
 
     ``z_static_known > 0`` skips the static root (same load as the previous point); ``guess > 0`` warm-starts
@@ -454,7 +481,8 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, sc
         start, slope = _table_guess(table, load)
         if guess > 0.0:
             start = guess
-        z_s, g_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, acc, scratch)
+        z_s, g_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, panels, acc,
+                           scratch)
         fz_static = math.exp(g_s + math.log(load))  # the static force at z_s, from the last root evaluation
         if z_s < 0.0:
             out[O_STATUS] = FAIL_CONVERGENCE
@@ -466,16 +494,16 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, sc
             out[O_STATUS] = FAIL_DIG_IN
             return
     else:
-        wheel_forces(radius, z_cap, slip, alpha, p, x, w, acc, scratch)
+        wheel_forces(radius, z_cap, slip, alpha, p, x, w, panels, acc, scratch)
         if acc[2] < load:
             out[O_STATUS] = FAIL_ENFORCE
             return
         start = min(z_s * dynamic_factor(slip), z_cap)
-        z_dyn, _ = _secant(1, load, deflection, radius, slip, alpha, start, 1.0, p, x, w, acc, scratch)
+        z_dyn, _ = _secant(1, load, deflection, radius, slip, alpha, start, 1.0, p, x, w, panels, acc, scratch)
         if z_dyn < 0.0:
             out[O_STATUS] = FAIL_CONVERGENCE
             return
-    t0, tm, tr = wheel_forces(radius, z_dyn, slip, alpha, p, x, w, acc, scratch)
+    t0, tm, tr = wheel_forces(radius, z_dyn, slip, alpha, p, x, w, panels, acc, scratch)
     for k in range(5):
         out[k] = acc[k]
     out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
@@ -489,7 +517,7 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, table, out, acc, sc
 
 
 @_njit
-def at_sinkage(z, slip, alpha, deflection, p, x, w, out, acc, scratch):
+def at_sinkage(z, slip, alpha, deflection, p, x, w, panels, out, acc, scratch):
     """Forces at a given dynamic sinkage z [m] (no root search), into ``out`` (columns :data:`OUT`).
 
     The circle is the wheel's (a tyre's substitute circle R*(δ, z), δ the given deflection).  The static columns
@@ -497,7 +525,7 @@ def at_sinkage(z, slip, alpha, deflection, p, x, w, out, acc, scratch):
     """
     out[O_STATUS] = OK
     radius = substitute(p[P_RADIUS], deflection, z)
-    t0, tm, tr = wheel_forces(radius, z, slip, alpha, p, x, w, acc, scratch)
+    t0, tm, tr = wheel_forces(radius, z, slip, alpha, p, x, w, panels, acc, scratch)
     for k in range(5):
         out[k] = acc[k]
     out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
@@ -506,17 +534,17 @@ def at_sinkage(z, slip, alpha, deflection, p, x, w, out, acc, scratch):
 
 
 @_njit
-def batch(load, slip, alpha, guess, p, x, w, table, out):
+def batch(load, slip, alpha, guess, p, x, w, panels, table, out):
     """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused."""
     acc = np.zeros(5)
-    scratch = np.zeros((SCRATCH_ROWS, 5))
+    scratch = np.zeros((SCRATCH_ROWS + x.shape[0], 5))
     prev_load, prev_z = -1.0, -1.0
     for k in range(load.shape[0]):
         known = prev_z if load[k] == prev_load else -1.0
         if known > 0.0:  # same static state as the previous row: point() keeps its static force
             out[k, O_ZS], out[k, O_RADIUS], out[k, O_FZS] = out[k - 1, O_ZS], out[k - 1, O_RADIUS], \
                 out[k - 1, O_FZS]
-        point(load[k], slip[k], alpha[k], known, guess[k], p, x, w, table, out[k], acc, scratch)
+        point(load[k], slip[k], alpha[k], known, guess[k], p, x, w, panels, table, out[k], acc, scratch)
         if out[k, O_STATUS] != OK:
             return k
         prev_load, prev_z = load[k], out[k, O_ZS]
@@ -529,6 +557,11 @@ O_ZDYN, O_ZS, O_RADIUS, O_BULL, O_FZS = (O["dynamic_sinkage"], O["static_sinkage
 
 
 # ----------------------------------------------------------------------------------------------- Python side
+def scratch_for(rule: Any) -> np.ndarray:
+    """The work array :func:`surface` and the functions above it need for a quadrature rule."""
+    return np.zeros((SCRATCH_ROWS + rule.size, 5))
+
+
 def parameters(pb: Any) -> np.ndarray:
     """The parameter vector P of a :class:`terramech.wheel.kernel.Problem` (layout ``P_*`` above)."""
     from ..laws.pressure import _lsa_constants
@@ -575,7 +608,8 @@ def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, war
     guess = np.full(load.shape, -1.0) if warm_start is None else \
         np.ascontiguousarray(np.broadcast_to(np.asarray(warm_start, dtype=float), load.shape))
     out = np.empty((load.size, N_OUT))
-    bad = batch(load, slip, alpha, guess, pb_parameters(pb), pb.rule.x, pb.rule.w, pb.guess_table, out)
+    bad = batch(load, slip, alpha, guess, pb_parameters(pb), pb.rule.x, pb.rule.w, pb.rule.panels,
+                pb.guess_table, out)
     if bad >= 0:
         from .kernel import _evaluate_numpy
 

@@ -65,11 +65,16 @@ class Rule:
         Nodes and weights, float arrays of the same length (read-only).
     accuracy : float
         The target relative error the rule was built for.
+    panels : ndarray
+        One row per Gauss panel, in the order of ``x``: [x_lo, x_hi, first node index, node count, the panel's
+        Gauss nodes on [0, 1] (padded), their weights (padded with 0)]; a kink inside a panel is handled by
+        splitting that panel only (:func:`_interval`).
     """
 
     x: np.ndarray
     w: np.ndarray
     accuracy: float
+    panels: np.ndarray = field(default=None, repr=False)
 
     @property
     def size(self) -> int:
@@ -108,21 +113,24 @@ def graded_rule(accuracy: float = DEFAULT_ACCURACY) -> Rule:
     """
     accuracy = check_range("accuracy", accuracy, 1e-14, 1e-2, high_inclusive=True, unit="- (relative error)")
     n_bulk, levels, sigma, n_min = _rule_parameters(accuracy)
-    xs, ws = [], []
     edges = [sigma ** k for k in range(levels + 1)] + [0.0]  # s-edges, decreasing: 1, σ, σ², …, σ^K, 0
-    for k in range(levels + 1):
+    sizes = [max(n_min, n_bulk - k) for k in range(levels + 1)]
+    n_max = max(sizes)
+    xs, ws, rows, start = [], [], [], 0
+    for k in range(levels + 1):  # in increasing x: the bulk panel first
         s_hi, s_lo = edges[k], edges[k + 1]
-        n = max(n_min, n_bulk - k)
-        t, wt = np.polynomial.legendre.leggauss(n)
-        s = s_lo + (s_hi - s_lo) * 0.5 * (t + 1.0)
-        xs.append(1.0 - s)
-        ws.append(0.5 * (s_hi - s_lo) * wt)
-    x, w = np.concatenate(xs), np.concatenate(ws)
-    order = np.argsort(x)
-    x, w = x[order], w[order]
-    x.setflags(write=False)
-    w.setflags(write=False)
-    return Rule(x, w, accuracy)
+        t, wt = np.polynomial.legendre.leggauss(sizes[k])
+        t01, w01 = 0.5 * (t + 1.0), 0.5 * wt
+        x_lo, x_hi = 1.0 - s_hi, 1.0 - s_lo
+        xs.append(x_lo + (x_hi - x_lo) * t01)
+        ws.append((x_hi - x_lo) * w01)
+        pad = n_max - sizes[k]
+        rows.append(np.concatenate(([x_lo, x_hi, start, sizes[k]], t01, np.full(pad, 0.5), w01, np.zeros(pad))))
+        start += sizes[k]
+    x, w, panels = np.concatenate(xs), np.concatenate(ws), np.array(rows)
+    for a in (x, w, panels):
+        a.setflags(write=False)
+    return Rule(x, w, accuracy, panels)
 
 
 # ---------------------------------------------------------------------------------------------- integrand (NumPy)
@@ -209,27 +217,24 @@ class _Stresses:
         return np.stack(np.broadcast_arrays(jx, cap))
 
 
-def _pieces(bps: np.ndarray, toward_hi: bool, rule: Rule) -> tuple[np.ndarray, np.ndarray]:
-    """Nodes and weights (points × pieces·n) of the graded rule on each piece between breakpoints ``bps``.
+def _integrals(fields: _Stresses, theta: np.ndarray, weight: np.ndarray) -> dict[str, np.ndarray]:
+    """Per-node weighted force integrands (points × nodes) at θ (:func:`~.stress.force_integrands`)."""
+    sigma, _, tau_x, tau_y = fields.at(theta)
+    f = st.force_integrands(theta, sigma, tau_x, tau_y)
+    return {name: f[name] * weight for name in _FORCES}
 
-    Each piece is graded towards the end nearer the interval's vanishing-sinkage end (``toward_hi``: the upper).
+
+def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Kinks inside the intervals: (point index, θ) of each, at most KINK_MAX per point (the first in θ).
+
+    Sign changes of the switch functions between neighbouring nodes ``theta``, located by Illinois iterations.
     """
-    a, b = bps[:, :-1, None], bps[:, 1:, None]
-    length = b - a
-    theta = a + length * rule.x if toward_hi else b - length * rule.x
-    return theta.reshape(bps.shape[0], -1), (length * rule.w).reshape(bps.shape[0], -1)
-
-
-def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray | None:
-    """Kinks inside [lo, hi] (points × k, sorted, padded with NaN), or None: sign changes of the switch
-    functions between neighbouring nodes ``theta`` (sorted per point), refined by Illinois iterations."""
     order = np.argsort(theta, axis=1)
     th = np.take_along_axis(theta, order, axis=1)
     sw = fields.switches(th)
     change = (np.sign(sw[:, :, 1:]) * np.sign(sw[:, :, :-1])) < 0.0  # (2, points, m-1)
     if not change.any():
-        return None
-    found = [[] for _ in range(th.shape[0])]
+        return np.zeros(0, dtype=int), np.zeros(0)
     kind, rows, cols = np.nonzero(change)
     a, b = th[rows, cols], th[rows, cols + 1]
     fa, fb = sw[kind, rows, cols], sw[kind, rows, cols + 1]
@@ -246,28 +251,61 @@ def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray)
         done |= (np.abs(b - a) <= tol) | (fc == 0.0)
         if done.all():
             break
-    for r, k in zip(rows, b):
-        found[r].append(k)
-    width = min(KINK_MAX, max(len(f) for f in found))
-    out = np.full((th.shape[0], width), np.nan)
-    for r, f in enumerate(found):
-        f = sorted(f)[:width]
-        out[r, :len(f)] = f
-    return out
+    order = np.lexsort((b, rows))
+    rows, b = rows[order], b[order]
+    rank = np.arange(rows.size) - np.searchsorted(rows, rows)  # 0, 1, … within each point
+    keep = rank < KINK_MAX
+    return rows[keep], b[keep]
 
 
-def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool, rule: Rule
-              ) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...]]:
-    """Nodes, weights and stresses of one interval [lo, hi], split at the integrand's kinks."""
-    bps = np.stack((lo, hi), axis=1)
-    theta, weight = _pieces(bps, toward_hi, rule)
-    kinks = _kinks(fields, theta, lo, hi)
-    if kinks is not None:
-        pad = lo if toward_hi else hi  # absent kinks: zero-length pieces away from the graded end
-        kinks = np.where(np.isnan(kinks), pad[:, None], kinks)
-        bps = np.sort(np.concatenate((lo[:, None], kinks, hi[:, None]), axis=1), axis=1)
-        theta, weight = _pieces(bps, toward_hi, rule)
-    return theta, weight, fields.at(theta)
+def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool,
+              rule: Rule) -> dict[str, np.ndarray]:
+    """Force integrals over [lo, hi] (points,), with the graded rule oriented towards the vanishing-sinkage end.
+
+    A Gauss panel that contains a kink of the integrand (shear reversal under skid, the rubber friction cap) is
+    replaced by Gauss rules of the same order on its pieces between the kinks; the other panels are kept.
+    """
+    length = (hi - lo)[:, None]
+    theta = lo[:, None] + length * rule.x if toward_hi else hi[:, None] - length * rule.x
+    contrib = _integrals(fields, theta, length * rule.w)
+    sums = {name: v.sum(axis=1) for name, v in contrib.items()}
+    rows, kink = _kinks(fields, theta, lo, hi)
+    if rows.size == 0:
+        return sums
+    pan = rule.panels
+    n_max = (pan.shape[1] - 4) // 2
+    span = (hi - lo)[rows]
+    xk = (kink - lo[rows]) / span if toward_hi else (hi[rows] - kink) / span
+    panel = np.clip(np.searchsorted(pan[:, 0], xk, side="right") - 1, 0, pan.shape[0] - 1)
+    # θ range of each kink's panel
+    e_lo, e_hi = pan[panel, 0], pan[panel, 1]
+    if toward_hi:
+        p_lo, p_hi = lo[rows] + span * e_lo, lo[rows] + span * e_hi
+    else:
+        p_lo, p_hi = hi[rows] - span * e_hi, hi[rows] - span * e_lo
+    order = np.lexsort((kink, panel, rows))  # kinks of one panel of one point are consecutive, in θ
+    rows, kink, panel, p_lo, p_hi = rows[order], kink[order], panel[order], p_lo[order], p_hi[order]
+    first = np.ones(rows.size, dtype=bool)
+    first[1:] = (rows[1:] != rows[:-1]) | (panel[1:] != panel[:-1])
+    last = np.ones(rows.size, dtype=bool)
+    last[:-1] = first[1:]
+    prev = np.where(first, p_lo, np.roll(kink, 1))
+    # pieces: [prev, kink] for every kink, [kink, panel end] after the last kink of a panel
+    a = np.concatenate((prev, kink[last]))
+    b = np.concatenate((kink, p_hi[last]))
+    prow = np.concatenate((rows, rows[last]))
+    ppan = np.concatenate((panel, panel[last]))
+    t, wt = pan[ppan, 4:4 + n_max], pan[ppan, 4 + n_max:]
+    piece = _integrals(fields.take(prow), a[:, None] + (b - a)[:, None] * t, (b - a)[:, None] * wt)
+    # scan contributions of the replaced panels
+    g_rows, g_pan = rows[first], panel[first]
+    idx = np.arange(rule.size)
+    in_panel = (idx >= pan[g_pan, 2:3]) & (idx < pan[g_pan, 2:3] + pan[g_pan, 3:4])
+    n = lo.size
+    for name in _FORCES:
+        sums[name] = sums[name] + np.bincount(prow, piece[name].sum(axis=1), minlength=n) \
+            - np.bincount(g_rows, (contrib[name][g_rows] * in_panel).sum(axis=1), minlength=n)
+    return sums
 
 
 def surface_forces_numpy(radius: np.ndarray, width: float, z: np.ndarray, slip: np.ndarray, alpha: np.ndarray,
@@ -290,14 +328,12 @@ def surface_forces_numpy(radius: np.ndarray, width: float, z: np.ndarray, slip: 
     t0, tm, tr, r, i, a = (_col(v[touch]) for v in (theta0, theta_m, theta_r, radius, slip, alpha))
     cap = None if friction_cap is None else np.broadcast_to(np.asarray(friction_cap, dtype=float), z.shape)[touch]
     fields = _Stresses(r, width, t0, tm, tr, i, a, law, options, cap)
-    rear = _interval(fields, tr[:, 0], tm[:, 0], False, rule)
-    front = _interval(fields, tm[:, 0], t0[:, 0], True, rule)
     rb = r[:, 0] * width
-    for theta, weight, (sigma, _, tau_x, tau_y) in (rear, front):
-        f = st.force_integrands(theta, sigma, tau_x, tau_y)
+    for lo, hi, toward_hi in ((tr[:, 0], tm[:, 0], False), (tm[:, 0], t0[:, 0], True)):
+        sums = _interval(fields, lo, hi, toward_hi, rule)
         for name in _FORCES:
             scale = rb * (r[:, 0] if name == "torque" else 1.0)
-            out[name][touch] += scale * np.sum(f[name] * weight, axis=1)
+            out[name][touch] += scale * sums[name]
     return out
 
 

@@ -138,7 +138,8 @@ class WheelStepper:
             self._p = c.parameters(self.problem)
             self._x, self._w, self._table = self.problem.rule.x, self.problem.rule.w, self.problem.guess_table
             self._acc = np.zeros(5)
-            self._scratch = np.zeros((c.SCRATCH_ROWS, 5))
+            self._scratch = c.scratch_for(self.problem.rule)
+            self._panels = self.problem.rule.panels
         self._slip_range = (-1.0, 1.0)
 
     # ------------------------------------------------------------------------------------------------ calls
@@ -220,8 +221,8 @@ class WheelStepper:
         known = self._last_static if load == self._last_load else -1.0
         if self.backend == "numba":
             c = self._c
-            c.point(load, slip, alpha, known, self._last_static, self._p, self._x, self._w, self._table, out,
-                    self._acc, self._scratch)
+            c.point(load, slip, alpha, known, self._last_static, self._p, self._x, self._w, self._panels,
+                    self._table, out, self._acc, self._scratch)
             if out[c.O_STATUS] != c.OK:  # let the NumPy back-end raise the proper error
                 _kernel.evaluate(self.problem, load, slip, alpha, backend="numpy")
                 raise ConvergenceError(f"compiled kernel failed (status {int(out[c.O_STATUS])}) at load {load:g} N, "
@@ -234,7 +235,7 @@ class WheelStepper:
 
     def _sink_point(self, out: np.ndarray, z: float, slip: float, alpha: float, deflection: float) -> None:
         if self.backend == "numba":
-            self._c.at_sinkage(z, slip, alpha, deflection, self._p, self._x, self._w, out, self._acc,
+            self._c.at_sinkage(z, slip, alpha, deflection, self._p, self._x, self._w, self._panels, out, self._acc,
                                self._scratch)
             return
         pb = self.problem
