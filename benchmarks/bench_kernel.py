@@ -22,12 +22,13 @@ import os
 import platform
 import statistics
 import time
+import warnings
 from typing import Any, Callable
 
 import numpy as np
 
 from terramech.soil.database import get_soil
-from terramech.wheel import RigidWheel, solve
+from terramech.wheel import PneumaticTyre, RigidWheel, TreadedWheel, VoidsNotFilledWarning, solve
 from terramech.wheel import kernel as K
 from terramech.wheel.stepping import WheelStepper
 
@@ -51,8 +52,9 @@ def pin_one_core() -> str:
         return "not pinned (no sched_setaffinity)"
 
 
-def timed(fn: Callable[[], Any], repeat: int, min_time: float = 0.05) -> tuple[float, float, float]:
-    """(median, min, max) seconds per call over ``repeat`` batches of calls lasting >= ``min_time`` each."""
+def timed(fn: Callable[[], Any], repeat: int, min_time: float = 0.05) -> tuple[float, float, float, float]:
+    """(median, min, max) wall seconds and median CPU seconds per call over ``repeat`` batches of calls lasting
+    >= ``min_time`` each.  The CPU time (process_time) excludes the time other processes hold the core."""
     fn()
     n, t = 1, 0.0
     while True:
@@ -63,26 +65,34 @@ def timed(fn: Callable[[], Any], repeat: int, min_time: float = 0.05) -> tuple[f
         if t >= min_time:
             break
         n *= 2
-    samples = []
+    wall, cpu = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for _ in range(n):
             fn()
-        samples.append((time.perf_counter() - t0) / n)
-    return statistics.median(samples), min(samples), max(samples)
+        wall.append((time.perf_counter() - t0) / n)
+        cpu.append((time.process_time() - c0) / n)
+    return statistics.median(wall), min(wall), max(wall), statistics.median(cpu)
 
 
 def errors(result: Any, reference: Any) -> dict[str, float]:
-    """Largest relative error of each quantity over the points.
+    """Largest relative error of each quantity over the points of a curve.
 
-    Drawbar pull and torque cross zero on a slip curve, where a pointwise relative error means nothing: their
-    error is taken relative to max(|value|, 1e-3·max|value over the curve|).
+    Drawbar pull is the difference thrust − compaction resistance and crosses zero on a slip curve, where a
+    pointwise relative error means nothing: its error is relative to |thrust| + |compaction resistance| at that
+    point.  Torque crosses zero near zero slip: relative to max(|T|, 1 % of max |T| over the curve).  Sinkages:
+    plain relative errors.
     """
     out = {}
     for q in QUANTITIES:
         a, r = np.ravel(getattr(result, q)), np.ravel(getattr(reference, q))
-        floor = 1e-3 * np.max(np.abs(r))
-        out[q] = float(np.max(np.abs(a - r) / np.maximum(np.abs(r), floor)))
+        if q == "drawbar_pull":
+            scale = np.abs(np.ravel(reference.thrust)) + np.abs(np.ravel(reference.compaction_resistance))
+        elif q == "torque":
+            scale = np.maximum(np.abs(r), 1e-2 * np.max(np.abs(r)))
+        else:
+            scale = np.abs(r)
+        out[q] = float(np.max(np.abs(a - r) / scale))
     return out
 
 
@@ -113,15 +123,44 @@ def accuracy_table(quick: bool) -> None:
           + " ".join(f"{worst['kernel'][q]:10.1e}" for q in QUANTITIES))
 
 
+def options_table() -> None:
+    """The same comparison for the other model options (one soil each, thesis wheel)."""
+    w = WHEELS["d0.8728 b0.215"]
+    cases = [
+        ("treaded h=0.03 v=0.3", TreadedWheel(w.radius, w.width, 0.03, 0.3), "Loam", {}),
+        ("treaded, inner voids", TreadedWheel(w.radius, w.width, 0.03, 0.3), "Loam", {"void_geometry": "inner"}),
+        ("tyre Cz=2e5 N/m", PneumaticTyre(w.radius, w.width, vertical_stiffness=2e5), "Sandy Loam", {}),
+        ("plate patch", w, "Wet Clay 1", {"plate": "patch"}),
+        ("no rubber friction", w, "Sand 2", {"rubber_friction": False}),
+        ("Fz = W enforced", w, "Wet Clay 2", {"vertical_balance": "enforce"}),
+        ("Bekker law", w, "Sandy loam 15% (LLL)", {"pressure_law": "bekker"}),
+        ("Bekker, n = 0.2", w, "Sandy loam 22% (LLL)", {"pressure_law": "bekker"}),
+    ]
+    print(f"\nOther options (load {LOAD:g} N except as noted, 101 slips −0.5…0.9, slip angle 0.1 rad)")
+    for label, wheel, sname, kw in cases:
+        soil = get_soil(sname)
+        load = 2000.0 if "Bekker" in label else LOAD
+        try:
+            ref = K.solve(wheel, soil, load, SLIPS, 0.1, accuracy=REFERENCE_ACCURACY, **kw)
+        except ValueError as exc:
+            print(f"{label:22s} {sname[:12]:12s} | skipped: {str(exc)[:80]}")
+            continue
+        e_thesis = errors(solve(wheel, soil, load, SLIPS, 0.1, **kw), ref)
+        e_kernel = errors(K.solve(wheel, soil, load, SLIPS, 0.1, **kw), ref)
+        print(f"{label:22s} {sname[:12]:12s} | " + " ".join(f"{e_thesis[q]:10.1e}" for q in QUANTITIES) + " | "
+              + " ".join(f"{e_kernel[q]:10.1e}" for q in QUANTITIES))
+
+
 def speed_table(repeat: int, quick: bool) -> None:
     wheel = WHEELS["d0.8728 b0.215"]
     soils = TIMED_SOILS[:1] if quick else TIMED_SOILS
-    print(f"\nTimings, single core, {repeat} repeats: median [min … max] per call; speed-up = thesis median / "
-          "kernel median")
+    print(f"\nTimings, single core, {repeat} repeats: wall median [min … max] per call, CPU-time median; speed-up "
+          "= thesis wall median / kernel wall median (and the same ratio of CPU medians)")
     for sname in soils:
         soil = get_soil(sname)
         pb = K.problem(wheel, soil)
         stepper = WheelStepper(wheel, soil)
+        plain = WheelStepper(wheel, soil, rubber_friction=False)
         loads = LOAD * (1.0 + 0.01 * np.sin(np.arange(64)))  # changing loads: a new static root every call
         state = {"k": 0}
 
@@ -135,6 +174,7 @@ def speed_table(repeat: int, quick: bool) -> None:
             "kernel, 1 point (kernel.evaluate, problem reused)": lambda: K.evaluate(pb, LOAD, 0.2),
             "kernel, 1 point (stepper, new load each call)": step_changing,
             "kernel, 1 point (stepper, same load: no root)": lambda: stepper.step(LOAD, 0.2),
+            "kernel, 1 point (stepper, rubber_friction=False)": lambda: plain.step(loads[state["k"]], 0.2),
             "thesis scheme, 101-point curve (solve)": lambda: solve(wheel, soil, LOAD, SLIPS),
             "kernel, 101-point curve (kernel.solve, one-shot)": lambda: K.solve(wheel, soil, LOAD, SLIPS),
             "kernel, 101-point curve (kernel.evaluate)": lambda: K.evaluate(pb, LOAD, SLIPS),
@@ -142,13 +182,15 @@ def speed_table(repeat: int, quick: bool) -> None:
         }
         res = {name: timed(fn, repeat) for name, fn in rows.items()}
         print(f"\n  soil {sname}, wheel d = 0.8728 m, b = 0.215 m, load {LOAD:g} N, slip 0.2 (curve: −0.5…0.9)")
-        base_point = res["thesis scheme, 1 point (solve, N=1000)"][0]
-        base_curve = res["thesis scheme, 101-point curve (solve)"][0]
-        for name, (med, lo, hi) in res.items():
+        base_point = res["thesis scheme, 1 point (solve, N=1000)"]
+        base_curve = res["thesis scheme, 101-point curve (solve)"]
+        print(f"  {'':52s} {'wall median [min … max] µs':>36s} {'CPU µs':>10s} {'µs/point':>9s} "
+              f"{'points/s':>9s} {'×wall':>7s} {'×CPU':>7s}")
+        for name, (med, lo, hi, cpu) in res.items():
             base = base_curve if "curve" in name else base_point
             per_point = med / (SLIPS.size if "curve" in name else 1)
-            print(f"  {name:52s} {med * 1e6:11.1f} µs [{lo * 1e6:9.1f} … {hi * 1e6:9.1f}]  "
-                  f"{per_point * 1e6:8.2f} µs/point  {1 / per_point:10.0f} points/s  ×{base / med:7.1f}")
+            print(f"  {name:52s} {med * 1e6:11.1f} [{lo * 1e6:9.1f} … {hi * 1e6:9.1f}] {cpu * 1e6:10.1f} "
+                  f"{per_point * 1e6:9.2f} {1 / per_point:9.0f} {base[0] / med:7.1f} {base[3] / cpu:7.1f}")
 
 
 def main() -> None:
@@ -166,6 +208,10 @@ def main() -> None:
           f"{where}, {load_text}; kernel back-end {K._backend('auto')}, default accuracy {K.DEFAULT_ACCURACY:g} "
           f"({K.graded_rule(K.DEFAULT_ACCURACY).size} nodes per interval)")
     accuracy_table(args.quick)
+    if not args.quick:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", VoidsNotFilledWarning)
+            options_table()
     speed_table(args.repeat, args.quick)
     try:
         load = os.getloadavg()
