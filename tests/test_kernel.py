@@ -219,3 +219,16 @@ def test_kernel_raises_the_solvers_errors(backend):
         K.solve(WHEEL, soil, -1.0, 0.2, backend=backend)
     with pytest.raises(ParameterError, match="slip"):
         K.solve(WHEEL, soil, 1000.0, 1.2, backend=backend)
+
+
+def test_batch_over_soils_equals_one_soil_at_a_time():
+    soils = [get_soil("Loam"), get_soil("Wet Clay 1"), get_soil("Loam")]
+    slips = np.array([[0.1], [0.5]])  # broadcast: 2 slips × 3 soils
+    batch = K.solve(WHEEL, soils, 3000.0, slips)
+    assert batch.shape == (2, 3) and batch.soil[1] == soils[1]
+    for r in range(2):
+        for c in range(3):
+            one = K.solve(WHEEL, soils[c], 3000.0, float(slips[r, 0]))
+            assert rel(batch.drawbar_pull[r, c], one.drawbar_pull) < 1e-10
+            assert rel(batch.dynamic_sinkage[r, c], one.dynamic_sinkage) < 1e-10
+    assert batch.drawbar_pull[0, 0] == batch.drawbar_pull[0, 2]  # the same soil twice: the same problem

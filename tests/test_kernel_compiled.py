@@ -102,7 +102,7 @@ def test_compiled_surface_forces_equal_the_numpy_kernel_with_kinks():
         for cap in (None, soil.tyre_friction):
             ref = K.surface_forces_numpy(0.4364, 0.215, np.array([0.05]), np.array([slip]), np.array([alpha]),
                                          pb.law, pb.options, cap, pb.rule)
-            C.surface(0.4364, 0.05, slip, alpha, -1.0 if cap is None else cap, p, pb.rule.x, pb.rule.w, pb.rule.panels, acc,
-                      scratch)
+            C.surface(0.4364, 0.05, slip, alpha, -1.0 if cap is None else cap, p, pb.rule.x, pb.rule.w,
+                      pb.rule.panels, acc, scratch)
             for k, name in enumerate(C.OUT[:5]):
                 assert close(acc[k], float(ref[name][0]), 1e-11), (name, slip, alpha, cap)

@@ -1,7 +1,7 @@
 """Fast wheel-force kernel: Gauss–Legendre panels instead of 1000 segments (design note §5–§7, issue 5).
 
 The thesis scheme (:func:`terramech.wheel.solve`) samples the force integrands of :mod:`terramech.wheel.stress`
-at the mid points of N = 1000 equal segments and bisects (here: Brent) on the load.  The integrands are smooth on
+at the mid points of N = 1000 equal segments and bisects (the solver: Brent) on the load.  The integrands are smooth on
 each side of the angle of maximum stress θM, except near the two ends of the contact, where the local sinkage
 goes to zero and the pressure law has a boundary layer (LSA: the elastic term, a near pole a few µm of sinkage
 away; Bekker/Reece: zⁿ).  This module integrates the *same* integrands with
@@ -10,29 +10,32 @@ away; Bekker/Reece: zⁿ).  This module integrates the *same* integrands with
   Gauss–Legendre panels geometrically graded towards the end where the local sinkage vanishes (hp-grading:
   exponential convergence for end-point singularities and near poles, :func:`graded_rule`);
 - in the thesis's ``segment`` plate mode the plate size is part of the integrand: a segment of the N-segment
-  scheme centred on θ has the length B(θ) = R·(sin(θ + Δ/2) − sin(θ − Δ/2)), Δ = span/N, so the kernel integrates
-  ∫ f(θ; B(θ)) dθ with the N of the scheme (``segments``) as a parameter, i.e. it converges to what the
-  N-segment scheme approximates, not to a different model;
+  scheme centred on θ has the length B(θ) = R·(sin(θ + Δ/2) − sin(θ − Δ/2)), Δ = span/N, so the kernel
+  integrates ∫ f(θ; B(θ)) dθ with the N of the scheme (``segments``) as a parameter, i.e. it converges to what
+  the N-segment scheme approximates, not to a different model;
+- the Gauss panel that holds a kink of the integrand (shear reversal under skid, the rubber friction cap) is
+  split there;
 - a bracketed, safeguarded secant (Newton with secant slope, bisection fall-back) on ln Fz(ln z) for the static
   (and, with ``vertical_balance="enforce"``, the dynamic) sinkage, with an optional warm start;
-- batch evaluation over arrays of loads, slips, slip angles (and soils) with no Python loop per operating point.
+- batch evaluation over arrays of loads, slips, slip angles (and a sequence of soils: one problem per distinct
+  soil) with no Python loop per operating point.
 
 Two back-ends give the same numbers (to rounding): ``"numpy"`` evaluates the stress functions of
 :mod:`terramech.wheel.stress` on arrays (points × nodes); ``"numba"`` (optional extra ``fast``) runs compiled
 copies of the same functions (:mod:`terramech.wheel._compiled`, each tested against its :mod:`~.stress`
 original) in a loop over points; it is what makes one operating point cost microseconds.
 
-The accuracy parameter ``accuracy`` is the target relative error of the integrals (default 1e-7); it sets the
-grading depth and the number of nodes.
+The accuracy parameter ``accuracy`` is the target relative error of the integrals (default 1e-5, achieved
+errors on the thesis soils 1e-7 … 2e-5); it sets the grading depth and the number of nodes.  See docs/kernel.md.
 """
 
 from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from functools import lru_cache
-from typing import Any, Callable, Sequence
+from typing import Any, Callable
 
 import numpy as np
 
@@ -718,13 +721,16 @@ def solve(wheel: Any, soil: Any, load: Any, slip: Any, slip_angle: Any = 0.0, *,
 
     Parameters
     ----------
-    wheel, soil, load, slip, slip_angle, pressure_law, plate, segments, a0, a1, kr, vertical_balance
+    wheel, load, slip, slip_angle, pressure_law, plate, segments, a0, a1, kr, vertical_balance
         As :func:`terramech.wheel.solve`.
+    soil : soil or sequence of soils
+        One soil, or a list/tuple of soils broadcast with the operating points (a sweep over soils: one problem
+        per distinct soil; the result's ``soil`` is then the tuple of the points' soils, flat order).
     rubber_friction, void_geometry, lsa_a0
         As :func:`terramech.wheel.solve`.
     accuracy : float
-        Target relative error of the force integrals, 1e-14 … 1e-2 (default 1e-7; achieved errors on the thesis
-        soils are 10–100× smaller, see benchmarks/bench_kernel.py).
+        Target relative error of the force integrals, 1e-14 … 1e-2 (default 1e-5; benchmarks/bench_kernel.py
+        prints the achieved errors).
     backend : {"auto", "numpy", "numba"}
         ``numba`` needs the ``fast`` extra; ``auto`` uses it when installed.  Both give the same numbers.
     warm_start : float or array_like, optional
@@ -739,7 +745,52 @@ def solve(wheel: Any, soil: Any, load: Any, slip: Any, slip_angle: Any = 0.0, *,
     ParameterError, SoilFailureError, ConvergenceError
         As :func:`terramech.wheel.solve`.
     """
-    pb = problem(wheel, soil, pressure_law=pressure_law, plate=plate, segments=segments, a0=a0, a1=a1, kr=kr,
-                 vertical_balance=vertical_balance, rubber_friction=rubber_friction, void_geometry=void_geometry,
-                 lsa_a0=lsa_a0, accuracy=accuracy)
-    return evaluate(pb, load, slip, slip_angle, backend=backend, warm_start=warm_start)
+    def make(one_soil: Any) -> Problem:
+        return problem(wheel, one_soil, pressure_law=pressure_law, plate=plate, segments=segments, a0=a0, a1=a1,
+                       kr=kr, vertical_balance=vertical_balance, rubber_friction=rubber_friction,
+                       void_geometry=void_geometry, lsa_a0=lsa_a0, accuracy=accuracy)
+
+    if isinstance(soil, (list, tuple)):
+        return _solve_soils(make, list(soil), load, slip, slip_angle, backend, warm_start)
+    return evaluate(make(soil), load, slip, slip_angle, backend=backend, warm_start=warm_start)
+
+
+def _solve_soils(make: Callable[[Any], Problem], soils: list, load: Any, slip: Any, slip_angle: Any, backend: str,
+                 warm_start: Any) -> WheelResult:
+    """Batch over soils: ``soils`` broadcast with the operating points; one problem per distinct soil.
+
+    The result's ``soil`` is the tuple of the points' soils (as :func:`terramech.wheel.result.stack_points`).
+    """
+    if not soils:
+        raise ParameterError("soil", soils, "a soil or a non-empty sequence of soils")
+    index = np.arange(len(soils))
+    try:
+        shape = np.broadcast_shapes(np.shape(load), np.shape(slip), np.shape(slip_angle), index.shape)
+    except ValueError:
+        raise ParameterError("load, slip, slip_angle, soil", (np.shape(load), np.shape(slip),
+                             np.shape(slip_angle), index.shape), "shapes that broadcast together") from None
+    w, i, a, k = (np.broadcast_to(np.asarray(v, dtype=float if n < 3 else int), shape).ravel()
+                  for n, v in enumerate((load, slip, slip_angle, index)))
+    warm = None if warm_start is None else np.broadcast_to(np.asarray(warm_start, dtype=float), shape).ravel()
+    distinct: dict[int, list[int]] = {}
+    for j, sl in enumerate(soils):  # group equal soils (loop over soils, not over points)
+        distinct.setdefault(next((m for m in distinct if soils[m] == sl), j), []).append(j)
+    parts: dict[str, np.ndarray] = {}
+    for head, members in distinct.items():
+        rows = np.flatnonzero(np.isin(k, members))
+        res = evaluate(make(soils[head]), w[rows], i[rows], a[rows], backend=backend,
+                       warm_start=None if warm is None else warm[rows])
+        for f in fields(WheelResult):
+            value = getattr(res, f.name)
+            if isinstance(value, np.ndarray) or f.name in ("load", "tyre_deflection"):
+                col = parts.setdefault(f.name, np.zeros(w.size, dtype=bool if f.name == "voids_filled" else float))
+                col[rows] = np.ravel(value) if np.ndim(value) else value
+    first = evaluate(make(soils[0]), w[:1], i[:1], a[:1], backend=backend)
+    values = {f.name: getattr(first, f.name) for f in fields(WheelResult)}
+    for name, col in parts.items():
+        values[name] = col.reshape(shape)
+    for name in ("load", "tyre_deflection"):
+        if np.all(values[name] == values[name].flat[0]):
+            values[name] = float(values[name].flat[0])
+    values["soil"] = tuple(soils[int(j)] for j in k)
+    return WheelResult(**values)
