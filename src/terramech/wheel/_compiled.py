@@ -457,11 +457,13 @@ def _table_guess(table, load):
 
 # ------------------------------------------------------------------------------------------ one point
 @_njit
-def point(load, slip, alpha, z_static_known, guess, p, x, w, panels, table, out, acc, scratch):
+def point(load, slip, alpha, z_static_known, guess, guess_load, p, x, w, panels, table, out, acc, scratch):
     """The whole kernel flow for one operating point, into ``out`` (columns :data:`OUT`).
 
     ``z_static_known > 0`` skips the static root (same load as the previous point); ``guess > 0`` warm-starts
-    it (else the start value comes from ``table``, ``kernel.guess_from_table``).  ``out[status]`` is 0, or a
+    it: the static sinkage under ``guess_load`` (> 0; the neighbouring operating point's), scaled to this load with
+    the table's slope, z·(W/W_guess)^(1/slope), or as given (``guess_load <= 0``).  Without a guess the start
+    value comes from ``table`` (``kernel.guess_from_table``).  ``out[status]`` is 0, or a
     FAIL_* code (the caller raises the error with the NumPy back-end's message).
     """
     out[O_STATUS] = OK
@@ -480,7 +482,7 @@ def point(load, slip, alpha, z_static_known, guess, p, x, w, panels, table, out,
             return
         start, slope = _table_guess(table, load)
         if guess > 0.0:
-            start = guess
+            start = guess if guess_load <= 0.0 else guess * math.exp((math.log(load) - math.log(guess_load)) / slope)
         z_s, g_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, panels, acc,
                            scratch)
         fz_static = math.exp(g_s + math.log(load))  # the static force at z_s, from the last root evaluation
@@ -535,7 +537,8 @@ def at_sinkage(z, slip, alpha, deflection, p, x, w, panels, out, acc, scratch):
 
 @_njit
 def batch(load, slip, alpha, guess, p, x, w, panels, table, out):
-    """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused."""
+    """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused, and
+    warm-starts the next search otherwise (unless ``guess`` gives start values)."""
     acc = np.zeros(5)
     scratch = np.zeros((SCRATCH_ROWS + x.shape[0], 5))
     prev_load, prev_z = -1.0, -1.0
@@ -544,7 +547,11 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, out):
         if known > 0.0:  # same static state as the previous row: point() keeps its static force
             out[k, O_ZS], out[k, O_RADIUS], out[k, O_FZS] = out[k - 1, O_ZS], out[k - 1, O_RADIUS], \
                 out[k - 1, O_FZS]
-        point(load[k], slip[k], alpha[k], known, guess[k], p, x, w, panels, table, out[k], acc, scratch)
+        if guess[k] > 0.0:
+            start, start_load = guess[k], -1.0
+        else:  # the neighbouring (previous) operating point's static sinkage
+            start, start_load = prev_z, prev_load
+        point(load[k], slip[k], alpha[k], known, start, start_load, p, x, w, panels, table, out[k], acc, scratch)
         if out[k, O_STATUS] != OK:
             return k
         prev_load, prev_z = load[k], out[k, O_ZS]

@@ -221,8 +221,8 @@ class WheelStepper:
         known = self._last_static if load == self._last_load else -1.0
         if self.backend == "numba":
             c = self._c
-            c.point(load, slip, alpha, known, self._last_static, self._p, self._x, self._w, self._panels,
-                    self._table, out, self._acc, self._scratch)
+            c.point(load, slip, alpha, known, self._last_static, self._last_load, self._p, self._x, self._w,
+                    self._panels, self._table, out, self._acc, self._scratch)
             if out[c.O_STATUS] != c.OK:  # let the NumPy back-end raise the proper error
                 _kernel.evaluate(self.problem, load, slip, alpha, backend="numpy")
                 raise ConvergenceError(f"compiled kernel failed (status {int(out[c.O_STATUS])}) at load {load:g} N, "
