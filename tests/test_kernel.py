@@ -3,7 +3,9 @@
 Tolerances: the kernel's target is 1e-4 relative on drawbar pull, torque and sinkage.  The thesis scheme itself
 (midpoint sums over N segments) has a first-order error ~0.2/N relative (boundary layer of the pressure law at
 the ends of the contact: 1.5e-4 at N = 1000 on the thesis clays), so kernel and solver are compared at a larger
-N of the same scheme (the kernel integrates the integrand of that N), where the solver's own error is < 3e-5.
+N of the same scheme (the kernel integrates the integrand of that N), where the solver's own error is < 3e-5;
+where a quantity is small (torque near zero slip) that error can still reach 2e-4 of it, so the comparison
+allows, besides 1e-4, the solver's own error estimated as |solver(N) − solver(N/2)|.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as hs
 from scipy.integrate import quad_vec
 
-from terramech.errors import ParameterError, SoilFailureError
+from terramech.errors import ConvergenceError, ParameterError, SoilFailureError
 from terramech.soil import ReeceSoil
 from terramech.soil.database import get_soil
 from terramech.wheel import PneumaticTyre, RigidWheel, TreadedWheel, solve
@@ -39,7 +41,7 @@ def rel(a, b, scale=None):
 def test_graded_rule_is_exact_for_polynomials_and_resolves_an_end_point_singularity():
     rule = K.graded_rule(1e-5)
     assert np.all(np.diff(rule.x) > 0) and 0 < rule.x[0] and rule.x[-1] < 1
-    for k in range(6):  # every panel has >= 2 Gauss nodes: exact for cubics, near-exact above
+    for k in range(4):  # every panel has >= 2 Gauss nodes: exact for cubics
         assert abs(rule.w @ rule.x ** k - 1 / (k + 1)) < 1e-13
     # (1 − x)^0.1: Bekker's z^n at the end of the contact (n = 0.11 for heavy clay); exact 1/1.1
     assert abs(rule.w @ (1 - rule.x) ** 0.1 - 1 / 1.1) < 1e-5
@@ -136,16 +138,30 @@ def test_kernel_agrees_with_the_thesis_scheme_over_random_valid_inputs(soil_kind
         with pytest.raises(SoilFailureError):
             K.solve(wheel, soil, load, slip, slip_angle, **kw)
         return
+    except ConvergenceError:  # the solver's balance found no root (Fz jumps where treaded voids fill)
+        with pytest.raises(ConvergenceError):
+            K.solve(wheel, soil, load, slip, slip_angle, **kw)
+        return
     got = K.solve(wheel, soil, load, slip, slip_angle, **kw)
-    tol = 1e-4 if balance == "thesis" else 2e-4
+    half = {}
+
+    def solver_error(name: str) -> float:
+        """The scheme's own discretisation error, estimated as |solver(N) − solver(N/2)| (first order)."""
+        if not half:
+            half["res"] = solve(wheel, soil, load, slip, slip_angle, **dict(kw, segments=n // 2))
+        return abs(float(getattr(ref, name)) - float(getattr(half["res"], name)))
+
+    def agree(name: str, scale: float) -> None:
+        diff = abs(float(getattr(got, name)) - float(getattr(ref, name)))
+        assert diff <= 1e-4 * scale or diff <= 1e-4 * scale + solver_error(name), name
+
     force_scale = float(abs(ref.thrust) + abs(ref.compaction_resistance))
-    assert rel(got.drawbar_pull, ref.drawbar_pull, force_scale) < tol
-    assert rel(got.torque, ref.torque, max(abs(float(ref.torque)), wheel.radius * force_scale)) < tol
-    assert rel(got.static_sinkage, ref.static_sinkage) < tol
-    assert rel(got.dynamic_sinkage, ref.dynamic_sinkage) < tol
-    assert rel(got.vertical_force, ref.vertical_force) < tol
+    agree("drawbar_pull", force_scale)
+    agree("torque", max(abs(float(ref.torque)), wheel.radius * force_scale))
+    for name in ("static_sinkage", "dynamic_sinkage", "vertical_force"):
+        agree(name, abs(float(getattr(ref, name))))
     if slip_angle:
-        assert rel(got.lateral_force, ref.lateral_force, abs(float(ref.lateral_force)) + 1e-3 * force_scale) < tol
+        agree("lateral_force", abs(float(ref.lateral_force)) + 1e-3 * force_scale)
 
 
 # ------------------------------------------------------------------------------------------- back-ends, batches

@@ -47,6 +47,7 @@ N_OUT = len(OUT)
 OK, FAIL_STATIC, FAIL_DIG_IN, FAIL_ENFORCE, FAIL_CONVERGENCE = 0, 1, 2, 3, 4
 _Z_FLOOR = 1e-12  # as kernel._Z_FLOOR
 ROOT_RTOL = 1e-11  # as kernel.ROOT_RTOL
+JUMP_TOL = 1e-8  # as kernel.JUMP_TOL
 
 
 def _njit(fn):
@@ -418,6 +419,8 @@ def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w,
         else:
             hi = u
         if abs(g) <= tol or hi - lo <= tol:
+            if abs(g) > JUMP_TOL:  # the bracket collapsed onto a jump of F over W: no root
+                return -1.0, g
             return math.exp(u), g
         du, dg = u - u_prev, g - g_prev
         secant = math.isfinite(du) and du != 0.0 and dg * du > 0.0

@@ -53,6 +53,7 @@ DEFAULT_ACCURACY = 1e-5
 _FORCES = st.INTEGRANDS
 _TINY = np.finfo(float).tiny
 ROOT_RTOL = 1e-11  # relative tolerance |F − W|/W of the sinkage searches
+JUMP_TOL = 1e-8  # |ln F − ln W| left when the bracket has collapsed: above it, F jumps over W (no root)
 GUESS_POINTS = 24  # sinkages in the table of the static force (start values)
 _Z_FLOOR = 1e-12  # smallest sinkage of the root bracket, relative to the radius (as the solver)
 
@@ -85,20 +86,23 @@ class Rule:
         return int(self.x.size)
 
 
-def _rule_parameters(accuracy: float) -> tuple[int, int, float, int]:
-    """(nodes on the bulk panel, number of graded panels, grading ratio σ, fewest nodes on a panel).
+def _rule_parameters(accuracy: float) -> tuple[int, int, float, int, float]:
+    """(nodes on the bulk panel, number of graded panels, grading ratio σ, fewest nodes on a panel, nodes
+    dropped per level).
 
     Tuned on the thesis soils and wheels (benchmarks/bench_kernel.py prints the achieved errors): the bulk panel
     needs ~log(1/accuracy)/(2 ln ρ) nodes (ρ ≈ 2.3 for a singularity at the graded end and σ = 0.15); the graded
     panels go down to a relative size ~accuracy, below which whatever the integrand does contributes at most
-    ~accuracy of the integral (it is bounded).
+    ~accuracy of the integral (it is bounded).  At accuracy 1e-5: 31 nodes per interval, worst achieved error
+    2e-5 on drawbar pull and torque over the thesis soils (a sparser rule, σ = 0.1 with 23 nodes, reached 1e-4:
+    too close to the target).
     """
     digits = -math.log10(accuracy)
     sigma = 0.15
     levels = max(1, int(math.ceil(math.log(accuracy) / math.log(sigma))))
     n_bulk = max(3, int(math.ceil(0.9 * digits + 2)))
     n_min = 2 if digits <= 6 else 3
-    return n_bulk, levels, sigma, n_min
+    return n_bulk, levels, sigma, n_min, 1.0
 
 
 @lru_cache(maxsize=32)
@@ -115,9 +119,9 @@ def graded_rule(accuracy: float = DEFAULT_ACCURACY) -> Rule:
         Target relative error, ``1e-14 <= accuracy <= 1e-2``.
     """
     accuracy = check_range("accuracy", accuracy, 1e-14, 1e-2, high_inclusive=True, unit="- (relative error)")
-    n_bulk, levels, sigma, n_min = _rule_parameters(accuracy)
+    n_bulk, levels, sigma, n_min, drop = _rule_parameters(accuracy)
     edges = [sigma ** k for k in range(levels + 1)] + [0.0]  # s-edges, decreasing: 1, σ, σ², …, σ^K, 0
-    sizes = [max(n_min, n_bulk - k) for k in range(levels + 1)]
+    sizes = [max(n_min, n_bulk - int(drop * k)) for k in range(levels + 1)]
     n_max = max(sizes)
     xs, ws, rows, start = [], [], [], 0
     for k in range(levels + 1):  # in increasing x: the bulk panel first
@@ -349,8 +353,8 @@ def solve_sinkage(force: Callable[[np.ndarray, np.ndarray], np.ndarray], load: n
     Safeguarded secant (Newton with the secant slope, the first step with ``slope``) on g(u) = ln F(e^u) − ln W,
     u = ln z, which is nearly linear for every pressure law (F grows like a power of z); a step that leaves the
     bracket, or does not halve it in three steps, is replaced by bisection, so convergence is guaranteed for a
-    monotonic F.  ``force`` takes the sinkages of the still active points and their indices.  The caller checks
-    F(z_high) >= W.
+    monotonic, continuous F.  ``force`` takes the sinkages of the still active points and their indices.  The
+    caller checks F(z_high) >= W.  A bracket that collapses onto a jump of F over W raises ConvergenceError.
 
     Parameters
     ----------
@@ -384,7 +388,14 @@ def solve_sinkage(force: Callable[[np.ndarray, np.ndarray], np.ndarray], load: n
         lo[idx] = np.where(below, u[idx], lo[idx])
         hi[idx] = np.where(below, hi[idx], u[idx])
         z[idx] = np.exp(u[idx])
-        keep = ~((np.abs(g) <= tol) | ((hi[idx] - lo[idx]) <= tol))
+        narrow = (hi[idx] - lo[idx]) <= tol
+        if np.any(narrow & (np.abs(g) > JUMP_TOL)):
+            k = int(idx[np.flatnonzero(narrow & (np.abs(g) > JUMP_TOL))[0]])
+            raise ConvergenceError(
+                f"sinkage search: the force jumps over the target {load[k]:.6g} N at sinkage {z[k]:.6g} m (it is "
+                "discontinuous there, e.g. where the voids of a treaded wheel fill, thesis §6.3.3): no sinkage "
+                "balances the load")
+        keep = ~((np.abs(g) <= tol) | narrow)
         if not keep.any():
             return z
         idx, g = idx[keep], g[keep]
