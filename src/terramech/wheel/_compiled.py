@@ -1,0 +1,646 @@
+"""Compiled (numba) back-end of the fast kernel (optional extra ``fast``; issue 5).
+
+Scalar, allocation-free copies of the functions of :mod:`terramech.wheel.stress` (and of the pressure laws and
+the kinematics they call), compiled by numba, and the per-operating-point flow of :mod:`terramech.wheel.kernel`
+(static sinkage root, dynamic sinkage, surfaces, bulldozing).  The formulas are NOT defined here: each function
+names the original it compiles, and ``tests/test_kernel_compiled.py`` checks every one against that original on
+random inputs (to rounding), so that :mod:`~terramech.wheel.stress` stays the one place of the model.
+
+Without numba, :data:`AVAILABLE` is False and the kernel uses its NumPy back-end (same numbers).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+try:
+    import numba
+
+    AVAILABLE = True
+except ImportError:  # pragma: no cover - exercised where numba is absent
+    numba = None
+    AVAILABLE = False
+
+LAW_IDS = {"lsa": 0, "bekker": 1, "reece": 2}
+PLATE_IDS = {"segment": 0, "patch": 1, "width": 2}
+BALANCE_IDS = {"thesis": 0, "enforce": 1}
+
+# Layout of the parameter vector P (one float64 array per problem).
+(P_LAW, P_PLATE, P_SEGMENTS, P_A0, P_A1, P_KR, P_BALANCE, P_RADIUS, P_WIDTH, P_STIFFNESS, P_ZCAP, P_C, P_PHI, P_KX,
+ P_KY, P_GAMMA, P_NPARTS, P_TANPHI) = range(18)
+P_PARTS = 18  # per part (PART_SIZE): weight, radius offset R − r, sinkage offset, friction cap, fill depth,
+# cap where not filled (caps < 0: none; unfilled cap < −1.5: no contact where not filled), see treads.Surface
+PART_SIZE = 6
+P_LAWPAR = P_PARTS + 2 * PART_SIZE  # LSA: k_c, k_cr, k_z, k_zr, k_b, k_el, H, A0; Bekker: n, kc, kphi; Reece: n, k1, k2
+P_SIZE = P_LAWPAR + 8
+
+# Outputs per point (columns of the output array).
+OUT = ("thrust", "compaction_resistance", "vertical_force", "torque", "lateral_force_soil", "entry_angle",
+       "max_stress_angle", "exit_angle", "dynamic_sinkage", "static_sinkage", "substitute_radius",
+       "lateral_force_bulldozing", "static_vertical_force", "status")
+O = {name: k for k, name in enumerate(OUT)}
+N_OUT = len(OUT)
+#: status codes
+OK, FAIL_STATIC, FAIL_DIG_IN, FAIL_ENFORCE, FAIL_CONVERGENCE = 0, 1, 2, 3, 4
+_Z_FLOOR = 1e-12  # as kernel._Z_FLOOR
+ROOT_RTOL = 1e-11  # as kernel.ROOT_RTOL
+JUMP_TOL = 1e-8  # as kernel.JUMP_TOL
+
+
+def _njit(fn):
+    return numba.njit(cache=True, error_model="numpy")(fn) if AVAILABLE else fn
+
+
+# ---------------------------------------------------------------------------- compiled copies of stress.py
+@_njit
+def contact_angle(z, radius):
+    """:func:`terramech.wheel.stress.contact_angle`."""
+    q = z / (2.0 * radius)
+    q = min(max(q, 0.0), 0.5)
+    return 2.0 * math.asin(math.sqrt(q))
+
+
+@_njit
+def local_sinkage(theta, theta0, theta_m, theta_r, radius):
+    """:func:`terramech.wheel.stress.local_sinkage`."""
+    span = theta_m - theta_r
+    safe_span = span if span > 0.0 else 1.0
+    if theta >= theta_m:
+        angle = theta
+    else:
+        angle = theta0 - (theta - theta_r) / safe_span * (theta0 - theta_m)
+    z = 2.0 * radius * (math.sin(0.5 * theta0) ** 2 - math.sin(0.5 * angle) ** 2)
+    return max(z, 0.0)
+
+
+@_njit
+def local_sinkage_hoisted(theta, sin2_half_theta0, theta0, theta_m, theta_r, radius):
+    """:func:`local_sinkage` with sin²(θ0/2) computed once per contact."""
+    span = theta_m - theta_r
+    safe_span = span if span > 0.0 else 1.0
+    if theta >= theta_m:
+        angle = theta
+    else:
+        angle = theta0 - (theta - theta_r) / safe_span * (theta0 - theta_m)
+    return max(2.0 * radius * (sin2_half_theta0 - math.sin(0.5 * angle) ** 2), 0.0)
+
+
+@_njit
+def segment_plate(cos_theta, sin_half_step, radius, width):
+    """(B, L) of the segment centred on θ: R·(sin(θ + Δ/2) − sin(θ − Δ/2)) = 2R·cos θ·sin(Δ/2)."""
+    length = max(2.0 * radius * cos_theta * sin_half_step, 2.2250738585072014e-308)
+    return min(length, width), max(length, width)
+
+
+@_njit
+def pressure(law, z, plate_b, plate_l, p):
+    """:class:`terramech.wheel.stress.PressureLaw` (LSA: ``laws.pressure._lsa_kernel``; Bekker; Reece)."""
+    k = P_LAWPAR
+    if law == 0:
+        k_c, k_cr, k_z, k_zr, k_b, k_el, h, a0 = p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], p[k + 5], \
+            p[k + 6], p[k + 7]
+        ratio = plate_b / plate_l
+        bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * plate_b
+        depth_ratio = (h - z) / plate_b
+        a1 = math.atan((0.5 * math.pi) * depth_ratio)
+        a2 = math.atan(depth_ratio / a0)
+        omega_w = (math.asinh(ratio) / ratio + math.asinh(1.0 / ratio)) * plate_b
+        ez = z / k_el
+        return (0.5 * math.pi) * ez * bi / (a1 * ez + a2 * omega_w * bi)
+    n, k1, k2 = p[k], p[k + 1], p[k + 2]
+    if law == 1:
+        return (k1 / plate_b + k2) * z ** n
+    return (k1 + k2 * plate_b) * (z / plate_b) ** n
+
+
+@_njit
+def plate(mode, theta, step, theta0, theta_r, radius, width):
+    """(B, L) of :func:`terramech.wheel.kernel.plate_at` (``stress.segment_length`` / ``patch_length``)."""
+    if mode == 0:
+        half = 0.5 * step
+        length = max(radius * (math.sin(theta + half) - math.sin(theta - half)), 2.2250738585072014e-308)
+    else:
+        length = radius * (math.sin(theta0) - math.sin(theta_r))
+        if mode == 2:
+            return width, max(length, width)
+    return min(length, width), max(length, width)
+
+
+@_njit
+def shear(sigma, jx, jy, c, tan_phi, kx, ky, cap):
+    """:func:`terramech.wheel.stress.shear_stress` (Janosi–Hanamoto, combined slip); ``cap < 0``: none."""
+    ux = jx / kx
+    uy = jy / ky
+    u = math.hypot(ux, uy)
+    if u == 0.0:
+        return 0.0, 0.0
+    tau = (c + sigma * tan_phi) * -math.expm1(-u)
+    if cap >= 0.0:
+        tau = min(tau, cap * sigma)
+    return tau * ux / u, tau * uy / u
+
+
+@_njit
+def bulldozing(z, width, alpha, c, phi, gamma):
+    """:func:`terramech.wheel.lateral.bulldozing_force`."""
+    n_phi = math.tan(0.25 * math.pi + 0.5 * phi) ** 2
+    per_width = 0.5 * gamma * z * z * n_phi + 2.0 * c * z * math.sqrt(n_phi)
+    s = math.sin(alpha)
+    sign = 1.0 if alpha > 0 else (-1.0 if alpha < 0 else 0.0)
+    return 2.0 * width * per_width * s * s * sign
+
+
+@_njit
+def dynamic_factor(slip):
+    """z_dynamic / z_static of :func:`terramech.wheel.solver.dynamic_sinkage` (thesis Eq 6.6)."""
+    return (1.0 + slip) / (1.0 - 0.5 * slip) if slip > 0.0 else 1.0
+
+
+@_njit
+def substitute(radius, deflection, z):
+    """:func:`terramech.wheel.pneumatic.substitute_radius` (δ = 0: the radius)."""
+    if deflection <= 0.0:
+        return radius
+    ratio = deflection / z
+    return radius * (math.sqrt(1.0 + ratio) + math.sqrt(ratio)) ** 2
+
+
+# ------------------------------------------------------------------------------------------- integrals
+@_njit
+def static_force(z, radius, p, x, w):
+    """Static Fz [N] (thesis Eq 6.4) by the graded rule: ``kernel.static_force_numpy`` for one sinkage."""
+    law, mode, width = int(p[P_LAW]), int(p[P_PLATE]), p[P_WIDTH]
+    ts = contact_angle(z, radius)
+    sin_half_step = math.sin(0.5 * ts / p[P_SEGMENTS])
+    s0 = math.sin(0.5 * ts) ** 2
+    patch = 2.0 * radius * math.sin(ts)
+    total = 0.0
+    for k in range(x.shape[0]):
+        theta = ts * x[k]
+        cos_th = math.cos(theta)
+        if mode == 0:
+            b_side, l_side = segment_plate(cos_th, sin_half_step, radius, width)
+        elif mode == 1:
+            b_side, l_side = min(patch, width), max(patch, width)
+        else:
+            b_side, l_side = width, max(patch, width)
+        sigma = pressure(law, local_sinkage_hoisted(theta, s0, ts, 0.0, -ts, radius), b_side, l_side, p)
+        total += w[k] * sigma * cos_th
+    return 2.0 * radius * width * ts * total
+
+
+KINK_RTOL = 1e-12  # as kernel.KINK_RTOL
+KINK_ITER = 60  # as kernel.KINK_ITER
+KINK_MAX = 4  # as kernel.KINK_MAX
+SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(), + one per rule node
+
+
+@_njit
+def _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+    """σ, τx, τy, the two kink switches (jx; τ_soil − μσ), sin θ, cos θ at θ (``kernel._Stresses.at`` and
+    ``switches``).  ``step`` is (sin(Δ/2) of the segment, sin²(θ0/2), the patch length)."""
+    sin_half_step, s0, patch = step
+    width = p[P_WIDTH]
+    sin_th, cos_th = math.sin(theta), math.cos(theta)
+    mode = int(p[P_PLATE])
+    if mode == 0:
+        b_side, l_side = segment_plate(cos_th, sin_half_step, radius, width)
+    elif mode == 1:
+        b_side, l_side = min(patch, width), max(patch, width)
+    else:
+        b_side, l_side = width, max(patch, width)
+    sigma = pressure(int(p[P_LAW]), local_sinkage_hoisted(theta, s0, t0, tm, tr, radius), b_side, l_side, p)
+    jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
+    jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
+    tan_phi = p[P_TANPHI]
+    sx, sy = shear(sigma, jx, jy, p[P_C], tan_phi, p[P_KX], p[P_KY], -1.0)
+    if cap >= 0.0:  # shear() with the cap, from the uncapped components (one exp instead of two)
+        tau_soil = math.hypot(sx, sy)
+        limit = cap * sigma
+        if tau_soil > limit:
+            scale = limit / tau_soil
+            return sigma, sx * scale, sy * scale, jx, tau_soil - limit, sin_th, cos_th
+        return sigma, sx, sy, jx, tau_soil - limit, sin_th, cos_th
+    return sigma, sx, sy, jx, 1.0, sin_th, cos_th
+
+
+@_njit
+def _sign(v):
+    return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+
+
+@_njit
+def _add_node(theta, wk, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, sums, row):
+    """Add one node's weighted force integrands to ``sums`` (and store them in ``row``); return the switches."""
+    sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+    row[0] = wk * tx * cos_th
+    row[1] = wk * sigma * sin_th
+    row[2] = wk * (sigma * cos_th + tx * sin_th)
+    row[3] = wk * tx
+    row[4] = wk * ty * cos_th
+    for k in range(5):
+        sums[k] += row[k]
+    return jx, sw_cap
+
+
+@_njit
+def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
+              work, contrib):
+    """Integrals over [lo, hi] into ``sums`` (``kernel._interval``): graded rule, and the Gauss panels that
+    contain a kink replaced by Gauss rules of the same order on their pieces.  ``work`` (2·KINK_MAX+1, 5) and
+    ``contrib`` (nodes, 5) are scratch."""
+    for k in range(5):
+        sums[k] = 0.0
+    length = hi - lo
+    n = x.shape[0]
+    found = work[:2 * KINK_MAX]
+    row = work[2 * KINK_MAX]
+    n_k = 0
+    prev_jx = prev_cap = prev_theta = 0.0
+    for j in range(n):  # θ ascending in both orientations
+        kk = j if toward_hi else n - 1 - j
+        theta = lo + length * x[kk] if toward_hi else hi - length * x[kk]
+        jx, sw_cap = _add_node(theta, length * w[kk], radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p,
+                               sums, contrib[kk])
+        if j > 0:
+            for kind in range(2):
+                now, before = (jx, prev_jx) if kind == 0 else (sw_cap, prev_cap)
+                if _sign(now) * _sign(before) < 0.0 and n_k < found.shape[0]:
+                    found[n_k, 0], found[n_k, 1], found[n_k, 2] = prev_theta, theta, kind
+                    n_k += 1
+        prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
+    if n_k == 0:
+        return
+    tol = KINK_RTOL * (hi - lo)
+    for j in range(n_k):  # Illinois on the switch function (kernel._kinks)
+        a, b, kind = found[j, 0], found[j, 1], int(found[j, 2])
+        fa = _node(a, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+        fb = _node(b, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+        for _ in range(KINK_ITER):
+            c = b - fb * (b - a) / (fb - fa)
+            fc = _node(c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+            if _sign(fc) == _sign(fb):
+                fa = 0.5 * fa
+            else:
+                a, fa = b, fb
+            b, fb = c, fc
+            if abs(b - a) <= tol or fc == 0.0:
+                break
+        found[j, 0] = b
+    for j in range(1, n_k):  # sort the kinks in θ and keep the first KINK_MAX (as the NumPy back-end)
+        v = found[j, 0]
+        m = j - 1
+        while m >= 0 and found[m, 0] > v:
+            found[m + 1, 0] = found[m, 0]
+            m -= 1
+        found[m + 1, 0] = v
+    n_k = min(n_k, KINK_MAX)
+    for j in range(n_k):  # panel of each kink
+        xk = (found[j, 0] - lo) / length if toward_hi else (hi - found[j, 0]) / length
+        q = 0
+        while q + 1 < panels.shape[0] and panels[q + 1, 0] <= xk:
+            q += 1
+        found[j, 1] = q
+    n_max = (panels.shape[1] - 4) // 2
+    j = 0
+    while j < n_k:  # one group of kinks per panel
+        q = int(found[j, 1])
+        j_end = j
+        while j_end + 1 < n_k and int(found[j_end + 1, 1]) == q:
+            j_end += 1
+        x_lo, x_hi, first, size = panels[q, 0], panels[q, 1], int(panels[q, 2]), int(panels[q, 3])
+        for i in range(first, first + size):  # drop the panel's scan contribution
+            for k in range(5):
+                sums[k] -= contrib[i, k]
+        p_lo = lo + length * x_lo if toward_hi else hi - length * x_hi
+        p_hi = lo + length * x_hi if toward_hi else hi - length * x_lo
+        left = p_lo
+        for m in range(j, j_end + 2):
+            right = found[m, 0] if m <= j_end else p_hi
+            piece = right - left
+            for i in range(size):
+                _add_node(left + piece * panels[q, 4 + i], piece * panels[q, 4 + n_max + i], radius, t0, tm, tr,
+                          slip, tan_a, cap, step, sin_t0, p, sums, row)
+            left = right
+        j = j_end + 1
+
+
+@_njit
+def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch):
+    """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
+
+    ``scratch``: (:data:`SCRATCH_ROWS` + nodes, 5) work array (:func:`scratch_for`).  Returns (θ0, θM, θr).
+    """
+    t0 = contact_angle(z, radius)
+    tm = (p[P_A0] + p[P_A1] * slip) * t0
+    tr = -contact_angle(p[P_KR] * z, radius)
+    for k in range(5):
+        acc[k] = 0.0
+    if z <= 0.0:
+        return t0, tm, tr
+    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2,
+            radius * (math.sin(t0) - math.sin(tr)))
+    sin_t0, tan_a = math.sin(t0), math.tan(alpha)
+    sums = scratch[2 * KINK_MAX + 1]
+    work = scratch[:2 * KINK_MAX + 1]
+    contrib = scratch[SCRATCH_ROWS:]
+    for zone in range(2):
+        lo, hi = (tr, tm) if zone == 0 else (tm, t0)
+        _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
+                  work, contrib)
+        for k in range(5):
+            acc[k] += sums[k]
+    rb = radius * p[P_WIDTH]
+    for k in range(5):
+        acc[k] *= rb
+    acc[3] *= radius
+    return t0, tm, tr
+
+
+@_njit
+def wheel_forces(radius, z_outer, slip, alpha, p, x, w, panels, acc, scratch):
+    """Weighted sum over the surfaces (``kernel._combine_numpy``) into ``acc[0:5]``; angles of the outer one."""
+    tmp = scratch[2 * KINK_MAX + 2]
+    for k in range(5):
+        acc[k] = 0.0
+    t0 = tm = tr = 0.0
+    for part in range(int(p[P_NPARTS])):
+        q = P_PARTS + PART_SIZE * part
+        weight, r_off, z_off, cap, fill, unfilled = p[q], p[q + 1], p[q + 2], p[q + 3], p[q + 4], p[q + 5]
+        z = max(z_outer - z_off, 0.0)
+        if fill > 0.0 and not z_outer > fill:  # voids not filled (treads.Surface.fill_depth)
+            if unfilled < -1.5:
+                z = 0.0
+            cap = unfilled if unfilled >= 0.0 else -1.0
+        a, b, c = surface(radius - r_off, z, slip, alpha, cap, p, x, w, panels, tmp, scratch)
+        if part == 0:
+            t0, tm, tr = a, b, c
+        for k in range(5):
+            acc[k] += weight * tmp[k]
+    return t0, tm, tr
+
+
+# ----------------------------------------------------------------------------------------------- roots
+@_njit
+def _static_residual(u, load, deflection, p, x, w):
+    z = math.exp(u)
+    return math.log(static_force(z, substitute(p[P_RADIUS], deflection, z), p, x, w)) - math.log(load)
+
+
+@_njit
+def _dynamic_residual(u, load, radius, slip, alpha, p, x, w, panels, acc, scratch):
+    wheel_forces(radius, math.exp(u), slip, alpha, p, x, w, panels, acc, scratch)
+    return math.log(acc[2]) - math.log(load)
+
+
+@_njit
+def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w, panels, acc, scratch):
+    """Safeguarded secant on ln F(ln z) in [z_floor, z_cap] (``kernel.solve_sinkage`` for one point).
+
+    ``kind`` 0: static force, 1: dynamic vertical force.  Returns (z, ln F(z) − ln W), z = −1 without
+    convergence.
+    """
+    lo = math.log(_Z_FLOOR * p[P_RADIUS])
+    hi = math.log(p[P_ZCAP])
+    tol = math.log1p(ROOT_RTOL)
+    u = min(max(math.log(guess), lo), hi)
+    u_prev = g_prev = math.nan
+    width_before = hi - lo
+    for it in range(100):
+        if kind == 0:
+            g = _static_residual(u, load, deflection, p, x, w)
+        else:
+            g = _dynamic_residual(u, load, radius, slip, alpha, p, x, w, panels, acc, scratch)
+        if g < 0.0:
+            lo = u
+        else:
+            hi = u
+        if abs(g) <= tol or hi - lo <= tol:
+            if abs(g) > JUMP_TOL:  # the bracket collapsed onto a jump of F over W: no root
+                return -1.0, g
+            return math.exp(u), g
+        du, dg = u - u_prev, g - g_prev
+        secant = math.isfinite(du) and du != 0.0 and dg * du > 0.0
+        new = u - g / (dg / du if secant else slope0)
+        bad = not (lo < new < hi)
+        if it % 3 == 2:
+            if hi - lo > 0.5 * width_before:
+                bad = True
+            width_before = hi - lo
+        u_prev, g_prev = u, g
+        u = 0.5 * (lo + hi) if bad else new
+    return -1.0, 0.0
+
+
+@_njit
+def _table_guess(table, load):
+    """``kernel.guess_from_table`` for one load: (start value [m], slope)."""
+    lf = math.log(load)
+    n = table.shape[1]
+    ln_z, ln_f = table[0], table[1]
+    k = np.searchsorted(ln_f, lf)
+    m = min(max(k, 1), n - 2)
+    x0, x1, x2 = ln_f[m - 1], ln_f[m], ln_f[m + 1]
+    y0, y1, y2 = ln_z[m - 1], ln_z[m], ln_z[m + 1]
+    d0, d1, d2 = lf - x0, lf - x1, lf - x2
+    y = (y0 * d1 * d2 / ((x0 - x1) * (x0 - x2)) + y1 * d0 * d2 / ((x1 - x0) * (x1 - x2))
+         + y2 * d0 * d1 / ((x2 - x0) * (x2 - x1)))
+    dy = (y0 * (d1 + d2) / ((x0 - x1) * (x0 - x2)) + y1 * (d0 + d2) / ((x1 - x0) * (x1 - x2))
+          + y2 * (d0 + d1) / ((x2 - x0) * (x2 - x1)))
+    lin = (ln_z[1] - ln_z[0]) / (ln_f[1] - ln_f[0])
+    if k == 0:
+        y = ln_z[0] + d0 * lin
+    if k == 0 or not dy > 0.0:
+        dy = lin
+    return math.exp(y), 1.0 / dy
+
+
+# ------------------------------------------------------------------------------------------ one point
+@_njit
+def point(load, slip, alpha, z_static_known, guess, guess_load, p, x, w, panels, table, out, acc, scratch):
+    """The whole kernel flow for one operating point, into ``out`` (columns :data:`OUT`).
+
+    ``z_static_known > 0`` skips the static root (same load as the previous point); ``guess > 0`` warm-starts
+    it: the static sinkage under ``guess_load`` (> 0; the neighbouring operating point's), scaled to this load with
+    the table's slope, z·(W/W_guess)^(1/slope), or as given (``guess_load <= 0``).  Without a guess the start
+    value comes from ``table`` (``kernel.guess_from_table``).  ``out[status]`` is 0, or a
+    FAIL_* code (the caller raises the error with the NumPy back-end's message).
+    """
+    out[O_STATUS] = OK
+    radius0 = p[P_RADIUS]
+    deflection = load / p[P_STIFFNESS] if p[P_STIFFNESS] > 0.0 else 0.0
+    z_cap = p[P_ZCAP]
+    fz_static = 0.0
+    if z_static_known > 0.0:
+        z_s = z_static_known
+    else:
+        top = math.exp(table[1, table.shape[1] - 1])
+        if deflection > 0.0:
+            top = static_force(z_cap, substitute(radius0, deflection, z_cap), p, x, w)
+        if top < load:
+            out[O_STATUS] = FAIL_STATIC
+            return
+        start, slope = _table_guess(table, load)
+        if guess > 0.0:
+            start = guess if guess_load <= 0.0 else guess * math.exp((math.log(load) - math.log(guess_load)) / slope)
+        z_s, g_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, panels, acc,
+                           scratch)
+        fz_static = math.exp(g_s + math.log(load))  # the static force at z_s, from the last root evaluation
+        if z_s < 0.0:
+            out[O_STATUS] = FAIL_CONVERGENCE
+            return
+    radius = substitute(radius0, deflection, z_s)
+    if p[P_BALANCE] == 0.0:
+        z_dyn = z_s * dynamic_factor(slip)
+        if z_dyn > z_cap:
+            out[O_STATUS] = FAIL_DIG_IN
+            return
+    else:
+        wheel_forces(radius, z_cap, slip, alpha, p, x, w, panels, acc, scratch)
+        if acc[2] < load:
+            out[O_STATUS] = FAIL_ENFORCE
+            return
+        start = min(z_s * dynamic_factor(slip), z_cap)
+        z_dyn, _ = _secant(1, load, deflection, radius, slip, alpha, start, 1.0, p, x, w, panels, acc, scratch)
+        if z_dyn < 0.0:
+            out[O_STATUS] = FAIL_CONVERGENCE
+            return
+    t0, tm, tr = wheel_forces(radius, z_dyn, slip, alpha, p, x, w, panels, acc, scratch)
+    for k in range(5):
+        out[k] = acc[k]
+    out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
+    out[O_ZDYN] = z_dyn
+    out[O_BULL] = bulldozing(z_dyn, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
+    if z_static_known <= 0.0:
+        out[O_FZS] = fz_static
+    elif z_static_known != out[O_ZS] or out[O_RADIUS] != radius:
+        out[O_FZS] = static_force(z_s, radius, p, x, w)
+    out[O_ZS], out[O_RADIUS] = z_s, radius
+
+
+@_njit
+def at_sinkage(z, slip, alpha, deflection, p, x, w, panels, out, acc, scratch):
+    """Forces at a given dynamic sinkage z [m] (no root search), into ``out`` (columns :data:`OUT`).
+
+    The circle is the wheel's (a tyre's substitute circle R*(δ, z), δ the given deflection).  The static columns
+    are left unchanged.
+    """
+    out[O_STATUS] = OK
+    radius = substitute(p[P_RADIUS], deflection, z)
+    t0, tm, tr = wheel_forces(radius, z, slip, alpha, p, x, w, panels, acc, scratch)
+    for k in range(5):
+        out[k] = acc[k]
+    out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
+    out[O_ZDYN], out[O_RADIUS] = z, radius
+    out[O_BULL] = bulldozing(z, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
+
+
+@_njit
+def batch(load, slip, alpha, guess, p, x, w, panels, table, out):
+    """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused, and
+    warm-starts the next search otherwise (unless ``guess`` gives start values)."""
+    acc = np.zeros(5)
+    scratch = np.zeros((SCRATCH_ROWS + x.shape[0], 5))
+    prev_load, prev_z = -1.0, -1.0
+    for k in range(load.shape[0]):
+        known = prev_z if load[k] == prev_load else -1.0
+        if known > 0.0:  # same static state as the previous row: point() keeps its static force
+            out[k, O_ZS], out[k, O_RADIUS], out[k, O_FZS] = out[k - 1, O_ZS], out[k - 1, O_RADIUS], \
+                out[k - 1, O_FZS]
+        if guess[k] > 0.0:
+            start, start_load = guess[k], -1.0
+        else:  # the neighbouring (previous) operating point's static sinkage
+            start, start_load = prev_z, prev_load
+        point(load[k], slip[k], alpha[k], known, start, start_load, p, x, w, panels, table, out[k], acc, scratch)
+        if out[k, O_STATUS] != OK:
+            return k
+        prev_load, prev_z = load[k], out[k, O_ZS]
+    return -1
+
+
+O_STATUS, O_T0, O_TM, O_TR = O["status"], O["entry_angle"], O["max_stress_angle"], O["exit_angle"]
+O_ZDYN, O_ZS, O_RADIUS, O_BULL, O_FZS = (O["dynamic_sinkage"], O["static_sinkage"], O["substitute_radius"],
+                                         O["lateral_force_bulldozing"], O["static_vertical_force"])
+
+
+# ----------------------------------------------------------------------------------------------- Python side
+def scratch_for(rule: Any) -> np.ndarray:
+    """The work array :func:`surface` and the functions above it need for a quadrature rule."""
+    return np.zeros((SCRATCH_ROWS + rule.size, 5))
+
+
+def parameters(pb: Any) -> np.ndarray:
+    """The parameter vector P of a :class:`terramech.wheel.kernel.Problem` (layout ``P_*`` above)."""
+    from ..laws.pressure import _lsa_constants
+    from . import solver as _solver
+    from .geometry import PneumaticTyre
+    from .kernel import surfaces_of
+
+    opt, soil, wheel = pb.options, pb.soil, pb.wheel
+    p = np.zeros(P_SIZE)
+    p[P_LAW], p[P_PLATE], p[P_SEGMENTS] = LAW_IDS[opt.pressure_law], PLATE_IDS[opt.plate], opt.segments
+    p[P_A0], p[P_A1], p[P_KR], p[P_BALANCE] = opt.a0, opt.a1, opt.kr, BALANCE_IDS[opt.vertical_balance]
+    p[P_RADIUS], p[P_WIDTH] = wheel.radius, wheel.width
+    p[P_STIFFNESS] = wheel.stiffness if isinstance(wheel, PneumaticTyre) else 0.0
+    p[P_ZCAP] = pb.z_cap
+    p[P_C], p[P_PHI], p[P_KX], p[P_KY] = _solver._shear_parameters(soil)
+    p[P_GAMMA] = soil.unit_weight
+    p[P_TANPHI] = math.tan(soil.friction_angle)
+    parts = surfaces_of(pb, wheel.radius)
+    p[P_NPARTS] = len(parts)
+    for k, part in enumerate(parts):
+        q = P_PARTS + PART_SIZE * k
+        p[q:q + PART_SIZE] = (part.weight, wheel.radius - part.radius, part.sinkage_offset,
+                              -1.0 if part.friction_cap is None else part.friction_cap, part.fill_depth,
+                              -2.0 if part.unfilled_cap is None else part.unfilled_cap)
+    k = P_LAWPAR
+    if opt.pressure_law == "lsa":
+        p[k:k + 6] = _lsa_constants(soil.cohesion, soil.friction_angle, soil.unit_weight, soil.youngs_modulus,
+                                    soil.poisson_ratio)
+        p[k + 6], p[k + 7] = soil.hardpan_depth, opt.lsa_a0
+    elif opt.pressure_law == "bekker":
+        p[k:k + 3] = soil.n, soil.kc, soil.kphi
+    else:
+        p[k:k + 3] = soil.n, soil.cohesion * soil.kc_prime, soil.unit_weight * soil.kphi_prime
+    p.setflags(write=False)
+    return p
+
+
+def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, warm_start: Any) -> dict[str, Any]:
+    """Batch evaluation with the compiled loop; the arrays :func:`terramech.wheel.kernel.evaluate` needs.
+
+    On a failure (soil cannot carry the load, digging in, no convergence) the NumPy back-end is run on the
+    failing point, so that the error raised is exactly the NumPy back-end's.
+    """
+    guess = np.full(load.shape, -1.0) if warm_start is None else \
+        np.ascontiguousarray(np.broadcast_to(np.asarray(warm_start, dtype=float), load.shape))
+    out = np.empty((load.size, N_OUT))
+    bad = batch(load, slip, alpha, guess, pb_parameters(pb), pb.rule.x, pb.rule.w, pb.rule.panels,
+                pb.guess_table, out)
+    if bad >= 0:
+        from .kernel import _evaluate_numpy
+
+        _evaluate_numpy(pb, load[bad:bad + 1], slip[bad:bad + 1], alpha[bad:bad + 1], None)
+        from ..errors import ConvergenceError
+
+        raise ConvergenceError(f"compiled kernel failed at operating point {bad} (status "
+                               f"{int(out[bad, O_STATUS])}) where the NumPy back-end succeeds")
+    return {name: out[:, k] for k, name in enumerate(OUT[:-1])}
+
+
+_PARAMS: dict[int, tuple[Any, np.ndarray]] = {}
+
+
+def pb_parameters(pb: Any) -> np.ndarray:
+    """:func:`parameters`, cached per problem object (problems are immutable)."""
+    hit = _PARAMS.get(id(pb))
+    if hit is not None and hit[0] is pb:
+        return hit[1]
+    p = parameters(pb)
+    if len(_PARAMS) > 64:
+        _PARAMS.clear()
+    _PARAMS[id(pb)] = (pb, p)
+    return p
