@@ -586,7 +586,7 @@ def parameters(pb: Any) -> np.ndarray:
     p[P_RADIUS], p[P_WIDTH] = wheel.radius, wheel.width
     p[P_STIFFNESS] = wheel.stiffness if isinstance(wheel, PneumaticTyre) else 0.0
     p[P_ZCAP] = pb.z_cap
-    p[P_C], p[P_PHI], p[P_KX], p[P_KY] = _solver._shear_parameters(soil)
+    p[P_C], p[P_PHI], p[P_KX], p[P_KY] = _solver.shear_parameters(soil)
     p[P_GAMMA] = soil.unit_weight
     p[P_TANPHI] = math.tan(soil.friction_angle)
     parts = surfaces_of(pb, wheel.radius)

@@ -194,7 +194,7 @@ class _Stresses:
         # friction cap μ per point, (points, 1), inf: none (the solver's convention)
         self.cap = np.full(slip.shape, np.inf) if friction_cap is None else \
             np.broadcast_to(np.asarray(friction_cap, dtype=float).reshape(-1, 1), slip.shape)
-        self.shear_par = _solver._shear_parameters(law.soil)
+        self.shear_par = _solver.shear_parameters(law.soil)
 
     def take(self, rows: np.ndarray) -> "_Stresses":
         """The same circle for a subset of the points."""
@@ -504,8 +504,8 @@ def problem(wheel: Any, soil: Any, *, pressure_law: str = "lsa", plate: str | No
 
     ``accuracy`` is the target relative error of the force integrals (:func:`graded_rule`).
     """
-    options = _solver._options(pressure_law, plate, segments, a0, a1, kr, vertical_balance, rubber_friction,
-                               void_geometry, lsa_a0, 1e-10)
+    options = _solver.solve_options(pressure_law, plate, segments, a0, a1, kr, vertical_balance, rubber_friction,
+                                    void_geometry, lsa_a0, 1e-10)
     law = st.PressureLaw(options.pressure_law, soil, options.lsa_a0)
     if not isinstance(wheel, (RigidWheel, TreadedWheel, PneumaticTyre)):
         raise ParameterError("wheel", type(wheel).__name__, "a RigidWheel, TreadedWheel or PneumaticTyre")
@@ -563,10 +563,10 @@ def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None) -> tu
         top = force(np.full(load.shape, pb.z_cap), np.arange(load.size))
     if np.any(top < load):
         k = int(np.argmax(load - top))
-        max_load = _solver._max_static_load(pb.wheel, pb.z_cap, law, opt)
+        max_load = _solver.max_static_load(pb.wheel, pb.z_cap, law, opt)
         raise SoilFailureError(
             f"the soil cannot carry {load[k]:.6g} N on this wheel: at the largest allowed sinkage {pb.z_cap:.4g} m "
-            f"({_solver._cap_words(law, pb.wheel)}) it carries {top[k]:.6g} N; the largest load it carries for "
+            f"({_solver.sinkage_cap_words(law, pb.wheel)}) it carries {top[k]:.6g} N; the largest load it carries for "
             f"this wheel is {max_load:.6g} N", max_load)
     start, slope = guess_from_table(pb.guess_table, load)
     if guess is not None:
@@ -590,7 +590,7 @@ def _dynamic_numpy(pb: Problem, load: np.ndarray, z_static: np.ndarray, radius: 
         if np.any(top < load):
             raise SoilFailureError(
                 f"with vertical_balance='enforce' the soil carries at most {float(top.min()):.6g} N on this wheel at "
-                f"these slips (sinkage {pb.z_cap:.4g} m, {_solver._cap_words(pb.law, pb.wheel)}); asked "
+                f"these slips (sinkage {pb.z_cap:.4g} m, {_solver.sinkage_cap_words(pb.law, pb.wheel)}); asked "
                 f"{float(load.max()):.6g} N", float(top.min()))
         start = _solver.dynamic_sinkage(z_static, slip) if guess is None else guess
         z_dyn = solve_sinkage(force, load, np.full(load.shape, _Z_FLOOR * pb.wheel.radius),
@@ -604,10 +604,10 @@ def _check_dig_in(pb: Problem, z_dyn: np.ndarray, slip: np.ndarray, load: np.nda
         k = int(np.argmax(z_dyn))
         worst = float(slip[k])
         z_allowed = pb.z_cap / float(_solver.dynamic_sinkage(1.0, worst))
-        max_load = _solver._max_static_load(pb.wheel, z_allowed, pb.law, pb.options)
+        max_load = _solver.max_static_load(pb.wheel, z_allowed, pb.law, pb.options)
         raise SoilFailureError(
             f"at slip {worst:g} (load {float(load[k]):.6g} N) the dynamic sinkage {float(z_dyn[k]):.4g} m (Eq 6.6) "
-            f"passes the largest allowed sinkage {pb.z_cap:.4g} m ({_solver._cap_words(pb.law, pb.wheel)}): the "
+            f"passes the largest allowed sinkage {pb.z_cap:.4g} m ({_solver.sinkage_cap_words(pb.law, pb.wheel)}): the "
             f"wheel digs in; the soil carries at most {max_load:.6g} N on this wheel at this slip", max_load)
 
 
@@ -628,7 +628,7 @@ def _backend(name: str) -> str:
 
 
 def _points(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tuple[np.ndarray, ...]:
-    i, alpha = _solver._operating_points(slip, slip_angle, options)
+    i, alpha = _solver.operating_points(slip, slip_angle, options)
     w = np.asarray(load, dtype=float)
     if not np.all(np.isfinite(w)) or np.any(w <= 0.0):
         bad = w[~(np.isfinite(w) & (w > 0.0))].flat[0] if w.ndim else w
@@ -677,7 +677,7 @@ def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray
     z_s, r_s = _static_numpy(pb, loads, guess)
     z_static, radius = z_s[inverse], r_s[inverse]
     z_dyn, res = _dynamic_numpy(pb, w, z_static, radius, i, alpha, None)
-    c, phi, _, _ = _solver._shear_parameters(pb.soil)
+    c, phi, _, _ = _solver.shear_parameters(pb.soil)
     bulldozing = bulldozing_force(z_dyn, pb.wheel.width, alpha, c, phi, pb.soil.unit_weight)
     fz_static = static_force_numpy(z_static, radius, pb.wheel.width, pb.law, pb.options.plate,
                                    pb.options.segments, pb.rule)

@@ -123,7 +123,7 @@ def surface_forces(radius: float, width: float, sinkage: np.ndarray, slip: np.nd
         sigma = st.normal_stress(mid, t0, tm, tr, radius, b_side, l_side, law)
         jx = st.longitudinal_shear_displacement(mid, t0, i, radius)
         jy = st.lateral_shear_displacement(mid, t0, i, alpha, radius)
-        c, phi, kx, ky = _shear_parameters(law.soil)
+        c, phi, kx, ky = shear_parameters(law.soil)
         cap = friction_cap if np.ndim(friction_cap) == 0 else np.asarray(friction_cap)[touch, None]
         tau_x, tau_y = st.shear_stress(sigma, jx, jy, c, phi, kx, ky, cap)
         integrands = st.force_integrands(mid, sigma, tau_x, tau_y)
@@ -137,8 +137,15 @@ def surface_forces(radius: float, width: float, sinkage: np.ndarray, slip: np.nd
     return out
 
 
-def _shear_parameters(soil: Soil | BekkerSoil | ReeceSoil) -> tuple[float, float, float, float]:
-    """(c [Pa], φ [rad], Kx [m], Ky [m]) of a soil; classical soils have Ky = Kx."""
+def shear_parameters(soil: Soil | BekkerSoil | ReeceSoil) -> tuple[float, float, float, float]:
+    """Shear parameters of a soil for the Janosi–Hanamoto law (thesis Eq 2.18, 6.12, 6.18; design note §5.7).
+
+    Returns
+    -------
+    tuple of float
+        (cohesion c [Pa], friction angle φ [rad], longitudinal shear modulus Kx [m], lateral shear modulus Ky [m]).
+        Classical (Bekker, Reece) soils have one shear modulus: Ky = Kx.
+    """
     ky = soil.lateral_shear_modulus if isinstance(soil, Soil) else soil.shear_modulus
     return soil.cohesion, soil.friction_angle, soil.shear_modulus, ky
 
@@ -228,13 +235,13 @@ def solve(
     ConvergenceError
         If a root search misses the tolerance.
     """
-    options = _options(pressure_law, plate, segments, a0, a1, kr, vertical_balance, rubber_friction,
+    options = solve_options(pressure_law, plate, segments, a0, a1, kr, vertical_balance, rubber_friction,
                        void_geometry, lsa_a0, tolerance)
     law = st.PressureLaw(options.pressure_law, soil, options.lsa_a0)
     if not isinstance(wheel, (RigidWheel, TreadedWheel, PneumaticTyre)):
         raise ParameterError("wheel", type(wheel).__name__, "a RigidWheel, TreadedWheel or PneumaticTyre")
     load = check_range("load", load, 0.0, None, low_inclusive=False, unit="N")
-    slip_arr, angle_arr = _operating_points(slip, slip_angle, options)
+    slip_arr, angle_arr = operating_points(slip, slip_angle, options)
     shape = slip_arr.shape
     i, alpha = slip_arr.ravel(), angle_arr.ravel()
 
@@ -256,10 +263,10 @@ def solve(
         if np.any(z_dyn > z_cap):
             worst = float(i[np.argmax(z_dyn)])
             z_allowed = z_cap / float(dynamic_sinkage(1.0, worst))
-            max_load = _max_static_load(wheel, z_allowed, law, options)
+            max_load = max_static_load(wheel, z_allowed, law, options)
             raise SoilFailureError(
                 f"at slip {worst:g} the dynamic sinkage {float(z_dyn.max()):.4g} m (Eq 6.6) passes the largest "
-                f"allowed sinkage {z_cap:.4g} m ({_cap_words(law, wheel)}): the wheel digs in; the soil carries "
+                f"allowed sinkage {z_cap:.4g} m ({sinkage_cap_words(law, wheel)}): the wheel digs in; the soil carries "
                 f"at most {max_load:.6g} N on this wheel at these slips", max_load)
     else:
         z_dyn = _balance_dynamic(evaluate, load, i.size, wheel.radius, z_cap, options, law, wheel)
@@ -272,7 +279,7 @@ def solve(
             f"the dynamic sinkage is at most the tread height {tread_height:g} m at slip {bad.min():g}…"
             f"{bad.max():g}: the voids are not filled with soil and take no soil shear there (thesis §6.3.3 warns "
             "that such results may be invalid)", VoidsNotFilledWarning, stacklevel=2)
-    c, phi, _, _ = _shear_parameters(soil)
+    c, phi, _, _ = shear_parameters(soil)
     bulldozing = bulldozing_force(z_dyn, wheel.width, alpha, c, phi, soil.unit_weight)
 
     def shaped(a: np.ndarray) -> np.ndarray:
@@ -346,11 +353,11 @@ def _static_sinkage(wheel: Any, load: float, deflection: float, law: st.Pressure
 
     top = residual(z_cap)
     if top < 0.0:
-        max_load = _max_static_load(wheel, z_cap, law, options)
+        max_load = max_static_load(wheel, z_cap, law, options)
         raise SoilFailureError(
             f"the soil cannot carry {load:.6g} N on this wheel: at the largest allowed sinkage {z_cap:.4g} m "
-            f"({_cap_words(law, wheel)}) it carries {top + load:.6g} N; the largest load it carries for this wheel "
-            f"is {max_load:.6g} N", max_load)
+            f"({sinkage_cap_words(law, wheel)}) it carries {top + load:.6g} N; the largest load it carries for this "
+            f"wheel is {max_load:.6g} N", max_load)
     z = brentq(residual, _Z_FLOOR * wheel.radius, z_cap, xtol=1e-15 * wheel.radius, rtol=4 * np.finfo(float).eps,
                maxiter=200)
     if abs(residual(z)) > options.tolerance * load:
@@ -359,8 +366,13 @@ def _static_sinkage(wheel: Any, load: float, deflection: float, law: st.Pressure
     return float(z), float(radius_of(z))
 
 
-def _max_static_load(wheel: Any, z_allowed: float, law: st.PressureLaw, options: SolveOptions) -> float:
-    """Largest static load [N] at sinkage ``z_allowed``; for a tyre, with the deflection δ = W/Cz of that load."""
+def max_static_load(wheel: Any, z_allowed: float, law: st.PressureLaw, options: SolveOptions) -> float:
+    """Largest static load W [N] the soil carries with the wheel sunk ``z_allowed`` [m] (thesis Eq 6.4).
+
+    The static vertical force Fz at sinkage ``z_allowed`` [m]; for a :class:`PneumaticTyre` the fixed point
+    W = Fz(z; δ(W)) with the deflection δ = W/Cz [m] of that load (thesis Eq 6.19–6.20).  This is the ``max_load``
+    of the :class:`~terramech.errors.SoilFailureError` raised when the soil cannot carry a load.
+    """
     def carried(load: float) -> float:
         deflection = wheel.deflection(load) if isinstance(wheel, PneumaticTyre) else 0.0
         radius = _radius_function(wheel, deflection)(z_allowed)
@@ -389,7 +401,7 @@ def _balance_dynamic(evaluate: Callable[..., dict[str, Any]], load: float, n_pts
         max_load = float((f_hi + load).min())
         raise SoilFailureError(
             f"with vertical_balance='enforce' the soil carries at most {max_load:.6g} N on this wheel at these "
-            f"slips (sinkage {z_cap:.4g} m, {_cap_words(law, wheel)}); asked {load:.6g} N", max_load)
+            f"slips (sinkage {z_cap:.4g} m, {sinkage_cap_words(law, wheel)}); asked {load:.6g} N", max_load)
     f_lo = evaluate(lo)["vertical_force"] - load
     tol = options.tolerance * load
     z = hi.copy()
@@ -425,16 +437,32 @@ def _balance_dynamic(evaluate: Callable[..., dict[str, Any]], load: float, n_pts
                            f"(tolerance {tol:.3g} N); the vertical force may not grow with sinkage here")
 
 
-def _cap_words(law: st.PressureLaw, wheel: Any) -> str:
+def sinkage_cap_words(law: st.PressureLaw, wheel: Any) -> str:
+    """Why the largest allowed sinkage [m] is what it is, in words for error messages.
+
+    ``min(law.max_sinkage, wheel.radius)``: 0.8 × the hardpan depth H for LSA (thesis §6.2.2) when that is below
+    the wheel radius R [m], otherwise the radius.
+    """
     if law.name == "lsa" and law.max_sinkage < wheel.radius:
         return "0.8 × the hardpan depth, thesis §6.2.2"
     return "the wheel radius"
 
 
 # ------------------------------------------------------------------------------------------------------- validation
-def _options(pressure_law: str, plate: str | None, segments: int, a0: float, a1: float, kr: float,
-             vertical_balance: str, rubber_friction: bool, void_geometry: str, lsa_a0: float,
-             tolerance: float) -> SolveOptions:
+def solve_options(pressure_law: str, plate: str | None, segments: int, a0: float, a1: float, kr: float,
+                  vertical_balance: str, rubber_friction: bool, void_geometry: str, lsa_a0: float,
+                  tolerance: float) -> SolveOptions:
+    """Validated model options of :func:`solve` (arguments and units as there) as a :class:`SolveOptions`.
+
+    ``plate=None`` picks the law's default plate mode (``"segment"`` for LSA, ``"width"`` for Bekker/Reece,
+    design note §5.2).  ``segments`` is an integer N ≥ 2, ``a0`` ∈ [0, 1], ``a1`` ∈ [−1, 1], ``kr`` ∈ [0, 1] [-],
+    ``lsa_a0`` > 0 [-], ``tolerance`` ∈ (0, 1e-3] (relative, of |Fz − W|/W).
+
+    Raises
+    ------
+    ParameterError
+        For a value outside its range or an unknown choice (the message names the allowed ones).
+    """
     if pressure_law not in st.PRESSURE_LAWS:
         raise ParameterError("pressure_law", pressure_law, f"one of {', '.join(st.PRESSURE_LAWS)}")
     plate = _DEFAULT_PLATE[pressure_law] if plate is None else plate
@@ -468,7 +496,17 @@ def _check_array(name: str, value: Any, low: float, high: float, high_inclusive:
     return arr
 
 
-def _operating_points(slip: Any, slip_angle: Any, options: SolveOptions) -> tuple[np.ndarray, np.ndarray]:
+def operating_points(slip: Any, slip_angle: Any, options: SolveOptions) -> tuple[np.ndarray, np.ndarray]:
+    """Validated, broadcast operating points: (slip ratio i [-], slip angle α [rad]) as new float arrays.
+
+    ``-1 <= i < 1``, ``|α| < π/2``, and ``0 <= a0 + a1·i <= 1`` (θM between 0 and θ0, thesis Eq 6.8) at every
+    slip; ``slip`` and ``slip_angle`` must broadcast together.
+
+    Raises
+    ------
+    ParameterError
+        For a value outside its range or shapes that do not broadcast.
+    """
     i = _check_array("slip", slip, -1.0, 1.0, False, "-")
     alpha = _check_array("slip_angle", slip_angle, -math.pi / 2, math.pi / 2, False, "rad")
     if np.any(alpha == -math.pi / 2):

@@ -26,6 +26,7 @@ import numpy as np
 
 from ..errors import ConvergenceError, ParameterError, check_range
 from . import kernel as _kernel
+from . import solver as _solver
 from ._compiled import OUT as _OUT
 
 #: Relative central-difference steps: slip (absolute), load and sinkage (relative).
@@ -210,7 +211,7 @@ class WheelStepper:
             check_range("slip_angle", slip_angle, -np.pi / 2, np.pi / 2, low_inclusive=False, unit="rad")
         ratio = self.problem.options.a0 + self.problem.options.a1 * slip
         if not 0.0 <= ratio <= 1.0:
-            _kernel._solver._operating_points(slip, slip_angle, self.problem.options)
+            _solver.operating_points(slip, slip_angle, self.problem.options)
 
     @staticmethod
     def _slip_pair(slip: float) -> tuple[float, float, float]:
@@ -242,7 +243,7 @@ class WheelStepper:
         radius = pb.radius_of(np.array([z]), np.array([deflection]))
         arr = lambda v: np.array([float(v)])  # noqa: E731
         res = _kernel._combine_numpy(pb, radius, arr(z), arr(slip), arr(alpha))
-        c, phi, _, _ = _kernel._solver._shear_parameters(pb.soil)
+        c, phi, _, _ = _solver.shear_parameters(pb.soil)
         bull = _kernel.bulldozing_force(arr(z), pb.wheel.width, arr(alpha), c, phi, pb.soil.unit_weight)
         for name in ("thrust", "compaction_resistance", "vertical_force", "torque", "lateral_force_soil",
                      "entry_angle", "max_stress_angle", "exit_angle"):
