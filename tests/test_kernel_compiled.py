@@ -23,6 +23,7 @@ from terramech.wheel import stress as st  # noqa: E402
 from terramech.wheel.lateral import bulldozing_force  # noqa: E402
 from terramech.wheel.pneumatic import substitute_radius  # noqa: E402
 from terramech.wheel.solver import dynamic_sinkage  # noqa: E402
+from terramech.wheel.treads import surface_contact, surfaces  # noqa: E402
 
 RNG = np.random.default_rng(5)
 N = 200
@@ -90,6 +91,28 @@ def test_shear_bulldozing_and_kinematics_equal_their_originals():
         assert close(C.dynamic_factor(i) * z, float(dynamic_sinkage(z, i)))
         r, d = RNG.uniform(0.2, 0.8), RNG.uniform(0, 0.05)
         assert close(C.substitute(r, d, z + 1e-3), float(substitute_radius(r, d, z + 1e-3)))
+
+
+def test_compiled_surface_contact_equals_treads_py_for_every_surface_kind():
+    # slick, blocks + envelope voids, blocks + inner voids; with and without rubber friction; sinkages on both
+    # sides of the tread height (filled and unfilled voids) and at it
+    h, r = 0.02, 0.3
+    kinds = [surfaces(r, 0.0, 0.0, mu) for mu in (None, 0.6)]
+    kinds += [surfaces(r, h, v, mu, g) for v in (0.2, 0.5) for mu in (None, 0.6) for g in ("envelope", "inner")]
+    z_outer = np.concatenate((RNG.uniform(0.0, 3 * h, N), [0.0, h, np.nextafter(h, 1.0)]))
+    checked = set()
+    for parts in kinds:
+        for part in parts:
+            z_ref, cap_ref = surface_contact(part, z_outer)
+            cap_ref = np.broadcast_to(np.inf if cap_ref is None else np.asarray(cap_ref, dtype=float), z_ref.shape)
+            q = C.part_parameters(part, r)
+            for k, zo in enumerate(z_outer):
+                z, cap = C.surface_contact(zo, q[2], q[3], q[4], q[5])
+                assert z == z_ref[k]  # the same arithmetic: exact
+                assert (cap < 0.0 and cap_ref[k] == np.inf) or cap == cap_ref[k]
+                checked.add((part.name, z == 0.0, cap < 0.0))
+    # every branch was reached: voids filled and not, with and without contact and cap
+    assert {("voids", True, True), ("voids", False, True), ("voids", False, False)} <= checked
 
 
 def test_compiled_surface_forces_equal_the_numpy_kernel_with_kinks():

@@ -361,6 +361,20 @@ def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch):
 
 
 @_njit
+def surface_contact(z_outer, z_off, cap, fill, unfilled):
+    """:func:`terramech.wheel.treads.surface_contact` on one point, parameters as :func:`part_parameters`.
+
+    Returns (sinkage [m], friction cap μ, < 0: none).
+    """
+    z = max(z_outer - z_off, 0.0)
+    if fill > 0.0 and not z_outer > fill:  # voids not filled (treads.Surface.fill_depth)
+        if unfilled < -1.5:
+            z = 0.0
+        cap = unfilled if unfilled >= 0.0 else -1.0
+    return z, cap
+
+
+@_njit
 def wheel_forces(radius, z_outer, slip, alpha, p, x, w, panels, acc, scratch):
     """Weighted sum over the surfaces (``kernel._combine_numpy``) into ``acc[0:5]``; angles of the outer one."""
     tmp = scratch[2 * KINK_MAX + 2]
@@ -370,11 +384,7 @@ def wheel_forces(radius, z_outer, slip, alpha, p, x, w, panels, acc, scratch):
     for part in range(int(p[P_NPARTS])):
         q = P_PARTS + PART_SIZE * part
         weight, r_off, z_off, cap, fill, unfilled = p[q], p[q + 1], p[q + 2], p[q + 3], p[q + 4], p[q + 5]
-        z = max(z_outer - z_off, 0.0)
-        if fill > 0.0 and not z_outer > fill:  # voids not filled (treads.Surface.fill_depth)
-            if unfilled < -1.5:
-                z = 0.0
-            cap = unfilled if unfilled >= 0.0 else -1.0
+        z, cap = surface_contact(z_outer, z_off, cap, fill, unfilled)
         a, b, c = surface(radius - r_off, z, slip, alpha, cap, p, x, w, panels, tmp, scratch)
         if part == 0:
             t0, tm, tr = a, b, c
@@ -572,6 +582,17 @@ def scratch_for(rule: Any) -> np.ndarray:
     return np.zeros((SCRATCH_ROWS + rule.size, 5))
 
 
+def part_parameters(part: Any, radius: float) -> tuple[float, ...]:
+    """The PART_SIZE entries of P for one :class:`terramech.wheel.treads.Surface` of a wheel of radius [m].
+
+    (weight [-], radius offset R − r [m], sinkage offset [m], friction cap μ (−1: none), fill depth [m],
+    cap where not filled (−1: soil shear, −2: no contact)).
+    """
+    return (part.weight, radius - part.radius, part.sinkage_offset,
+            -1.0 if part.friction_cap is None else part.friction_cap, part.fill_depth,
+            -2.0 if part.unfilled_cap is None else part.unfilled_cap)
+
+
 def parameters(pb: Any) -> np.ndarray:
     """The parameter vector P of a :class:`terramech.wheel.kernel.Problem` (layout ``P_*`` above)."""
     from ..laws.pressure import _lsa_constants
@@ -593,9 +614,7 @@ def parameters(pb: Any) -> np.ndarray:
     p[P_NPARTS] = len(parts)
     for k, part in enumerate(parts):
         q = P_PARTS + PART_SIZE * k
-        p[q:q + PART_SIZE] = (part.weight, wheel.radius - part.radius, part.sinkage_offset,
-                              -1.0 if part.friction_cap is None else part.friction_cap, part.fill_depth,
-                              -2.0 if part.unfilled_cap is None else part.unfilled_cap)
+        p[q:q + PART_SIZE] = part_parameters(part, wheel.radius)
     k = P_LAWPAR
     if opt.pressure_law == "lsa":
         p[k:k + 6] = _lsa_constants(soil.cohesion, soil.friction_angle, soil.unit_weight, soil.youngs_modulus,

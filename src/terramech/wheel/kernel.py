@@ -46,7 +46,7 @@ from .geometry import PneumaticTyre, RigidWheel, TreadedWheel, tread_of
 from .lateral import bulldozing_force
 from .pneumatic import substitute_radius
 from .result import SolveOptions, WheelResult
-from .treads import VoidsNotFilledWarning, surfaces
+from .treads import VoidsNotFilledWarning, surface_contact, surfaces
 
 BACKENDS = ("auto", "numpy", "numba")
 DEFAULT_ACCURACY = 1e-5
@@ -533,14 +533,7 @@ def _combine_numpy(pb: Problem, radius: np.ndarray, z_outer: np.ndarray, slip: n
     """Weighted sum over the wheel's surfaces (thesis §6.3.3; ``solver._combine``), angles of the outer one."""
     total = {k: np.zeros(z_outer.shape) for k in _FORCES}
     for k, part in enumerate(surfaces_of(pb, radius)):
-        z = np.maximum(z_outer - part.sinkage_offset, 0.0)
-        cap: Any = part.friction_cap
-        if part.fill_depth > 0.0:  # voids interlock only where filled (treads.py)
-            filled = z_outer > part.fill_depth
-            if part.unfilled_cap is None:
-                z = np.where(filled, z, 0.0)
-            cap = np.where(filled, np.inf if cap is None else cap,
-                           np.inf if part.unfilled_cap is None else part.unfilled_cap)
+        z, cap = surface_contact(part, z_outer)
         res = surface_forces_numpy(part.radius, pb.wheel.width, z, slip, alpha, pb.law, pb.options, cap, pb.rule)
         for name in _FORCES:
             total[name] += part.weight * res[name]

@@ -23,7 +23,7 @@ from .geometry import PneumaticTyre, RigidWheel, TreadedWheel, tread_of
 from .lateral import bulldozing_force
 from .pneumatic import substitute_radius
 from .result import SolveOptions, StressDistribution, WheelResult
-from .treads import VOID_GEOMETRIES, Surface, VoidsNotFilledWarning, surfaces
+from .treads import VOID_GEOMETRIES, Surface, VoidsNotFilledWarning, surface_contact, surfaces
 
 PLATE_MODES = ("segment", "patch", "width")
 VERTICAL_BALANCES = ("thesis", "enforce")
@@ -315,14 +315,7 @@ def _combine(parts: tuple[Surface, ...], width: float, z_outer: np.ndarray, slip
     total: dict[str, Any] = {k: np.zeros(z_outer.shape) for k in _FORCES}
     total["stresses"] = {}
     for k, part in enumerate(parts):
-        z = np.maximum(z_outer - part.sinkage_offset, 0.0)
-        cap: Any = part.friction_cap
-        if part.fill_depth > 0.0:
-            filled = z_outer > part.fill_depth
-            if part.unfilled_cap is None:
-                z = np.where(filled, z, 0.0)
-            cap = np.where(filled, np.inf if cap is None else cap,
-                           np.inf if part.unfilled_cap is None else part.unfilled_cap)
+        z, cap = surface_contact(part, z_outer)
         res = surface_forces(part.radius, width, z, slip, slip_angle, law, options, cap, keep)
         for name in _FORCES:
             total[name] += part.weight * res[name]

@@ -21,6 +21,9 @@ of a slick wheel, ``"inner"`` voids do not touch the soil.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
 
 
 class VoidsNotFilledWarning(UserWarning):
@@ -86,3 +89,38 @@ def surfaces(radius: float, tread_height: float, void_ratio: float, tyre_frictio
     # the voids must be filled (sinkage above h) to interlock; their shear surface is the tip envelope
     return blocks, Surface("voids", void_ratio, radius, 0.0, None, fill_depth=tread_height,
                            unfilled_cap=tyre_friction)
+
+
+def surface_contact(part: Surface, outer_sinkage: Any) -> tuple[np.ndarray, Any]:
+    """Sinkage [m] and friction cap μ [-] of one surface at the wheel's outer (dynamic) sinkages [m].
+
+    The surface sinks ``outer_sinkage − part.sinkage_offset`` (at least 0).  Voids (``fill_depth > 0``) interlock
+    soil only where the outer sinkage exceeds the fill depth (thesis §6.3.3): there they take soil shear (no cap);
+    where they are not filled they shear with ``part.unfilled_cap`` (``"envelope"`` voids: the rubber of a slick
+    wheel) or, with no unfilled cap, do not touch the soil (sinkage 0; ``"inner"`` voids).
+
+    Parameters
+    ----------
+    part : Surface
+        The loaded surface (:func:`surfaces`).
+    outer_sinkage : array_like
+        Dynamic sinkage z [m] of the wheel's outer surface at each operating point.
+
+    Returns
+    -------
+    sinkage : numpy.ndarray
+        The surface's sinkage [m] at each point.
+    friction_cap : float, numpy.ndarray or None
+        μ limiting the shear to μ·σ (:func:`terramech.wheel.stress.shear_stress`): ``part.friction_cap`` for a
+        surface without voids (``None``: soil shear), else one μ per point with ``inf`` for soil shear.
+    """
+    z_outer = np.asarray(outer_sinkage, dtype=float)
+    z = np.maximum(z_outer - part.sinkage_offset, 0.0)
+    cap: Any = part.friction_cap
+    if part.fill_depth > 0.0:
+        filled = z_outer > part.fill_depth
+        if part.unfilled_cap is None:
+            z = np.where(filled, z, 0.0)
+        cap = np.where(filled, np.inf if cap is None else cap,
+                       np.inf if part.unfilled_cap is None else part.unfilled_cap)
+    return z, cap
