@@ -19,10 +19,9 @@ import numpy as np
 from ..errors import ParameterError
 from ..laws import pressure as _pressure
 from ..laws import shear as _shear
-from ..soil import BekkerSoil, ReeceSoil, Soil
 
-PRESSURE_LAWS = ("lsa", "bekker", "reece")
-_SOIL_OF_LAW = {"lsa": Soil, "bekker": BekkerSoil, "reece": ReeceSoil}
+#: Names of the plate pressure–sinkage laws (those of :data:`terramech.laws.pressure.PLATE_LAWS`).
+PRESSURE_LAWS = tuple(_pressure.PLATE_LAWS)
 
 
 def contact_angle(sinkage: Any, radius: Any) -> np.ndarray:
@@ -91,14 +90,17 @@ class PressureLaw:
     lsa_a0: float = 1.0
 
     def __post_init__(self) -> None:
-        if self.name not in PRESSURE_LAWS:
-            raise ParameterError("pressure_law", self.name, f"one of {', '.join(PRESSURE_LAWS)}")
-        expected = _SOIL_OF_LAW[self.name]
-        if not isinstance(self.soil, expected):
-            have = type(self.soil).__name__
-            hint = {Soil: "lsa", BekkerSoil: "bekker", ReeceSoil: "reece"}.get(type(self.soil))
-            extra = f" (a {have} goes with pressure_law={hint!r})" if hint else ""
-            raise ParameterError("soil", have, f"a {expected.__name__} for pressure_law={self.name!r}{extra}")
+        # the law-name and soil-kind check is the laws module's (plate_law); the wheel names its own argument
+        # and says which law the given soil would go with
+        have = type(self.soil).__name__
+        hint = next((law for law, (_, kind) in _pressure.PLATE_LAWS.items() if type(self.soil) is kind), None)
+        context = f"wheel pressure_law={self.name!r}" + (f" (a {have} goes with pressure_law={hint!r})" if hint else "")
+        try:
+            _pressure.plate_law(self.name, self.soil, context)
+        except ParameterError as err:
+            if err.name != "law":
+                raise
+            raise ParameterError("pressure_law", self.name, err.allowed) from None
         if not np.isfinite(self.lsa_a0) or self.lsa_a0 <= 0:
             raise ParameterError("lsa_a0", self.lsa_a0, "a finite number > 0 (design note §3: A0 = 1)")
 
