@@ -126,14 +126,17 @@ class WheelResult:
         θ0, θr, θM [rad] (thesis Eq 6.8) of the outer surface.
     voids_filled : ndarray of bool
         For treaded wheels, whether the voids reach the soil (dynamic sinkage > tread height); True otherwise.
-    load : float
-        Vertical load W [N].
+    load : float or ndarray
+        Vertical load W [N]: a float from :func:`~terramech.wheel.solve` and from a kernel batch whose points
+        share one load; an array of the points' shape from a kernel batch (:mod:`terramech.wheel.kernel`) with
+        different loads.
     static_vertical_force : ndarray
         Fz [N] of the static solution (equals ``load`` to the tolerance).
     substitute_radius : ndarray
         Radius of the rigid circle actually solved [m]: R, or R* for a pneumatic tyre (thesis Eq 6.19).
-    tyre_deflection : float
-        δ = W/Cz [m] (0 for rigid wheels).
+    tyre_deflection : float or ndarray
+        δ = W/Cz [m] (0 for rigid wheels); like ``load``, a float where all points share it and an array of the
+        points' shape where it differs between the points of a kernel batch (a tyre under different loads).
     options : SolveOptions
         The options used (which plate mode, law, …).
     wheel, soil : object
@@ -160,8 +163,8 @@ class WheelResult:
     static_sinkage: np.ndarray
     static_vertical_force: np.ndarray
     substitute_radius: np.ndarray
-    load: float
-    tyre_deflection: float
+    load: float | np.ndarray
+    tyre_deflection: float | np.ndarray
     options: SolveOptions
     wheel: Any = field(repr=False)
     soil: Any = field(repr=False)
