@@ -75,6 +75,11 @@ def test_plate_sides_equal_the_kernels_segment_and_patch_plates():
         b_ref, _ = (float(np.ravel(a)[0]) for a in K.plate_at("segment", np.array([th]), step, t0, tr, r,
                                                                width))
         assert close(b, b_ref, 1e-9)  # the solver's sin difference cancels: ~1e-13 relative of rounding
+        patch = r * (math.sin(t0) - math.sin(tr))
+        for mode, mid in C.PLATE_IDS.items():
+            b_ref, l_ref = C.plate(mid, th, step, t0, tr, r, width)
+            b, length = C.plate_hoisted(mid, math.cos(th), math.sin(0.5 * step), patch, r, width)
+            assert close(b, b_ref, 1e-9) and close(length, l_ref, 1e-12)
 
 
 def test_shear_bulldozing_and_kinematics_equal_their_originals():
@@ -113,6 +118,18 @@ def test_compiled_surface_contact_equals_treads_py_for_every_surface_kind():
                 checked.add((part.name, z == 0.0, cap < 0.0))
     # every branch was reached: voids filled and not, with and without contact and cap
     assert {("voids", True, True), ("voids", False, True), ("voids", False, False)} <= checked
+
+
+def test_compiled_table_guess_equals_the_kernels_guess_from_table():
+    # the static-sinkage start value, inside the table (quadratic), below it (first segment) and above it
+    pb = K.problem(RigidWheel(0.4, 0.2), get_soil("Loam"))
+    ln_f = pb.guess_table[1]
+    loads = np.exp(np.concatenate((RNG.uniform(ln_f[0] - 2.0, ln_f[-1] + 1.0, N), ln_f)))
+    z_ref, slope_ref = K.guess_from_table(pb.guess_table, loads)
+    for k, w in enumerate(loads):
+        z, slope = C._table_guess(pb.guess_table, w)
+        assert close(z, z_ref[k]) and close(slope, slope_ref[k])
+    assert (loads < np.exp(ln_f[0])).any() and (loads > np.exp(ln_f[-1])).any()
 
 
 def test_compiled_surface_forces_equal_the_numpy_kernel_with_kinks():

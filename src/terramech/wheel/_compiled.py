@@ -64,19 +64,6 @@ def contact_angle(z, radius):
 
 
 @_njit
-def local_sinkage(theta, theta0, theta_m, theta_r, radius):
-    """:func:`terramech.wheel.stress.local_sinkage`."""
-    span = theta_m - theta_r
-    safe_span = span if span > 0.0 else 1.0
-    if theta >= theta_m:
-        angle = theta
-    else:
-        angle = theta0 - (theta - theta_r) / safe_span * (theta0 - theta_m)
-    z = 2.0 * radius * (math.sin(0.5 * theta0) ** 2 - math.sin(0.5 * angle) ** 2)
-    return max(z, 0.0)
-
-
-@_njit
 def local_sinkage_hoisted(theta, sin2_half_theta0, theta0, theta_m, theta_r, radius):
     """:func:`local_sinkage` with sin²(θ0/2) computed once per contact."""
     span = theta_m - theta_r
@@ -89,10 +76,26 @@ def local_sinkage_hoisted(theta, sin2_half_theta0, theta0, theta_m, theta_r, rad
 
 
 @_njit
+def local_sinkage(theta, theta0, theta_m, theta_r, radius):
+    """:func:`terramech.wheel.stress.local_sinkage`."""
+    return local_sinkage_hoisted(theta, math.sin(0.5 * theta0) ** 2, theta0, theta_m, theta_r, radius)
+
+
+@_njit
 def segment_plate(cos_theta, sin_half_step, radius, width):
     """(B, L) of the segment centred on θ: R·(sin(θ + Δ/2) − sin(θ − Δ/2)) = 2R·cos θ·sin(Δ/2)."""
     length = max(2.0 * radius * cos_theta * sin_half_step, 2.2250738585072014e-308)
     return min(length, width), max(length, width)
+
+
+@_njit
+def plate_hoisted(mode, cos_theta, sin_half_step, patch, radius, width):
+    """:func:`plate` with the segment's sin(Δ/2) and the patch length ℓ [m] computed once per contact."""
+    if mode == 0:
+        return segment_plate(cos_theta, sin_half_step, radius, width)
+    if mode == 1:
+        return min(patch, width), max(patch, width)
+    return width, max(patch, width)
 
 
 @_njit
@@ -181,12 +184,7 @@ def static_force(z, radius, p, x, w):
     for k in range(x.shape[0]):
         theta = ts * x[k]
         cos_th = math.cos(theta)
-        if mode == 0:
-            b_side, l_side = segment_plate(cos_th, sin_half_step, radius, width)
-        elif mode == 1:
-            b_side, l_side = min(patch, width), max(patch, width)
-        else:
-            b_side, l_side = width, max(patch, width)
+        b_side, l_side = plate_hoisted(mode, cos_th, sin_half_step, patch, radius, width)
         sigma = pressure(law, local_sinkage_hoisted(theta, s0, ts, 0.0, -ts, radius), b_side, l_side, p)
         total += w[k] * sigma * cos_th
     return 2.0 * radius * width * ts * total
@@ -206,12 +204,7 @@ def _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
     width = p[P_WIDTH]
     sin_th, cos_th = math.sin(theta), math.cos(theta)
     mode = int(p[P_PLATE])
-    if mode == 0:
-        b_side, l_side = segment_plate(cos_th, sin_half_step, radius, width)
-    elif mode == 1:
-        b_side, l_side = min(patch, width), max(patch, width)
-    else:
-        b_side, l_side = width, max(patch, width)
+    b_side, l_side = plate_hoisted(mode, cos_th, sin_half_step, patch, radius, width)
     sigma = pressure(int(p[P_LAW]), local_sinkage_hoisted(theta, s0, t0, tm, tr, radius), b_side, l_side, p)
     jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
     jy = radius * (1.0 - slip) * (t0 - theta) * tan_a

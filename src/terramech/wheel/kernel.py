@@ -46,7 +46,7 @@ from .geometry import PneumaticTyre, RigidWheel, TreadedWheel, tread_of
 from .lateral import bulldozing_force
 from .pneumatic import substitute_radius
 from .result import SolveOptions, WheelResult
-from .treads import VoidsNotFilledWarning, surface_contact, surfaces
+from .treads import VoidsNotFilledWarning, surface_contact
 
 BACKENDS = ("auto", "numpy", "numba")
 DEFAULT_ACCURACY = 1e-5
@@ -522,10 +522,8 @@ def problem(wheel: Any, soil: Any, *, pressure_law: str = "lsa", plate: str | No
 
 # ----------------------------------------------------------------------------------------------- NumPy back-end
 def surfaces_of(pb: "Problem", radius: Any) -> tuple:
-    """The wheel's loaded surfaces (:func:`terramech.wheel.treads.surfaces`) with the solver's μ choice."""
-    h, v = tread_of(pb.wheel)
-    mu = getattr(pb.soil, "tyre_friction", None) if pb.options.rubber_friction else None
-    return surfaces(radius, h, v, mu, pb.options.void_geometry)
+    """The wheel's loaded surfaces of a problem (:func:`terramech.wheel.solver.wheel_surfaces`)."""
+    return _solver.wheel_surfaces(pb.wheel, pb.soil, pb.options, radius)
 
 
 def _combine_numpy(pb: Problem, radius: np.ndarray, z_outer: np.ndarray, slip: np.ndarray,

@@ -137,6 +137,19 @@ def surface_forces(radius: float, width: float, sinkage: np.ndarray, slip: np.nd
     return out
 
 
+def wheel_surfaces(wheel: RigidWheel | TreadedWheel | PneumaticTyre, soil: Soil | BekkerSoil | ReeceSoil,
+                   options: SolveOptions, radius: Any) -> tuple[Surface, ...]:
+    """The loaded surfaces of a wheel (:func:`terramech.wheel.treads.surfaces`, thesis §6.3.3, design note §6).
+
+    ``radius`` [m] is the outer circle's radius (the substitute radius R* of a tyre).  The rubber surfaces' shear
+    is capped by the soil's ``tyre_friction`` μ [-] when ``options.rubber_friction`` is set and the soil has one
+    (thesis §6.3); otherwise they take soil shear.
+    """
+    tread_height, void_ratio = tread_of(wheel)
+    mu = getattr(soil, "tyre_friction", None) if options.rubber_friction else None
+    return surfaces(radius, tread_height, void_ratio, mu, options.void_geometry)
+
+
 def shear_parameters(soil: Soil | BekkerSoil | ReeceSoil) -> tuple[float, float, float, float]:
     """Shear parameters of a soil for the Janosi–Hanamoto law (thesis Eq 2.18, 6.12, 6.18; design note §5.7).
 
@@ -250,8 +263,7 @@ def solve(
     z_static, radius = _static_sinkage(wheel, load, deflection, law, options, z_cap)
     fz_static = float(static_vertical_force(z_static, radius, wheel.width, law, options.plate, options.segments))
     tread_height, void_ratio = tread_of(wheel)
-    mu = getattr(soil, "tyre_friction", None) if options.rubber_friction else None
-    parts = surfaces(radius, tread_height, void_ratio, mu, options.void_geometry)
+    parts = wheel_surfaces(wheel, soil, options, radius)
 
     def evaluate(z_outer: np.ndarray, keep: bool = False, where: np.ndarray | None = None) -> dict[str, Any]:
         if where is None:
