@@ -1,0 +1,635 @@
+"""The MPM cases of the rolling-wheel workflow: frozen inputs → result objects, each a pure function.
+
+Validation order of the design note ("Large deformation"): :func:`run_column` (elastic column under gravity, K0
+stress state), :func:`run_punch` (Prandtl punch, plateau (2 + π)·c), :func:`run_indentation` (rigid wheel pressed
+into the soil, design note soil case 5), then :func:`run_rolling` (design note soil case 6, thesis §3.4).
+
+Plane strain throughout: forces are per metre of width.  The thesis's groups are formed with the per-width load,
+``Q/(ρ·g·b·d²) = Q'/(ρ·g·d²)``, so a plane-strain result stands for a wheel of any width b: the width effect of
+thesis Figs 3.12–3.13 (b/d) is a 3D effect and is not represented here.
+
+Time scale: ``T* = d·√(ρ/E)`` (thesis §3.4: load ramp 180 T*, run 1180 T*).
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import asdict, dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ...constants import GRAVITY
+from ...errors import ConvergenceError, ParameterError, check_range
+from .contact import ContactLaw
+from .grid import Grid
+from .kernels import SHAPE_BOX, SHAPE_CIRCLE
+from .material import MpmSoil
+from .mpm import Controls, MpmModel
+from .wheel import RigidBody, ramp, step_on
+
+Progress = Callable[[float], None]  # called with the fraction done, 0…1
+
+
+def thesis_soil(cohesion_ratio: float = 1.25, friction_angle: float = 0.0, dilation_angle: float = 0.0,
+                diameter: float = 0.53, density: float = 2000.0, stiffness_ratio: float = 1e3,
+                poisson_ratio: float = 0.3, model: str = "drucker-prager") -> MpmSoil:
+    """The thesis's dimensionless soil (§3.4): ``c/(ρ·g·d)``, φ, ψ [rad] and ``E/(ρ·g·d)`` (10³).
+
+    ρ = 2000 kg/m³ makes the cohesive soil's c = 13 kPa, i.e. the Drucker-Prager "cohesion and shear stress
+    limit" d = 2c = 26 kPa the thesis quotes (§3.4); ν = 0.3 (not given in the thesis).
+    """
+    rgd = density * GRAVITY * diameter
+    return MpmSoil(density=density, youngs_modulus=stiffness_ratio * rgd, poisson_ratio=poisson_ratio,
+                   cohesion=cohesion_ratio * rgd, friction_angle=friction_angle, dilation_angle=dilation_angle,
+                   model=model)
+
+
+def _loop(model: MpmModel, n_steps: int, record: Callable[[int], None], every: int,
+          progress: Progress | None) -> None:
+    for k in range(n_steps):
+        model.step()
+        if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
+            record(k + 1)
+            if progress is not None:
+                progress((k + 1) / n_steps)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# 1. elastic column under gravity
+# ----------------------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ColumnCase:
+    """Elastic soil column loaded by gravity from zero stress (ramped over ``ramp_periods`` wave periods).
+
+    Parameters
+    ----------
+    depth, width, cell : float
+        Column height, width and grid spacing [m].
+    soil : MpmSoil
+        Elastic soil.
+    periods : float
+        Run length in fundamental periods ``4·depth/c_p`` of the column.
+    controls : Controls
+        Numerical controls.
+    """
+
+    depth: float = 1.0
+    width: float = 0.2
+    cell: float = 0.05
+    soil: MpmSoil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, model="elastic")
+    periods: float = 40.0
+    ramp_periods: float = 5.0
+    controls: Controls = Controls(damping=0.2)
+
+
+@dataclass(frozen=True)
+class ColumnResult:
+    """Stresses of the settled column, per particle row (depth below the surface ascending).
+
+    Attributes: ``depth_below_surface`` [m], ``sigma_yy`` and ``sigma_xx`` [Pa] (row means, tension positive),
+    ``sigma_yy_exact`` = −ρ·g·z [Pa], ``k0_exact`` = ν/(1−ν), ``kinetic_energy`` [J/m] at the end,
+    ``n_particles``, ``n_steps``, ``wall_time`` [s].
+    """
+
+    depth_below_surface: np.ndarray
+    sigma_yy: np.ndarray
+    sigma_xx: np.ndarray
+    sigma_yy_exact: np.ndarray
+    k0_exact: float
+    kinetic_energy: float
+    n_particles: int
+    n_steps: int
+    wall_time: float
+
+
+def run_column(case: ColumnCase, progress: Progress | None = None) -> ColumnResult:
+    """Load the column by gravity and return its stress profile (design note validation step 1)."""
+    t0 = _time.perf_counter()
+    grid = Grid(length=case.width, depth=case.depth, cell=case.cell, clearance=2 * case.cell)
+    model = MpmModel(grid, case.soil, case.controls, initial_stress="zero")
+    period = 4.0 * case.depth / model.wave_speed
+    n_steps = int(math.ceil(case.periods * period / model.dt))
+    t_ramp = case.ramp_periods * period
+    grav = ramp(1.0, 0.0, t_ramp)
+
+    for k in range(n_steps):
+        model.gravity_factor = grav(model.time)
+        model.step()
+        if progress is not None and (k + 1) % 200 == 0:
+            progress((k + 1) / n_steps)
+    rows = np.unique(np.round(model.x0[:, 1], 10))
+    z = case.depth - rows
+    syy = np.array([model.sig[np.abs(model.x0[:, 1] - r) < 1e-9, 1].mean() for r in rows])
+    sxx = np.array([model.sig[np.abs(model.x0[:, 1] - r) < 1e-9, 0].mean() for r in rows])
+    order = np.argsort(z)
+    return ColumnResult(z[order], syy[order], sxx[order], -case.soil.density * GRAVITY * z[order],
+                        case.soil.k0, model.kinetic_energy, model.n_particles, n_steps,
+                        _time.perf_counter() - t0)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# 2. Prandtl punch
+# ----------------------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class PunchCase:
+    """Rigid rough strip footing pressed into weightless cohesive soil (half model, symmetry at x = 0).
+
+    Parameters
+    ----------
+    half_width : float
+        Footing half-width B/2 [m].
+    cells_per_half_width : int
+        Grid resolution: h = (B/2) / cells_per_half_width.
+    soil : MpmSoil
+        Soil (φ = 0 for the Prandtl check; Drucker-Prager matched in plane strain or Mohr-Coulomb).
+    max_settlement_ratio : float
+        Final settlement s/B [-].
+    speed : float
+        Footing speed [m/s].
+    domain : tuple
+        Soil block (length, depth) in footing widths B.
+    """
+
+    half_width: float = 0.5
+    cells_per_half_width: int = 10
+    soil: MpmSoil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=1e4,
+                            model="drucker-prager")
+    max_settlement_ratio: float = 0.04
+    speed: float = 0.05
+    domain: tuple[float, float] = (2.0, 1.0)
+    friction: float = 0.5
+    controls: Controls = Controls(damping=0.05)
+    records: int = 80
+
+
+@dataclass(frozen=True)
+class PunchResult:
+    """Pressure–settlement curve of the punch.
+
+    Attributes: ``settlement_ratio`` s/B [-], ``pressure`` q [Pa] (mean over each record interval),
+    ``bearing_ratio`` q/c [-], ``plateau`` the mean q/c over the last quarter of the settlement [-],
+    ``prandtl`` 2 + π, ``n_particles``, ``n_steps``, ``wall_time`` [s], ``cell`` [m].
+    """
+
+    settlement_ratio: np.ndarray
+    pressure: np.ndarray
+    bearing_ratio: np.ndarray
+    plateau: float
+    prandtl: float
+    n_particles: int
+    n_steps: int
+    wall_time: float
+    cell: float
+
+
+def run_punch(case: PunchCase, progress: Progress | None = None) -> PunchResult:
+    """Press the strip footing to ``max_settlement_ratio`` (design note validation step 2).
+
+    The plateau is the mean of q/c over the last quarter of the settlement.  Prandtl's (2 + π)·c holds for
+    a smooth and for a rough footing on φ = 0 soil.
+    """
+    t0 = _time.perf_counter()
+    b2 = case.half_width
+    h = b2 / case.cells_per_half_width
+    width = 2.0 * b2
+    grid = Grid(length=case.domain[0] * width, depth=case.domain[1] * width, cell=h, clearance=4 * h)
+    body = RigidBody(SHAPE_BOX, np.array([b2, 2.0 * h]), np.array([0.0, grid.depth + 2.0 * h]),
+                     mass=1.0, inertia=1.0, vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
+    model = MpmModel(grid, case.soil, case.controls, body=body, contact=ContactLaw(case.friction),
+                     initial_stress="zero")
+    model.gravity_factor = 0.0
+    n_steps = int(math.ceil(case.max_settlement_ratio * width / case.speed / model.dt))
+    every = max(1, n_steps // case.records)
+    s_hist, q_hist = [], []
+    acc = {"f": 0.0, "n": 0}
+
+    def record(k: int) -> None:
+        s_hist.append(grid.depth + 2.0 * h - body.centre[1])
+        q_hist.append(acc["f"] / max(acc["n"], 1) / b2)
+        acc["f"], acc["n"] = 0.0, 0
+
+    for k in range(n_steps):
+        model.step()
+        acc["f"] += model.contact_resultant[1]
+        acc["n"] += 1
+        if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
+            record(k + 1)
+            if progress is not None:
+                progress((k + 1) / n_steps)
+    s = np.array(s_hist) / width
+    q = np.array(q_hist)
+    c = case.soil.cohesion
+    last = s >= 0.75 * s[-1]
+    return PunchResult(s, q, q / c, float(np.mean(q[last]) / c), 2.0 + math.pi, model.n_particles, n_steps,
+                       _time.perf_counter() - t0, h)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# 3. and 4. rigid wheel: indentation and rolling
+# ----------------------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class WheelGeometry:
+    """A rigid wheel in plane strain.
+
+    Parameters
+    ----------
+    diameter : float
+        Wheel diameter d [m] (thesis: 0.53 m).
+    lugs : int
+        Number of lateral treads (grousers) on the rim (0: treadless).
+    lug_height, lug_width : float
+        Tread height e and contact width t [m] (thesis Fig 3.18's e/d and t/d).
+    """
+
+    diameter: float = 0.53
+    lugs: int = 0
+    lug_height: float = 0.0
+    lug_width: float = 0.0
+
+    def __post_init__(self) -> None:
+        check_range("diameter", self.diameter, 0.0, None, low_inclusive=False, unit="m", context="WheelGeometry")
+        check_range("lugs", self.lugs, 0, 64, high_inclusive=True, context="WheelGeometry")
+        if self.lugs and (self.lug_height <= 0.0 or self.lug_width <= 0.0):
+            raise ParameterError("lug_height/lug_width", (self.lug_height, self.lug_width),
+                                 "both > 0 when lugs > 0", "WheelGeometry")
+
+    @property
+    def radius(self) -> float:
+        """R = d/2 [m]."""
+        return 0.5 * self.diameter
+
+    def shape_params(self) -> np.ndarray:
+        """Shape parameters of :func:`kernels.body_sdf` (circle with lugs)."""
+        return np.array([self.radius, float(self.lugs), self.lug_height, self.lug_width])
+
+
+@dataclass(frozen=True)
+class IndentationCase:
+    """A rigid wheel pressed vertically (no rotation) into the soil to ``max_sinkage_ratio`` (design note case 5).
+
+    ``cells_per_diameter`` sets the grid: h = d / cells_per_diameter.  The soil block is ``length`` × ``depth``
+    [m] with the wheel at mid-length.
+    """
+
+    wheel: WheelGeometry = WheelGeometry()
+    soil: MpmSoil = field(default_factory=thesis_soil)
+    cells_per_diameter: int = 16
+    length: float = 1.6
+    depth: float = 0.5
+    max_sinkage_ratio: float = 0.1
+    speed: float = 0.05
+    friction: float = 0.5
+    controls: Controls = Controls(damping=0.05)
+    records: int = 60
+
+
+@dataclass(frozen=True)
+class IndentationResult:
+    """Load–sinkage curve of the indenting wheel.
+
+    Attributes: ``sinkage_ratio`` s/d [-], ``load`` Q' [N/m] (mean over each record interval), ``load_ratio``
+    Q'/(ρ·g·d²) = Q/(ρ·g·b·d²) [-], ``chord_estimate`` (2 + π)·c·ℓ(s) [N/m] with ℓ = 2√(s(d − s)) the chord of
+    the contact (a flat-punch estimate of the plane-strain load on cohesive soil), ``n_particles``,
+    ``n_steps``, ``wall_time`` [s], ``cell`` [m].
+    """
+
+    sinkage_ratio: np.ndarray
+    load: np.ndarray
+    load_ratio: np.ndarray
+    chord_estimate: np.ndarray
+    n_particles: int
+    n_steps: int
+    wall_time: float
+    cell: float
+
+
+def _wheel_grid(length: float, depth: float, diameter: float, cells_per_diameter: int) -> Grid:
+    h = diameter / cells_per_diameter
+    length = round(length / h) * h
+    depth = round(depth / h) * h
+    return Grid(length=length, depth=depth, cell=h, clearance=0.75 * diameter)
+
+
+def run_indentation(case: IndentationCase, progress: Progress | None = None) -> IndentationResult:
+    """Press the wheel into the soil at constant speed and record Q'(s) (design note validation step 3)."""
+    t0 = _time.perf_counter()
+    d = case.wheel.diameter
+    grid = _wheel_grid(case.length, case.depth, d, case.cells_per_diameter)
+    soil = case.soil
+    centre0 = np.array([0.5 * grid.length, grid.depth + case.wheel.radius])
+    body = RigidBody(SHAPE_CIRCLE, case.wheel.shape_params(), centre0, mass=1.0, inertia=1.0,
+                     vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
+    model = MpmModel(grid, soil, case.controls, body=body, contact=ContactLaw(case.friction),
+                     initial_stress="geostatic")
+    n_steps = int(math.ceil(case.max_sinkage_ratio * d / case.speed / model.dt))
+    every = max(1, n_steps // case.records)
+    s_hist, f_hist = [], []
+    acc = [0.0, 0]
+    for k in range(n_steps):
+        model.step()
+        acc[0] += model.contact_resultant[1]
+        acc[1] += 1
+        if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
+            s_hist.append(centre0[1] - body.centre[1])
+            f_hist.append(acc[0] / acc[1])
+            acc[0], acc[1] = 0.0, 0
+            if progress is not None:
+                progress((k + 1) / n_steps)
+    s = np.array(s_hist)
+    q = np.array(f_hist)
+    rgd2 = soil.density * GRAVITY * d * d
+    chord = 2.0 * np.sqrt(np.clip(s * (d - s), 0.0, None))
+    return IndentationResult(s / d, q, q / rgd2, (2.0 + math.pi) * soil.cohesion * chord, model.n_particles,
+                             n_steps, _time.perf_counter() - t0, grid.cell)
+
+
+@dataclass(frozen=True)
+class RollingCase:
+    """A rigid wheel rolling on the soil under a constant vertical load (design note soil case 6, thesis §3.4).
+
+    Phases: the load ramps from 0 to Q' over ``load_ramp`` (in T* = d·√(ρ/E); thesis 180) with the wheel held
+    in x; then the forward velocity ``velocity`` is switched on ("set to act instantaneously") and the wheel rolls
+    for ``run_time`` T* (thesis 1180).  The soil starts in its geostatic (K0) state, which replaces the thesis's
+    gravity ramp (60 T*); :func:`run_column` checks that gravity loading gives that state.
+
+    Parameters
+    ----------
+    wheel : WheelGeometry
+        The wheel.
+    soil : MpmSoil
+        The soil (thesis: Drucker-Prager, c/(ρgd) = 1.25, φ = ψ = 0).
+    load_ratio : float
+        Q/(ρ·g·b·d²) = Q'/(ρ·g·d²) [-] (thesis: 1.9).
+    mode : str
+        ``"towed"`` (free rotation, zero axle torque) or ``"driven"`` (prescribed angular velocity).
+    slip : float
+        Driven wheel: prescribed slip i = 1 − V/(ωR) [-] (ω = V/(R(1 − i))).
+    velocity : float
+        Forward speed V [m/s] (thesis: 0.137).
+    length, depth, start : float
+        Soil block length and depth [m] and the wheel's initial x [m] (thesis: 3.0, 0.5, 0.74).
+    cells_per_diameter : int
+        Grid resolution h = d / cells_per_diameter.
+    inertia_ratio : float
+        Rotary inertia as a fraction of M·R² [-] ("small", thesis §3.4); M = Q'/g the wheel mass.
+    wheel_damping : float
+        Vertical viscous damping of the wheel as a fraction of the critical value for M on the soil's elastic
+        stiffness E (0: none); zero at steady sinkage.
+    steady_window : float
+        Steady-state window as travelled distance in wheel diameters (see :func:`steady_state`).
+    steady_tolerance : float
+        Relative change of the window means that counts as steady.
+    frames : int
+        Number of deformed-soil snapshots kept.
+    """
+
+    wheel: WheelGeometry = WheelGeometry()
+    soil: MpmSoil = field(default_factory=thesis_soil)
+    load_ratio: float = 1.9
+    mode: str = "towed"
+    slip: float = 0.0
+    velocity: float = 0.137
+    length: float = 3.0
+    depth: float = 0.5
+    start: float = 0.74
+    load_ramp: float = 180.0
+    run_time: float = 1180.0
+    cells_per_diameter: int = 16
+    friction: float = 0.5
+    inertia_ratio: float = 0.05
+    wheel_damping: float = 0.1
+    controls: Controls = Controls(damping=0.05, mass_scaling=10.0)
+    steady_window: float = 0.5
+    steady_tolerance: float = 0.05
+    records: int = 400
+    frames: int = 6
+
+    def __post_init__(self) -> None:
+        ctx = "RollingCase"
+        check_range("load_ratio", self.load_ratio, 0.0, None, low_inclusive=False, context=ctx)
+        if self.mode not in ("towed", "driven"):
+            raise ParameterError("mode", self.mode, "'towed' or 'driven'", ctx)
+        check_range("slip", self.slip, -1.0, 1.0, context=ctx)
+        check_range("velocity", self.velocity, 0.0, None, low_inclusive=False, unit="m/s", context=ctx)
+        check_range("cells_per_diameter", self.cells_per_diameter, 4, 200, high_inclusive=True, context=ctx)
+        travel = self.velocity * self.run_time * self.time_unit
+        if self.start - self.wheel.radius < 0.0 or self.start + travel + self.wheel.diameter > self.length:
+            raise ParameterError("start/run_time", (self.start, self.run_time),
+                                 f"a path inside the soil: start − R >= 0 and start + travel ({travel:.3g} m) + d <= "
+                                 f"length ({self.length:g} m)", ctx)
+
+    @property
+    def time_unit(self) -> float:
+        """T* = d·√(ρ/E) [s]."""
+        return self.wheel.diameter * math.sqrt(self.soil.density / self.soil.youngs_modulus)
+
+    @property
+    def load(self) -> float:
+        """Vertical load per unit width Q' = load_ratio·ρ·g·d² [N/m]."""
+        return self.load_ratio * self.soil.density * GRAVITY * self.wheel.diameter ** 2
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """Steady-state values of a rolling run and the window they are averaged over.
+
+    Attributes: ``reached`` (the criterion held), ``window`` (t_start, t_end) [s], ``sinkage`` [m],
+    ``sinkage_ratio`` s/d [-], ``horizontal_force`` [N/m], ``force_ratio`` F/Q [-], ``torque`` [N·m/m],
+    ``slip`` [-], ``relative_change`` (of the sinkage between the last two windows) [-].
+    """
+
+    reached: bool
+    window: tuple[float, float]
+    sinkage: float
+    sinkage_ratio: float
+    horizontal_force: float
+    force_ratio: float
+    torque: float
+    slip: float
+    relative_change: float
+
+
+@dataclass(frozen=True)
+class RollingResult:
+    """Histories and steady state of a rolling run (per unit width).
+
+    Attributes
+    ----------
+    time : ndarray
+        Time [s] of each record (mean values over the record interval for forces).
+    x : ndarray
+        Wheel centre x [m].
+    sinkage : ndarray
+        Sinkage s [m]: depth of the wheel's lowest point below the original surface.
+    horizontal_force : ndarray
+        Force the axle applies along x to keep the forward speed [N/m] (> 0 pulls forward: rolling resistance of
+        a towed wheel; < 0 for a driven wheel with net traction).
+    vertical_force : ndarray
+        Vertical soil reaction on the wheel [N/m].
+    torque : ndarray
+        Axle torque needed to keep ω (driven) [N·m/m]; 0 for towed.
+    angular_velocity : ndarray
+        ω [rad/s] (negative = rolling forward, counter-clockwise positive).
+    slip : ndarray
+        i = 1 − V/(|ω|R) [-] (NaN while ω = 0).
+    kinetic_energy : ndarray
+        Soil kinetic energy [J/m] with the scaled masses (inertia check).
+    steady : SteadyState
+        Steady-state values.
+    surface_x, surface_dy : ndarray
+        Final surface profile: bin centre x [m] and height change [m] (rut < 0, heap > 0).
+    heap_front : float
+        Largest surface rise [m] in the diameter ahead of the wheel centre at the end.
+    frames : list of dict
+        Snapshots ``{"time", "x", "y", "plastic", "wheel"}`` of the particles (positions [m], accumulated
+        plastic multiplier) and the wheel centre [m].
+    time_unit : float
+        T* [s].
+    n_particles, n_steps : int
+    wall_time : float
+        [s].
+    cell : float
+        Grid spacing [m].
+    inertia_ratio : float
+        Max soil kinetic energy during rolling ÷ work of the load and the drive (should be ≪ 1).
+    """
+
+    time: np.ndarray
+    x: np.ndarray
+    sinkage: np.ndarray
+    horizontal_force: np.ndarray
+    vertical_force: np.ndarray
+    torque: np.ndarray
+    angular_velocity: np.ndarray
+    slip: np.ndarray
+    kinetic_energy: np.ndarray
+    steady: SteadyState
+    surface_x: np.ndarray
+    surface_dy: np.ndarray
+    heap_front: float
+    frames: list
+    time_unit: float
+    n_particles: int
+    n_steps: int
+    wall_time: float
+    cell: float
+    inertia_ratio: float
+    case: RollingCase
+
+    def histories(self) -> dict[str, np.ndarray]:
+        """The histories as named columns with units (for CSV/JSON)."""
+        return {"time [s]": self.time, "x [m]": self.x, "sinkage [m]": self.sinkage,
+                "s/d [-]": self.sinkage / self.case.wheel.diameter,
+                "horizontal_force [N/m]": self.horizontal_force, "vertical_force [N/m]": self.vertical_force,
+                "torque [N m/m]": self.torque, "omega [rad/s]": self.angular_velocity, "slip [-]": self.slip,
+                "kinetic_energy [J/m]": self.kinetic_energy}
+
+    def summary(self) -> dict:
+        """Steady state, counts and timings as a JSON-able dict."""
+        out = {k: v for k, v in asdict(self.steady).items()}
+        out.update(n_particles=self.n_particles, n_steps=self.n_steps, wall_time_s=self.wall_time,
+                   cell_m=self.cell, heap_front_m=self.heap_front, inertia_ratio=self.inertia_ratio,
+                   time_unit_s=self.time_unit)
+        return out
+
+
+def steady_state(time: np.ndarray, sinkage: np.ndarray, force: np.ndarray, torque: np.ndarray,
+                 slip: np.ndarray, rolling_from: float, window: float, tolerance: float, diameter: float,
+                 load: float) -> SteadyState:
+    """Steady state by a stated criterion.
+
+    The run is steady when the mean sinkage over the last ``window`` [s] of rolling differs from the mean over
+    the window before it by less than ``tolerance`` (relative, with a floor of 1 % of d against division by a
+    near-zero sinkage).  The steady values are the means over the last window.
+    """
+    t_end = float(time[-1])
+    last = (time > t_end - window) & (time >= rolling_from)
+    prev = (time > t_end - 2 * window) & (time <= t_end - window) & (time >= rolling_from)
+    if not np.any(last):
+        raise ConvergenceError("no rolling records to average; run longer")
+    s_last = float(np.mean(sinkage[last]))
+    change = (abs(s_last - float(np.mean(sinkage[prev]))) / max(abs(s_last), 0.01 * diameter)
+              if np.any(prev) else math.inf)
+    f = float(np.mean(force[last]))
+    sl = slip[last]
+    return SteadyState(bool(change < tolerance), (float(t_end - window), t_end), s_last, s_last / diameter, f,
+                       f / load, float(np.mean(torque[last])),
+                       float(np.nanmean(sl)) if np.any(np.isfinite(sl)) else math.nan, float(change))
+
+
+def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingResult:
+    """Roll the wheel (thesis §3.4) and return histories, the steady state and the deformed surface."""
+    t0 = _time.perf_counter()
+    soil, wheel = case.soil, case.wheel
+    d, r = wheel.diameter, wheel.radius
+    grid = _wheel_grid(case.length, case.depth, d, case.cells_per_diameter)
+    ctrl = case.controls
+    tu = case.time_unit
+    t_load = case.load_ramp * tu
+    t_total = t_load + case.run_time * tu
+    q = case.load
+    mass = ctrl.mass_scaling * q / GRAVITY
+    inertia = case.inertia_ratio * mass * r * r
+    damp = case.wheel_damping * 2.0 * math.sqrt(soil.youngs_modulus * mass)
+    omega = None
+    if case.mode == "driven":
+        omega = step_on(-case.velocity / (r * (1.0 - case.slip)), t_load)
+    body = RigidBody(SHAPE_CIRCLE, wheel.shape_params(), np.array([case.start, grid.depth + r]), mass=mass,
+                     inertia=inertia, vx=step_on(case.velocity, t_load), vy=None, omega=omega,
+                     fy=ramp(-q, 0.0, t_load), damping_y=damp)
+    model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(case.friction), initial_stress="geostatic")
+    n_steps = int(math.ceil(t_total / model.dt))
+    every = max(1, n_steps // case.records)
+    frame_at = set(np.linspace(0, n_steps, case.frames).astype(int).tolist()) if case.frames else set()
+    rec = {k: [] for k in ("t", "x", "s", "fx", "fy", "tq", "w", "ke")}
+    acc = np.zeros(3)
+    n_acc = 0
+    frames = []
+    y_surface = grid.depth + r
+
+    def snapshot() -> None:
+        frames.append({"time": model.time, "x": model.x[:, 0].copy(), "y": model.x[:, 1].copy(),
+                       "plastic": model.plastic.copy(), "wheel": body.centre.copy()})
+
+    if 0 in frame_at:
+        snapshot()
+    for k in range(n_steps):
+        model.step()
+        acc += (body.drive[0], model.contact_resultant[1], body.drive[2])
+        n_acc += 1
+        if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
+            rec["t"].append(model.time)
+            rec["x"].append(body.centre[0])
+            rec["s"].append(y_surface - body.centre[1])
+            rec["fx"].append(acc[0] / n_acc)
+            rec["fy"].append(acc[1] / n_acc)
+            rec["tq"].append(acc[2] / n_acc)
+            rec["w"].append(body.angular_velocity)
+            rec["ke"].append(model.kinetic_energy)
+            acc[:] = 0.0
+            n_acc = 0
+            if progress is not None:
+                progress((k + 1) / n_steps)
+        if (k + 1) in frame_at:
+            snapshot()
+    t = np.array(rec["t"])
+    sink = np.array(rec["s"])
+    fx = np.array(rec["fx"])
+    tq = np.array(rec["tq"]) if case.mode == "driven" else np.zeros_like(t)
+    w = np.array(rec["w"])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slip = np.where(np.abs(w) > 0.0, 1.0 - case.velocity / (np.abs(w) * r), np.nan)
+    slip[t < t_load] = np.nan
+    window = case.steady_window * d / case.velocity
+    steady = steady_state(t, sink, fx, tq, slip, t_load, window, case.steady_tolerance, d, q)
+    sx, sdy = model.surface_profile()
+    ahead = (sx > body.centre[0]) & (sx < body.centre[0] + d)
+    heap = float(np.nanmax(sdy[ahead])) if np.any(ahead) else math.nan
+    ke = np.array(rec["ke"])
+    work = q * max(float(sink[-1]), 1e-12) + abs(float(np.mean(fx[t >= t_load]))) * (body.centre[0] - case.start)
+    inertia_ratio = float(np.max(ke[t >= t_load]) / work) if np.any(t >= t_load) else math.nan
+    return RollingResult(t, np.array(rec["x"]), sink, fx, np.array(rec["fy"]), tq, w, slip, ke, steady, sx, sdy,
+                         heap, frames, tu, model.n_particles, n_steps, _time.perf_counter() - t0, grid.cell,
+                         inertia_ratio, case)

@@ -1,0 +1,477 @@
+"""The explicit MPM time step (MUSL) and the particle–rigid-body contact, compiled with numba or in NumPy.
+
+One time step (modified update-stress-last, MUSL; Sulsky, Zhou & Schreyer 1995; Nairn 2003):
+
+1. particle → grid: nodal mass, momentum and force ``f_i = Σp [−V_p σ_p·∇N_ip + N_ip (W_p g + f_p^c)]``,
+   where ``W_p`` is the particle's weight mass (true density) and ``f_p^c`` its contact force;
+2. grid update: local non-viscous damping ``f_i ← f_i − α |f_i| sign(v_i)`` (Cundall 1987; it vanishes in
+   static equilibrium and in steady flow, unlike mass-proportional damping, so it does not bias a quasi-static
+   result), momentum ``p_i += Δt f_i``, boundary conditions (fixed velocity components set to zero);
+3. grid → particle: FLIP velocity ``v_p += Δt Σ N a_i`` blended with PIC ``Σ N v_i`` (weight ``flip``),
+   position ``x_p += Δt Σ N v_i``;
+4. MUSL re-map of the new particle momentum to the grid, the boundary conditions again, and the velocity
+   gradient ``L_p = Σ v_i ⊗ ∇N_ip`` from it; strain increment ``Δε = sym(L)Δt`` whose in-plane volumetric part
+   is, with ``smooth``, replaced by its grid average ``ε̄v_p = Σi N_ip (Σq N_iq V_q tr L_q)/(Σq N_iq V_q)``
+   (volumetric strain smoothing against the locking of nearly incompressible plastic flow; Mast et al. 2012,
+   a B-bar-like device: ``Δεxx``, ``Δεyy`` each get ``(ε̄v − tr L)Δt/2``, ``Δεzz`` stays 0), Jaumann rotation
+   of the stress ``σ += (Wσ − σW)Δt`` with ``W = skew(L)``, the material update
+   (:func:`material.stress_update`; its plastic multiplier is added to ``dgam``) and the volume update
+   ``V_p *= 1 + ε̄v Δt``.
+
+Shape functions: uniform quadratic B-splines on a regular grid (Steffen, Kirby & Berzins 2008), which avoid the
+cell-crossing noise of linear MPM.  Node ``(i, j)`` sits at ``origin + (i, j)·h`` and has flat index ``i·nny + j``.
+
+Both back-ends run the same floating-point operations in the same order (NumPy's ``np.add.at`` accumulates
+sequentially in index order, like the loops), so their results agree to round-off; the tests check it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .material import stress_update
+
+try:
+    import numba as _numba
+except ImportError:  # pragma: no cover - exercised only where numba is missing
+    _numba = None
+
+HAVE_NUMBA = _numba is not None
+
+SHAPE_CIRCLE = 0  # params: (R, n_lugs, lug_height, lug_width)
+SHAPE_BOX = 1  # params: (half_width, half_height)
+
+
+def _jit(func):
+    return _numba.njit(cache=True)(func) if HAVE_NUMBA else func
+
+
+def _jitable(func):
+    if HAVE_NUMBA:
+        from numba.extending import register_jitable
+
+        return register_jitable(func)
+    return func
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# shape functions
+# ----------------------------------------------------------------------------------------------------------------
+@_jitable
+def _bspline(xi):
+    """Base node and the three weights / derivatives (per unit grid spacing) of a quadratic B-spline."""
+    base = int(math.floor(xi - 0.5))
+    f = xi - base
+    t0 = 1.5 - f
+    t1 = f - 1.0
+    t2 = f - 0.5
+    return base, 0.5 * t0 * t0, 0.75 - t1 * t1, 0.5 * t2 * t2, -t0, -2.0 * t1, t2
+
+
+def bspline_np(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Vectorised :func:`_bspline`: base index (int), weights (…, 3) and derivatives (…, 3) per unit spacing."""
+    base = np.floor(xi - 0.5).astype(np.int64)
+    f = xi - base
+    t0 = 1.5 - f
+    t1 = f - 1.0
+    t2 = f - 0.5
+    w = np.stack([0.5 * t0 * t0, 0.75 - t1 * t1, 0.5 * t2 * t2], axis=-1)
+    d = np.stack([-t0, -2.0 * t1, t2], axis=-1)
+    return base, w, d
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# rigid body signed distance (jitable)
+# ----------------------------------------------------------------------------------------------------------------
+@_jitable
+def _box_sdf(px, py, a, b):
+    """Signed distance and outward normal of the axis-aligned box |x| <= a, |y| <= b at (px, py)."""
+    qx = abs(px) - a
+    qy = abs(py) - b
+    sx = 1.0 if px >= 0.0 else -1.0
+    sy = 1.0 if py >= 0.0 else -1.0
+    if qx > 0.0 or qy > 0.0:
+        ox = max(qx, 0.0)
+        oy = max(qy, 0.0)
+        dist = math.sqrt(ox * ox + oy * oy)
+        return dist, sx * ox / dist, sy * oy / dist
+    if qx > qy:
+        return qx, sx, 0.0
+    return qy, 0.0, sy
+
+
+@_jitable
+def body_sdf(shape, sp, cx, cy, theta, px, py):
+    """Signed distance [m] from the body surface to (px, py) (positive outside) and the outward unit normal.
+
+    ``SHAPE_CIRCLE``: a wheel of radius ``sp[0]`` with ``sp[1]`` lateral lugs (grousers) of height ``sp[2]`` and
+    width ``sp[3]`` equally spaced on the rim, the first at angle ``theta`` from the downward vertical.
+    ``SHAPE_BOX``: a rectangle of half-width ``sp[0]`` and half-height ``sp[1]`` (a strip footing).
+    """
+    rx = px - cx
+    ry = py - cy
+    if shape == SHAPE_BOX:
+        return _box_sdf(rx, ry, sp[0], sp[1])
+    r = math.sqrt(rx * rx + ry * ry)
+    if r > 0.0:
+        best, nx, ny = r - sp[0], rx / r, ry / r
+    else:
+        best, nx, ny = -sp[0], 0.0, -1.0
+    n_lugs = int(sp[1])
+    for k in range(n_lugs):
+        ang = theta + 2.0 * math.pi * k / n_lugs
+        ux = math.sin(ang)  # radial direction of lug k (0 = straight down)
+        uy = -math.cos(ang)
+        # lug box centred on the rim, half sizes (lug_height/2 + overlap, lug_width/2), overlap into the wheel
+        half_u = 0.5 * sp[2] + 0.25 * sp[2]
+        cu = sp[0] + 0.5 * sp[2] - 0.25 * sp[2]
+        lu = rx * ux + ry * uy - cu
+        lv = -rx * uy + ry * ux
+        dl, nu, nv = _box_sdf(lu, lv, half_u, 0.5 * sp[3])
+        if dl < best:
+            best = dl
+            nx = nu * ux - nv * uy
+            ny = nu * uy + nv * ux
+    return best, nx, ny
+
+
+@_jitable
+def _contact_one(shape, sp, body, kpen, mu, dt, xp, yp, vxp, vyp, volp, ut_old):
+    """Penalty force on one particle from the rigid body; returns (fx, fy, new tangential spring)."""
+    radius_p = 0.5 * math.sqrt(volp)
+    dist, nx, ny = body_sdf(shape, sp, body[0], body[1], body[2], xp, yp)
+    gap = dist - radius_p
+    if gap >= 0.0:
+        return 0.0, 0.0, 0.0
+    lp = 2.0 * radius_p
+    stiff = kpen * lp
+    fn = -stiff * gap
+    # rigid-body velocity at the particle
+    vbx = body[3] - body[5] * (yp - body[1])
+    vby = body[4] + body[5] * (xp - body[0])
+    tx = -ny
+    ty = nx
+    vt = (vxp - vbx) * tx + (vyp - vby) * ty
+    ut = ut_old + vt * dt
+    ft = -stiff * ut
+    limit = mu * fn
+    if abs(ft) > limit:
+        ft = -limit if ut > 0.0 else limit
+        ut = -ft / stiff
+    return fn * nx + ft * tx, fn * ny + ft * ty, ut
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# numba back-end
+# ----------------------------------------------------------------------------------------------------------------
+def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
+    """Contact forces on all particles (``fpart``, in place) and the resultant on the body.
+
+    ``body`` = (cx, cy, θ, Vx, Vy, ω).  ``out`` receives (Fx, Fy, torque about the centre, contact count)
+    acting on the body.
+    """
+    fx_b = 0.0
+    fy_b = 0.0
+    tq = 0.0
+    count = 0.0
+    for p in range(x.shape[0]):
+        fx, fy, ut_new = _contact_one(shape, sp, body, kpen, mu, dt, x[p, 0], x[p, 1], v[p, 0], v[p, 1],
+                                      vol[p], ut[p])
+        ut[p] = ut_new
+        fpart[p, 0] = fx
+        fpart[p, 1] = fy
+        if fx != 0.0 or fy != 0.0:
+            fx_b -= fx
+            fy_b -= fy
+            tq -= (x[p, 0] - body[0]) * fy - (x[p, 1] - body[1]) * fx
+            count += 1.0
+    out[0] = fx_b
+    out[1] = fy_b
+    out[2] = tq
+    out[3] = count
+
+
+def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind, mp,
+               gm, gp, gf, gv, ga):
+    """One MUSL step on all particles, in place (see the module docstring)."""
+    n_nodes = gm.shape[0]
+    n_p = x.shape[0]
+    inv_h = 1.0 / h
+    for n in range(n_nodes):
+        gm[n] = 0.0
+        gp[n, 0] = 0.0
+        gp[n, 1] = 0.0
+        gf[n, 0] = 0.0
+        gf[n, 1] = 0.0
+    # 1. particle -> grid
+    for p in range(n_p):
+        bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
+        by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
+        wx = (wx0, wx1, wx2)
+        wy = (wy0, wy1, wy2)
+        dx = (dx0, dx1, dx2)
+        dy = (dy0, dy1, dy2)
+        for a in range(3):
+            for b in range(3):
+                n = (bx + a) * nny + (by + b)
+                w = wx[a] * wy[b]
+                gxw = dx[a] * wy[b] * inv_h
+                gyw = wx[a] * dy[b] * inv_h
+                wm = w * m_in[p]
+                gm[n] += wm
+                gp[n, 0] += wm * v[p, 0]
+                gp[n, 1] += wm * v[p, 1]
+                gf[n, 0] += -vol[p] * (sig[p, 0] * gxw + sig[p, 3] * gyw) + w * fpart[p, 0]
+                gf[n, 1] += -vol[p] * (sig[p, 3] * gxw + sig[p, 1] * gyw) + w * (fpart[p, 1] + m_w[p] * gy)
+    # 2. grid update
+    for n in range(n_nodes):
+        if gm[n] > 0.0:
+            for c in range(2):
+                f = gf[n, c]
+                vold = gp[n, c] / gm[n]
+                if vold > 0.0:
+                    f -= damp * abs(f)
+                elif vold < 0.0:
+                    f += damp * abs(f)
+                pnew = gp[n, c] + dt * f
+                if fix[n, c]:
+                    pnew = 0.0
+                ga[n, c] = (pnew - gp[n, c]) / (dt * gm[n])
+                gv[n, c] = pnew / gm[n]
+        else:
+            gv[n, 0] = 0.0
+            gv[n, 1] = 0.0
+            ga[n, 0] = 0.0
+            ga[n, 1] = 0.0
+    # 3. grid -> particle velocity, and MUSL re-map of momentum
+    for n in range(n_nodes):
+        gp[n, 0] = 0.0
+        gp[n, 1] = 0.0
+    for p in range(n_p):
+        bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
+        by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
+        wx = (wx0, wx1, wx2)
+        wy = (wy0, wy1, wy2)
+        ax = 0.0
+        ay = 0.0
+        vx = 0.0
+        vy = 0.0
+        for a in range(3):
+            for b in range(3):
+                n = (bx + a) * nny + (by + b)
+                w = wx[a] * wy[b]
+                ax += w * ga[n, 0]
+                ay += w * ga[n, 1]
+                vx += w * gv[n, 0]
+                vy += w * gv[n, 1]
+        v[p, 0] = flip * (v[p, 0] + dt * ax) + (1.0 - flip) * vx
+        v[p, 1] = flip * (v[p, 1] + dt * ay) + (1.0 - flip) * vy
+        for a in range(3):
+            for b in range(3):
+                n = (bx + a) * nny + (by + b)
+                wm = wx[a] * wy[b] * m_in[p]
+                gp[n, 0] += wm * v[p, 0]
+                gp[n, 1] += wm * v[p, 1]
+    for n in range(n_nodes):
+        for c in range(2):
+            if gm[n] > 0.0 and not fix[n, c]:
+                gp[n, c] = gp[n, c] / gm[n]
+            else:
+                gp[n, c] = 0.0
+    # 4. velocity gradient from the re-mapped nodal velocity (gp), smoothed volumetric part, stress, volume,
+    #    position
+    lp = np.empty((n_p, 4))
+    for p in range(n_p):
+        bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
+        by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
+        wx = (wx0, wx1, wx2)
+        wy = (wy0, wy1, wy2)
+        dx = (dx0, dx1, dx2)
+        dy = (dy0, dy1, dy2)
+        l00 = 0.0
+        l01 = 0.0
+        l10 = 0.0
+        l11 = 0.0
+        for a in range(3):
+            for b in range(3):
+                n = (bx + a) * nny + (by + b)
+                gxw = dx[a] * wy[b] * inv_h
+                gyw = wx[a] * dy[b] * inv_h
+                l00 += gp[n, 0] * gxw
+                l01 += gp[n, 0] * gyw
+                l10 += gp[n, 1] * gxw
+                l11 += gp[n, 1] * gyw
+        lp[p, 0] = l00
+        lp[p, 1] = l01
+        lp[p, 2] = l10
+        lp[p, 3] = l11
+    for n in range(n_nodes):
+        gf[n, 0] = 0.0
+        gf[n, 1] = 0.0
+    if smooth:
+        for p in range(n_p):
+            bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
+            by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
+            wx = (wx0, wx1, wx2)
+            wy = (wy0, wy1, wy2)
+            for a in range(3):
+                for b in range(3):
+                    n = (bx + a) * nny + (by + b)
+                    wv = wx[a] * wy[b] * vol[p]
+                    gf[n, 0] += wv * (lp[p, 0] + lp[p, 3])
+                    gf[n, 1] += wv
+    deps = np.zeros(4)
+    for p in range(n_p):
+        bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
+        by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
+        wx = (wx0, wx1, wx2)
+        wy = (wy0, wy1, wy2)
+        vx = 0.0
+        vy = 0.0
+        ev = 0.0
+        for a in range(3):
+            for b in range(3):
+                n = (bx + a) * nny + (by + b)
+                w = wx[a] * wy[b]
+                vx += w * gv[n, 0]
+                vy += w * gv[n, 1]
+                if smooth and gf[n, 1] > 0.0:
+                    ev += w * (gf[n, 0] / gf[n, 1])
+        l00 = lp[p, 0]
+        l01 = lp[p, 1]
+        l10 = lp[p, 2]
+        l11 = lp[p, 3]
+        if not smooth:
+            ev = l00 + l11
+        corr = 0.5 * (ev - (l00 + l11))
+        x[p, 0] += dt * vx
+        x[p, 1] += dt * vy
+        spin = 0.5 * (l01 - l10) * dt
+        sxx = sig[p, 0]
+        syy = sig[p, 1]
+        sxy = sig[p, 3]
+        sig[p, 0] = sxx + 2.0 * spin * sxy
+        sig[p, 1] = syy - 2.0 * spin * sxy
+        sig[p, 3] = sxy + spin * (syy - sxx)
+        deps[0] = (l00 + corr) * dt
+        deps[1] = (l11 + corr) * dt
+        deps[2] = 0.0
+        deps[3] = 0.5 * (l01 + l10) * dt
+        dgam[p] += stress_update(kind, mp, deps, sig[p])
+        vol[p] *= 1.0 + ev * dt
+
+
+contact_numba = _jit(_contact_loop)
+step_numba = _jit(_step_loop)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# NumPy back-end (same operations, same order)
+# ----------------------------------------------------------------------------------------------------------------
+def contact_numpy(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
+    """NumPy back-end of :func:`contact_numba` (same arguments; a Python loop over the particles)."""
+    _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out)
+
+
+def _weights_np(x, origin, h, nny):
+    inv_h = 1.0 / h
+    bx, wx, dx = bspline_np((x[:, 0] - origin[0]) * inv_h)
+    by, wy, dy = bspline_np((x[:, 1] - origin[1]) * inv_h)
+    a = np.repeat(np.arange(3), 3)
+    b = np.tile(np.arange(3), 3)
+    nodes = (bx[:, None] + a) * nny + (by[:, None] + b)
+    w = wx[:, a] * wy[:, b]
+    gxw = dx[:, a] * wy[:, b] * inv_h
+    gyw = wx[:, a] * dy[:, b] * inv_h
+    return nodes, w, gxw, gyw
+
+
+def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind, mp,
+               gm, gp, gf, gv, ga):
+    """NumPy back-end of :func:`step_numba` (same arguments and results to round-off)."""
+    nodes, w, gxw, gyw = _weights_np(x, origin, h, nny)
+    flat = nodes.ravel()
+    gm[:] = 0.0
+    gp[:] = 0.0
+    gf[:] = 0.0
+    wm = w * m_in[:, None]
+    np.add.at(gm, flat, wm.ravel())
+    np.add.at(gp[:, 0], flat, (wm * v[:, 0:1]).ravel())
+    np.add.at(gp[:, 1], flat, (wm * v[:, 1:2]).ravel())
+    vol_c = -vol[:, None]
+    fx = vol_c * (sig[:, 0:1] * gxw + sig[:, 3:4] * gyw) + w * fpart[:, 0:1]
+    fy = vol_c * (sig[:, 3:4] * gxw + sig[:, 1:2] * gyw) + w * (fpart[:, 1:2] + (m_w * gy)[:, None])
+    np.add.at(gf[:, 0], flat, fx.ravel())
+    np.add.at(gf[:, 1], flat, fy.ravel())
+    has = gm > 0.0
+    safe_m = np.where(has, gm, 1.0)[:, None]
+    vold = gp / safe_m
+    f = gf - damp * np.abs(gf) * np.sign(vold)
+    pnew = np.where(fix, 0.0, gp + dt * f)
+    ga[:] = np.where(has[:, None], (pnew - gp) / (dt * safe_m), 0.0)
+    gv[:] = np.where(has[:, None], pnew / safe_m, 0.0)
+    # grid -> particle
+    ax = np.zeros(x.shape[0])
+    ay = np.zeros(x.shape[0])
+    vx = np.zeros(x.shape[0])
+    vy = np.zeros(x.shape[0])
+    for k in range(9):  # accumulate in the loops' order
+        nk = nodes[:, k]
+        ax += w[:, k] * ga[nk, 0]
+        ay += w[:, k] * ga[nk, 1]
+        vx += w[:, k] * gv[nk, 0]
+        vy += w[:, k] * gv[nk, 1]
+    v[:, 0] = flip * (v[:, 0] + dt * ax) + (1.0 - flip) * vx
+    v[:, 1] = flip * (v[:, 1] + dt * ay) + (1.0 - flip) * vy
+    gp[:] = 0.0
+    np.add.at(gp[:, 0], flat, (wm * v[:, 0:1]).ravel())
+    np.add.at(gp[:, 1], flat, (wm * v[:, 1:2]).ravel())
+    gp[:] = np.where(has[:, None] & ~fix, gp / safe_m, 0.0)
+    n_p = x.shape[0]
+    l00 = np.zeros(n_p)
+    l01 = np.zeros(n_p)
+    l10 = np.zeros(n_p)
+    l11 = np.zeros(n_p)
+    for k in range(9):
+        nk = nodes[:, k]
+        l00 += gp[nk, 0] * gxw[:, k]
+        l01 += gp[nk, 0] * gyw[:, k]
+        l10 += gp[nk, 1] * gxw[:, k]
+        l11 += gp[nk, 1] * gyw[:, k]
+    gf[:] = 0.0
+    if smooth:
+        wv = w * vol[:, None]
+        np.add.at(gf[:, 0], flat, (wv * (l00 + l11)[:, None]).ravel())
+        np.add.at(gf[:, 1], flat, wv.ravel())
+    node_ev = np.where(gf[:, 1] > 0.0, gf[:, 0] / np.where(gf[:, 1] > 0.0, gf[:, 1], 1.0), 0.0)
+    vx = np.zeros(n_p)
+    vy = np.zeros(n_p)
+    ev = np.zeros(n_p)
+    for k in range(9):
+        nk = nodes[:, k]
+        vx += w[:, k] * gv[nk, 0]
+        vy += w[:, k] * gv[nk, 1]
+        if smooth:
+            ev += np.where(gf[nk, 1] > 0.0, w[:, k] * node_ev[nk], 0.0)
+    if not smooth:
+        ev = l00 + l11
+    corr = 0.5 * (ev - (l00 + l11))
+    x[:, 0] += dt * vx
+    x[:, 1] += dt * vy
+    spin = 0.5 * (l01 - l10) * dt
+    sxx = sig[:, 0].copy()
+    syy = sig[:, 1].copy()
+    sxy = sig[:, 3].copy()
+    sig[:, 0] = sxx + 2.0 * spin * sxy
+    sig[:, 1] = syy - 2.0 * spin * sxy
+    sig[:, 3] = sxy + spin * (syy - sxx)
+    deps = np.zeros(4)
+    for p in range(n_p):
+        deps[0] = (l00[p] + corr[p]) * dt
+        deps[1] = (l11[p] + corr[p]) * dt
+        deps[2] = 0.0
+        deps[3] = 0.5 * (l01[p] + l10[p]) * dt
+        dgam[p] += stress_update(kind, mp, deps, sig[p])
+    vol *= 1.0 + ev * dt

@@ -1,0 +1,160 @@
+"""Soil materials of the material point method: plane-strain stress update at one point.
+
+The MPM stores the stress of a particle as four components ``(σxx, σyy, σzz, σxy)`` [Pa], **tension positive**
+(the convention of :mod:`terramech.fe.soil.plasticity`), and the strain increment as ``(Δεxx, Δεyy, Δεzz, Δεxy)``
+(tensor shear, ``Δεzz = 0`` in plane strain).  A material is an integer kind and a small parameter vector so that
+one compiled kernel serves them all:
+
+``MATERIAL_ELASTIC``  ``(K, G)``
+``MATERIAL_DP``       ``(K, G, tanβ, d, tanψ_DP)``  Drucker-Prager, :func:`terramech.fe.soil.plasticity.dp_return`
+``MATERIAL_MC``       ``(K, G, sinφ, c, sinψ)``     Mohr-Coulomb, :func:`terramech.fe.soil.plasticity.mc_return`
+
+The return mappings are the FE soil's (design note "Large deformation": *the same Drucker-Prager / Mohr-Coulomb
+return mapping as the FE soil*); this module only builds the elastic trial stress and unpacks the result.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import ParameterError, check_range
+from ..soil.plasticity import dp_return, mc_return
+
+try:  # numba is optional; without it the functions below are plain Python
+    from numba.extending import register_jitable as _jitable
+except ImportError:  # pragma: no cover - exercised only where numba is missing
+    def _jitable(func):  # type: ignore[no-redef]
+        return func
+
+MATERIAL_ELASTIC = 0
+MATERIAL_DP = 1
+MATERIAL_MC = 2
+
+
+@dataclass(frozen=True)
+class MpmSoil:
+    """Soil of the material point method (SI units, plane strain).
+
+    Parameters
+    ----------
+    density : float
+        Bulk density ρ [kg/m³]; the weight of the soil is ρ·g per unit volume.
+    youngs_modulus : float
+        Young's modulus E [Pa].
+    poisson_ratio : float
+        Poisson's ratio ν [-], ``0 <= ν < 0.5``.
+    cohesion : float
+        Mohr-Coulomb cohesion c [Pa] (ignored for ``model="elastic"``).
+    friction_angle : float
+        Mohr-Coulomb friction angle φ [rad].
+    dilation_angle : float
+        Mohr-Coulomb dilation angle ψ [rad], ``0 <= ψ <= φ``.
+    model : str
+        ``"elastic"``, ``"mohr-coulomb"`` or ``"drucker-prager"``.  The Drucker-Prager cone is matched to
+        Mohr-Coulomb in plane strain, see :meth:`material_vector`.
+    """
+
+    density: float
+    youngs_modulus: float
+    poisson_ratio: float
+    cohesion: float = 0.0
+    friction_angle: float = 0.0
+    dilation_angle: float = 0.0
+    model: str = "mohr-coulomb"
+
+    def __post_init__(self) -> None:
+        ctx = "MpmSoil"
+        check_range("density", self.density, 0.0, None, low_inclusive=False, unit="kg/m3", context=ctx)
+        check_range("youngs_modulus", self.youngs_modulus, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+        check_range("poisson_ratio", self.poisson_ratio, 0.0, 0.5, unit="-", context=ctx)
+        check_range("cohesion", self.cohesion, 0.0, None, unit="Pa", context=ctx)
+        check_range("friction_angle [deg]", math.degrees(self.friction_angle), 0.0, 89.0, unit="deg", context=ctx)
+        check_range("dilation_angle [deg]", math.degrees(self.dilation_angle), 0.0,
+                    math.degrees(self.friction_angle), high_inclusive=True, unit="deg", context=ctx)
+        if self.model not in ("elastic", "mohr-coulomb", "drucker-prager"):
+            raise ParameterError("model", self.model, "'elastic', 'mohr-coulomb' or 'drucker-prager'", ctx)
+        if self.model != "elastic" and self.cohesion == 0.0 and self.friction_angle == 0.0:
+            raise ParameterError("cohesion", self.cohesion, "> 0 when friction_angle = 0 (no strength)", ctx)
+
+    @property
+    def bulk_modulus(self) -> float:
+        """K = E / (3(1 − 2ν)) [Pa]."""
+        return self.youngs_modulus / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
+
+    @property
+    def shear_modulus(self) -> float:
+        """G = E / (2(1 + ν)) [Pa]."""
+        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+
+    @property
+    def p_wave_modulus(self) -> float:
+        """Constrained (oedometric) modulus M = K + 4G/3 [Pa]; the P-wave speed is √(M/ρ)."""
+        return self.bulk_modulus + 4.0 * self.shear_modulus / 3.0
+
+    @property
+    def k0(self) -> float:
+        """Elastic at-rest earth pressure coefficient K0 = ν / (1 − ν) [-] (uniaxial strain under gravity)."""
+        return self.poisson_ratio / (1.0 - self.poisson_ratio)
+
+    def material_vector(self) -> tuple[int, np.ndarray]:
+        """The ``(kind, params)`` pair the compiled kernels read (see the module docstring).
+
+        Drucker-Prager is matched to Mohr-Coulomb in plane strain (the cone passes through the plane-strain
+        failure stress of Mohr-Coulomb; de Souza Neto, Perić & Owen 2008, §8.2.1, written for ``q = √3·√J2``):
+        ``tanβ = 3√3·tanφ / √(9 + 12 tan²φ)``, ``d = 3√3·c / √(9 + 12 tan²φ)``, and ``tanψ_DP`` from ψ in the same
+        way.  At φ = 0 this is the von Mises cone ``q = √3·c``, whose plane-strain shear strength is c.
+        """
+        k, g = self.bulk_modulus, self.shear_modulus
+        if self.model == "elastic":
+            return MATERIAL_ELASTIC, np.array([k, g, 0.0, 0.0, 0.0])
+        if self.model == "mohr-coulomb":
+            return MATERIAL_MC, np.array([k, g, math.sin(self.friction_angle), self.cohesion,
+                                          math.sin(self.dilation_angle)])
+        tphi, tpsi = math.tan(self.friction_angle), math.tan(self.dilation_angle)
+        # plane-strain match in q-p form: F = q + tanβ p − d with q = √3 √J2
+        root = math.sqrt(9.0 + 12.0 * tphi * tphi)
+        tan_beta = 3.0 * math.sqrt(3.0) * tphi / root
+        d = 3.0 * math.sqrt(3.0) * self.cohesion / root
+        tan_psi = 3.0 * math.sqrt(3.0) * tpsi / math.sqrt(9.0 + 12.0 * tpsi * tpsi)
+        return MATERIAL_DP, np.array([k, g, tan_beta, d, tan_psi])
+
+
+@_jitable
+def stress_update(kind, mp, deps, sig):
+    """Advance one particle's stress ``sig`` (4 components, in place) by the strain increment ``deps``.
+
+    Returns the plastic multiplier of the return mapping (0 for an elastic step) — a measure of plastic
+    straining used for output.
+    """
+    k = mp[0]
+    g = mp[1]
+    lam = k - 2.0 * g / 3.0
+    tr = deps[0] + deps[1] + deps[2]
+    s0 = sig[0] + lam * tr + 2.0 * g * deps[0]
+    s1 = sig[1] + lam * tr + 2.0 * g * deps[1]
+    s2 = sig[2] + lam * tr + 2.0 * g * deps[2]
+    s3 = sig[3] + 2.0 * g * deps[3]
+    if kind == MATERIAL_ELASTIC:
+        sig[0] = s0
+        sig[1] = s1
+        sig[2] = s2
+        sig[3] = s3
+        return 0.0
+    trial = np.zeros((3, 3))
+    trial[0, 0] = s0
+    trial[1, 1] = s1
+    trial[2, 2] = s2
+    trial[0, 1] = s3
+    trial[1, 0] = s3
+    if kind == MATERIAL_DP:
+        out, dgamma = dp_return(trial, k, g, mp[2], mp[3], mp[4])
+    else:
+        out, dgamma = mc_return(trial, k, g, mp[2], mp[3], mp[4])
+    sig[0] = out[0, 0]
+    sig[1] = out[1, 1]
+    sig[2] = out[2, 2]
+    sig[3] = 0.5 * (out[0, 1] + out[1, 0])
+    return dgamma

@@ -1,0 +1,157 @@
+"""Plane-strain MPM of the rolling-wheel workflow: back-ends, gravity column, Prandtl punch, wheel indentation and
+rolling (design note "Large deformation", validation order column → punch → indentation → rolling).
+
+Default tests are small (coarse grids, a few thousand steps); the validation at the resolution the note asks for
+(punch within 5 % of 2 + π, rolling trends, two mesh levels) is marked slow.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("numba")
+
+from terramech.errors import ParameterError  # noqa: E402
+from terramech.fe.roll.cases import (ColumnCase, IndentationCase, PunchCase, RollingCase, WheelGeometry,  # noqa: E402
+                                     run_column, run_indentation, run_punch, run_rolling, thesis_soil)
+from terramech.fe.roll.contact import ContactLaw  # noqa: E402
+from terramech.fe.roll.grid import Grid  # noqa: E402
+from terramech.fe.roll.kernels import SHAPE_CIRCLE, body_sdf  # noqa: E402
+from terramech.fe.roll.material import MpmSoil  # noqa: E402
+from terramech.fe.roll.mpm import Controls, MpmModel  # noqa: E402
+from terramech.fe.roll.wheel import RigidBody  # noqa: E402
+
+PRANDTL = 2.0 + math.pi
+
+
+def _wheel_model(backend: str, model: str) -> MpmModel:
+    grid = Grid(length=0.8, depth=0.3, cell=0.05, clearance=0.4)
+    soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
+                   friction_angle=math.radians(30.0), dilation_angle=math.radians(5.0), model=model)
+    body = RigidBody(SHAPE_CIRCLE, np.array([0.2, 0.0, 0.0, 0.0]), np.array([0.4, 0.3 + 0.2 - 0.002]), mass=50.0,
+                     inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
+    return MpmModel(grid, soil, Controls(backend=backend), body=body, contact=ContactLaw(0.5))
+
+
+@pytest.mark.parametrize("model", ["drucker-prager", "mohr-coulomb"])
+def test_numba_and_numpy_backends_give_the_same_run(model):
+    """The compiled kernels and the NumPy fallback run the same operations: states agree to round-off
+    (1e-9 relative after 40 steps of a loaded, rolling, yielding model; only summation round-off may differ)."""
+    runs = []
+    for backend in ("numba", "numpy"):
+        m = _wheel_model(backend, model)
+        touching = 0.0
+        for _ in range(40):
+            m.step()
+            touching = max(touching, m.contact_resultant[3])
+        runs.append(m)
+    a, b = runs
+    assert np.max(a.plastic) > 0.0  # the comparison covers plastic returns
+    assert touching > 0  # ... and contact
+    for name in ("x", "v", "sig", "vol", "plastic", "ut"):
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-9,
+                                   atol=1e-9 * np.max(np.abs(getattr(a, name))), err_msg=name)
+    np.testing.assert_allclose(a.body.centre, b.body.centre, rtol=1e-12)
+    np.testing.assert_allclose(a.body.angular_velocity, b.body.angular_velocity, rtol=1e-9)
+
+
+def test_wheel_signed_distance_is_radius_offset_and_normal_is_radial():
+    """Circle without lugs: d = |x − c| − R and n = (x − c)/|x − c| (exact geometry)."""
+    d, nx, ny = body_sdf(SHAPE_CIRCLE, np.array([0.3, 0.0, 0.0, 0.0]), 1.0, 2.0, 0.0, 1.3, 2.4)
+    assert d == pytest.approx(0.5 - 0.3)
+    assert (nx, ny) == pytest.approx((0.6, 0.8))
+
+
+def test_lug_protrudes_below_the_rim():
+    """A lug pointing down (θ = 0) of height e: the point R + e/2 below the centre is inside the body."""
+    sp = np.array([0.3, 4.0, 0.04, 0.02])
+    d_in, _, _ = body_sdf(SHAPE_CIRCLE, sp, 0.0, 0.0, 0.0, 0.0, -0.32)
+    d_side, _, _ = body_sdf(SHAPE_CIRCLE, sp, 0.0, 0.0, math.pi / 4, 0.0, -0.32)  # lugs turned away
+    assert d_in < 0.0 < d_side
+
+
+def test_gravity_column_reaches_the_k0_stress_state():
+    """Elastic column loaded by gravity from zero stress settles to σyy = −ρgz and σxx/σyy = ν/(1−ν).
+
+    Compared per cell (mean of its particle rows) away from the free surface and the base (two cells at each
+    end, where the quadratic B-splines see the boundary and the particle stresses alternate by up to 20 %):
+    1.5 % on σyy, 3 % on K0 (the volumetric smoothing lowers K0 by 1–3 % in the interior; 3–4 cells above
+    the fixed base, where the smoothing averages across the fixed nodes, K0 scatters by up to 10 %).  The residual
+    kinetic energy shows the column is at rest.
+    """
+    res = run_column(ColumnCase())
+    per_cell = ColumnCase().controls.per_cell
+
+    def cells(a):
+        return a.reshape(-1, per_cell).mean(axis=1)[2:-2]
+
+    np.testing.assert_allclose(cells(res.sigma_yy), cells(res.sigma_yy_exact), rtol=0.015)
+    k0 = cells(res.sigma_xx) / cells(res.sigma_yy)
+    np.testing.assert_allclose(k0[:-2], res.k0_exact, rtol=0.03)
+    np.testing.assert_allclose(k0[-2:], res.k0_exact, rtol=0.10)  # 3–4 cells above the fixed base
+    weight = 2000.0 * 9.81 * 1.0 * 0.2
+    assert res.kinetic_energy < 1e-6 * weight * 1.0
+
+
+def test_prandtl_punch_coarse_plateau_is_above_and_near_two_plus_pi():
+    """Rough strip on φ = 0 soil, coarse grid (5 cells under the half-footing): the load levels off near the
+    Prandtl pressure from above.  A coarse MPM overestimates (the B-spline smears the footing edge over about
+    a cell), so the coarse check is 2 + π <= plateau <= 1.25 (2 + π); the 5 % check at two finer levels is the
+    slow test below."""
+    res = run_punch(PunchCase(cells_per_half_width=5))
+    assert PRANDTL <= res.plateau <= 1.25 * PRANDTL
+    late = res.bearing_ratio[res.settlement_ratio > 0.5 * res.settlement_ratio[-1]]
+    assert np.ptp(late) < 0.1 * res.plateau  # levelled off
+
+
+@pytest.mark.slow
+def test_prandtl_punch_plateau_converges_to_two_plus_pi_within_5_percent():
+    """Two levels (10 and 20 cells under the half-footing): the plateau falls with refinement, and its
+    first-order (Richardson) extrapolation lies within 5 % of 2 + π (design note validation step 2)."""
+    coarse = run_punch(PunchCase(cells_per_half_width=10))
+    fine = run_punch(PunchCase(cells_per_half_width=20))
+    assert fine.plateau < coarse.plateau
+    extrapolated = 2.0 * fine.plateau - coarse.plateau
+    assert extrapolated == pytest.approx(PRANDTL, rel=0.05)
+
+
+def test_indentation_on_cohesive_soil_rises_with_decreasing_slope_near_the_chord_estimate():
+    """Thesis Fig 3.8 trend (cohesive, φ = ψ = 0, c/(ρgd) = 1.25): Q rises monotonically with a decreasing slope
+    up to s/d = 0.1.  Plane strain has no published curve (the felupe curves of the soil issue were not available
+    to this branch); the flat-punch estimate (2 + π)·c·chord is a guide within 30 % (it neglects the curved
+    contact and the heave; measured +19 % at 12 cells per diameter)."""
+    res = run_indentation(IndentationCase(cells_per_diameter=12, length=1.2, records=10))
+    q, s = res.load, res.sinkage_ratio
+    assert np.all(np.diff(q) > 0.0)
+    half = np.argmin(np.abs(s - 0.5 * s[-1]))
+    first = q[half] / s[half]
+    second = (q[-1] - q[half]) / (s[-1] - s[half])
+    assert second < 0.75 * first
+    np.testing.assert_allclose(q[-1], res.chord_estimate[-1], rtol=0.30)
+
+
+SMALL_ROLL = dict(cells_per_diameter=8, length=1.6, run_time=300.0, frames=2, records=200)
+
+
+def test_small_towed_wheel_rolls_sinks_resists_and_bulldozes():
+    """A small towed run (8 cells per diameter, 300 T* of rolling): the free wheel turns forward, sinks, needs a
+    positive towing force (rolling resistance), leaves a heap ahead of the contact (thesis Fig 3.14), and the
+    soil's kinetic energy stays a small fraction of the work done (quasi-static)."""
+    case = RollingCase(**SMALL_ROLL)
+    res = run_rolling(case)
+    rolling = res.time > case.load_ramp * case.time_unit
+    assert res.x[-1] - case.start == pytest.approx(case.velocity * case.run_time * case.time_unit, rel=0.01)
+    assert np.all(res.angular_velocity[rolling][5:] < 0.0)  # rolls forward (clockwise)
+    assert res.steady.sinkage > 0.0
+    assert res.steady.horizontal_force > 0.0
+    assert res.heap_front > 0.0
+    assert res.inertia_ratio < 0.05
+    assert len(res.frames) == 2
+
+
+def test_rolling_case_rejects_a_path_longer_than_the_soil():
+    with pytest.raises(ParameterError):
+        RollingCase(length=1.0, run_time=1180.0)
