@@ -10,6 +10,7 @@ import importlib
 import click
 
 _FE_COMMANDS: dict[str, str] = {
+    "roll": "terramech.cli.fe_roll:roll",
 }
 
 

@@ -1,0 +1,234 @@
+"""``terramech fe roll …``: the plane-strain material point method for a rigid wheel on elastoplastic soil.
+
+Sub-commands follow the design note's validation order: ``column`` (gravity, K0), ``punch`` (Prandtl),
+``indent`` (wheel indentation), then ``run`` (rolling, thesis §3.4).  Quantities may carry units ("53cm",
+"10deg"); the soil is given in the thesis's dimensionless groups (c/(ρgd), E/(ρgd)).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import click
+import numpy as np
+
+from ._common import Quantity, emit_table, fail, save_figure, stderr_progress, to_jsonable, write_csv
+
+
+def _progress(label: str):
+    report = stderr_progress(1000, label)
+    return lambda frac: report(int(round(1000 * frac)))
+
+
+def _soil_options(func):
+    func = click.option("--model", type=click.Choice(["drucker-prager", "mohr-coulomb"]), default="drucker-prager",
+                        show_default=True, help="Yield criterion (DP matched to MC in plane strain).")(func)
+    func = click.option("--stiffness-ratio", type=float, default=1e3, show_default=True,
+                        help="E/(rho g d).")(func)
+    func = click.option("--dilation-angle", type=Quantity("angle", "deg"), default="0deg", show_default=True,
+                        help="Dilation angle psi.")(func)
+    func = click.option("--friction-angle", type=Quantity("angle", "deg"), default="0deg", show_default=True,
+                        help="Friction angle phi.")(func)
+    func = click.option("--cohesion-ratio", type=float, default=1.25, show_default=True,
+                        help="c/(rho g d).")(func)
+    func = click.option("--diameter", type=Quantity("length", "m"), default="0.53m", show_default=True,
+                        help="Wheel diameter d.")(func)
+    func = click.option("--cells-per-diameter", type=int, default=16, show_default=True,
+                        help="Grid resolution h = d / N.")(func)
+    func = click.option("--mass-scaling", type=float, default=10.0, show_default=True,
+                        help="Factor on inertial masses (quasi-static; the inertia ratio is reported).")(func)
+    return func
+
+
+@click.group()
+def roll() -> None:
+    """Rolling rigid wheel on elastoplastic soil: plane-strain explicit MPM (column, punch, indent, run)."""
+
+
+@roll.command("run")
+@_soil_options
+@click.option("--mode", type=click.Choice(["towed", "driven"]), default="towed", show_default=True)
+@click.option("--slip", type=float, default=0.2, show_default=True, help="Driven wheel: slip 1 − V/(omega R).")
+@click.option("--load-ratio", type=float, default=1.9, show_default=True, help="Q/(rho g b d^2).")
+@click.option("--velocity", type=float, default=0.137, show_default=True, help="Forward speed V [m/s].")
+@click.option("--length", type=Quantity("length", "m"), default="3m", show_default=True, help="Soil length.")
+@click.option("--depth", type=Quantity("length", "m"), default="0.5m", show_default=True, help="Soil depth.")
+@click.option("--start", type=Quantity("length", "m"), default="0.74m", show_default=True,
+              help="Initial wheel x.")
+@click.option("--run-time", type=float, default=1180.0, show_default=True, help="Rolling time in d sqrt(rho/E).")
+@click.option("--load-ramp", type=float, default=180.0, show_default=True, help="Load ramp in d sqrt(rho/E).")
+@click.option("--lugs", type=int, default=0, show_default=True, help="Number of lateral treads.")
+@click.option("--lug-height", type=Quantity("length", "m"), default="0m", help="Tread height e.")
+@click.option("--lug-width", type=Quantity("length", "m"), default="0m", help="Tread width t.")
+@click.option("--frames", type=int, default=6, show_default=True, help="Deformed-soil snapshots to draw.")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Folder for histories.csv, summary.json, figures and frames.")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path), help="Histories as CSV.")
+@click.option("--json", "as_json", is_flag=True, help="Print the summary as one JSON object.")
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False, path_type=Path),
+              help="Sinkage / force / profile figure.")
+def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter, cells_per_diameter,
+            mass_scaling, mode, slip, load_ratio, velocity, length, depth, start, run_time, load_ramp, lugs,
+            lug_height, lug_width, frames, out_dir, csv_path, as_json, plot_path) -> None:
+    """Roll a rigid wheel under a constant load (design note soil case 6); towed or driven."""
+    from ..errors import TerramechError
+    from ..fe.roll.cases import RollingCase, WheelGeometry, run_rolling, thesis_soil
+    from ..fe.roll.mpm import Controls
+
+    try:
+        soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
+                           stiffness_ratio=stiffness_ratio, model=model)
+        case = RollingCase(wheel=WheelGeometry(diameter, lugs, lug_height, lug_width), soil=soil,
+                           load_ratio=load_ratio, mode=mode, slip=slip if mode == "driven" else 0.0,
+                           velocity=velocity, length=length, depth=depth, start=start, load_ramp=load_ramp,
+                           run_time=run_time, cells_per_diameter=cells_per_diameter,
+                           controls=Controls(damping=0.05, mass_scaling=mass_scaling), frames=frames)
+        res = run_rolling(case, progress=_progress("roll"))
+    except TerramechError as exc:
+        fail(exc)
+    summary = res.summary()
+    cols = res.histories()
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        write_csv(out_dir / "histories.csv", cols)
+        write_csv(out_dir / "surface.csv", {"x [m]": res.surface_x, "dy [m]": res.surface_dy})
+        (out_dir / "summary.json").write_text(json.dumps(to_jsonable({"summary": summary,
+                                                                        "case": _case_dict(case)}), indent=1))
+        save_figure(history_figure(res), out_dir / "rolling.png")
+        for k, frame in enumerate(res.frames):
+            save_figure(frame_figure(res, frame), out_dir / f"frame_{k:03d}.png")
+    if plot_path is not None:
+        save_figure(history_figure(res), plot_path)
+    if as_json:
+        click.echo(json.dumps(to_jsonable(summary)))
+        if csv_path is not None:
+            write_csv(csv_path, cols)
+        return
+    emit_table(cols, csv_path=csv_path, meta=summary, max_rows=20)
+
+
+def _case_dict(case) -> dict:
+    from dataclasses import asdict
+
+    return asdict(case)
+
+
+def history_figure(res):
+    """Sinkage, horizontal force and the final surface profile of a rolling run."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = res.case.wheel.diameter
+    tu = res.time_unit
+    fig, ax = plt.subplots(3, 1, figsize=(7, 8))
+    ax[0].plot(res.time / tu, res.sinkage / d)
+    w0, w1 = res.steady.window
+    ax[0].axvspan(w0 / tu, w1 / tu, color="0.9", label=f"steady window (reached: {res.steady.reached})")
+    ax[0].set_ylabel("s/d [-]")
+    ax[0].legend()
+    ax[1].plot(res.time / tu, res.horizontal_force / res.case.load)
+    ax[1].set_ylabel("F_x / Q [-]")
+    ax[1].set_xlabel("t / (d sqrt(rho/E)) [-]")
+    ax[2].plot(res.surface_x, res.surface_dy / d)
+    ax[2].axvline(res.x[-1], color="k", lw=0.5)
+    ax[2].set_xlabel("x [m]")
+    ax[2].set_ylabel("surface change / d [-]")
+    fig.tight_layout()
+    return fig
+
+
+def frame_figure(res, frame):
+    """The deformed soil (particles coloured by accumulated plastic multiplier) and the wheel."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 3))
+    sc = ax.scatter(frame["x"], frame["y"], c=np.log10(frame["plastic"] + 1e-6), s=1.0, cmap="viridis")
+    fig.colorbar(sc, ax=ax, label="log10 plastic multiplier")
+    wheel = plt.Circle(frame["wheel"], res.case.wheel.radius, fill=False, color="r")
+    ax.add_patch(wheel)
+    ax.set_aspect("equal")
+    ax.set_title(f"t = {frame['time']:.3f} s")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    fig.tight_layout()
+    return fig
+
+
+@roll.command("punch")
+@click.option("--cells", type=int, default=10, show_default=True, help="Cells under the half-footing.")
+@click.option("--settlement", type=float, default=0.04, show_default=True, help="Final s/B.")
+@click.option("--model", type=click.Choice(["drucker-prager", "mohr-coulomb"]), default="drucker-prager",
+              show_default=True)
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--json", "as_json", is_flag=True)
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False, path_type=Path))
+def punch_cmd(cells, settlement, model, csv_path, as_json, plot_path) -> None:
+    """Prandtl punch check: rough strip on phi = 0 soil, plateau against 2 + pi."""
+    from ..fe.roll.cases import PunchCase, run_punch
+    from ..fe.roll.material import MpmSoil
+
+    soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=1e4, model=model)
+    res = run_punch(PunchCase(cells_per_half_width=cells, max_settlement_ratio=settlement, soil=soil),
+                    progress=_progress("punch"))
+    meta = {"plateau q/c": res.plateau, "2+pi": res.prandtl, "error": res.plateau / res.prandtl - 1.0,
+            "particles": res.n_particles, "steps": res.n_steps, "wall_time_s": res.wall_time}
+    if plot_path is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots()
+        ax.plot(res.settlement_ratio, res.bearing_ratio, label="MPM")
+        ax.axhline(res.prandtl, color="k", ls="--", label="2 + pi")
+        ax.set_xlabel("s/B [-]")
+        ax.set_ylabel("q/c [-]")
+        ax.legend()
+        save_figure(fig, plot_path)
+    emit_table({"s/B [-]": res.settlement_ratio, "q/c [-]": res.bearing_ratio}, csv_path=csv_path,
+               as_json=as_json, meta=meta)
+
+
+@roll.command("column")
+@click.option("--cell", type=Quantity("length", "m"), default="5cm", show_default=True)
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--json", "as_json", is_flag=True)
+def column_cmd(cell, csv_path, as_json) -> None:
+    """Elastic column under gravity: sigma_yy against -rho g z and K0 = nu/(1-nu)."""
+    from ..fe.roll.cases import ColumnCase, run_column
+
+    res = run_column(ColumnCase(cell=cell), progress=_progress("column"))
+    emit_table({"z [m]": res.depth_below_surface, "sigma_yy [Pa]": res.sigma_yy,
+                "sigma_yy exact [Pa]": res.sigma_yy_exact, "K0 [-]": res.sigma_xx / res.sigma_yy},
+               csv_path=csv_path, as_json=as_json,
+               meta={"K0 exact": res.k0_exact, "particles": res.n_particles, "wall_time_s": res.wall_time})
+
+
+@roll.command("indent")
+@_soil_options
+@click.option("--sinkage", type=float, default=0.1, show_default=True, help="Final s/d.")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--json", "as_json", is_flag=True)
+def indent_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
+               cells_per_diameter, mass_scaling, sinkage, csv_path, as_json) -> None:
+    """Rigid wheel indentation (design note case 5, plane strain): Q/(rho g b d^2) against s/d."""
+    from ..fe.roll.cases import IndentationCase, WheelGeometry, run_indentation, thesis_soil
+    from ..fe.roll.mpm import Controls
+
+    soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
+                       stiffness_ratio=stiffness_ratio, model=model)
+    res = run_indentation(IndentationCase(wheel=WheelGeometry(diameter), soil=soil,
+                                          cells_per_diameter=cells_per_diameter, max_sinkage_ratio=sinkage,
+                                          length=3.0 * diameter,
+                                          controls=Controls(damping=0.05, mass_scaling=mass_scaling)),
+                          progress=_progress("indent"))
+    emit_table({"s/d [-]": res.sinkage_ratio, "Q/(rho g b d^2) [-]": res.load_ratio, "Q [N/m]": res.load,
+                "chord estimate [N/m]": res.chord_estimate}, csv_path=csv_path, as_json=as_json,
+               meta={"particles": res.n_particles, "steps": res.n_steps, "wall_time_s": res.wall_time})
