@@ -133,11 +133,11 @@ def test_indentation_on_cohesive_soil_rises_with_decreasing_slope_near_the_chord
     np.testing.assert_allclose(q[-1], res.chord_estimate[-1], rtol=0.30)
 
 
-SMALL_ROLL = dict(cells_per_diameter=8, length=1.6, run_time=300.0, frames=2, records=200)
+SMALL_ROLL = dict(cells_per_diameter=8, length=1.8, run_time=480.0, frames=2, records=200)
 
 
 def test_small_towed_wheel_rolls_sinks_resists_and_bulldozes():
-    """A small towed run (8 cells per diameter, 300 T* of rolling): the free wheel turns forward, sinks, needs a
+    """A small towed run (8 cells per diameter, 480 T* including the 180 T* load ramp): the free wheel turns forward, sinks, needs a
     positive towing force (rolling resistance), leaves a heap ahead of the contact (thesis Fig 3.14), and the
     soil's kinetic energy stays a small fraction of the work done (quasi-static)."""
     case = RollingCase(**SMALL_ROLL)

@@ -349,10 +349,10 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
 class RollingCase:
     """A rigid wheel rolling on the soil under a constant vertical load (design note soil case 6, thesis §3.4).
 
-    Phases: the load ramps from 0 to Q' over ``load_ramp`` (in T* = d·√(ρ/E); thesis 180) with the wheel held
-    in x; then the forward velocity ``velocity`` is switched on ("set to act instantaneously") and the wheel rolls
-    for ``run_time`` T* (thesis 1180).  The soil starts in its geostatic (K0) state, which replaces the thesis's
-    gravity ramp (60 T*); :func:`run_column` checks that gravity loading gives that state.
+    Protocol of thesis §3.4: the forward velocity acts from the start ("set to act instantaneously"), the load
+    ramps from 0 to Q' over ``load_ramp`` (in T* = d·√(ρ/E); thesis 180) and the run lasts ``run_time`` T*
+    (thesis 1180).  The soil starts in its geostatic (K0) state, which replaces the thesis's gravity step
+    (60 T*); :func:`run_column` checks that gravity loading gives that state.
 
     Parameters
     ----------
@@ -415,6 +415,8 @@ class RollingCase:
         check_range("velocity", self.velocity, 0.0, None, low_inclusive=False, unit="m/s", context=ctx)
         check_range("cells_per_diameter", self.cells_per_diameter, 4, 200, high_inclusive=True, context=ctx)
         travel = self.velocity * self.run_time * self.time_unit
+        if self.load_ramp >= self.run_time:
+            raise ParameterError("load_ramp", self.load_ramp, f"< run_time ({self.run_time:g} T*)", ctx)
         if self.start - self.wheel.radius < 0.0 or self.start + travel + self.wheel.diameter > self.length:
             raise ParameterError("start/run_time", (self.start, self.run_time),
                                  f"a path inside the soil: start − R >= 0 and start + travel ({travel:.3g} m) + d <= "
@@ -494,6 +496,12 @@ class RollingResult:
         Grid spacing [m].
     inertia_ratio : float
         Max soil kinetic energy during rolling ÷ work of the load and the drive (should be ≪ 1).
+    peak_sinkage : float
+        Largest sinkage of the run [m] (the thesis's transient peak, Figs 3.10, 3.12).
+    mean_sinkage : float
+        Mean sinkage after the load ramp [m].
+    mean_force : float
+        Mean horizontal force after the load ramp [N/m].
     """
 
     time: np.ndarray
@@ -516,6 +524,9 @@ class RollingResult:
     wall_time: float
     cell: float
     inertia_ratio: float
+    peak_sinkage: float
+    mean_sinkage: float
+    mean_force: float
     case: RollingCase
 
     def histories(self) -> dict[str, np.ndarray]:
@@ -531,7 +542,9 @@ class RollingResult:
         out = {k: v for k, v in asdict(self.steady).items()}
         out.update(n_particles=self.n_particles, n_steps=self.n_steps, wall_time_s=self.wall_time,
                    cell_m=self.cell, heap_front_m=self.heap_front, inertia_ratio=self.inertia_ratio,
-                   time_unit_s=self.time_unit)
+                   time_unit_s=self.time_unit, peak_sinkage_ratio=self.peak_sinkage / self.case.wheel.diameter,
+                   mean_sinkage_ratio=self.mean_sinkage / self.case.wheel.diameter,
+                   mean_force_ratio=self.mean_force / self.case.load)
         return out
 
 
@@ -568,16 +581,16 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     ctrl = case.controls
     tu = case.time_unit
     t_load = case.load_ramp * tu
-    t_total = t_load + case.run_time * tu
+    t_total = case.run_time * tu
     q = case.load
     mass = ctrl.mass_scaling * q / GRAVITY
     inertia = case.inertia_ratio * mass * r * r
     damp = case.wheel_damping * 2.0 * math.sqrt(soil.youngs_modulus * mass)
     omega = None
     if case.mode == "driven":
-        omega = step_on(-case.velocity / (r * (1.0 - case.slip)), t_load)
+        omega = step_on(-case.velocity / (r * (1.0 - case.slip)), 0.0)
     body = RigidBody(SHAPE_CIRCLE, wheel.shape_params(), np.array([case.start, grid.depth + r]), mass=mass,
-                     inertia=inertia, vx=step_on(case.velocity, t_load), vy=None, omega=omega,
+                     inertia=inertia, vx=step_on(case.velocity, 0.0), vy=None, omega=omega,
                      fy=ramp(-q, 0.0, t_load), damping_y=damp)
     model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(case.friction), initial_stress="geostatic")
     n_steps = int(math.ceil(t_total / model.dt))
@@ -621,7 +634,6 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     w = np.array(rec["w"])
     with np.errstate(divide="ignore", invalid="ignore"):
         slip = np.where(np.abs(w) > 0.0, 1.0 - case.velocity / (np.abs(w) * r), np.nan)
-    slip[t < t_load] = np.nan
     window = case.steady_window * d / case.velocity
     steady = steady_state(t, sink, fx, tq, slip, t_load, window, case.steady_tolerance, d, q)
     sx, sdy = model.surface_profile()
@@ -630,6 +642,8 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     ke = np.array(rec["ke"])
     work = q * max(float(sink[-1]), 1e-12) + abs(float(np.mean(fx[t >= t_load]))) * (body.centre[0] - case.start)
     inertia_ratio = float(np.max(ke[t >= t_load]) / work) if np.any(t >= t_load) else math.nan
+    after = t >= t_load
     return RollingResult(t, np.array(rec["x"]), sink, fx, np.array(rec["fy"]), tq, w, slip, ke, steady, sx, sdy,
                          heap, frames, tu, model.n_particles, n_steps, _time.perf_counter() - t0, grid.cell,
-                         inertia_ratio, case)
+                         inertia_ratio, float(np.max(sink)), float(np.mean(sink[after])), float(np.mean(fx[after])),
+                         case)

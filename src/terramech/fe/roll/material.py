@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import ParameterError, check_range
+from ...soil.matching import mc_to_dp
 from ..soil.plasticity import dp_return, mc_return
 
 try:  # numba is optional; without it the functions below are plain Python
@@ -102,10 +103,9 @@ class MpmSoil:
     def material_vector(self) -> tuple[int, np.ndarray]:
         """The ``(kind, params)`` pair the compiled kernels read (see the module docstring).
 
-        Drucker-Prager is matched to Mohr-Coulomb in plane strain (the cone passes through the plane-strain
-        failure stress of Mohr-Coulomb; de Souza Neto, Perić & Owen 2008, §8.2.1, written for ``q = √3·√J2``):
-        ``tanβ = 3√3·tanφ / √(9 + 12 tan²φ)``, ``d = 3√3·c / √(9 + 12 tan²φ)``, and ``tanψ_DP`` from ψ in the same
-        way.  At φ = 0 this is the von Mises cone ``q = √3·c``, whose plane-strain shear strength is c.
+        Drucker-Prager is matched to Mohr-Coulomb in plane strain with the soil's dilation angle
+        (:func:`terramech.soil.matching.mc_to_dp` with ``match="plane_strain"``: same plane-strain collapse
+        stress).  At φ = 0 this is the von Mises cone ``q = √3·c``, whose plane-strain shear strength is c.
         """
         k, g = self.bulk_modulus, self.shear_modulus
         if self.model == "elastic":
@@ -113,12 +113,8 @@ class MpmSoil:
         if self.model == "mohr-coulomb":
             return MATERIAL_MC, np.array([k, g, math.sin(self.friction_angle), self.cohesion,
                                           math.sin(self.dilation_angle)])
-        tphi, tpsi = math.tan(self.friction_angle), math.tan(self.dilation_angle)
-        # plane-strain match in q-p form: F = q + tanβ p − d with q = √3 √J2
-        root = math.sqrt(9.0 + 12.0 * tphi * tphi)
-        tan_beta = 3.0 * math.sqrt(3.0) * tphi / root
-        d = 3.0 * math.sqrt(3.0) * self.cohesion / root
-        tan_psi = 3.0 * math.sqrt(3.0) * tpsi / math.sqrt(9.0 + 12.0 * tpsi * tpsi)
+        dp = mc_to_dp(self.cohesion, self.friction_angle, "plane_strain", dilation_angle=self.dilation_angle)
+        tan_beta, d, tan_psi = math.tan(dp.beta), dp.d, math.tan(dp.dilation_angle)
         return MATERIAL_DP, np.array([k, g, tan_beta, d, tan_psi])
 
 
