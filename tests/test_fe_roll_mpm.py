@@ -137,8 +137,8 @@ SMALL_ROLL = dict(cells_per_diameter=8, length=1.8, run_time=480.0, frames=2, re
 
 
 def test_small_towed_wheel_rolls_sinks_resists_and_bulldozes():
-    """A small towed run (8 cells per diameter, 480 T* including the 180 T* load ramp): the free wheel turns forward, sinks, needs a
-    positive towing force (rolling resistance), leaves a heap ahead of the contact (thesis Fig 3.14), and the
+    """A small towed run (8 cells per diameter, 480 T* including the 180 T* load ramp): the free wheel turns
+    forward, sinks, needs a positive towing force (rolling resistance), leaves a heap ahead of the contact (thesis Fig 3.14), and the
     soil's kinetic energy stays a small fraction of the work done (quasi-static)."""
     case = RollingCase(**SMALL_ROLL)
     res = run_rolling(case)
@@ -155,3 +155,69 @@ def test_small_towed_wheel_rolls_sinks_resists_and_bulldozes():
 def test_rolling_case_rejects_a_path_longer_than_the_soil():
     with pytest.raises(ParameterError):
         RollingCase(length=1.0, run_time=1180.0)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# slow: thesis §3.4 set-up (3.0 m × 0.5 m soil, start 0.74 m, V = 0.137 m/s, ramp 180 T*, run 1180 T*)
+# ---------------------------------------------------------------------------------------------------------------
+_RUNS: dict = {}
+
+
+def _thesis_run(name: str, **kw):
+    if name not in _RUNS:
+        _RUNS[name] = run_rolling(RollingCase(frames=0, **kw))
+    return _RUNS[name]
+
+
+def _frictional(psi_deg: float):
+    return thesis_soil(0.25, math.radians(45.0), math.radians(psi_deg))
+
+
+@pytest.mark.slow
+def test_less_load_gives_less_sinkage():
+    """Thesis Fig 3.10/3.11 (cohesive, b/d = 0.3, plane strain here): 20 % less load (Q/(ρgbd²) 1.9 → 1.52) gives
+    less peak sinkage and less mean sinkage after the load ramp."""
+    high = _thesis_run("q1.9", cells_per_diameter=12)
+    low = _thesis_run("q1.52", cells_per_diameter=12, load_ratio=1.52)
+    assert low.peak_sinkage < high.peak_sinkage
+    assert low.mean_sinkage < high.mean_sinkage
+
+
+@pytest.mark.slow
+def test_larger_dilation_gives_less_sinkage():
+    """Thesis Fig 3.15 (φ = 45°, c/(ρgd) = 0.25, Q/(ρgbd²) = 1.9): ψ = 0 → 10° lowers the sinkage."""
+    psi0 = _thesis_run("psi0", cells_per_diameter=12, soil=_frictional(0.0))
+    psi10 = _thesis_run("psi10", cells_per_diameter=12, soil=_frictional(10.0))
+    assert psi10.peak_sinkage < psi0.peak_sinkage
+    assert psi10.mean_sinkage < psi0.mean_sinkage
+
+
+@pytest.mark.slow
+def test_rolling_heaps_soil_in_front_and_stays_quasi_static():
+    """Thesis Fig 3.14: the soil heaps ahead of the wheel (positive surface rise within a diameter ahead of the
+    centre); the soil's kinetic energy stays below 1 % of the work done (mass scaling is harmless)."""
+    res = _thesis_run("q1.9", cells_per_diameter=12)
+    assert res.heap_front > 0.0
+    assert res.inertia_ratio < 0.01
+
+
+@pytest.mark.slow
+def test_driven_wheel_keeps_its_slip_and_needs_less_towing_force():
+    """A driven wheel at prescribed slip 0.2 shows that slip in the history, needs a driving torque, and needs
+    less horizontal (towing) force than the towed wheel on the same soil and load."""
+    towed = _thesis_run("q1.9", cells_per_diameter=12)
+    driven = _thesis_run("driven", cells_per_diameter=12, mode="driven", slip=0.2)
+    assert driven.steady.slip == pytest.approx(0.2, abs=1e-9)
+    assert driven.mean_force < towed.mean_force
+    assert np.mean(driven.torque[driven.time > 0.5 * driven.time[-1]]) < 0.0  # drives forward (clockwise)
+
+
+@pytest.mark.slow
+def test_rolling_mesh_levels_agree():
+    """Two mesh levels (8 and 12 cells per diameter): peak sinkage and mean horizontal force agree within 30 %
+    (the measured differences are reported in the design-note numbers; 30 % is the bar for 'converging' at
+    these coarse levels, not a convergence proof)."""
+    coarse = _thesis_run("q1.9_cpd8", cells_per_diameter=8)
+    fine = _thesis_run("q1.9", cells_per_diameter=12)
+    assert coarse.peak_sinkage == pytest.approx(fine.peak_sinkage, rel=0.3)
+    assert coarse.mean_force == pytest.approx(fine.mean_force, rel=0.3)

@@ -162,8 +162,8 @@ class MpmModel:
         step = kernels.step_numba if self.backend == "numba" else kernels.step_numpy
         step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic, self.fpart,
              self.origin, self.grid.cell, self.nny, self.fix, -GRAVITY * self.gravity_factor, dt,
-             self.controls.damping, self.controls.flip, self.controls.smoothing, self.kind, self.mp, self.gm, self.gp, self.gf, self.gv,
-             self.ga)
+             self.controls.damping, self.controls.flip, self.controls.smoothing, self.kind, self.mp, self.gm, self.gp,
+             self.gf, self.gv, self.ga)
         if self.body is not None:
             self.body.advance(self.contact_resultant[:3], self.time, dt)
         self.time += dt
