@@ -221,3 +221,30 @@ def test_rolling_mesh_levels_agree():
     fine = _thesis_run("q1.9", cells_per_diameter=12)
     assert coarse.peak_sinkage == pytest.approx(fine.peak_sinkage, rel=0.3)
     assert coarse.mean_force == pytest.approx(fine.mean_force, rel=0.3)
+
+
+def test_cli_roll_column_prints_json_with_k0(tmp_path):
+    """``terramech fe roll column --json`` runs and its K0 column averages to ν/(1−ν) in the interior (3 %; single
+    particle rows alternate by up to 12 % at this coarse 10-cell column)."""
+    import json
+
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    res = CliRunner().invoke(main, ["fe", "roll", "column", "--cell", "10cm", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout.strip().splitlines()[-1])
+    k0 = np.array(data["K0 [-]"])
+    assert np.mean(k0[2:-6]) == pytest.approx(0.3 / 0.7, rel=0.03)
+
+
+def test_cli_roll_run_rejects_a_too_long_path():
+    """A run that would leave the soil block is refused with a usage error (exit code 2), not a traceback."""
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    res = CliRunner().invoke(main, ["fe", "roll", "run", "--length", "1m"])
+    assert res.exit_code == 2
+    assert "path inside the soil" in res.output
