@@ -15,7 +15,7 @@ import pytest
 pytest.importorskip("numba")
 
 from terramech.errors import ParameterError  # noqa: E402
-from terramech.fe.roll.cases import (ColumnCase, IndentationCase, PunchCase, RollingCase, WheelGeometry,  # noqa: E402
+from terramech.fe.roll.cases import (ColumnCase, IndentationCase, PunchCase, RollingCase,  # noqa: E402
                                      run_column, run_indentation, run_punch, run_rolling, thesis_soil)
 from terramech.fe.roll.contact import ContactLaw  # noqa: E402
 from terramech.fe.roll.grid import Grid  # noqa: E402

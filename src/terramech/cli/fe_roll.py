@@ -8,7 +8,6 @@ Sub-commands follow the design note's validation order: ``column`` (gravity, K0)
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import click
