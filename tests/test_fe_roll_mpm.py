@@ -248,3 +248,15 @@ def test_cli_roll_run_rejects_a_too_long_path():
     res = CliRunner().invoke(main, ["fe", "roll", "run", "--length", "1m"])
     assert res.exit_code == 2
     assert "path inside the soil" in res.output
+
+
+@pytest.mark.slow
+def test_frictional_towed_run_reaches_a_mesh_converged_steady_state():
+    """φ = 45°, c/(ρgd) = 0.25, ψ = 0 (thesis Fig 3.13 soil): the steady-state criterion (window means of the
+    sinkage within 5 %) holds within 1180 T*, and the steady sinkage of 8 and 12 cells per diameter agree within
+    15 % (measured 7 %)."""
+    fine = _thesis_run("psi0", cells_per_diameter=12, soil=_frictional(0.0))
+    coarse = _thesis_run("psi0_cpd8", cells_per_diameter=8, soil=_frictional(0.0))
+    assert fine.steady.reached and coarse.steady.reached
+    assert coarse.steady.sinkage == pytest.approx(fine.steady.sinkage, rel=0.15)
+    assert fine.steady.sinkage < fine.peak_sinkage  # peak, then decrease to steady (thesis Fig 3.10)

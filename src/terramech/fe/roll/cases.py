@@ -464,7 +464,8 @@ class RollingResult:
     x : ndarray
         Wheel centre x [m].
     sinkage : ndarray
-        Sinkage s [m]: depth of the wheel's lowest point below the original surface.
+        Sinkage s [m]: depth of the wheel's rim (lowest point of the circle, lugs not counted) below the original
+        surface.
     horizontal_force : ndarray
         Force the axle applies along x to keep the forward speed [N/m] (> 0 pulls forward: rolling resistance of
         a towed wheel; < 0 for a driven wheel with net traction).
