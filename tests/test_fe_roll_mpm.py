@@ -58,6 +58,20 @@ def test_numba_and_numpy_backends_give_the_same_run(model):
     np.testing.assert_allclose(a.body.angular_velocity, b.body.angular_velocity, rtol=1e-9)
 
 
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_a_particle_outside_the_grid_stops_the_run_with_a_convergence_error(backend):
+    """A particle beyond the ghost layers (or a NaN position) raises instead of writing outside the grid."""
+    from terramech.errors import ConvergenceError
+
+    m = _wheel_model(backend, "drucker-prager")
+    m.x[0, 0] = -1.0
+    with pytest.raises(ConvergenceError, match="left the grid"):
+        m.step()
+    m.x[0, 0] = np.nan
+    with pytest.raises(ConvergenceError):
+        m.step()
+
+
 def test_wheel_signed_distance_is_radius_offset_and_normal_is_radial():
     """Circle without lugs: d = |x − c| − R and n = (x − c)/|x − c| (exact geometry)."""
     d, nx, ny = body_sdf(SHAPE_CIRCLE, np.array([0.3, 0.0, 0.0, 0.0]), 1.0, 2.0, 0.0, 1.3, 2.4)

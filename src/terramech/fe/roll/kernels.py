@@ -195,10 +195,19 @@ def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
 
 def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind, mp,
                gm, gp, gf, gv, ga):
-    """One MUSL step on all particles, in place (see the module docstring)."""
+    """One MUSL step on all particles, in place (see the module docstring).
+
+    Returns 1 (and changes nothing) when a particle is outside the grid's interior or not finite, else 0.
+    """
     n_nodes = gm.shape[0]
     n_p = x.shape[0]
     inv_h = 1.0 / h
+    nnx = n_nodes // nny
+    for p in range(n_p):
+        xi = (x[p, 0] - origin[0]) * inv_h
+        yi = (x[p, 1] - origin[1]) * inv_h
+        if not (1.0 <= xi <= nnx - 2.0 and 1.0 <= yi <= nny - 2.0):
+            return 1
     for n in range(n_nodes):
         gm[n] = 0.0
         gp[n, 0] = 0.0
@@ -361,6 +370,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         deps[3] = 0.5 * (l01 + l10) * dt
         dgam[p] += stress_update(kind, mp, deps, sig[p])
         vol[p] *= 1.0 + ev * dt
+    return 0
 
 
 contact_numba = _jit(_contact_loop)
@@ -390,7 +400,12 @@ def _weights_np(x, origin, h, nny):
 
 def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind, mp,
                gm, gp, gf, gv, ga):
-    """NumPy back-end of :func:`step_numba` (same arguments and results to round-off)."""
+    """NumPy back-end of :func:`step_numba` (same arguments, results and return value)."""
+    nnx = gm.shape[0] // nny
+    xi = (x[:, 0] - origin[0]) / h
+    yi = (x[:, 1] - origin[1]) / h
+    if not np.all((xi >= 1.0) & (xi <= nnx - 2.0) & (yi >= 1.0) & (yi <= nny - 2.0)):
+        return 1
     nodes, w, gxw, gyw = _weights_np(x, origin, h, nny)
     flat = nodes.ravel()
     gm[:] = 0.0
@@ -475,3 +490,4 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         deps[3] = 0.5 * (l01[p] + l10[p]) * dt
         dgam[p] += stress_update(kind, mp, deps, sig[p])
     vol *= 1.0 + ev * dt
+    return 0

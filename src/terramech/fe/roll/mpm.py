@@ -160,10 +160,12 @@ class MpmModel:
         else:
             self.fpart[:] = 0.0
         step = kernels.step_numba if self.backend == "numba" else kernels.step_numpy
-        step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic, self.fpart,
+        outside = step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic, self.fpart,
              self.origin, self.grid.cell, self.nny, self.fix, -GRAVITY * self.gravity_factor, dt,
              self.controls.damping, self.controls.flip, self.controls.smoothing, self.kind, self.mp, self.gm, self.gp,
              self.gf, self.gv, self.ga)
+        if outside:
+            self._fail()
         if self.body is not None:
             self.body.advance(self.contact_resultant[:3], self.time, dt)
         self.time += dt
@@ -175,10 +177,13 @@ class MpmModel:
         x = self.x
         if not (np.all(np.isfinite(x)) and x[:, 0].min() > self._xmin and x[:, 0].max() < self._xmax
                 and x[:, 1].min() > self._xmin and x[:, 1].max() < self._ymax):
-            raise ConvergenceError(
-                f"MPM run diverged or a particle left the grid at t = {self.time:.4g} s (non-finite or "
-                "out-of-grid positions); reduce the Courant number, raise the damping or the mass scaling, or "
-                "give the grid more clearance")
+            self._fail()
+
+    def _fail(self) -> None:
+        raise ConvergenceError(
+            f"MPM run diverged or a particle left the grid at t = {self.time:.4g} s (non-finite or "
+            "out-of-grid positions); reduce the Courant number, raise the damping or the mass scaling, or "
+            "give the grid more clearance")
 
     def surface_profile(self, width: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         """The deformed soil surface: bin centres x [m] and surface height change Δy [m] from the original.
