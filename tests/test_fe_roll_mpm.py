@@ -274,3 +274,13 @@ def test_frictional_towed_run_reaches_a_mesh_converged_steady_state():
     assert fine.steady.reached and coarse.steady.reached
     assert coarse.steady.sinkage == pytest.approx(fine.steady.sinkage, rel=0.15)
     assert fine.steady.sinkage < fine.peak_sinkage  # peak, then decrease to steady (thesis Fig 3.10)
+
+
+@pytest.mark.slow
+def test_less_load_gives_less_steady_sinkage_on_frictional_soil():
+    """Thesis Fig 3.11 trend with a steady state reached in both runs (frictional soil, where the criterion
+    holds): Q/(ρgbd²) 1.9 → 1.52 lowers the steady sinkage (measured −18 %)."""
+    high = _thesis_run("psi0", cells_per_diameter=12, soil=_frictional(0.0))
+    low = _thesis_run("psi0_q1.52", cells_per_diameter=12, soil=_frictional(0.0), load_ratio=1.52)
+    assert high.steady.reached and low.steady.reached
+    assert low.steady.sinkage < high.steady.sinkage
