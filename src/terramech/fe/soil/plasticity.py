@@ -287,7 +287,7 @@ def _mc_principal(sig_tr, bulk_modulus, shear_modulus, sin_phi, cohesion, sin_ps
     sig = sig_tr - g1 * db1 - g2 * db2
     p = (sig[0] + sig[1] + sig[2]) / 3.0
     beyond_apex = sin_phi > 0.0 and p * sin_phi > cohesion * cos_phi
-    if g1 >= 0.0 and g2 >= 0.0 and not beyond_apex:
+    if (g1 >= 0.0 and g2 >= 0.0 and not beyond_apex) or sin_phi <= 0.0:  # Tresca (φ = 0) has no apex
         # M = I - [Db1 Db2] A^-1 [a1 a2]^T
         inv00 = amat[1, 1] / det
         inv01 = -amat[0, 1] / det

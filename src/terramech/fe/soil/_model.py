@@ -1,0 +1,205 @@
+"""Shared machinery of the soil cases: graded meshes, felupe regions and fields, the increment loop.
+
+Element choice (design note, felupe feasibility facts): 8-node quadrilaterals / 20-node hexahedra with reduced
+(2×2 / 2×2×2) Gauss integration; full integration of linear elements locks under plastic flow.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+from ...errors import ConvergenceError, check_range
+
+GEOMETRIES = ("plane-strain", "axisymmetric", "3d")
+
+
+def graded_line(fine_length: float, fine_count: int, total_length: float, growth: float = 1.25,
+                refine_end: float = 1.0) -> np.ndarray:
+    """Node coordinates on [0, total_length] [m]: ``fine_count`` elements on [0, fine_length], then growing.
+
+    Parameters
+    ----------
+    fine_length : float
+        Length of the fine zone [m].
+    fine_count : int
+        Elements in the fine zone.
+    total_length : float
+        Total length [m] (``>= fine_length``).
+    growth : float
+        Ratio of successive element sizes beyond the fine zone.
+    refine_end : float
+        Ratio of the first to the last element size in the fine zone (``< 1`` refines towards ``fine_length``,
+        e.g. towards a footing edge).
+
+    Returns
+    -------
+    ndarray
+        Increasing coordinates starting at 0 and ending at ``total_length``.
+    """
+    ratio = refine_end ** (1.0 / max(fine_count - 1, 1))
+    sizes = ratio ** np.arange(fine_count)
+    fine = np.concatenate([[0.0], np.cumsum(sizes)]) * fine_length / sizes.sum()
+    h = fine_length * sizes[-1] / sizes.sum()
+    coords = list(fine)
+    x = fine_length
+    while x < total_length - 1e-12:
+        h *= growth
+        if x + 1.5 * h >= total_length:  # last element: stretch to the end
+            x = total_length
+        else:
+            x += h
+        coords.append(x)
+    return np.asarray(coords)
+
+
+def quad8_mesh(x_lines: np.ndarray, y_lines: np.ndarray):
+    """A felupe mesh of 8-node quadrilaterals on the tensor grid of ``x_lines`` × ``y_lines`` [m]."""
+    import felupe as fem
+
+    return fem.mesh.Grid(x_lines, y_lines).convert(order=2)
+
+
+def hex20_mesh(x_lines, y_lines, z_lines):
+    """A felupe mesh of 20-node hexahedra on a tensor grid [m]."""
+    import felupe as fem
+
+    return fem.mesh.Grid(x_lines, y_lines, z_lines).convert(order=2)
+
+
+def solid_field(mesh, geometry: str):
+    """Region with reduced integration and the displacement field container of the given geometry."""
+    import felupe as fem
+
+    if geometry == "3d":
+        region = fem.RegionQuadraticHexahedron(mesh, quadrature=fem.GaussLegendre(order=1, dim=3))
+        u = fem.Field(region, dim=3)
+    else:
+        region = fem.RegionQuadraticQuad(mesh, quadrature=fem.GaussLegendre(order=1, dim=2))
+        cls = fem.FieldPlaneStrain if geometry == "plane-strain" else fem.FieldAxisymmetric
+        u = cls(region, dim=2)
+    return region, fem.FieldContainer([u])
+
+
+def sparse_solver(A, b):
+    """Sparse LU with the MMD(AᵀA) ordering (design note: about 3× faster than COLAMD here)."""
+    from scipy.sparse.linalg import spsolve
+
+    return spsolve(A, b, permc_spec="MMD_AT_PLUS_A")
+
+
+@dataclass
+class IncrementHistory:
+    """What the increment loop saw: the converged values, Newton residual norms per increment, cutbacks."""
+
+    values: list = field(default_factory=list)
+    fnorms: list = field(default_factory=list)
+    cutbacks: int = 0
+
+
+def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None], targets: Sequence[float], *,
+                   record: Callable[[float, object], None], label: str, what_to_try: str,
+                   progress: Callable[[int, int], None] | None = None, max_cutbacks: int = 6,
+                   tol: float = 1e-8, maxiter: int = 16) -> IncrementHistory:
+    """Drive the load parameter through ``targets``, one Newton solve per increment, halving failed increments.
+
+    Parameters
+    ----------
+    fieldc : felupe.FieldContainer
+        The unknowns (updated in place after each converged increment).
+    items : list
+        felupe items (solid bodies, body forces, contacts).
+    boundaries : dict
+        felupe boundaries; ``set_value(v)`` updates those that carry the load parameter ``v``.
+    targets : sequence of float
+        Load parameter after each increment (e.g. settlement [m]), increasing.
+    record : callable
+        ``record(value, newton_result)`` after each converged increment (reactions, stresses, ...).
+    label, what_to_try : str
+        Used in the :class:`ConvergenceError` message.
+    progress : callable, optional
+        ``progress(k, n)`` after each of the ``n`` requested increments.
+    max_cutbacks : int
+        How many times an increment may be halved before giving up.
+
+    Raises
+    ------
+    ConvergenceError
+        Naming the increment, the load parameter reached and what to try.
+    """
+    import felupe as fem
+
+    hist = IncrementHistory()
+    current, res = 0.0, None
+    for k, target in enumerate(targets):
+        step = target - current
+        cuts = 0
+        while current < target - 1e-12 * max(abs(target), 1e-30):
+            trial = min(current + step, target)
+            set_value(trial)
+            backup = [f.values.copy() for f in fieldc.fields]  # a failed solve may leave garbage in place
+            dof0, dof1 = fem.dof.partition(fieldc, boundaries)
+            ext0 = fem.dof.apply(fieldc, boundaries, dof0)
+            try:
+                res_try = fem.newtonraphson(fieldc, items=items, dof0=dof0, dof1=dof1, ext0=ext0, tol=tol,
+                                            maxiter=maxiter, solver=sparse_solver, verbose=0)
+                ok = bool(res_try.success)
+            except (fem.NewtonConvergenceError, np.linalg.LinAlgError, RuntimeError):
+                ok = False
+            if not ok:
+                for f, values in zip(fieldc.fields, backup):
+                    f.values[...] = values
+                cuts += 1
+                hist.cutbacks += 1
+                if cuts > max_cutbacks:
+                    set_value(current)
+                    raise ConvergenceError(
+                        f"{label}: Newton did not converge in increment {k + 1} of {len(targets)} "
+                        f"(load parameter {current:.6g} -> {trial:.6g}, after {max_cutbacks} cutbacks). "
+                        f"Try: {what_to_try}")
+                step /= 2.0
+                continue
+            res = res_try
+            fieldc.link(res.x)
+            current = trial
+            hist.fnorms.append([float(v) for v in res.fnorms])
+        hist.values.append(current)
+        record(current, res)
+        if progress is not None:
+            progress(k + 1, len(targets))
+    return hist
+
+
+def reaction(res, nodes: np.ndarray, component: int, dim: int) -> float:
+    """Sum of the nodal reactions [N] (per unit thickness in plane strain) of ``component`` at ``nodes``.
+
+    The residual at prescribed degrees of freedom is the reaction R = f_int - f_ext that the support applies to
+    the soil; the value returned is -ΣR, the force the soil applies to the support, so that a plate pushed down
+    (R < 0) gives a positive bearing force.
+    """
+    f = np.asarray(res.fun).reshape(-1, dim)
+    return float(-np.sum(f[nodes, component]))
+
+
+def check_refinement(level: int, low: int = 0, high: int = 5) -> int:
+    """Validate a mesh-refinement level (integer in [low, high])."""
+    value = check_range("refinement", level, low, high, high_inclusive=True)
+    if value != int(value):
+        check_range("refinement (integer)", math.nan)
+    return int(value)
+
+
+class Timer:
+    """Wall-clock timer (``with Timer() as t: ...; t.seconds``)."""
+
+    def __enter__(self) -> "Timer":
+        self.start = time.perf_counter()
+        self.seconds = 0.0
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.seconds = time.perf_counter() - self.start

@@ -1,0 +1,168 @@
+"""Rigid rough strip footing / punch in plane strain (design note, soil case 2; thesis ch. 3).
+
+A rigid rough strip of width B is pushed into the soil by prescribed settlement (all footing nodes: vertical
+displacement -s, horizontal 0); half model with a symmetry plane at the footing centre.  The mean pressure
+q = F / (B/2) against s/B approaches the collapse pressure: (2 + π)·c for φ = 0 (Prandtl 1920) and, with
+associated flow and weight, about Nc·c + ½·γ·B·Nγ (Terzaghi superposition; factors from
+:func:`terramech.laws.bearing.bearing_capacity_factors`, Nγ = 2 (Nq + 1) tan φ, Vesić 1973).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...errors import check_range
+from . import _model
+from .material import SoilModel, felupe_material, set_geostatic_stress
+
+
+@dataclass(frozen=True)
+class FootingInput:
+    """Input of :func:`run_footing` (SI units).
+
+    Parameters
+    ----------
+    soil : SoilModel
+        The soil (gravity from its density; 0 for a weightless Prandtl check).
+    width : float
+        Footing width B [m].
+    max_settlement_ratio : float
+        Final settlement s/B [-].
+    increments : int
+        Number of equal settlement increments (each may be cut back).
+    refinement : int
+        Mesh level 0…5: ``2**(level + 2)`` elements under the half footing (4, 8, 16, 32, …).
+    domain_width, domain_depth : float
+        Half width and depth of the soil block in units of B [-].
+    """
+
+    soil: SoilModel
+    width: float = 1.0
+    max_settlement_ratio: float = 0.03
+    increments: int = 15
+    refinement: int = 1
+    domain_width: float = 4.0
+    domain_depth: float = 3.0
+
+    def __post_init__(self) -> None:
+        check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m")
+        check_range("max_settlement_ratio", self.max_settlement_ratio, 0.0, 0.5, low_inclusive=False)
+        check_range("increments", self.increments, 1, 10000, high_inclusive=True)
+        _model.check_refinement(self.refinement)
+        check_range("domain_width", self.domain_width, 1.0, None, low_inclusive=False)
+        check_range("domain_depth", self.domain_depth, 0.5, None, low_inclusive=False)
+
+    @property
+    def elements_under_half_footing(self) -> int:
+        return 2 ** (self.refinement + 2)
+
+
+@dataclass
+class FootingResult:
+    """Result of :func:`run_footing`.
+
+    Attributes
+    ----------
+    settlement : ndarray
+        Settlement s [m] after each increment.
+    pressure : ndarray
+        Mean footing pressure q [Pa] after each increment.
+    elements, nodes, dofs : int
+        Mesh size (8-node quadrilaterals).
+    wall_time : float
+        Seconds for the whole run.
+    fnorms : list of list of float
+        Newton residual norms of every converged solve.
+    """
+
+    settlement: np.ndarray
+    pressure: np.ndarray
+    elements: int
+    nodes: int
+    dofs: int
+    wall_time: float
+    cutbacks: int = 0
+    fnorms: list = field(default_factory=list)
+
+    @property
+    def collapse_pressure(self) -> float:
+        """Pressure at the last increment [Pa] (the plateau for a converged run)."""
+        return float(self.pressure[-1])
+
+
+def footing_mesh(inp: FootingInput):
+    """Graded 8-node mesh of the half domain x ∈ [0, W], y ∈ [-D, 0] [m], fine near the footing edge."""
+    b2 = inp.width / 2
+    n = inp.elements_under_half_footing
+    h = b2 / n
+    xs_in = _model.graded_line(b2, n, b2, refine_end=0.5)
+    # outside the footing: start at the edge element size, grow outwards
+    edge_h = xs_in[-1] - xs_in[-2]
+    x_out = b2 + _model.graded_line(n * edge_h, n, inp.domain_width * inp.width - b2, growth=1.2)
+    xs = np.concatenate([xs_in, x_out[1:]])
+    depth_lines = _model.graded_line(b2 * 1.5, int(np.ceil(1.5 * n * 0.75)), inp.domain_depth * inp.width,
+                                     growth=1.2)
+    ys = -depth_lines[::-1]
+    del h
+    return _model.quad8_mesh(xs, ys)
+
+
+def reference_pressure(soil: SoilModel, width: float) -> float:
+    """Nc·c + ½·γ·B·Nγ [Pa] (Prandtl's (2 + π)·c for φ = 0); Mohr-Coulomb parameters of ``soil``."""
+    from ...laws.bearing import bearing_capacity_factors
+
+    nc, nq, ng = bearing_capacity_factors(soil.friction_angle)
+    return nc * soil.cohesion + 0.5 * soil.unit_weight * width * ng
+
+
+def run_footing(inp: FootingInput, progress=None) -> FootingResult:
+    """Push a rigid rough strip footing into the soil; return the pressure–settlement curve.
+
+    Raises
+    ------
+    ConvergenceError
+        If an increment does not converge after the cutbacks.
+    """
+    import felupe as fem
+
+    with _model.Timer() as timer:
+        mesh = footing_mesh(inp)
+        region, fieldc = _model.solid_field(mesh, "plane-strain")
+        u = fieldc[0]
+        umat = felupe_material(inp.soil)
+        solid = fem.SolidBody(umat, fieldc)
+        items = [solid]
+        if inp.soil.density > 0:
+            set_geostatic_stress(solid, inp.soil, surface=0.0, vertical_axis=1)
+            items.append(fem.SolidBodyForce(fieldc, values=[0.0, -inp.soil.unit_weight]))
+        x, y = mesh.points.T
+        tol_x = 1e-9 * inp.width
+        b2 = inp.width / 2
+        under = np.flatnonzero((np.abs(y) < tol_x) & (x <= b2 + tol_x))
+        foot_mask = np.zeros(mesh.npoints, dtype=bool)
+        foot_mask[under] = True
+        boundaries = {
+            "symmetry": fem.Boundary(u, fx=0.0, skip=(False, True)),
+            "side": fem.Boundary(u, fx=float(x.max()), skip=(False, True)),
+            "bottom": fem.Boundary(u, fy=float(y.min())),
+            "footing_x": fem.Boundary(u, mask=foot_mask, skip=(False, True)),
+            "footing_y": fem.Boundary(u, mask=foot_mask, skip=(True, False)),
+        }
+        settlements = inp.width * inp.max_settlement_ratio * np.arange(1, inp.increments + 1) / inp.increments
+        forces = []
+
+        def set_value(s: float) -> None:
+            boundaries["footing_y"].update(-s)
+
+        def record(s: float, res) -> None:
+            forces.append(_model.reaction(res, under, 1, 2))
+
+        hist = _model.run_increments(
+            fieldc, items, boundaries, set_value, settlements, record=record, label="strip footing",
+            what_to_try="more increments (--increments), a smaller final settlement, or another mesh level",
+            progress=progress)
+    pressure = np.asarray(forces) / b2
+    return FootingResult(np.asarray(hist.values), pressure, mesh.ncells, mesh.npoints, 2 * mesh.npoints,
+                         timer.seconds, hist.cutbacks, hist.fnorms)

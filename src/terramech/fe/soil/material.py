@@ -1,0 +1,198 @@
+"""The elastic–perfectly-plastic soil as a felupe material, and its parameters (thesis §3.3).
+
+:class:`SoilModel` holds E, ν, ρ and the strength of one law: Mohr-Coulomb (c, φ, ψ) or Drucker-Prager
+(tan β, d, tan ψ_DP).  :func:`felupe_material` wraps the return mappings of :mod:`.plasticity` in a
+``felupe.MaterialStrain`` (small strain).  :func:`set_geostatic_stress` writes the gravity (K0) initial stress
+into a solid body's state so that the first increment starts in equilibrium.
+
+Tension positive throughout (see :mod:`.plasticity`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ...constants import GRAVITY
+from ...errors import ParameterError, check_range
+from . import plasticity
+
+LAWS = ("mohr-coulomb", "drucker-prager")
+
+
+@dataclass(frozen=True)
+class SoilModel:
+    """Elastic–perfectly-plastic soil of the finite-element cases (SI units).
+
+    Parameters
+    ----------
+    youngs_modulus : float
+        E [Pa], ``> 0``.
+    poisson_ratio : float
+        ν [-], ``0 <= ν < 0.5``.
+    density : float
+        ρ [kg/m³], ``>= 0`` (0: weightless soil, as in the Prandtl check).
+    law : str
+        ``"mohr-coulomb"`` or ``"drucker-prager"``.
+    cohesion, friction_angle, dilation_angle : float
+        Mohr-Coulomb c [Pa], φ [rad], ψ [rad] (``0 <= ψ <= φ < π/2``); used when ``law == "mohr-coulomb"``.
+    tan_beta, dp_cohesion, tan_psi : float
+        Drucker-Prager tan β [-], d [Pa], tan ψ_DP [-]; used when ``law == "drucker-prager"`` (see
+        :mod:`.plasticity` for the yield function ``q + tanβ·p - d``).  Obtain them from (c, φ, ψ) with the
+        matches of :mod:`terramech.soil.matching` (:meth:`drucker_prager`).
+    k0 : float or None
+        Lateral earth pressure coefficient of the geostatic stress [-]; default ``ν/(1-ν)`` (elastic).
+    name : str
+        Free text for messages and plots.
+    """
+
+    youngs_modulus: float
+    poisson_ratio: float
+    density: float
+    law: str = "mohr-coulomb"
+    cohesion: float = 0.0
+    friction_angle: float = 0.0
+    dilation_angle: float = 0.0
+    tan_beta: float = 0.0
+    dp_cohesion: float = 0.0
+    tan_psi: float = 0.0
+    k0: float | None = None
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        ctx = f"SoilModel {self.name!r}" if self.name else "SoilModel"
+        if self.law not in LAWS:
+            raise ParameterError("law", self.law, " or ".join(repr(x) for x in LAWS), ctx)
+        check_range("youngs_modulus", self.youngs_modulus, 0.0, None, low_inclusive=False, unit="Pa", context=ctx)
+        check_range("poisson_ratio", self.poisson_ratio, 0.0, 0.5, unit="-", context=ctx)
+        check_range("density", self.density, 0.0, None, unit="kg/m3", context=ctx)
+        if self.law == "mohr-coulomb":
+            check_range("cohesion", self.cohesion, 0.0, None, unit="Pa", context=ctx)
+            check_range("friction_angle", self.friction_angle, 0.0, math.pi / 2, unit="rad", context=ctx)
+            check_range("dilation_angle", self.dilation_angle, 0.0, self.friction_angle, high_inclusive=True,
+                        unit="rad", context=ctx)
+            if self.cohesion == 0.0 and self.friction_angle == 0.0:
+                raise ParameterError("cohesion", 0.0, "> 0 when friction_angle = 0 (no strength at all)", ctx)
+        else:
+            check_range("tan_beta", self.tan_beta, 0.0, 3.0, unit="-", context=ctx)  # tanβ < 3: cone opens
+            check_range("dp_cohesion", self.dp_cohesion, 0.0, None, unit="Pa", context=ctx)
+            check_range("tan_psi", self.tan_psi, 0.0, self.tan_beta, high_inclusive=True, unit="-", context=ctx)
+            if self.dp_cohesion == 0.0 and self.tan_beta == 0.0:
+                raise ParameterError("dp_cohesion", 0.0, "> 0 when tan_beta = 0 (no strength at all)", ctx)
+        if self.k0 is not None:
+            check_range("k0", self.k0, 0.0, None, low_inclusive=False, unit="-", context=ctx)
+
+    # -- elastic constants -------------------------------------------------------------------------------------
+    @property
+    def bulk_modulus(self) -> float:
+        """K = E / (3 (1 - 2ν)) [Pa]."""
+        return self.youngs_modulus / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
+
+    @property
+    def shear_modulus(self) -> float:
+        """G = E / (2 (1 + ν)) [Pa]."""
+        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+
+    @property
+    def unit_weight(self) -> float:
+        """ρ·g [N/m³]."""
+        return self.density * GRAVITY
+
+    @property
+    def lateral_coefficient(self) -> float:
+        """K0 of the geostatic stress [-] (``k0`` or ν/(1-ν))."""
+        return self.k0 if self.k0 is not None else self.poisson_ratio / (1.0 - self.poisson_ratio)
+
+    def strength(self) -> tuple[int, float, float, float]:
+        """``(kind, a, b, c)`` for the vectorised return mappings: kind 1 = Mohr-Coulomb (sinφ, c, sinψ),
+        kind 0 = Drucker-Prager (tanβ, d, tanψ)."""
+        if self.law == "mohr-coulomb":
+            return 1, math.sin(self.friction_angle), self.cohesion, math.sin(self.dilation_angle)
+        return 0, self.tan_beta, self.dp_cohesion, self.tan_psi
+
+    def drucker_prager(self, match: str = "plane-strain") -> "SoilModel":
+        """The Drucker-Prager soil matched to this Mohr-Coulomb soil by :mod:`terramech.soil.matching`.
+
+        Parameters
+        ----------
+        match : str
+            The name of a match of :func:`terramech.soil.matching.drucker_prager_from_mohr_coulomb`
+            (e.g. ``"thesis"``, ``"triaxial-compression"``, ``"plane-strain"``).
+        """
+        if self.law != "mohr-coulomb":
+            return self
+        from ...soil import matching  # the laws branch owns the matches
+
+        dp = matching.drucker_prager_from_mohr_coulomb(self.cohesion, self.friction_angle, self.dilation_angle,
+                                                       match=match)
+        return replace(self, law="drucker-prager", tan_beta=float(np.tan(dp.friction_angle)),
+                       dp_cohesion=float(dp.cohesion), tan_psi=float(np.tan(dp.dilation_angle)))
+
+    @classmethod
+    def from_soil(cls, soil, *, dilation_angle: float | None = None, law: str = "mohr-coulomb",
+                  match: str = "plane-strain") -> "SoilModel":
+        """The FE soil of a :class:`terramech.soil.Soil` (c, φ, ρ, E, ν; ψ from ``dilation_angle`` or the soil's)."""
+        psi = soil.dilation_angle if dilation_angle is None else dilation_angle
+        model = cls(youngs_modulus=soil.youngs_modulus, poisson_ratio=soil.poisson_ratio, density=soil.density,
+                    cohesion=soil.cohesion, friction_angle=soil.friction_angle, dilation_angle=psi, name=soil.name)
+        return model.drucker_prager(match) if law == "drucker-prager" else model
+
+
+def _soil_function(de, en, sn, zn, bulk, shear, kind, a, b, c, tangent=True, **kwargs):
+    """felupe ``MaterialStrain`` function: trial stress, return mapping, consistent tangent.
+
+    Arrays are (3, 3, nq, ncells); state variables ``zn = [accumulated Δγ (1,), region (1,)]``.
+    """
+    tr = de[0, 0] + de[1, 1] + de[2, 2]
+    eye = np.eye(3).reshape(3, 3, 1, 1)
+    trial = sn + 2.0 * shear * (de - eye * tr / 3.0) + bulk * tr * eye
+    trial_pts = np.moveaxis(trial, (0, 1), (-2, -1))
+    out = plasticity._many(kind, trial_pts, bulk, shear, a, b, c, tangent)
+    stress = np.moveaxis(out[0], (-2, -1), (0, 1))
+    state = [zn[0] + out[1][None], out[2][None].astype(float)]
+    dsde = np.moveaxis(out[3], (-4, -3, -2, -1), (0, 1, 2, 3)) if tangent else None
+    return dsde, stress, state
+
+
+def felupe_material(model: SoilModel):
+    """A ``felupe.MaterialStrain`` (small strain) of the soil ``model``.
+
+    State variables per quadrature point: accumulated plastic multiplier Σ Δγ [-] and the region code of the last
+    return (``plasticity.REGION_*``).  felupe keeps the strain and stress of the last converged increment itself.
+    """
+    import felupe as fem
+
+    kind, a, b, c = model.strength()
+    return fem.MaterialStrain(material=_soil_function, dim=3, statevars=((1,), (1,)), framework="small-strain",
+                              bulk=model.bulk_modulus, shear=model.shear_modulus, kind=kind, a=a, b=b, c=c)
+
+
+def quadrature_points(field) -> np.ndarray:
+    """Coordinates of the quadrature points of a field's region, shape (dim, nq, ncells) [m]."""
+    region = field.region
+    pts = region.mesh.points[region.mesh.cells]  # (nc, nbasis, dim)
+    return np.einsum("aq,cai->iqc", region.h, pts)
+
+
+def geostatic_stress(model: SoilModel, depth: np.ndarray, vertical_axis: int) -> np.ndarray:
+    """Gravity initial stress (3, 3, …) [Pa] at ``depth`` [m] below the surface: σv = -ρ g depth, σh = K0 σv.
+
+    ``vertical_axis`` is the index of the vertical direction (1 in plane strain / axisymmetry, 2 in 3D).  The
+    out-of-plane (hoop) direction of 2D models gets σh as well.
+    """
+    sv = -model.unit_weight * np.asarray(depth, dtype=float)
+    stress = np.zeros((3, 3, *sv.shape))
+    for i in range(3):
+        stress[i, i] = sv if i == vertical_axis else model.lateral_coefficient * sv
+    return stress
+
+
+def set_geostatic_stress(solid, model: SoilModel, surface: float, vertical_axis: int) -> None:
+    """Write the geostatic stress of the soil below the level ``surface`` [m] into ``solid``'s state variables."""
+    x = quadrature_points(solid.field[0])
+    depth = np.maximum(surface - x[vertical_axis], 0.0)
+    stress = geostatic_stress(model, depth, vertical_axis)
+    sv = solid.results.statevars
+    sv[-9:] = stress.reshape(9, *stress.shape[2:])

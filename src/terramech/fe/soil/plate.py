@@ -1,0 +1,234 @@
+"""Rigid rough plate pressed into the soil: elastic stiffness (soil case 3) and pressure–sinkage (case 4).
+
+The plate (B × L, B <= L) is a set of surface nodes with prescribed displacement (vertical -z, horizontal 0:
+rough and rigid).  Three geometries:
+
+- ``"3d"``: quarter model (symmetry planes x = 0 and y = 0), 20-node hexahedra, the true rectangle;
+- ``"axisymmetric"``: a circular plate of the same area (radius sqrt(B·L/π)), 8-node quadrilaterals;
+- ``"plane-strain"``: a strip of width B (L → ∞), 8-node quadrilaterals (cheapest; stiffer soil response).
+
+Pressure = vertical force / plate area.  Elastic stiffness is compared with Gazetas (1991) through
+:func:`terramech.laws.bearing.gazetas_vertical_stiffness` (thesis Eq 3.1).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...errors import ParameterError, check_range
+from . import _model
+from .material import SoilModel, felupe_material, set_geostatic_stress
+
+
+@dataclass(frozen=True)
+class PlateInput:
+    """Input of :func:`run_plate` (SI units).
+
+    Parameters
+    ----------
+    soil : SoilModel
+        The soil (gravity from its density).
+    width, length : float
+        Plate sides B <= L [m] (thesis bevameter plate: 0.15 × 0.3048 m).
+    max_sinkage : float
+        Final sinkage [m].
+    increments : int
+        Equal sinkage increments (each may be cut back).
+    geometry : str
+        ``"3d"``, ``"axisymmetric"`` or ``"plane-strain"``.
+    refinement : int
+        Mesh level 0…5: ``2**(level + 1)`` elements across the half width B/2.
+    domain : float
+        Soil block half-size and depth in units of L [-].
+    elastic : bool
+        Linear elastic soil (for the stiffness check) instead of the plastic law.
+    """
+
+    soil: SoilModel
+    width: float = 0.15
+    length: float = 0.3048
+    max_sinkage: float = 0.05
+    increments: int = 20
+    geometry: str = "axisymmetric"
+    refinement: int = 1
+    domain: float = 4.0
+    elastic: bool = False
+
+    def __post_init__(self) -> None:
+        check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m")
+        check_range("length", self.length, self.width, None, unit="m", context="plate (B <= L)")
+        check_range("max_sinkage", self.max_sinkage, 0.0, None, low_inclusive=False, unit="m")
+        check_range("increments", self.increments, 1, 10000, high_inclusive=True)
+        _model.check_refinement(self.refinement)
+        check_range("domain", self.domain, 1.0, None, low_inclusive=False)
+        if self.geometry not in _model.GEOMETRIES:
+            raise ParameterError("geometry", self.geometry, " or ".join(map(repr, _model.GEOMETRIES)))
+
+    @property
+    def area(self) -> float:
+        """Loaded area [m²] of the modelled plate (per unit length for plane strain: B)."""
+        return self.width if self.geometry == "plane-strain" else self.width * self.length
+
+    @property
+    def radius(self) -> float:
+        """Radius of the circular plate of equal area [m] (axisymmetric model)."""
+        return math.sqrt(self.width * self.length / math.pi)
+
+
+@dataclass
+class PlateResult:
+    """Result of :func:`run_plate`.
+
+    Attributes
+    ----------
+    sinkage : ndarray
+        Plate sinkage [m] after each increment.
+    pressure : ndarray
+        Mean contact pressure [Pa] (force / area).
+    force : ndarray
+        Vertical force on the whole plate [N] (per metre of strip in plane strain).
+    elements, nodes, dofs : int
+        Mesh size of the modelled part.
+    wall_time : float
+        Seconds for the run.
+    """
+
+    sinkage: np.ndarray
+    pressure: np.ndarray
+    force: np.ndarray
+    elements: int
+    nodes: int
+    dofs: int
+    wall_time: float
+    cutbacks: int = 0
+    fnorms: list = field(default_factory=list)
+
+    @property
+    def initial_stiffness(self) -> float:
+        """Force / sinkage of the first increment [N/m] (whole plate)."""
+        return float(self.force[0] / self.sinkage[0])
+
+
+def _lines(half: float, n: int, total: float) -> np.ndarray:
+    """Fine zone [0, half] with n elements refined towards the plate edge, then a zone of edge-sized elements
+    of the same extent, then growing elements to ``total``."""
+    inner = _model.graded_line(half, n, half, refine_end=0.5)
+    edge_h = inner[-1] - inner[-2]
+    outer = half + _model.graded_line(max(n // 2, 1) * edge_h, max(n // 2, 1), total - half, growth=1.3)
+    return np.concatenate([inner, outer[1:]])
+
+
+def plate_mesh(inp: PlateInput):
+    """The mesh of the modelled part; the plate is on z = 0 (3D) or y = 0 (2D) starting at the origin."""
+    n = 2 ** (inp.refinement + 1)
+    total = inp.domain * inp.length
+    half = inp.radius if inp.geometry == "axisymmetric" else inp.width / 2
+    xs = _lines(half, n, total)
+    depth = -_lines(half, n, total)[::-1]
+    if inp.geometry != "3d":
+        return _model.quad8_mesh(xs, depth)
+    ny = max(int(round(n * inp.length / inp.width)), n)
+    ys = _lines(inp.length / 2, ny, total)
+    return _model.hex20_mesh(xs, ys, depth)
+
+
+def run_plate(inp: PlateInput, progress=None) -> PlateResult:
+    """Press the rigid plate into the soil; return the pressure–sinkage curve.
+
+    Raises
+    ------
+    ConvergenceError
+        If an increment does not converge after the cutbacks (the message names it and what to try).
+    """
+    import felupe as fem
+
+    with _model.Timer() as timer:
+        mesh = plate_mesh(inp)
+        dim = 3 if inp.geometry == "3d" else 2
+        vert = dim - 1
+        region, fieldc = _model.solid_field(mesh, inp.geometry)
+        u = fieldc[0]
+        soil = inp.soil
+        if inp.elastic:
+            umat = fem.LinearElastic(E=soil.youngs_modulus, nu=soil.poisson_ratio)
+        else:
+            umat = felupe_material(soil)
+        solid = fem.SolidBody(umat, fieldc)
+        items = [solid]
+        if soil.density > 0 and not inp.elastic:
+            set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=vert)
+            gravity = np.zeros(dim)
+            gravity[vert] = -soil.unit_weight
+            items.append(fem.SolidBodyForce(fieldc, values=gravity))
+        pts = mesh.points
+        tol = 1e-9 * inp.length
+        top = np.abs(pts[:, vert]) < tol
+        if inp.geometry == "3d":
+            on_plate = top & (pts[:, 0] <= inp.width / 2 + tol) & (pts[:, 1] <= inp.length / 2 + tol)
+        elif inp.geometry == "axisymmetric":
+            on_plate = top & (pts[:, 0] <= inp.radius + tol)
+        else:
+            on_plate = top & (pts[:, 0] <= inp.width / 2 + tol)
+        plate_nodes = np.flatnonzero(on_plate)
+        xmax, depth = pts[:, 0].max(), pts[:, vert].min()
+        skip_all_but = lambda k: tuple(i != k for i in range(dim))  # noqa: E731
+        boundaries = {
+            "sym_x": fem.Boundary(u, fx=0.0, skip=skip_all_but(0)),
+            "side_x": fem.Boundary(u, fx=float(xmax), skip=skip_all_but(0)),
+            "bottom": fem.Boundary(u, mask=np.abs(pts[:, vert] - depth) < tol),
+        }
+        if dim == 3:
+            boundaries["sym_y"] = fem.Boundary(u, fy=0.0, skip=skip_all_but(1))
+            boundaries["side_y"] = fem.Boundary(u, fy=float(pts[:, 1].max()), skip=skip_all_but(1))
+        for k in range(dim - 1):
+            boundaries[f"plate_{k}"] = fem.Boundary(u, mask=on_plate, skip=skip_all_but(k))
+        boundaries["plate"] = fem.Boundary(u, mask=on_plate, skip=skip_all_but(vert))
+        sinkages = inp.max_sinkage * np.arange(1, inp.increments + 1) / inp.increments
+        forces = []
+        # whole-plate force: quarter model × 4; axisymmetric felupe integrates over 2π r; strip half model × 2
+        factor = 4.0 if dim == 3 else (1.0 if inp.geometry == "axisymmetric" else 2.0)
+
+        def set_value(s: float) -> None:
+            boundaries["plate"].update(-s)
+
+        def record(s: float, res) -> None:
+            forces.append(factor * _model.reaction(res, plate_nodes, vert, dim))
+
+        hist = _model.run_increments(
+            fieldc, items, boundaries, set_value, sinkages, record=record, label=f"rigid plate ({inp.geometry})",
+            what_to_try="more increments, a smaller final sinkage, another mesh level, or the axisymmetric model",
+            progress=progress)
+    force = np.asarray(forces)
+    return PlateResult(np.asarray(hist.values), force / inp.area, force, mesh.ncells, mesh.npoints,
+                       dim * mesh.npoints, timer.seconds, hist.cutbacks, hist.fnorms)
+
+
+@dataclass
+class StiffnessResult:
+    """Elastic plate stiffness from the FE model and from Gazetas (1991)."""
+
+    fe_stiffness: float
+    gazetas_stiffness: float
+    plate: PlateResult
+
+    @property
+    def ratio(self) -> float:
+        """FE / Gazetas [-]."""
+        return self.fe_stiffness / self.gazetas_stiffness
+
+
+def plate_stiffness(inp: PlateInput, progress=None) -> StiffnessResult:
+    """Elastic vertical stiffness [N/m] of the rigid plate (one small increment) against Gazetas (thesis Eq 3.1).
+
+    The plate input is used with ``elastic=True``, one increment of 1e-4·B.
+    """
+    from dataclasses import replace
+
+    from ...laws.bearing import gazetas_vertical_stiffness
+
+    run = run_plate(replace(inp, elastic=True, increments=1, max_sinkage=1e-4 * inp.width), progress=progress)
+    kz = float(gazetas_vertical_stiffness(inp.soil.youngs_modulus, inp.soil.poisson_ratio, inp.width, inp.length))
+    return StiffnessResult(run.initial_stiffness, kz, run)
