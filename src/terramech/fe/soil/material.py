@@ -173,7 +173,8 @@ def quadrature_points(field) -> np.ndarray:
     """Coordinates of the quadrature points of a field's region, shape (dim, nq, ncells) [m]."""
     region = field.region
     pts = region.mesh.points[region.mesh.cells]  # (nc, nbasis, dim)
-    return np.einsum("aq,cai->iqc", region.h, pts)
+    h = region.h
+    return np.einsum("aqc,cai->iqc" if h.ndim == 3 else "aq,cai->iqc", h, pts)
 
 
 def geostatic_stress(model: SoilModel, depth: np.ndarray, vertical_axis: int) -> np.ndarray:

@@ -1,0 +1,205 @@
+"""Rigid wheel indentation (design note, soil case 5; thesis §3.4, Figs 3.8, 3.9, 6.2).
+
+A rigid cylinder of diameter d is pushed vertically into the soil (prescribed centre displacement, penalty
+contact with Coulomb friction: ``felupe.ContactRigidCylinder``).  Plane strain (a wheel of width b represented
+by a unit slice times b) with a symmetry plane through the wheel centre.  Outputs the thesis's groups
+Q/(ρ·g·b·d²) against s/d.
+
+The thesis's soils (b/d = 0.3, b = 0.16 m, d = 0.53 m, E/(ρ·g·d) = 10³): cohesive φ = ψ = 0,
+c/(ρ·g·d) = 1.25; frictional φ = 45°, ψ = 0, c/(ρ·g·d) = 1.25·10⁻²; wheel–soil friction 0.5
+(:func:`thesis_soil`).  The thesis's trends: cohesive — force rises monotonically with decreasing slope;
+frictional — quasi-linear; Mohr-Coulomb and Drucker-Prager close at small sinkage.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ...constants import GRAVITY
+from ...errors import ParameterError, check_range
+from . import _model
+from .material import SoilModel, felupe_material, set_geostatic_stress
+
+THESIS_SOILS = ("cohesive", "frictional")
+
+
+def thesis_soil(kind: str, *, diameter: float = 0.53, density: float = 1700.0, poisson_ratio: float = 0.3,
+                law: str = "mohr-coulomb", match: str = "thesis") -> SoilModel:
+    """The thesis's indentation soils (thesis Figs 3.8, 3.9) as a :class:`SoilModel`.
+
+    Parameters
+    ----------
+    kind : str
+        ``"cohesive"`` (φ = ψ = 0, c = 1.25·ρ·g·d) or ``"frictional"`` (φ = 45°, ψ = 0, c = 1.25e-2·ρ·g·d).
+    diameter : float
+        Wheel diameter d [m] (sets the scale of c and E = 10³·ρ·g·d).
+    density : float
+        ρ [kg/m³]; the dimensionless results do not depend on it.
+    poisson_ratio : float
+        ν [-]; the thesis does not state it (0.3 assumed).
+    law, match : str
+        ``"drucker-prager"`` converts with :meth:`SoilModel.drucker_prager` (``match`` names the MC ↔ DP match).
+    """
+    if kind not in THESIS_SOILS:
+        raise ParameterError("kind", kind, " or ".join(map(repr, THESIS_SOILS)))
+    scale = density * GRAVITY * diameter
+    phi, c = (0.0, 1.25 * scale) if kind == "cohesive" else (math.radians(45.0), 1.25e-2 * scale)
+    model = SoilModel(youngs_modulus=1e3 * scale, poisson_ratio=poisson_ratio, density=density, cohesion=c,
+                      friction_angle=phi, dilation_angle=0.0, name=f"thesis {kind}")
+    return model.drucker_prager(match) if law == "drucker-prager" else model
+
+
+@dataclass(frozen=True)
+class IndentationInput:
+    """Input of :func:`run_indentation` (SI units).
+
+    Parameters
+    ----------
+    soil : SoilModel
+    diameter, width : float
+        Wheel diameter d and width b [m] (thesis: 0.53, 0.16).
+    max_sinkage_ratio : float
+        Final s/d [-].
+    increments : int
+        Equal sinkage increments (each may be cut back).
+    friction : float
+        Wheel–soil Coulomb friction coefficient [-].
+    refinement : int
+        Mesh level 0…5: ``2**(level + 3)`` elements over the contact zone (0.4·d from the centre line).
+    domain_length, domain_depth : float
+        Half length and depth of the soil block [m] (default 2·d and 1·d).
+    contact_multiplier : float
+        Penalty scale of the contact (felupe ``multiplier``; times the mean soil stiffness).
+    """
+
+    soil: SoilModel
+    diameter: float = 0.53
+    width: float = 0.16
+    max_sinkage_ratio: float = 0.1
+    increments: int = 20
+    friction: float = 0.5
+    refinement: int = 1
+    domain_length: float | None = None
+    domain_depth: float | None = None
+    contact_multiplier: float = 10.0
+
+    def __post_init__(self) -> None:
+        check_range("diameter", self.diameter, 0.0, None, low_inclusive=False, unit="m")
+        check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m")
+        check_range("max_sinkage_ratio", self.max_sinkage_ratio, 0.0, 0.3, low_inclusive=False, high_inclusive=True)
+        check_range("increments", self.increments, 1, 10000, high_inclusive=True)
+        check_range("friction", self.friction, 0.0, None, unit="-")
+        check_range("contact_multiplier", self.contact_multiplier, 0.0, None, low_inclusive=False)
+        _model.check_refinement(self.refinement)
+
+    @property
+    def length(self) -> float:
+        return self.domain_length if self.domain_length is not None else 2.0 * self.diameter
+
+    @property
+    def depth(self) -> float:
+        return self.domain_depth if self.domain_depth is not None else 1.0 * self.diameter
+
+
+@dataclass
+class IndentationResult:
+    """Result of :func:`run_indentation`.
+
+    Attributes
+    ----------
+    sinkage : ndarray
+        Wheel sinkage s [m].
+    force : ndarray
+        Vertical force Q on the wheel [N] (plane-strain force per metre × b).
+    sinkage_ratio, load_ratio : ndarray
+        s/d and Q/(ρ·g·b·d²) [-].
+    elements, nodes, dofs : int
+    wall_time : float
+        Seconds.
+    """
+
+    sinkage: np.ndarray
+    force: np.ndarray
+    sinkage_ratio: np.ndarray
+    load_ratio: np.ndarray
+    elements: int
+    nodes: int
+    dofs: int
+    wall_time: float
+    cutbacks: int = 0
+    fnorms: list = field(default_factory=list)
+
+
+def indentation_mesh(inp: IndentationInput):
+    """Graded 8-node mesh, x ∈ [0, length], y ∈ [-depth, 0], fine over the contact zone near x = 0."""
+    n = 2 ** (inp.refinement + 3)
+    fine = 0.4 * inp.diameter
+    xs = _model.graded_line(fine, n, inp.length, growth=1.25)
+    h = fine / n
+    ys = -_model.graded_line(0.6 * fine, max(int(round(0.6 * n)), 2), inp.depth, growth=1.25)[::-1]
+    del h
+    return _model.quad8_mesh(xs, ys)
+
+
+def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
+    """Push the rigid wheel vertically into the soil (plane strain); return the load–sinkage curve.
+
+    Raises
+    ------
+    ConvergenceError
+        If an increment does not converge after the cutbacks (the message names it and what to try).
+    """
+    import felupe as fem
+
+    with _model.Timer() as timer:
+        mesh = indentation_mesh(inp)
+        radius = inp.diameter / 2
+        x, y = mesh.points.T.copy()
+        top = np.flatnonzero((np.abs(y) < 1e-9 * inp.diameter) & (x <= 0.45 * inp.diameter))
+        mesh.update(points=np.vstack([mesh.points, [0.0, radius]]))
+        centre = mesh.npoints - 1
+        region, fieldc = _model.solid_field(mesh, "plane-strain")
+        u = fieldc[0]
+        soil = inp.soil
+        solid = fem.SolidBody(felupe_material(soil), fieldc)
+        items = [solid]
+        if soil.density > 0:
+            set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=1)
+            items.append(fem.SolidBodyForce(fieldc, values=[0.0, -soil.unit_weight]))
+        contact = fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
+                                           friction=inp.friction, multiplier=inp.contact_multiplier,
+                                           items=[solid])
+        items.append(contact)
+        pts = mesh.points
+        centre_mask = np.zeros(mesh.npoints, dtype=bool)
+        centre_mask[centre] = True
+        boundaries = {
+            "symmetry": fem.Boundary(u, fx=0.0, skip=(False, True)),
+            "side": fem.Boundary(u, fx=float(x.max()), skip=(False, True)),
+            "bottom": fem.Boundary(u, fy=float(y.min())),
+            "centre_x": fem.Boundary(u, mask=centre_mask, skip=(False, True)),
+            "centre_y": fem.Boundary(u, mask=centre_mask, skip=(True, False)),
+        }
+        del pts
+        sinkages = inp.diameter * inp.max_sinkage_ratio * np.arange(1, inp.increments + 1) / inp.increments
+        forces = []
+
+        def set_value(s: float) -> None:
+            boundaries["centre_y"].update(-s)
+
+        def record(s: float, res) -> None:
+            # the reaction at the prescribed centre is the force the wheel needs; symmetric half × 2, × b
+            forces.append(2.0 * inp.width * _model.reaction(res, np.array([centre]), 1, 2))
+
+        hist = _model.run_increments(
+            fieldc, items, boundaries, set_value, sinkages, record=record, label="wheel indentation",
+            what_to_try="more increments, a lower contact_multiplier (e.g. 3), or another mesh level",
+            progress=progress, max_cutbacks=8)
+    sink = np.asarray(hist.values)
+    force = np.asarray(forces)
+    scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
+    return IndentationResult(sink, force, sink / inp.diameter, force / scale, mesh.ncells - 0, mesh.npoints,
+                             2 * mesh.npoints, timer.seconds, hist.cutbacks, hist.fnorms)
