@@ -10,6 +10,9 @@ import importlib
 import click
 
 _FE_COMMANDS: dict[str, str] = {
+    "footing": "terramech.cli.fe_soil:footing",
+    "plate": "terramech.cli.fe_soil:plate",
+    "indent": "terramech.cli.fe_soil:indent",
 }
 
 

@@ -112,27 +112,27 @@ class SoilModel:
             return 1, math.sin(self.friction_angle), self.cohesion, math.sin(self.dilation_angle)
         return 0, self.tan_beta, self.dp_cohesion, self.tan_psi
 
-    def drucker_prager(self, match: str = "plane-strain") -> "SoilModel":
-        """The Drucker-Prager soil matched to this Mohr-Coulomb soil by :mod:`terramech.soil.matching`.
+    def drucker_prager(self, match: str = "thesis") -> "SoilModel":
+        """The Drucker-Prager soil matched to this Mohr-Coulomb soil (:func:`terramech.soil.matching.mc_to_dp`).
 
         Parameters
         ----------
         match : str
-            The name of a match of :func:`terramech.soil.matching.drucker_prager_from_mohr_coulomb`
-            (e.g. ``"thesis"``, ``"triaxial-compression"``, ``"plane-strain"``).
+            One of ``terramech.soil.matching.MATCHES``: ``"thesis"`` (thesis Eq 3.12–3.13),
+            ``"triaxial_compression"``, ``"triaxial_tension"``, ``"plane_strain_associated"``,
+            ``"plane_strain_nonassociated"``, ``"plane_strain"`` (any ψ).
         """
         if self.law != "mohr-coulomb":
             return self
-        from ...soil import matching  # the laws branch owns the matches
+        from ...soil import matching
 
-        dp = matching.drucker_prager_from_mohr_coulomb(self.cohesion, self.friction_angle, self.dilation_angle,
-                                                       match=match)
-        return replace(self, law="drucker-prager", tan_beta=float(np.tan(dp.friction_angle)),
-                       dp_cohesion=float(dp.cohesion), tan_psi=float(np.tan(dp.dilation_angle)))
+        dp = matching.mc_to_dp(self.cohesion, self.friction_angle, match, dilation_angle=self.dilation_angle)
+        return replace(self, law="drucker-prager", tan_beta=math.tan(dp.beta), dp_cohesion=float(dp.d),
+                       tan_psi=math.tan(dp.dilation_angle), name=f"{self.name} (DP {match})".strip())
 
     @classmethod
     def from_soil(cls, soil, *, dilation_angle: float | None = None, law: str = "mohr-coulomb",
-                  match: str = "plane-strain") -> "SoilModel":
+                  match: str = "thesis") -> "SoilModel":
         """The FE soil of a :class:`terramech.soil.Soil` (c, φ, ρ, E, ν; ψ from ``dilation_angle`` or the soil's)."""
         psi = soil.dilation_angle if dilation_angle is None else dilation_angle
         model = cls(youngs_modulus=soil.youngs_modulus, poisson_ratio=soil.poisson_ratio, density=soil.density,

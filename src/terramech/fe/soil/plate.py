@@ -1,10 +1,9 @@
 """Rigid rough plate pressed into the soil: elastic stiffness (soil case 3) and pressure–sinkage (case 4).
 
 The plate (B × L, B <= L) is a set of surface nodes with prescribed displacement (vertical -z, horizontal 0:
-rough and rigid).  Three geometries:
+rough and rigid).  Two geometries (an axisymmetric equal-area plate is not offered: see ``_model.GEOMETRIES``):
 
 - ``"3d"``: quarter model (symmetry planes x = 0 and y = 0), 20-node hexahedra, the true rectangle;
-- ``"axisymmetric"``: a circular plate of the same area (radius sqrt(B·L/π)), 8-node quadrilaterals;
 - ``"plane-strain"``: a strip of width B (L → ∞), 8-node quadrilaterals (cheapest; stiffer soil response).
 
 Pressure = vertical force / plate area.  Elastic stiffness is compared with Gazetas (1991) through
@@ -38,7 +37,7 @@ class PlateInput:
     increments : int
         Equal sinkage increments (each may be cut back).
     geometry : str
-        ``"3d"``, ``"axisymmetric"`` or ``"plane-strain"``.
+        ``"3d"`` or ``"plane-strain"``.
     refinement : int
         Mesh level 0…5: ``2**(level + 1)`` elements across the half width B/2.
     domain : float
@@ -52,7 +51,7 @@ class PlateInput:
     length: float = 0.3048
     max_sinkage: float = 0.05
     increments: int = 20
-    geometry: str = "axisymmetric"
+    geometry: str = "3d"
     refinement: int = 1
     domain: float = 4.0
     elastic: bool = False
@@ -71,11 +70,6 @@ class PlateInput:
     def area(self) -> float:
         """Loaded area [m²] of the modelled plate (per unit length for plane strain: B)."""
         return self.width if self.geometry == "plane-strain" else self.width * self.length
-
-    @property
-    def radius(self) -> float:
-        """Radius of the circular plate of equal area [m] (axisymmetric model)."""
-        return math.sqrt(self.width * self.length / math.pi)
 
 
 @dataclass
@@ -125,7 +119,7 @@ def plate_mesh(inp: PlateInput):
     """The mesh of the modelled part; the plate is on z = 0 (3D) or y = 0 (2D) starting at the origin."""
     n = 2 ** (inp.refinement + 1)
     total = inp.domain * inp.length
-    half = inp.radius if inp.geometry == "axisymmetric" else inp.width / 2
+    half = inp.width / 2
     xs = _lines(half, n, total)
     depth = -_lines(half, n, total)[::-1]
     if inp.geometry != "3d":
@@ -168,8 +162,6 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
         top = np.abs(pts[:, vert]) < tol
         if inp.geometry == "3d":
             on_plate = top & (pts[:, 0] <= inp.width / 2 + tol) & (pts[:, 1] <= inp.length / 2 + tol)
-        elif inp.geometry == "axisymmetric":
-            on_plate = top & (pts[:, 0] <= inp.radius + tol)
         else:
             on_plate = top & (pts[:, 0] <= inp.width / 2 + tol)
         plate_nodes = np.flatnonzero(on_plate)
@@ -188,8 +180,7 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
         boundaries["plate"] = fem.Boundary(u, mask=on_plate, skip=skip_all_but(vert))
         sinkages = inp.max_sinkage * np.arange(1, inp.increments + 1) / inp.increments
         forces = []
-        # whole-plate force: quarter model × 4; axisymmetric felupe integrates over 2π r; strip half model × 2
-        factor = 4.0 if dim == 3 else (1.0 if inp.geometry == "axisymmetric" else 2.0)
+        factor = 4.0 if dim == 3 else 2.0  # whole plate: quarter model × 4, half strip × 2
 
         def set_value(s: float) -> None:
             boundaries["plate"].update(-s)
@@ -199,7 +190,7 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
 
         hist = _model.run_increments(
             fieldc, items, boundaries, set_value, sinkages, record=record, label=f"rigid plate ({inp.geometry})",
-            what_to_try="more increments, a smaller final sinkage, another mesh level, or the axisymmetric model",
+            what_to_try="more increments, a smaller final sinkage, or another mesh level",
             progress=progress)
     force = np.asarray(forces)
     return PlateResult(np.asarray(hist.values), force / inp.area, force, mesh.ncells, mesh.npoints,

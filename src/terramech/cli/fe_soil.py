@@ -1,0 +1,190 @@
+"""``terramech fe plate|footing|indent``: the finite-element soil cases (felupe; extra ``fe``).
+
+Each command runs one case of ``terramech.fe.soil`` with a progress display on stderr, prints the curve (or one
+JSON object with ``--json``), and writes ``--csv`` / ``--plot`` files.  ``terramech fe plate --csv F`` writes
+the bevameter CSV format (``sinkage_m,pressure_Pa,plate_width_m,plate_length_m``) that ``terramech fit lsa``
+reads.
+"""
+
+from __future__ import annotations
+
+import click
+
+from ..errors import TerramechError
+from ._common import Quantity, emit_table, fail, output_options, save_figure, stderr_progress
+
+_LAW = click.option("--law", type=click.Choice(["mc", "dp"]), default="mc", show_default=True,
+                    help="Mohr-Coulomb or Drucker-Prager (matched to the MC parameters by --match).")
+_MATCH = click.option("--match", default="thesis", show_default=True,
+                      help="MC → DP match of terramech.soil.matching (thesis, triaxial_compression, plane_strain…).")
+_REFINE = click.option("--refinement", type=click.IntRange(0, 5), default=0, show_default=True,
+                       help="Mesh level (each level halves the element size near the load).")
+_INCS = click.option("--increments", type=click.IntRange(1, 10000), default=20, show_default=True,
+                     help="Load increments (each may be cut back automatically).")
+
+
+def _law_name(law: str) -> str:
+    return "mohr-coulomb" if law == "mc" else "drucker-prager"
+
+
+def _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio, density, law,
+                match):
+    from ..fe.soil.material import SoilModel
+
+    if soil_name:
+        from ..soil import get_invariant_soil
+
+        base = SoilModel.from_soil(get_invariant_soil(soil_name), dilation_angle=dilation_angle or 0.0)
+    else:
+        base = SoilModel(youngs_modulus=youngs_modulus, poisson_ratio=poisson_ratio, density=density,
+                         cohesion=cohesion, friction_angle=friction_angle, dilation_angle=dilation_angle or 0.0)
+    return base.drucker_prager(match) if law == "dp" else base
+
+
+def _plot(path, x, y, xlabel, ylabel, title):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    ax.plot(x, y, "o-", ms=3)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    save_figure(fig, path)
+    plt.close(fig)
+
+
+def _soil_options(func):
+    opts = [
+        click.option("--soil", "soil_name", help="A soil of the database (terramech soils), e.g. 'Sand 1'."),
+        click.option("--cohesion", type=Quantity("pressure", "Pa"), default="10kPa", show_default=True),
+        click.option("--friction-angle", type=Quantity("angle", "deg"), default="0deg", show_default=True),
+        click.option("--dilation-angle", type=Quantity("angle", "deg"), default=None,
+                     help="Dilation ψ (default 0)."),
+        click.option("--youngs-modulus", type=Quantity("pressure", "Pa"), default="10MPa", show_default=True),
+        click.option("--poisson-ratio", type=float, default=0.3, show_default=True),
+        click.option("--density", type=Quantity("density", "kg/m3"), default="0", show_default=True,
+                     help="Density (0: weightless soil)."),
+    ]
+    for opt in reversed(opts):
+        func = opt(func)
+    return func
+
+
+@click.command("footing")
+@_soil_options
+@_LAW
+@_MATCH
+@click.option("--width", type=Quantity("length", "m"), default="1m", show_default=True, help="Footing width B.")
+@click.option("--settlement-ratio", type=float, default=0.03, show_default=True, help="Final s/B.")
+@_INCS
+@_REFINE
+@output_options
+def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio, density, law,
+            match, width, settlement_ratio, increments, refinement, csv_path, plot_path, as_json):
+    """Rigid rough strip footing (plane strain): pressure against settlement, with Nc·c + ½γBNγ."""
+    try:
+        from ..fe.soil.footing import FootingInput, reference_pressure, run_footing
+
+        soil = _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio,
+                           density, law, match)
+        inp = FootingInput(soil, width=width, max_settlement_ratio=settlement_ratio, increments=increments,
+                           refinement=refinement)
+        res = run_footing(inp, progress=stderr_progress(increments, "footing increments"))
+        mc = _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio,
+                         density, "mc", match)
+        ref = reference_pressure(mc, width)
+    except TerramechError as exc:
+        fail(exc)
+    cols = {"settlement_m": res.settlement, "settlement_ratio": res.settlement / width,
+            "pressure_Pa": res.pressure, "pressure_over_reference": res.pressure / ref}
+    meta = {"law": _law_name(law), "elements": res.elements, "nodes": res.nodes, "wall_time_s": res.wall_time,
+            "reference_pressure_Pa (Nc c + 0.5 gamma B Ngamma)": ref, "cutbacks": res.cutbacks}
+    emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta)
+    if plot_path:
+        _plot(plot_path, res.settlement / width, res.pressure / ref, "s/B", "q / (Nc c + ½γB Nγ)",
+              f"strip footing, {res.elements} elements")
+
+
+@click.command("plate")
+@_soil_options
+@_LAW
+@_MATCH
+@click.option("--width", type=Quantity("length", "m"), default="0.15m", show_default=True, help="Plate width B.")
+@click.option("--length", type=Quantity("length", "m"), default="0.3048m", show_default=True,
+              help="Plate length L >= B.")
+@click.option("--max-sinkage", type=Quantity("length", "m"), default="5cm", show_default=True)
+@click.option("--geometry", type=click.Choice(["3d", "plane-strain"]), default="3d", show_default=True)
+@click.option("--stiffness", is_flag=True, help="Only the elastic stiffness against Gazetas (thesis Eq 3.1).")
+@_INCS
+@_REFINE
+@output_options
+def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio, density, law, match,
+          width, length, max_sinkage, geometry, stiffness, increments, refinement, csv_path, plot_path, as_json):
+    """Virtual bevameter: rigid plate pressure–sinkage curve (CSV in the format 'terramech fit lsa' reads)."""
+    try:
+        from ..fe.soil.bevameter import BevameterInput, run_bevameter, write_bevameter_csv
+        from ..fe.soil.plate import PlateInput, plate_stiffness
+
+        soil = _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio,
+                           density, law, match)
+        if stiffness:
+            st = plate_stiffness(PlateInput(soil, width=width, length=length, geometry="3d",
+                                            refinement=refinement))
+            emit_table({"fe_stiffness_N_m": [st.fe_stiffness], "gazetas_stiffness_N_m": [st.gazetas_stiffness],
+                        "ratio": [st.ratio]}, csv_path=csv_path, as_json=as_json,
+                       meta={"elements": st.plate.elements, "wall_time_s": st.plate.wall_time})
+            return
+        inp = BevameterInput(soil, width=width, length=length, max_sinkage=max_sinkage, increments=increments,
+                             refinement=refinement, geometry=geometry)
+        res = run_bevameter(inp, progress=stderr_progress(increments, "plate increments"))
+    except TerramechError as exc:
+        fail(exc)
+    meta = {"soil": soil.name or "custom", "law": _law_name(law), "geometry": geometry,
+            "elements": res.plate.elements, "nodes": res.plate.nodes, "wall_time_s": res.plate.wall_time,
+            "cutbacks": res.plate.cutbacks}
+    emit_table(res.columns(), as_json=as_json, meta=meta)
+    if csv_path is not None:
+        write_bevameter_csv(csv_path, res, comment="\n".join(f"{k}: {v}" for k, v in meta.items()))
+        click.echo(f"wrote {csv_path}", err=True)
+    if plot_path:
+        _plot(plot_path, res.sinkage * 1e3, res.pressure / 1e3, "sinkage [mm]", "pressure [kPa]",
+              f"virtual bevameter {width:g} × {length:g} m, {soil.name}")
+
+
+@click.command("indent")
+@click.option("--soil", "kind", type=click.Choice(["cohesive", "frictional"]), default="cohesive",
+              show_default=True, help="The thesis's indentation soil (Figs 3.8, 3.9).")
+@_LAW
+@_MATCH
+@click.option("--diameter", type=Quantity("length", "m"), default="0.53m", show_default=True)
+@click.option("--width", type=Quantity("length", "m"), default="0.16m", show_default=True)
+@click.option("--max-sinkage-ratio", type=float, default=0.1, show_default=True, help="Final s/d.")
+@click.option("--friction", type=float, default=0.5, show_default=True, help="Wheel–soil friction.")
+@_INCS
+@_REFINE
+@output_options
+def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, increments, refinement, csv_path,
+           plot_path, as_json):
+    """Rigid wheel indentation (plane strain): Q/(ρ g b d²) against s/d."""
+    try:
+        from ..fe.soil.indentation import IndentationInput, run_indentation, thesis_soil
+
+        soil = thesis_soil(kind, diameter=diameter, law=_law_name(law), match=match)
+        inp = IndentationInput(soil, diameter=diameter, width=width, max_sinkage_ratio=max_sinkage_ratio,
+                               increments=increments, friction=friction, refinement=refinement)
+        res = run_indentation(inp, progress=stderr_progress(increments, "indentation increments"))
+    except TerramechError as exc:
+        fail(exc)
+    cols = {"sinkage_ratio": res.sinkage_ratio, "load_ratio": res.load_ratio, "sinkage_m": res.sinkage,
+            "force_N": res.force}
+    meta = {"soil": soil.name, "law": _law_name(law), "elements": res.elements, "nodes": res.nodes,
+            "wall_time_s": res.wall_time, "cutbacks": res.cutbacks}
+    emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta)
+    if plot_path:
+        _plot(plot_path, res.sinkage_ratio, res.load_ratio, "s/d", "Q/(ρ g b d²)",
+              f"rigid wheel indentation, {soil.name}, {res.elements} elements")
+
