@@ -89,9 +89,16 @@ def solid_field(mesh, geometry: str):
 
 def sparse_solver(A, b):
     """Sparse LU with the MMD(AᵀA) ordering (design note: about 3× faster than COLAMD here)."""
-    from scipy.sparse.linalg import spsolve
+    import warnings
 
-    return spsolve(A, b, permc_spec="MMD_AT_PLUS_A")
+    from scipy.sparse.linalg import MatrixRankWarning, spsolve
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MatrixRankWarning)
+        try:
+            return spsolve(A, b, permc_spec="MMD_AT_PLUS_A")
+        except MatrixRankWarning:  # singular tangent: NaNs make felupe's Newton fail, the increment is cut back
+            return np.full(A.shape[0], np.nan)
 
 
 @dataclass
@@ -105,7 +112,7 @@ class IncrementHistory:
 
 def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None], targets: Sequence[float], *,
                    record: Callable[[float, object], None], label: str, what_to_try: str,
-                   progress: Callable[[int, int], None] | None = None, max_cutbacks: int = 6,
+                   progress: Callable[[int], None] | None = None, max_cutbacks: int = 6,
                    tol: float = 1e-8, maxiter: int = 16) -> IncrementHistory:
     """Drive the load parameter through ``targets``, one Newton solve per increment, halving failed increments.
 
@@ -124,9 +131,10 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
     label, what_to_try : str
         Used in the :class:`ConvergenceError` message.
     progress : callable, optional
-        ``progress(k, n)`` after each of the ``n`` requested increments.
+        ``progress(k)`` after each requested increment k = 1 … len(targets) (e.g.
+        ``terramech.cli._common.stderr_progress``).
     max_cutbacks : int
-        How many times an increment may be halved before giving up.
+        How many successive halvings a step may take before giving up (reset after each converged step).
 
     Raises
     ------
@@ -161,18 +169,21 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
                     set_value(current)
                     raise ConvergenceError(
                         f"{label}: Newton did not converge in increment {k + 1} of {len(targets)} "
-                        f"(load parameter {current:.6g} -> {trial:.6g}, after {max_cutbacks} cutbacks). "
+                        f"(load parameter {current:.6g} -> {trial:.6g}, after {max_cutbacks} successive cutbacks). "
                         f"Try: {what_to_try}")
                 step /= 2.0
                 continue
             res = res_try
             fieldc.link(res.x)
             current = trial
+            if cuts:  # after a cutback, grow the step again gently
+                step *= 1.5
+            cuts = 0
             hist.fnorms.append([float(v) for v in res.fnorms])
         hist.values.append(current)
         record(current, res)
         if progress is not None:
-            progress(k + 1, len(targets))
+            progress(k + 1)
     return hist
 
 

@@ -140,8 +140,12 @@ class SoilModel:
         return model.drucker_prager(match) if law == "drucker-prager" else model
 
 
-def _soil_function(de, en, sn, zn, bulk, shear, kind, a, b, c, tangent=True, **kwargs):
+def _soil_function(de, en, sn, zn, bulk, shear, kind, a, b, c, apex_stiffness=1e-3, tangent=True, **kwargs):
     """felupe ``MaterialStrain`` function: trial stress, return mapping, consistent tangent.
+
+    At apex returns the consistent tangent is zero; ``apex_stiffness`` × the elastic tangent is used there
+    instead, so that a patch of soil at the apex (cohesionless surface soil) does not make the stiffness
+    matrix singular.  It changes the Newton path, not the converged solution.
 
     Arrays are (3, 3, nq, ncells); state variables ``zn = [accumulated Δγ (1,), region (1,)]``.
     """
@@ -152,12 +156,20 @@ def _soil_function(de, en, sn, zn, bulk, shear, kind, a, b, c, tangent=True, **k
     out = plasticity._many(kind, trial_pts, bulk, shear, a, b, c, tangent)
     stress = np.moveaxis(out[0], (-2, -1), (0, 1))
     state = [zn[0] + out[1][None], out[2][None].astype(float)]
-    dsde = np.moveaxis(out[3], (-4, -3, -2, -1), (0, 1, 2, 3)) if tangent else None
+    dsde = None
+    if tangent:
+        tan = out[3]
+        apex = out[2] == plasticity.REGION_APEX
+        if apex.any():  # the consistent apex tangent is zero: keep a small elastic stiffness for Newton
+            tan[apex] = apex_stiffness * plasticity.elastic_tangent(bulk, shear)
+        dsde = np.moveaxis(tan, (-4, -3, -2, -1), (0, 1, 2, 3))
     return dsde, stress, state
 
 
-def felupe_material(model: SoilModel):
+def felupe_material(model: SoilModel, apex_stiffness: float = 1e-3):
     """A ``felupe.MaterialStrain`` (small strain) of the soil ``model``.
+
+    ``apex_stiffness``: fraction of the elastic tangent used at apex returns (see ``_soil_function``).
 
     State variables per quadrature point: accumulated plastic multiplier Σ Δγ [-] and the region code of the last
     return (``plasticity.REGION_*``).  felupe keeps the strain and stress of the last converged increment itself.
@@ -166,7 +178,8 @@ def felupe_material(model: SoilModel):
 
     kind, a, b, c = model.strength()
     return fem.MaterialStrain(material=_soil_function, dim=3, statevars=((1,), (1,)), framework="small-strain",
-                              bulk=model.bulk_modulus, shear=model.shear_modulus, kind=kind, a=a, b=b, c=c)
+                              bulk=model.bulk_modulus, shear=model.shear_modulus, kind=kind, a=a, b=b, c=c,
+                              apex_stiffness=apex_stiffness)
 
 
 def quadrature_points(field) -> np.ndarray:

@@ -1,0 +1,70 @@
+"""Rigid plate (design note, soil cases 3 and 4): elastic stiffness against Gazetas, virtual bevameter, CLI."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("felupe")
+
+from click.testing import CliRunner  # noqa: E402
+
+from terramech.cli import main  # noqa: E402
+from terramech.fe.soil.bevameter import (COLUMNS, BevameterInput, BevameterResult, read_bevameter_csv,  # noqa: E402
+                                         run_bevameter, write_bevameter_csv)
+from terramech.fe.soil.material import SoilModel  # noqa: E402
+from terramech.fe.soil.plate import PlateInput, plate_stiffness  # noqa: E402
+from terramech.soil import get_invariant_soil  # noqa: E402
+
+
+@pytest.mark.slow
+def test_elastic_plate_stiffness_within_10_percent_of_gazetas():
+    """Thesis plate 0.15 × 0.3048 m, quarter model on a deep block (8 L): FE within 10 % of Gazetas (1991).
+
+    The FE model is stiffer: the rigid base at finite depth and the mesh both stiffen it (a few per cent each).
+    """
+    soil = SoilModel(20e6, 0.3, 1500.0, cohesion=1e3, friction_angle=math.radians(30))
+    res = plate_stiffness(PlateInput(soil, geometry="3d", refinement=0, domain=8.0))
+    assert res.ratio == pytest.approx(1.0, abs=0.10)
+    assert res.ratio > 1.0  # displacement FE on a truncated block: stiffer than the half-space
+
+
+def test_bevameter_csv_round_trip_keeps_columns_and_plate_size(tmp_path):
+    z = np.array([0.01, 0.02])
+    res = BevameterResult(z, np.array([1e4, 1.5e4]), 0.15, 0.3048, plate=None)
+    path = tmp_path / "bev.csv"
+    write_bevameter_csv(path, [res, res], comment="soil: test\nmodel: none")
+    text = path.read_text().splitlines()
+    assert text[0].startswith("#") and text[2] == ",".join(COLUMNS)
+    data = read_bevameter_csv(path)
+    np.testing.assert_allclose(data["sinkage_m"], np.tile(z, 2))
+    np.testing.assert_allclose(data["plate_length_m"], 0.3048)
+
+
+def test_plane_strain_virtual_bevameter_rises_with_sinkage():
+    soil = SoilModel.from_soil(get_invariant_soil("Wet Clay 1"))
+    res = run_bevameter(BevameterInput(soil, geometry="plane-strain", max_sinkage=0.01, increments=2))
+    assert np.all(np.diff(res.pressure) > 0) and res.pressure[0] > 0
+    # a clay (φ = 1°) carries at most about its strip bearing capacity (2 + π)c plus the small friction gain
+    assert res.pressure[-1] < 1.2 * (2 + math.pi + 0.5) * soil.cohesion
+    assert math.isinf(res.length)
+
+
+def test_cli_footing_writes_csv_and_json(tmp_path):
+    runner = CliRunner()
+    csv_path = tmp_path / "footing.csv"
+    out = runner.invoke(main, ["fe", "footing", "--law", "dp", "--match", "plane_strain_nonassociated",
+                               "--increments", "2", "--settlement-ratio", "0.005", "--csv", str(csv_path),
+                               "--json"])
+    assert out.exit_code == 0, out.output
+    obj = json.loads(out.stdout.strip().splitlines()[-1])
+    assert obj["pressure_Pa"][1] > obj["pressure_Pa"][0] > 0
+    assert csv_path.read_text().splitlines()[0].startswith("settlement_m,")
+
+
+def test_cli_reports_bad_input_without_traceback():
+    out = CliRunner().invoke(main, ["fe", "plate", "--width", "0.4m", "--length", "0.3m"])
+    assert out.exit_code == 2 and "length" in out.output
