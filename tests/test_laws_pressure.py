@@ -46,6 +46,12 @@ def test_lsa_is_zero_at_zero_sinkage_without_warning():
     assert _lsa(0.0, 0.1, 0.3) == 0.0
 
 
+def test_rounding_level_negative_sinkage_counts_as_zero():
+    # a wheel's R·(cos θ − cos θ0) can come out at −1e-17 at the entry angle: that is z = 0, not an error
+    np.testing.assert_array_equal(_lsa(np.array([-1e-17, -1e-12, 0.0]), 0.1, 0.3), [0.0, 0.0, 0.0])
+    assert bekker(-1e-16, 0.1, 0.5, 1e3, 1e5) == 0.0
+
+
 def test_lsa_small_sinkage_slope_is_the_elastic_plate_settlement():
     b, l = 0.1, 0.3
     d2 = 2 / math.pi * math.atan(SOIL["hardpan_depth"] / b)
@@ -108,7 +114,8 @@ def test_lsa_for_soil_uses_density_times_gravity():
     assert lsa_for_soil(0.05, 0.1, 0.3, soil) == pytest.approx(_lsa(0.05, 0.1, 0.3), rel=1e-14)
 
 
-@pytest.mark.parametrize("z, name", [(0.5, "z"), (0.6, "z"), (-1e-3, "z"), (np.array([0.1, 0.5]), "z")])
+@pytest.mark.parametrize("z, name", [(0.5, "z"), (0.6, "z"), (-1e-3, "z"), (-2e-12, "z"),
+                                     (np.array([0.1, 0.5]), "z")])
 def test_lsa_refuses_sinkage_outside_zero_to_hardpan(z, name):
     with pytest.raises(ParameterError) as info:
         _lsa(z, 0.1, 0.3)
@@ -302,3 +309,49 @@ def test_other_laws_bad_input_is_named(call, name):
     with pytest.raises(ParameterError) as info:
         call()
     assert info.value.name == name and info.value.allowed
+
+
+# ---------------------------------------------------------------------------------------------- dispatch
+from terramech.laws.pressure import PLATE_LAWS, plate_pressure  # noqa: E402
+
+
+def test_plate_pressure_dispatches_to_each_law():
+    z = np.array([0.0, 0.02, 0.05])
+    soil = get_soil("Sand 1")
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, soil), lsa_for_soil(z, 0.1, 0.3, soil))
+    bek = BekkerSoil(n=1.1, kc=0.99e3, kphi=1528.43e3, cohesion=1.04e3, friction_angle=math.radians(28))
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, bek, "bekker"), bekker_for_soil(z, 0.1, bek))
+    ree = ReeceSoil(n=0.5, kc_prime=5.0, kphi_prime=100.0, cohesion=2e3, friction_angle=0.4)
+    np.testing.assert_array_equal(plate_pressure(z, 0.1, 0.3, ree, "reece"), reece_for_soil(z, 0.1, ree))
+    assert set(PLATE_LAWS) == {"lsa", "bekker", "reece"}
+
+
+@pytest.mark.parametrize("args, name", [
+    ((0.01, 0.1, 0.3, get_soil("Sand 1"), "wong"), "law"),
+    ((0.01, 0.1, 0.3, get_soil("Sand 1"), "bekker"), "soil"),
+    ((0.01, 0.4, 0.3, BekkerSoil(n=1.0, kc=1e3, kphi=1e6, cohesion=0.0, friction_angle=0.5), "bekker"), "width"),
+])
+def test_plate_pressure_refuses_unknown_law_and_wrong_soil(args, name):
+    with pytest.raises(ParameterError) as info:
+        plate_pressure(*args)
+    assert info.value.name == name
+
+
+def test_lsa_sinkage_array_beyond_limit_reports_max_load_per_plate():
+    widths = np.array([0.05, 0.1])
+    p_max = _lsa(0.8 * SOIL["hardpan_depth"], widths, 0.3)
+    with pytest.raises(SoilFailureError) as info:
+        lsa_sinkage(np.array([0.5, 1.5]) * p_max, widths, 0.3, **SOIL)
+    np.testing.assert_allclose(info.value.max_load, p_max, rtol=1e-14)
+
+
+@pytest.mark.parametrize("z, width, name", [
+    (np.array([0.1, np.nan]), 0.1, "z"),
+    (0.1, np.array([0.1, np.inf]), "width"),
+    (0.1, np.array([0.1, 0.31]), "width"),
+    (np.array([[0.1], [0.2]]), np.array([0.05, -0.1]), "width"),
+])
+def test_lsa_array_checks_name_the_first_bad_element(z, width, name):
+    with pytest.raises(ParameterError) as info:
+        _lsa(z, width, 0.3)
+    assert info.value.name == name

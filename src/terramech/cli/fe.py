@@ -10,6 +10,9 @@ import click
 from . import LazyGroup
 
 _FE_COMMANDS: dict[str, str] = {
+    "footing": "terramech.cli.fe_soil:footing",
+    "plate": "terramech.cli.fe_soil:plate",
+    "indent": "terramech.cli.fe_soil:indent",
     "roll": "terramech.cli.fe_roll:roll",
 }
 
