@@ -1,0 +1,110 @@
+"""CalculiX deck writer for the tyre sector: inflation then cyclic-symmetry modes of one nodal diameter
+(design note "What a feasibility check on CalculiX 2.20 found": one job per diameter, each repeating the
+inflation; fixed bead nodes kept off the slave side of the cyclic tie)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import ParameterError, check_range
+from .geometry import SectorMesh, sector_mesh, section_mesh
+from .materials import TyreMaterials, aniso_constants
+from .model import ElementMaterials, TyreModel, element_materials
+
+
+@dataclass(frozen=True)
+class ModalJob:
+    """One ccx job: inflate the tyre to ``pressure`` [Pa], then the ``n_modes`` lowest modes of diameter
+    ``diameter`` (the circumferential wave number c)."""
+
+    model: TyreModel
+    pressure: float
+    diameter: int
+    n_modes: int = 6
+
+    def __post_init__(self) -> None:
+        check_range("pressure", self.pressure, 0.0, 2e6, unit="Pa", context="ModalJob")
+        if not (isinstance(self.diameter, (int, np.integer)) and self.diameter >= 0):
+            raise ParameterError("diameter", self.diameter, "an integer >= 0 (nodal diameter)", "ModalJob")
+        n_sectors = sectors_in_circle(self.model.mesh.sector_angle)
+        if self.diameter > n_sectors // 2:
+            raise ParameterError("diameter", self.diameter, f"<= {n_sectors // 2} for {n_sectors} sectors", "ModalJob")
+        if self.n_modes < 1:
+            raise ParameterError("n_modes", self.n_modes, "an integer >= 1", "ModalJob")
+
+
+def sectors_in_circle(angle: float) -> int:
+    """Number of sectors of ``angle`` [rad] in 360° (the angle must divide the circle)."""
+    n = int(round(2 * np.pi / angle))
+    if abs(n * angle - 2 * np.pi) > 1e-9:
+        raise ParameterError("sector_angle", angle, "360°/N for an integer N")
+    return n
+
+
+def _fmt_rows(values: list, per_line: int = 8) -> str:
+    lines = []
+    for k in range(0, len(values), per_line):
+        lines.append(", ".join(f"{v:.9g}" if isinstance(v, float) else str(v) for v in values[k:k + per_line]))
+    return "\n".join(lines)
+
+
+def _id_lines(ids: np.ndarray) -> str:
+    return _fmt_rows([int(i) for i in ids], 16)
+
+
+def write_nodes_and_elements(mesh: SectorMesh, em: ElementMaterials, mat: TyreMaterials) -> list[str]:
+    """Deck lines for nodes, elements, materials, sections and the sets every tyre deck needs."""
+    out = ["*NODE"]
+    out += [f"{k + 1}, {x:.9g}, {y:.9g}, {z:.9g}" for k, (x, y, z) in enumerate(mesh.coords)]
+    out.append("*ELEMENT, TYPE=C3D8I, ELSET=E_ALL")
+    out += [f"{e + 1}, " + ", ".join(str(int(n)) for n in conn) for e, conn in enumerate(mesh.elements)]
+    i_el, j_el = mesh.elem_ij.T
+    kinds = em.kind[i_el, j_el]
+    rubber = np.flatnonzero(kinds == "rubber") + 1
+    out += ["*ELSET, ELSET=E_RUBBER", _id_lines(rubber)]
+    out += ["*ELSET, ELSET=E_INNER", _id_lines(np.flatnonzero(j_el == 0) + 1)]
+    out += ["*ORIENTATION, NAME=CYL, SYSTEM=CYLINDRICAL", "0., 0., 0., 0., 0., 1."]
+    out += ["*MATERIAL, NAME=RUBBER", "*HYPERELASTIC, MOONEY-RIVLIN", f"{mat.c10:.9g}, {mat.c01:.9g}, {mat.d1:.9g}",
+            "*DENSITY", f"{mat.rubber_density:.9g}"]
+    out += ["*SOLID SECTION, ELSET=E_RUBBER, MATERIAL=RUBBER"]
+    for e in np.flatnonzero(kinds != "rubber"):
+        layer = em.layers[(int(i_el[e]), int(j_el[e]))]
+        name = f"L{e + 1}"
+        out += [f"*ELSET, ELSET={name}", str(e + 1), f"*MATERIAL, NAME={name}", "*ELASTIC, TYPE=ANISO",
+                _fmt_rows(aniso_constants(layer.tensor)), "*DENSITY", f"{layer.density:.9g}",
+                f"*SOLID SECTION, ELSET={name}, MATERIAL={name}, ORIENTATION=CYL"]
+    return out
+
+
+def modal_deck(job: ModalJob) -> str:
+    """The ccx input deck of a :class:`ModalJob` (text)."""
+    model = job.model
+    sm = section_mesh(model.section, model.mesh)
+    mesh = sector_mesh(sm, model.mesh.sector_angle)
+    em = element_materials(model, sm)
+    out = ["*HEADING", f"terramech tyre sector: inflation {job.pressure:g} Pa, modes of nodal diameter {job.diameter}"]
+    out += write_nodes_and_elements(mesh, em, model.materials)
+    ns, nl = sm.nodes_rz.shape[:2]
+    ii, jj = np.meshgrid(np.arange(ns), np.arange(nl), indexing="ij")
+    fixed = sm.clamped[ii, jj]
+    fixed_ids = np.concatenate([mesh.node_id(ii[fixed], jj[fixed], 0), mesh.node_id(ii[fixed], jj[fixed], 1)])
+    slave = mesh.node_id(ii[~fixed], jj[~fixed], 0)
+    out += ["*NSET, NSET=FIXED", _id_lines(np.sort(fixed_ids)), "*NSET, NSET=SLAVE", _id_lines(np.sort(slave))]
+    out += ["*SURFACE, NAME=SSLAVE, TYPE=NODE", "SLAVE", "*SURFACE, NAME=SMASTER, TYPE=ELEMENT"]
+    out += [f"{e + 1}, S4" for e in range(len(mesh.elements))]
+    n_sectors = sectors_in_circle(model.mesh.sector_angle)
+    out += ["*TIE, NAME=CYC, CYCLIC SYMMETRY", "SSLAVE, SMASTER",
+            f"*CYCLIC SYMMETRY MODEL, N={n_sectors}, NGRAPH=1, TIE=CYC", "0., 0., 0., 0., 0., 1."]
+    out += ["*BOUNDARY", "FIXED, 1, 3"]
+    if job.pressure > 0:
+        out += ["*STEP, NLGEOM, INC=200", "*STATIC", "0.125, 1.0, 1e-6, 0.5",
+                "*DLOAD", f"E_INNER, P1, {job.pressure:.9g}", "*END STEP"]
+        out += ["*STEP, PERTURBATION"]
+    else:
+        out += ["*STEP"]
+    out += ["*FREQUENCY", f"{job.n_modes}",
+            f"*SELECT CYCLIC SYMMETRY MODES, NMIN={job.diameter}, NMAX={job.diameter}",
+            "*NODE FILE", "U", "*END STEP"]
+    return "\n".join(out) + "\n"
