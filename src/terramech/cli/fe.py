@@ -10,6 +10,7 @@ import importlib
 import click
 
 _FE_COMMANDS: dict[str, str] = {
+    "tyre": "terramech.cli.fe_tyre:tyre",
 }
 
 

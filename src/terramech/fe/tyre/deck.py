@@ -1,6 +1,18 @@
 """CalculiX deck writer for the tyre sector: inflation then cyclic-symmetry modes of one nodal diameter
 (design note "What a feasibility check on CalculiX 2.20 found": one job per diameter, each repeating the
-inflation; fixed bead nodes kept off the slave side of the cyclic tie)."""
+inflation; fixed bead nodes kept off the slave side of the cyclic tie).
+
+How the inflation pressure is applied (``ModalJob.pressure_load``):
+
+- ``"nodal"`` (default): the pressure on the undeformed inner surface as fixed nodal forces (``*CLOAD``).  The
+  prestress (the cords' tension) enters the frequency step; no pressure load stiffness does.
+- ``"follower"``: ``*DLOAD … P1`` on the inner faces, a follower load.  CalculiX 2.20 then adds a pressure load
+  stiffness to the perturbation frequency step that we found inconsistent with its own static solution: on the
+  default P235/75R17 at 240 kPa the c = 0 lateral mode comes out at 14.1 Hz (7.2 Hz at 0 kPa), while a static
+  lateral push of the crown after the same follower inflation gives a stiffness of 479 kN/m (35 kN/m at 0 kPa),
+  i.e. about 27–33 Hz for that mode's mass; the torsional frequency even falls with pressure (25.1 → 22.4 Hz from
+  0 to 240 kPa).  With nodal loads the lateral mode is at 32.7 Hz, consistent with the static check.
+"""
 
 from __future__ import annotations
 
@@ -23,6 +35,7 @@ class ModalJob:
     pressure: float
     diameter: int
     n_modes: int = 6
+    pressure_load: str = "nodal"
 
     def __post_init__(self) -> None:
         check_range("pressure", self.pressure, 0.0, 2e6, unit="Pa", context="ModalJob")
@@ -33,6 +46,24 @@ class ModalJob:
             raise ParameterError("diameter", self.diameter, f"<= {n_sectors // 2} for {n_sectors} sectors", "ModalJob")
         if self.n_modes < 1:
             raise ParameterError("n_modes", self.n_modes, "an integer >= 1", "ModalJob")
+        if self.pressure_load not in PRESSURE_LOADS:
+            raise ParameterError("pressure_load", self.pressure_load, f"one of {PRESSURE_LOADS}", "ModalJob")
+
+
+PRESSURE_LOADS = ("nodal", "follower")
+
+
+def inner_pressure_forces(mesh: SectorMesh, pressure: float) -> np.ndarray:
+    """Nodal forces [N] (n_nodes, 3) of ``pressure`` [Pa] on the inner faces (face 1 of row-0 elements) of the
+    undeformed sector: each face's area vector ½(d13 × d24), pointing out of the cavity, shared by its 4 nodes."""
+    forces = np.zeros_like(mesh.coords)
+    inner = np.flatnonzero(mesh.elem_ij[:, 1] == 0)
+    nodes = mesh.elements[inner, :4] - 1
+    x = mesh.coords[nodes]
+    area = 0.5 * np.cross(x[:, 2] - x[:, 0], x[:, 3] - x[:, 1])
+    for k in range(4):
+        np.add.at(forces, nodes[:, k], pressure * area / 4.0)
+    return forces
 
 
 def sectors_in_circle(angle: float) -> int:
@@ -99,8 +130,14 @@ def modal_deck(job: ModalJob) -> str:
             f"*CYCLIC SYMMETRY MODEL, N={n_sectors}, NGRAPH=1, TIE=CYC", "0., 0., 0., 0., 0., 1."]
     out += ["*BOUNDARY", "FIXED, 1, 3"]
     if job.pressure > 0:
-        out += ["*STEP, NLGEOM, INC=200", "*STATIC", "0.125, 1.0, 1e-6, 0.5",
-                "*DLOAD", f"E_INNER, P1, {job.pressure:.9g}", "*END STEP"]
+        out += ["*STEP, NLGEOM, INC=200", "*STATIC", "0.125, 1.0, 1e-6, 0.5"]
+        if job.pressure_load == "follower":
+            out += ["*DLOAD", f"E_INNER, P1, {job.pressure:.9g}"]
+        else:
+            forces = inner_pressure_forces(mesh, job.pressure)
+            loaded = np.flatnonzero(np.any(forces != 0, axis=1))
+            out += ["*CLOAD"] + [f"{k + 1}, {d + 1}, {forces[k, d]:.9g}" for k in loaded for d in range(3)]
+        out += ["*END STEP"]
         out += ["*STEP, PERTURBATION"]
     else:
         out += ["*STEP"]

@@ -3,9 +3,11 @@
 Design variables (thesis Table 4.1): belt rebar area ∈ [1e-7, 1e-5] m², carcass rebar area ∈ [1e-8, 1e-5] m²,
 Mooney-Rivlin C10 ∈ [1e5, 1e7] Pa.  Objective (Eq 4.2): sqrt(Σ (f_i − f_i,target)²) over the 16 frequencies of
 Table 4.2, each target matched to the computed mode of the same label [c, m] and family (not by order).  SciPy's
-SLSQP (the thesis used MATLAB fmincon's SQP) works on log10 of the variables, scaled to [0, 1], with a
-forward-difference gradient; every objective evaluation (one modal analysis, one ccx job per diameter) is
-logged with its parameters, frequencies and objective.
+SLSQP (the thesis used MATLAB fmincon's SQP) works on y = log10(x / x0) / 0.5 (half-decade units, bounds mapped
+accordingly) and on the objective divided by its starting value, so that its first quasi-Newton step (the
+negative gradient) moves the variables by a fraction of a decade instead of jumping to a bound; the gradient is
+a forward difference.  Every objective evaluation (one modal analysis, one ccx job per diameter) is logged with
+its parameters, frequencies and objective.
 """
 
 from __future__ import annotations
@@ -32,6 +34,8 @@ THESIS_INITIAL = (2.11868e-7, 4.20835e-7, 1e6)
 #: thesis Table 4.2 optimised model
 THESIS_OPTIMISED = (3.64826e-7, 8.01133e-8, 1e6 + 0.01489)
 VARIABLES = ("belt_area", "carcass_area", "c10")
+#: decades per unit of the optimiser's variables
+DECADE_SCALE = 0.5
 
 
 @dataclass(frozen=True)
@@ -134,8 +138,8 @@ class _BudgetExhausted(Exception):
 
 
 def identify(model: TyreModel, run_dir: Path | str, pressure: float = 240e3, x0: tuple = THESIS_INITIAL,
-             max_evaluations: int = 40, workers: int = 1, n_modes: int = 6, fd_step: float = 0.01,
-             ftol: float = 1e-3, progress: Callable[[Evaluation], None] | None = None) -> IdentificationResult:
+             max_evaluations: int = 40, workers: int = 1, n_modes: int = 6, fd_step: float = 0.02,
+             ftol: float = 1e-4, progress: Callable[[Evaluation], None] | None = None) -> IdentificationResult:
     """Identify (belt area, carcass area, C10) by SLSQP against thesis Table 4.2 (module docstring).
 
     Parameters
@@ -151,19 +155,21 @@ def identify(model: TyreModel, run_dir: Path | str, pressure: float = 240e3, x0:
     max_evaluations : int
         Objective evaluations allowed (each is one modal analysis; the gradient's count too).
     fd_step : float
-        Forward-difference step in the scaled variables (log10 range of each bound mapped to [0, 1]).
+        Forward-difference step in the scaled variables (half-decade units: 0.02 is a 2.3 % change).
     ftol : float
-        SLSQP's tolerance on the objective's relative change.
+        SLSQP's tolerance on the change of the scaled objective (objective / starting objective).
     """
     targets = table_4_2()
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    lo = np.log10([b[0] for b in BOUNDS])
-    hi = np.log10([b[1] for b in BOUNDS])
     for name, v, (a, b) in zip(VARIABLES, x0, BOUNDS):
         if not a <= v <= b:
             raise ParameterError(name, v, f"within the thesis Table 4.1 bounds [{a:g}, {b:g}]")
-    to_phys = lambda y: 10 ** (lo + np.clip(y, 0, 1) * (hi - lo))  # noqa: E731
+    log_x0 = np.log10(np.asarray(x0, dtype=float))
+    y_bounds = [((np.log10(a) - lx) / DECADE_SCALE, (np.log10(b) - lx) / DECADE_SCALE)
+                for (a, b), lx in zip(BOUNDS, log_x0)]
+    y_lo, y_hi = np.array(y_bounds).T
+    to_phys = lambda y: 10 ** (log_x0 + np.clip(y, y_lo, y_hi) * DECADE_SCALE)  # noqa: E731
     cache: dict[tuple, Evaluation] = {}
     history: list[Evaluation] = []
     log_path = run_dir / "evaluations.csv"
@@ -192,23 +198,28 @@ def identify(model: TyreModel, run_dir: Path | str, pressure: float = 240e3, x0:
             progress(ev)
         return ev
 
+    scale: list[float] = []
+
     def fun(y: np.ndarray) -> float:
-        return evaluate(y).objective
+        value = evaluate(y).objective
+        if not scale:
+            scale.append(max(value, 1e-9))
+        return value / scale[0]
 
     def jac(y: np.ndarray) -> np.ndarray:
         f0 = fun(y)
         g = np.zeros_like(y)
         for k in range(len(y)):
-            step = fd_step if y[k] + fd_step <= 1.0 else -fd_step
+            step = fd_step if y[k] + fd_step <= y_hi[k] else -fd_step
             yk = np.array(y, dtype=float)
             yk[k] += step
             g[k] = (fun(yk) - f0) / step
         return g
 
-    y0 = (np.log10(x0) - lo) / (hi - lo)
+    y0 = np.zeros(3)
     message = ""
     try:
-        res = minimize(fun, y0, jac=jac, method="SLSQP", bounds=[(0.0, 1.0)] * 3,
+        res = minimize(fun, y0, jac=jac, method="SLSQP", bounds=y_bounds,
                        options={"maxiter": max_evaluations, "ftol": ftol})
         message = str(res.message)
     except _BudgetExhausted:

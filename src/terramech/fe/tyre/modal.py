@@ -175,7 +175,7 @@ class ModalResult:
 
 def modal_analysis(model: TyreModel, pressure: float, run_dir: Path | str, diameters: Sequence[int] = range(6),
                    n_modes: int = 6, workers: int = 1, timeout: float = 600.0,
-                   progress: Callable[[int], None] | None = None) -> ModalResult:
+                   progress: Callable[[int], None] | None = None, pressure_load: str = "nodal") -> ModalResult:
     """Inflate the tyre to ``pressure`` [Pa] and compute its modes for each nodal diameter in ``diameters``.
 
     Parameters
@@ -189,13 +189,15 @@ def modal_analysis(model: TyreModel, pressure: float, run_dir: Path | str, diame
         Eigenvalues asked of ccx per diameter (each distinct mode is listed twice, so ``n_modes/2`` modes).
     workers : int
         Parallel ccx jobs (1–2 on this project's machines).
+    pressure_load : str
+        ``"nodal"`` or ``"follower"`` (see :mod:`terramech.fe.tyre.deck`).
     progress : callable, optional
         Called with the number of finished diameters.
     """
     if workers < 1:
         raise ParameterError("workers", workers, "an integer >= 1")
     run_dir = Path(run_dir)
-    jobs = [ModalJob(model, pressure, int(c), n_modes) for c in diameters]
+    jobs = [ModalJob(model, pressure, int(c), n_modes, pressure_load) for c in diameters]
     folders = [str(run_dir / f"c{job.diameter}") for job in jobs]
     results: list[DiameterResult] = []
     if workers == 1 or len(jobs) == 1:

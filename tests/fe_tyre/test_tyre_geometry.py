@@ -1,0 +1,114 @@
+"""Geometry, materials and mass of the FE tyre (no ccx needed)."""
+
+import numpy as np
+import pytest
+
+from terramech.errors import ParameterError
+from terramech.fe.tyre.geometry import (MeshSpec, TyreSection, element_areas_rz, section_mesh, sector_mesh)
+from terramech.fe.tyre.materials import (TyreMaterials, aniso_constants, belt_layer, carcass_layer,
+                                         isotropic_tensor)
+from terramech.fe.tyre.model import TyreModel, mass_properties
+
+
+def test_rotary_inertia_matches_thesis_1_94_kgm2():
+    # thesis §5.1: the whole tyre's rotary inertia about the axle is 1.94 kg m² (from the component densities).
+    # The section thicknesses are not given in the text (Fig 4.2 missing): 5 % tolerance for that uncertainty.
+    props = mass_properties(TyreModel())
+    assert props.rotary_inertia == pytest.approx(1.94, rel=0.05)
+    # the mass of a P235/75R17 light-truck tyre is 14–20 kg
+    assert 14.0 < props.mass < 20.0
+
+
+def test_rotary_inertia_converges_with_mesh():
+    coarse = mass_properties(TyreModel().with_mesh(n_meridional=48, n_tread=2)).rotary_inertia
+    fine = mass_properties(TyreModel().with_mesh(n_meridional=96, n_tread=4)).rotary_inertia
+    assert coarse == pytest.approx(fine, rel=0.01)
+
+
+def test_section_has_the_standard_dimensions():
+    sm = section_mesh(TyreSection(), MeshSpec())
+    r, z = sm.nodes_rz[..., 0], sm.nodes_rz[..., 1]
+    assert r.max() == pytest.approx(0.381, abs=1e-4)  # outer radius (thesis §5.2)
+    assert 2 * np.abs(z).max() == pytest.approx(0.235, rel=0.03)  # section width 235 mm
+    # the carcass line passes through appendix B1's points: centre (0.3635, 0) and (0.2625, ±0.1024)
+    line = sm.line
+    assert line.r[len(line.r) // 2] == pytest.approx(0.3635, abs=1e-6)
+    half = line.z > 0.09
+    assert np.interp(0.2625, line.r[half][::-1], line.z[half][::-1]) == pytest.approx(0.1024, abs=5e-4)
+
+
+def test_section_is_symmetric_about_centre_plane():
+    sm = section_mesh(TyreSection(), MeshSpec())
+    mirrored = sm.nodes_rz[::-1] * np.array([1.0, -1.0])
+    np.testing.assert_allclose(mirrored, sm.nodes_rz, atol=1e-12)
+
+
+def test_sector_elements_have_positive_volume():
+    sm = section_mesh(TyreSection(), MeshSpec())
+    mesh = sector_mesh(sm, np.radians(2.0))
+    x = mesh.coords[mesh.elements - 1]  # (n_el, 8, 3)
+    # hexahedron volume sign from the corner triple product at node 1 (edges 1-2, 1-4, 1-5)
+    e1, e2, e3 = x[:, 1] - x[:, 0], x[:, 3] - x[:, 0], x[:, 4] - x[:, 0]
+    assert np.all(np.einsum("ij,ij->i", np.cross(e1, e2), e3) > 0)
+    # swept volume = 2D area × r × angle (Pappus), to element-size accuracy
+    vol = np.sum(element_areas_rz(sm) * 0.25 * (sm.nodes_rz[:-1, :-1, 0] + sm.nodes_rz[1:, 1:, 0]
+                                               + sm.nodes_rz[1:, :-1, 0] + sm.nodes_rz[:-1, 1:, 0])) * np.radians(2)
+    assert vol > 0
+
+
+def test_bad_dimensions_are_refused():
+    with pytest.raises(ParameterError, match="bead < max width"):
+        TyreSection(max_width_radius=0.37)
+    with pytest.raises(ParameterError, match="n_meridional"):
+        MeshSpec(n_meridional=15)
+
+
+def test_cord_layer_adds_rebar_stiffness_along_the_cord():
+    # design note: cord-direction stiffness = E_cord (A/spacing)/t on top of the rubber
+    mat = TyreMaterials()
+    t = 1.5e-3
+    meridian = np.array([0.0, 1.0])  # crown: the meridian is axial
+    layer = carcass_layer(mat, meridian, t)
+    rubber = isotropic_tensor(mat.shear_modulus, mat.bulk_modulus)
+    extra = layer.tensor - rubber
+    assert extra[2, 2, 2, 2] == pytest.approx(mat.carcass_modulus * mat.carcass_thickness / t, rel=1e-12)
+    assert abs(extra[0, 0, 0, 0]) < 1e-6 and abs(extra[1, 1, 1, 1]) < 1e-6
+    assert layer.density == pytest.approx(mat.rubber_density + mat.carcass_density * mat.carcass_thickness / t)
+
+
+def test_crossed_belts_are_orthotropic_and_stiffest_circumferentially():
+    mat = TyreMaterials()
+    layer = belt_layer(mat, np.array([0.0, 1.0]), 5e-3)
+    c = layer.tensor
+    # ±20° cords: the shear couplings cancel, circumferential (2) stiffer than meridional (3)
+    assert abs(c[1, 1, 1, 2]) < 1e-9 * c[1, 1, 1, 1]
+    assert c[1, 1, 1, 1] > 5 * c[2, 2, 2, 2]
+    f = mat.belt_thickness / 5e-3
+    rubber = isotropic_tensor(mat.shear_modulus, mat.bulk_modulus)
+    expected = 2 * f * mat.belt_modulus * np.cos(mat.belt_angle) ** 4
+    assert c[1, 1, 1, 1] - rubber[1, 1, 1, 1] == pytest.approx(expected, rel=1e-12)
+
+
+def test_aniso_constants_of_isotropic_tensor():
+    mu, k = 2e6, 3.9e7
+    d = aniso_constants(isotropic_tensor(mu, k))
+    lam = k - 2 * mu / 3
+    assert d[0] == pytest.approx(lam + 2 * mu) and d[1] == pytest.approx(lam) and d[9] == pytest.approx(mu)
+    assert d[6] == 0.0 and d[20] == pytest.approx(mu)
+
+
+def test_nodal_pressure_forces_equal_pressure_times_projected_area():
+    # F along the sector bisector = 2 sin(Δθ/2) p ∫ r dz over the inner surface (surface of revolution), exact for
+    # the faceted surface up to the element-size error; no net axial force (symmetric section).
+    from terramech.fe.tyre.deck import inner_pressure_forces
+
+    angle = np.radians(2.0)
+    sm = section_mesh(TyreSection(), MeshSpec())
+    mesh = sector_mesh(sm, angle)
+    p = 240e3
+    total = inner_pressure_forces(mesh, p).sum(axis=0)
+    r, z = sm.nodes_rz[:, 0, 0], sm.nodes_rz[:, 0, 1]
+    r_dz = np.sum(0.5 * (r[1:] + r[:-1]) * np.diff(z))
+    bisector = np.array([np.cos(angle / 2), np.sin(angle / 2), 0.0])
+    assert total @ bisector == pytest.approx(2 * np.sin(angle / 2) * p * r_dz, rel=2e-3)
+    assert abs(total[2]) < 1e-9 * np.linalg.norm(total)
