@@ -1,5 +1,6 @@
 """``terramech fe tyre …``: the CalculiX tyre (design note tyre cases 1–3; thesis ch. 4).
 
+footprint        deflection and contact area against load on a rigid plane (Figs 5.3–5.5)
 modal            inflate, then the first 16 frequencies with [c, m] labels (thesis Table 4.2 layout)
 identify         SLSQP identification of belt area, carcass area and C10 against Table 4.2
 pressure-sweep   frequencies against inflation pressure (thesis Fig 4.6)
@@ -66,17 +67,26 @@ def tyre() -> None:
 @click.option("--pressure", type=Quantity("pressure"), default="240kPa", show_default=True,
               help="Inflation pressure.")
 @click.option("--diameters", type=int, default=5, show_default=True, help="Nodal diameters 0..N-1.")
+@click.option("--pressure-load", type=click.Choice(["nodal", "follower"]), default="nodal", show_default=True,
+              help="Inflation as fixed nodal forces or as a ccx follower pressure (see terramech.fe.tyre.deck).")
+@click.option("--convergence", is_flag=True,
+              help="Mesh convergence instead: the 16 Table 4.2 modes on n_meridional x n_tread = N/2 x T/2 (at "
+                   "least 1), N x T and 2N x 2T.")
 @output_options
 def modal(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, workers, run_dir, pressure, diameters,
-          csv_path, plot_path, as_json) -> None:
+          pressure_load, convergence, csv_path, plot_path, as_json) -> None:
     """First 16 natural frequencies of the inflated tyre, fixed spindle, with [c, m] labels."""
     from ..fe.tyre.identify import matched_frequencies, objective, table_4_2
     from ..fe.tyre.modal import modal_analysis
 
+    if convergence:
+        _convergence(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, workers, run_dir, pressure,
+                     pressure_load, csv_path, as_json)
+        return
     try:
         model = _model(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg)
         res = modal_analysis(model, pressure, run_dir, diameters=range(diameters), workers=workers,
-                             progress=_progress("modal", diameters))
+                             progress=_progress("modal", diameters), pressure_load=pressure_load)
         first = res.first(16)
         targets = table_4_2()
         matched = matched_frequencies(res, targets)
@@ -100,6 +110,30 @@ def modal(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, worke
         ax.set_ylabel("frequency [Hz]")
         ax.legend()
         save_figure(fig, plot_path)
+
+
+def _convergence(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, workers, run_dir, pressure,
+                 pressure_load, csv_path, as_json) -> None:
+    from ..fe.tyre.convergence import mesh_convergence
+    from ..fe.tyre.identify import table_4_2
+
+    meshes = ((max(n_meridional // 2 // 2 * 2, 8), max(n_tread // 2, 1)), (n_meridional, n_tread),
+              (2 * n_meridional, 2 * n_tread))
+    try:
+        model = _model(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg)
+        click.echo(f"mesh convergence on {meshes} (n_meridional, n_tread)", err=True)
+        res = mesh_convergence(model, pressure, run_dir, meshes=meshes, workers=workers, pressure_load=pressure_load)
+    except TerramechError as exc:
+        fail(exc)
+    targets = table_4_2()
+    cols: dict[str, list] = {"mode": [f"f{k + 1} [{c},{m}] {f}" for k, (c, m, f) in
+                                      enumerate(zip(targets.c, targets.m, targets.family))]}
+    for (n_mer, n_tr), row in zip(res.meshes, res.frequencies):
+        cols[f"mesh_{n_mer}x{n_tr}_Hz"] = list(row)
+    cols["finest_change_percent"] = list(100 * res.finest_change)
+    emit_table(cols, csv_path=csv_path, as_json=as_json, max_rows=20,
+               meta={"max change between the two finest meshes [%]": round(100 * float(res.finest_change.max()), 3),
+                     "ccx wall time per mesh [s]": [round(t, 1) for t in res.wall_times]})
 
 
 @tyre.command()
@@ -179,4 +213,91 @@ def pressure_sweep(belt_area, carcass_area, c10, n_meridional, n_tread, sector_d
         ax.set_xlabel("inflation pressure [kPa]")
         ax.set_ylabel("frequency [Hz]")
         ax.legend(fontsize=7)
+        save_figure(fig, plot_path)
+
+
+def _floats(text: str) -> list[float]:
+    try:
+        return [float(v) for v in str(text).split(",") if v.strip()]
+    except ValueError:
+        raise click.BadParameter(f"{text!r}: expected comma-separated numbers") from None
+
+
+@tyre.command()
+@model_options
+@click.option("--pressures", default="160e3,200e3,242e3", show_default=True,
+              help="Inflation pressures [Pa], comma-separated.")
+@click.option("--belt-angles", default="", help="Belt angles [deg] for the belt-angle study (e.g. 18,20,22), "
+              "run at --belt-study-pressure.")
+@click.option("--belt-study-pressure", type=Quantity("pressure"), default="160kPa", show_default=True)
+@click.option("--travel", type=Quantity("length"), default="6cm", show_default=True,
+              help="Plane travel (must reach the largest load wanted, 7 kN).")
+@click.option("--increments", type=int, default=20, show_default=True)
+@click.option("--n-contact", type=int, default=12, show_default=True, help="Elements in the 30° contact zone.")
+@click.option("--n-rest", type=int, default=8, show_default=True, help="Elements over the rest of the half circle.")
+@click.option("--data-out", type=click.Path(dir_okay=False, path_type=Path),
+              help="Write the Cz(pressure, load) table here (the package reads data/footprint_cz.csv).")
+@output_options
+def footprint(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, workers, run_dir, pressures,
+              belt_angles, belt_study_pressure, travel, increments, n_contact, n_rest, data_out, csv_path, plot_path,
+              as_json) -> None:
+    """Footprint on a rigid plane: deflection and contact area against load (thesis Figs 5.3–5.5)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ..fe.tyre.footprint import FootprintJob, run_footprint, write_stiffness_table
+
+    try:
+        model = _model(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg)
+        cases = [(p, None) for p in _floats(pressures)]
+        cases += [(belt_study_pressure, a) for a in _floats(belt_angles)]
+        jobs, folders = [], []
+        for p, angle in cases:
+            m = model if angle is None else model.with_materials(belt_angle=float(np.radians(angle)))
+            jobs.append(FootprintJob(m, float(p), travel=travel, increments=increments, n_contact=n_contact,
+                                     n_rest=n_rest))
+            folders.append(str(run_dir / (f"p{p / 1e3:g}kPa" + ("" if angle is None else f"_belt{angle:g}deg"))))
+        results = []
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = [pool.submit(run_footprint, j, f) for j, f in zip(jobs, folders)]
+            for k, fut in enumerate(futures):
+                results.append(fut.result())
+                click.echo(f"footprint {k + 1}/{len(jobs)} done ({folders[k]}, {results[-1].wall_time:.0f} s)",
+                           err=True)
+    except TerramechError as exc:
+        fail(exc)
+    cols: dict[str, list] = {"pressure_kPa": [], "belt_angle_deg": [], "load_N": [], "deflection_cm": [],
+                             "contact_area_cm2": []}
+    for (p, angle), res, job in zip(cases, results, jobs):
+        for w, d, a in zip(res.load, res.deflection, res.contact_area):
+            cols["pressure_kPa"].append(p / 1e3)
+            cols["belt_angle_deg"].append(float(np.degrees(job.model.materials.belt_angle)))
+            cols["load_N"].append(w)
+            cols["deflection_cm"].append(d * 100)
+            cols["contact_area_cm2"].append(a * 1e4)
+    plain = [r for (p, a), r in zip(cases, results) if a is None]
+    meta = {}
+    for r in plain:
+        if r.load.max() >= 5e3:
+            meta[f"deflection at 5 kN, {r.pressure / 1e3:g} kPa [cm]"] = round(r.deflection_at(5e3) * 100, 3)
+    meta["thesis §5.2.1"] = "2.23 cm at 242 kPa, 5 kN; 2.91 cm at 200 kPa"
+    if data_out is not None and plain:
+        write_stiffness_table(plain, data_out, source=f"mesh n_meridional={n_meridional}, n_tread={n_tread}, "
+                              f"n_contact={n_contact}, n_rest={n_rest}; thesis Table 4.2 optimised rebar areas")
+        click.echo(f"wrote {data_out}", err=True)
+    emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta, max_rows=60)
+    if plot_path:
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+        for (p, angle), r in zip(cases, results):
+            lab = f"{p / 1e3:g} kPa" + ("" if angle is None else f", belt ±{angle:g}°")
+            axes[0].plot(r.load / 1e3, r.deflection * 100, "o-", ms=3, label=lab)
+            axes[1].plot(r.load / 1e3, r.contact_area * 1e4, "o-", ms=3, label=lab)
+        axes[0].plot([5], [2.23], "k*", ms=10, label="thesis: 242 kPa, 5 kN")
+        axes[0].set_xlabel("vertical load [kN]")
+        axes[0].set_ylabel("deflection [cm]")
+        axes[1].set_xlabel("vertical load [kN]")
+        axes[1].set_ylabel("contact area [cm²]")
+        for ax in axes:
+            ax.legend(fontsize=7)
         save_figure(fig, plot_path)
