@@ -52,3 +52,14 @@ def test_failing_deck_raises_with_the_run_folder(tmp_path):
     with pytest.raises(CcxFailedError, match=str(tmp_path)):
         run_ccx("*NODE\n1, 0., 0., 0.\n*STEP\n*STATIC\n*CLOAD\n99, 1, 1.\n*END STEP\n", tmp_path, job="bad")
     assert (tmp_path / "bad.inp").exists()
+
+
+@needs_ccx
+def test_frequency_step_uses_the_static_tangent_with_nodal_inflation(coarse_model, tmp_path):
+    # K φ = ω² M φ  ⇒  the static response to ω² M φ is φ.  Lumped vs consistent mass and NLGEOM at a 0.1 mm probe:
+    # 1 % tolerance.  (With a ccx follower *DLOAD the same check gives 0.28–0.44: see terramech.fe.tyre.deck.)
+    from terramech.fe.tyre.checks import frequency_tangent_check
+
+    check = frequency_tangent_check(coarse_model, 240e3, tmp_path, mode=0, pressure_load="nodal")
+    assert check.family == "lateral"
+    assert check.ratio == pytest.approx(1.0, abs=0.01)

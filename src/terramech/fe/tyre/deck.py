@@ -5,13 +5,18 @@ inflation; fixed bead nodes kept off the slave side of the cyclic tie).
 How the inflation pressure is applied (``ModalJob.pressure_load``):
 
 - ``"nodal"`` (default): the pressure on the undeformed inner surface as fixed nodal forces (``*CLOAD``).  The
-  prestress (the cords' tension) enters the frequency step; no pressure load stiffness does.
-- ``"follower"``: ``*DLOAD … P1`` on the inner faces, a follower load.  CalculiX 2.20 then adds a pressure load
-  stiffness to the perturbation frequency step that we found inconsistent with its own static solution: on the
-  default P235/75R17 at 240 kPa the c = 0 lateral mode comes out at 14.1 Hz (7.2 Hz at 0 kPa), while a static
-  lateral push of the crown after the same follower inflation gives a stiffness of 479 kN/m (35 kN/m at 0 kPa),
-  i.e. about 27–33 Hz for that mode's mass; the torsional frequency even falls with pressure (25.1 → 22.4 Hz from
-  0 to 240 kPa).  With nodal loads the lateral mode is at 32.7 Hz, consistent with the static check.
+  prestress (the cords' tension) enters the frequency step; no pressure load stiffness does.  Checked: applying
+  a computed mode's inertial load ω²·M·φ as a static load after the same inflation returns φ to 1.000 (c = 0
+  lateral 32.73 Hz and torsional 41.17 Hz modes of the default tyre at 240 kPa): the eigenproblem is the static
+  tangent of ccx.
+- ``"follower"``: ``*DLOAD … P1`` on the inner faces, a follower load (exact in the static step).  CalculiX 2.20
+  then adds a pressure load stiffness to the perturbation frequency step that is inconsistent with its own
+  static tangent: the same check returns only 0.284 (lateral mode, 14.14 Hz) and 0.442 (torsional, 22.43 Hz) of
+  φ, i.e. frequencies of 26.5 and 33.8 Hz for those shapes under the static follower tangent; the lateral mode is
+  7.2 Hz at 0 kPa and only 14.1 Hz at 240 kPa, and the torsional frequency falls with pressure (25.1 → 22.4 Hz).
+  The follower static tangent being right, these are the better estimates of the physical c = 0 frequencies:
+  ``"nodal"`` leaves out the real follower load stiffness and overestimates them by about 20 % (32.7 vs 26.5 Hz,
+  41.2 vs 33.8 Hz), a limit of this model that the identification absorbs into C10.
 """
 
 from __future__ import annotations
