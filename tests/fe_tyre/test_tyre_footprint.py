@@ -65,3 +65,17 @@ def test_deflection_rises_with_load_and_falls_with_pressure(tmp_path):
         assert np.all(np.diff(r.load) > 0) and np.all(np.diff(r.deflection) >= 0)
         assert np.all(np.diff(r.contact_area) >= -1e-12)
     assert res[160e3].deflection_at(3e3) > res[242e3].deflection_at(3e3)
+
+
+@needs_ccx
+@pytest.mark.slow
+def test_larger_belt_angle_gives_more_deflection(tmp_path):
+    # thesis Fig 5.5: ±18° → ±22° belts, deflection at 5 kN 3.88 → 3.94 cm (+1.6 %): softer with the larger angle
+    model = TyreModel().with_mesh(n_meridional=24, n_tread=1)
+    d = {}
+    for angle in (18.0, 22.0):
+        m = model.with_materials(belt_angle=float(np.radians(angle)))
+        r = run_footprint(FootprintJob(m, 242e3, travel=0.03, n_contact=8, n_rest=6, increments=8),
+                          str(tmp_path / f"a{angle:g}"))
+        d[angle] = r.deflection_at(5e3)
+    assert d[22.0] > d[18.0]
