@@ -79,3 +79,16 @@ def test_larger_belt_angle_gives_more_deflection(tmp_path):
                           str(tmp_path / f"a{angle:g}"))
         d[angle] = r.deflection_at(5e3)
     assert d[22.0] > d[18.0]
+
+
+def test_packaged_cz_table_is_stiffer_at_higher_pressure_and_softens_with_deflection_rate():
+    # the shipped FE table (data/footprint_cz.csv): deflection rises with load and falls with pressure (thesis
+    # Fig 5.3); its 242 kPa / 5 kN deflection is within 5 % of the thesis's 2.23 cm (§5.2.1)
+    from terramech.fe.tyre.footprint import read_stiffness_table
+
+    t = read_stiffness_table()
+    assert np.all(np.diff(t.deflection, axis=1) > 0)
+    assert np.all(np.diff(t.deflection, axis=0) < 0)
+    assert 5e3 / vertical_stiffness(242e3, 5e3) == pytest.approx(0.0223, rel=0.05)
+    cz = vertical_stiffness(np.array([160e3, 200e3, 242e3]), 5e3)
+    assert np.all(np.diff(cz) > 0) and 1e5 < cz[0] and cz[-1] < 5e5  # design note: 1e5–5e5 N/m

@@ -235,12 +235,14 @@ def _floats(text: str) -> list[float]:
 @click.option("--increments", type=int, default=20, show_default=True)
 @click.option("--n-contact", type=int, default=12, show_default=True, help="Elements in the 30° contact zone.")
 @click.option("--n-rest", type=int, default=8, show_default=True, help="Elements over the rest of the half circle.")
+@click.option("--reuse", is_flag=True, help="Read runs kept in --run-dir made from the same deck instead of "
+              "running ccx again.")
 @click.option("--data-out", type=click.Path(dir_okay=False, path_type=Path),
               help="Write the Cz(pressure, load) table here (the package reads data/footprint_cz.csv).")
 @output_options
 def footprint(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, workers, run_dir, pressures,
-              belt_angles, belt_study_pressure, travel, increments, n_contact, n_rest, data_out, csv_path, plot_path,
-              as_json) -> None:
+              belt_angles, belt_study_pressure, travel, increments, n_contact, n_rest, reuse, data_out, csv_path,
+              plot_path, as_json) -> None:
     """Footprint on a rigid plane: deflection and contact area against load (thesis Figs 5.3–5.5)."""
     from concurrent.futures import ProcessPoolExecutor
 
@@ -258,27 +260,31 @@ def footprint(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, w
             folders.append(str(run_dir / (f"p{p / 1e3:g}kPa" + ("" if angle is None else f"_belt{angle:g}deg"))))
         results = []
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = [pool.submit(run_footprint, j, f) for j, f in zip(jobs, folders)]
+            futures = [pool.submit(run_footprint, j, f, 1800.0, True, reuse) for j, f in zip(jobs, folders)]
             for k, fut in enumerate(futures):
                 results.append(fut.result())
-                click.echo(f"footprint {k + 1}/{len(jobs)} done ({folders[k]}, {results[-1].wall_time:.0f} s)",
-                           err=True)
+                r = results[-1]
+                state = "done" if r.complete else f"STOPPED EARLY by ccx at {r.load.max():.0f} N (partial)"
+                click.echo(f"footprint {k + 1}/{len(jobs)} {state} ({folders[k]}, {r.wall_time:.0f} s)", err=True)
     except TerramechError as exc:
         fail(exc)
     cols: dict[str, list] = {"pressure_kPa": [], "belt_angle_deg": [], "load_N": [], "deflection_cm": [],
-                             "contact_area_cm2": []}
+                             "contact_area_cm2": [], "run_complete": []}
     for (p, angle), res, job in zip(cases, results, jobs):
         for w, d, a in zip(res.load, res.deflection, res.contact_area):
+            cols["run_complete"].append(int(res.complete))
             cols["pressure_kPa"].append(p / 1e3)
             cols["belt_angle_deg"].append(float(np.degrees(job.model.materials.belt_angle)))
             cols["load_N"].append(w)
             cols["deflection_cm"].append(d * 100)
             cols["contact_area_cm2"].append(a * 1e4)
-    plain = [r for (p, a), r in zip(cases, results) if a is None]
+    plain = [r for (p, a), r in zip(cases, results) if a is None and r.complete]
     meta = {}
-    for r in plain:
-        if r.load.max() >= 5e3:
-            meta[f"deflection at 5 kN, {r.pressure / 1e3:g} kPa [cm]"] = round(r.deflection_at(5e3) * 100, 3)
+    for (p, angle), r, job in zip(cases, results, jobs):
+        tag = f"{r.pressure / 1e3:g} kPa, belt ±{np.degrees(job.model.materials.belt_angle):g}°"
+        for w in (3e3, 5e3, 7e3):
+            if r.load.max() >= w:
+                meta[f"deflection at {w / 1e3:g} kN, {tag} [cm]"] = round(r.deflection_at(w) * 100, 3)
     meta["thesis §5.2.1"] = "2.23 cm at 242 kPa, 5 kN; 2.91 cm at 200 kPa"
     if data_out is not None and plain:
         write_stiffness_table(plain, data_out, source=f"mesh n_meridional={n_meridional}, n_tread={n_tread}, "

@@ -184,7 +184,9 @@ class FootprintResult:
     contact_area: np.ndarray
     inflated_growth: float  #: radial growth of the tread centre by inflation [m]
     run_dir: str
-    wall_time: float
+    wall_time: float  #: [s] (nan when ccx stopped early, 0 when a kept run was read)
+    complete: bool = True  #: False: ccx stopped before the full travel (contact divergence); the increments
+    #: that converged are kept
 
     def deflection_at(self, load: float) -> float:
         """Deflection [m] at ``load`` [N], interpolated (raises if outside the computed range)."""
@@ -228,10 +230,36 @@ def _tread_node_areas(job: FootprintJob) -> tuple[np.ndarray, np.ndarray]:
     return node_area, qm.node_ijk
 
 
-def run_footprint(job: FootprintJob, folder: str, timeout: float = 1800.0) -> FootprintResult:
-    """Run one :class:`FootprintJob` in ``folder`` (pure function of its inputs: pool-safe)."""
-    run = run_ccx(footprint_deck(job), folder, job="footprint", timeout=timeout)
-    text = run.path("dat").read_text(errors="replace")
+def run_footprint(job: FootprintJob, folder: str, timeout: float = 1800.0, allow_partial: bool = False,
+                  reuse: bool = False) -> FootprintResult:
+    """Run one :class:`FootprintJob` in ``folder`` (pure function of its inputs: pool-safe).
+
+    ``allow_partial``: when ccx stops before the full travel (contact divergence), return the converged
+    increments with ``complete=False`` instead of raising.  ``reuse``: read a previous run's ``footprint.dat`` in
+    ``folder`` if it was made from the same deck, instead of running ccx again.
+    """
+    deck = footprint_deck(job)
+    folder_path = Path(folder)
+    dat = folder_path / "footprint.dat"
+    inp = folder_path / "footprint.inp"
+    if reuse and dat.exists() and inp.exists() and inp.read_text() == deck:
+        log = (folder_path / "ccx.log").read_text(errors="replace") if (folder_path / "ccx.log").exists() else ""
+        complete = "Job finished" in log and "*ERROR" not in log
+        if not complete and not allow_partial:
+            raise ConvergenceError(f"the footprint run kept in {folder} did not finish (see ccx.log)")
+        return footprint_result(job, folder_path, 0.0, complete)
+    try:
+        run = run_ccx(deck, folder, job="footprint", timeout=timeout)
+    except ConvergenceError:
+        if not allow_partial or not dat.exists():
+            raise
+        return footprint_result(job, folder_path, float("nan"), complete=False)
+    return footprint_result(job, folder_path, run.wall_time, complete=True)
+
+
+def footprint_result(job: FootprintJob, folder: Path, wall_time: float, complete: bool = True) -> FootprintResult:
+    """Read the load, deflection and contact-area history of a footprint run in ``folder``."""
+    text = (folder / "footprint.dat").read_text(errors="replace")
     blocks = _dat_blocks(text)
     disp = [b for b in blocks if b[0].startswith("displacements")]
     forces = [b for b in blocks if b[0].startswith("total force")]
@@ -259,7 +287,7 @@ def run_footprint(job: FootprintJob, folder: str, timeout: float = 1800.0) -> Fo
     keep = np.r_[True, load[1:] > 1e-6 * load.max()]
     return FootprintResult(pressure=job.pressure, load=load[keep], deflection=np.clip(deflection[keep], 0, None),
                            contact_area=area[keep], inflated_growth=growth, run_dir=str(folder),
-                           wall_time=run.wall_time)
+                           wall_time=wall_time, complete=complete)
 
 
 # ---- vertical stiffness table for the semi-analytical pneumatic tyre -------------------------------------------
