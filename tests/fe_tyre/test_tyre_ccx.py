@@ -30,12 +30,12 @@ def test_in_plane_and_lateral_modes_of_c2_come_in_repeated_pairs(coarse_model, t
 @needs_ccx
 def test_frequencies_rise_with_inflation_pressure(coarse_model, tmp_path):
     # thesis Fig 4.6: "as the inflation pressure rises, the eigenfrequency of a specific eigenmode increases",
-    # faster at low pressure.  In-plane modes [1,0], [2,0], [3,0] and the lateral [2,1].
+    # faster at low pressure.  In-plane modes [1,0], [2,0], the rocking [1,1] and the lateral [2,1].
     freqs = {}
     for p in (60e3, 150e3, 240e3):
-        res = modal_analysis(coarse_model, p, tmp_path / f"p{p:g}", diameters=(1, 2, 3), n_modes=4)
+        res = modal_analysis(coarse_model, p, tmp_path / f"p{p:g}", diameters=(1, 2), n_modes=4)
         freqs[p] = {(md.c, md.m, md.family): md.frequency for md in res.modes}
-    for key in ((1, 0, FAMILY_RADIAL), (2, 0, FAMILY_RADIAL), (3, 0, FAMILY_RADIAL), (2, 1, FAMILY_LATERAL)):
+    for key in ((1, 0, FAMILY_RADIAL), (2, 0, FAMILY_RADIAL), (1, 1, FAMILY_LATERAL), (2, 1, FAMILY_LATERAL)):
         f60, f150, f240 = (freqs[p][key] for p in (60e3, 150e3, 240e3))
         assert f60 < f150 < f240, key
         assert (f150 - f60) / 90e3 > (f240 - f150) / 90e3, key  # concave: faster at low pressure
