@@ -112,3 +112,15 @@ def test_nodal_pressure_forces_equal_pressure_times_projected_area():
     bisector = np.array([np.cos(angle / 2), np.sin(angle / 2), 0.0])
     assert total @ bisector == pytest.approx(2 * np.sin(angle / 2) * p * r_dz, rel=2e-3)
     assert abs(total[2]) < 1e-9 * np.linalg.norm(total)
+
+
+def test_zone_aligned_stations_keep_belt_width_and_clamp_under_refinement():
+    widths, clamped_r = [], []
+    for n in (24, 48, 96):
+        sm = section_mesh(TyreSection(), MeshSpec(n_meridional=n, align_zones=True))
+        z = sm.line.z
+        edges = np.abs(np.r_[z[:-1][sm.in_belt], z[1:][sm.in_belt]])
+        widths.append(edges.max())
+        clamped_r.append(sm.line.r[sm.clamped.any(axis=1) & (sm.line.z > 0)].max())
+    np.testing.assert_allclose(widths, TyreSection().belt_half_width, rtol=1e-9)
+    np.testing.assert_allclose(clamped_r, TyreSection().bead_clamp_radius, rtol=1e-6)

@@ -142,7 +142,8 @@ class SectionLine:
     normal: np.ndarray  #: unit outward normal (dr, dz), shape (n, 2)
 
 
-def carcass_line(section: TyreSection, n_elements: int, grading: float = 1.0) -> SectionLine:
+def carcass_line(section: TyreSection, n_elements: int, grading: float = 1.0,
+                 align_zones: bool = False) -> SectionLine:
     """Sample the carcass line at ``n_elements + 1`` stations from bead to bead.
 
     Parameters
@@ -152,6 +153,10 @@ def carcass_line(section: TyreSection, n_elements: int, grading: float = 1.0) ->
         Number of meridional elements (even, so that a node lies on the centre plane).
     grading : float
         >1 puts stations closer in the crown (the arc-length parameter is warped symmetrically).
+    align_zones : bool
+        Put stations exactly at the belt edges and at the bead-clamp radius, with uniform spacing inside each
+        zone (elements shared in proportion to the zones' lengths): refinement then keeps the belt width and the
+        clamped length fixed (ignores ``grading``).
     """
     if n_elements < 8 or n_elements % 2:
         raise ParameterError("n_meridional", n_elements, "an even integer >= 8")
@@ -162,9 +167,13 @@ def carcass_line(section: TyreSection, n_elements: int, grading: float = 1.0) ->
     d = spline(fine, 1)
     arc = np.r_[0.0, np.cumsum(0.5 * (np.hypot(*d[1:].T) + np.hypot(*d[:-1].T)) * np.diff(fine))]
     total = arc[-1]
-    xi = np.linspace(-1.0, 1.0, n_elements + 1)
-    warped = np.sign(xi) * np.abs(xi) ** grading
-    s = 0.5 * (warped + 1.0) * total
+    if align_zones:
+        half_s = _zone_stations(section, spline, fine, arc, n_elements // 2)
+        s = np.r_[total / 2 - half_s[:0:-1], total / 2 + half_s]
+    else:
+        xi = np.linspace(-1.0, 1.0, n_elements + 1)
+        warped = np.sign(xi) * np.abs(xi) ** grading
+        s = 0.5 * (warped + 1.0) * total
     t_param = np.interp(s, arc, fine)
     rz = spline(t_param)
     d1 = spline(t_param, 1)
@@ -173,6 +182,27 @@ def carcass_line(section: TyreSection, n_elements: int, grading: float = 1.0) ->
     normal = np.column_stack([tangent[:, 1], -tangent[:, 0]])
     u = np.abs(s - total / 2) / (total / 2)
     return SectionLine(s=s, u=u, r=rz[:, 0], z=rz[:, 1], tangent=tangent, normal=normal)
+
+
+def _zone_stations(section: TyreSection, spline: CubicSpline, fine: np.ndarray, arc: np.ndarray,
+                   n_half: int) -> np.ndarray:
+    """Arc lengths from the centre plane of the stations of the +z half: zones centre–belt edge, belt edge–clamp
+    radius, clamp radius–bead, each uniformly divided (at least one element each)."""
+    total = arc[-1]
+    rz = spline(fine)
+    right = fine >= fine[len(fine) // 2]
+    s_right = arc[right] - total / 2
+    z_right, r_right = rz[right, 1], rz[right, 0]
+    s_belt = float(np.interp(section.belt_half_width, z_right[: np.argmax(z_right) + 1],
+                             s_right[: np.argmax(z_right) + 1]))
+    lower = s_right > s_belt
+    s_clamp = float(np.interp(section.bead_clamp_radius, r_right[lower][::-1], s_right[lower][::-1]))
+    lengths = np.array([s_belt, s_clamp - s_belt, total / 2 - s_clamp])
+    counts = np.maximum(1, np.round(n_half * lengths / lengths.sum()).astype(int))
+    counts[1] = n_half - counts[0] - counts[2]
+    edges = np.r_[0.0, np.cumsum(lengths)]
+    parts = [np.linspace(edges[k], edges[k + 1], counts[k] + 1)[(1 if k else 0):] for k in range(3)]
+    return np.concatenate(parts)
 
 
 def _smooth_step(u: np.ndarray, u0: float, u1: float) -> np.ndarray:
@@ -219,12 +249,15 @@ class MeshSpec:
         Angle of the thin sector [rad] (cyclic symmetry; 2.5° in the design-note check).
     grading : float
         Crown grading of the meridional stations (1 = uniform in arc length).
+    align_zones : bool
+        Stations at the belt edges and the bead-clamp radius, so that refinement keeps both fixed.
     """
 
     n_meridional: int = 48
     n_tread: int = 2
     sector_angle: float = float(np.radians(2.0))
     grading: float = 1.0
+    align_zones: bool = False  #: stations at the belt edges and the clamp radius (see carcass_line)
 
     def __post_init__(self) -> None:
         if self.n_meridional < 8 or self.n_meridional % 2:
@@ -253,7 +286,7 @@ class SectionMesh:
 
 def section_mesh(section: TyreSection, mesh: MeshSpec = MeshSpec()) -> SectionMesh:
     """Mesh the cross-section (structured quads following the carcass line); see the module docstring."""
-    line = carcass_line(section, mesh.n_meridional, mesh.grading)
+    line = carcass_line(section, mesh.n_meridional, mesh.grading, mesh.align_zones)
     t_in, t_out = wall_offsets(section, line)
     hc = section.carcass_row_thickness / 2
     # level offsets from the carcass line, per station
@@ -270,7 +303,10 @@ def section_mesh(section: TyreSection, mesh: MeshSpec = MeshSpec()) -> SectionMe
     # rim and bead core: the end line at each bead and every bead-region node below the clamp radius
     clamped = np.zeros(nodes.shape[:2], dtype=bool)
     clamped[0, :] = clamped[-1, :] = True
-    clamped |= (line.u > 0.8)[:, None] & (nodes[..., 0] <= section.bead_clamp_radius)
+    if mesh.align_zones:  # whole stations whose carcass point is at or below the clamp radius
+        clamped |= ((line.u > 0.8) & (line.r <= section.bead_clamp_radius + 1e-9))[:, None]
+    else:
+        clamped |= (line.u > 0.8)[:, None] & (nodes[..., 0] <= section.bead_clamp_radius)
     mer = 0.5 * (line.tangent[1:] + line.tangent[:-1])
     mer /= np.hypot(*mer.T)[:, None]
     _check_positive_areas(nodes)
