@@ -122,5 +122,6 @@ def test_zone_aligned_stations_keep_belt_width_and_clamp_under_refinement():
         edges = np.abs(np.r_[z[:-1][sm.in_belt], z[1:][sm.in_belt]])
         widths.append(edges.max())
         clamped_r.append(sm.line.r[sm.clamped.any(axis=1) & (sm.line.z > 0)].max())
-    np.testing.assert_allclose(widths, TyreSection().belt_half_width, rtol=1e-9)
+    # exact up to the 4001-point arc-length table used to place the stations
+    np.testing.assert_allclose(widths, TyreSection().belt_half_width, rtol=1e-6)
     np.testing.assert_allclose(clamped_r, TyreSection().bead_clamp_radius, rtol=1e-6)
