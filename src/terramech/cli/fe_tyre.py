@@ -22,7 +22,10 @@ def _model(belt_area: float | None, carcass_area: float | None, c10: float | Non
            n_tread: int, sector_deg: float):
     from ..fe.tyre.model import TyreModel
 
-    model = TyreModel().with_mesh(n_meridional=n_meridional, n_tread=n_tread, sector_angle=float(np.radians(sector_deg)))
+    ctx = click.get_current_context(silent=True)
+    align = bool(ctx and ctx.meta.get("align_zones"))
+    model = TyreModel().with_mesh(n_meridional=n_meridional, n_tread=n_tread, sector_angle=float(np.radians(sector_deg)),
+                                  align_zones=align)
     changes = {k: v for k, v in (("belt_area", belt_area), ("carcass_area", carcass_area), ("c10", c10))
                if v is not None}
     return model.with_materials(**changes) if changes else model
@@ -39,6 +42,10 @@ def model_options(func):
         click.option("--n-tread", type=int, default=2, show_default=True, help="Element rows in the tread."),
         click.option("--sector-deg", type=float, default=2.0, show_default=True,
                      help="Cyclic sector angle [deg] (360/N)."),
+        click.option("--align-zones", is_flag=True, expose_value=False,
+                     callback=lambda ctx, param, value: ctx.meta.__setitem__("align_zones", value),
+                     help="Stations at the belt edges and the clamp radius (mesh-converged to 0.37 % at 48x2 vs "
+                          "96x4; the reported identification used the default, unaligned stations)."),
         click.option("--workers", type=click.IntRange(1, 2), default=1, show_default=True,
                      help="Parallel ccx jobs (at most 2 on shared machines)."),
         click.option("--run-dir", type=click.Path(file_okay=False, path_type=Path), default=Path("out/tyre"),
