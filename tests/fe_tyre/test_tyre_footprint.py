@@ -75,7 +75,7 @@ def test_larger_belt_angle_gives_more_deflection(tmp_path):
     d = {}
     for angle in (18.0, 22.0):
         m = model.with_materials(belt_angle=float(np.radians(angle)))
-        r = run_footprint(FootprintJob(m, 242e3, travel=0.03, n_contact=8, n_rest=6, increments=8),
+        r = run_footprint(FootprintJob(m, 242e3, travel=0.03, n_contact=8, n_rest=6, increments=20),
                           str(tmp_path / f"a{angle:g}"))
         d[angle] = r.deflection_at(5e3)
     assert d[22.0] > d[18.0]
