@@ -14,6 +14,7 @@ _FE_COMMANDS: dict[str, str] = {
     "plate": "terramech.cli.fe_soil:plate",
     "indent": "terramech.cli.fe_soil:indent",
     "roll": "terramech.cli.fe_roll:roll",
+    "tyre": "terramech.cli.fe_tyre:tyre",
 }
 
 
