@@ -88,8 +88,17 @@ def solid_field(mesh, geometry: str):
 
 
 def sparse_solver(A, b):
-    """Sparse LU with the MMD(AᵀA) ordering (design note: about 3× faster than COLAMD here)."""
+    """Direct sparse solve: PARDISO (``pypardiso``, optional) when installed, else SuperLU with the MMD(AᵀA)
+    ordering (design note: about 3× faster than COLAMD here).  3D models need PARDISO to be practical."""
     import warnings
+
+    try:
+        import pypardiso
+    except ImportError:
+        pypardiso = None
+    if pypardiso is not None and A.shape[0] > 20000:
+        x = pypardiso.spsolve(A.tocsr(), np.asarray(b, dtype=float))
+        return x if np.all(np.isfinite(x)) else np.full(A.shape[0], np.nan)
 
     from scipy.sparse.linalg import MatrixRankWarning, spsolve
 
@@ -176,8 +185,7 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
             res = res_try
             fieldc.link(res.x)
             current = trial
-            if cuts:  # after a cutback, grow the step again gently
-                step *= 1.5
+            step *= 1.5  # grow a cut-back step again (trials never pass the increment's target)
             cuts = 0
             hist.fnorms.append([float(v) for v in res.fnorms])
         hist.values.append(current)
