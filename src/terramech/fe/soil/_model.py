@@ -6,14 +6,13 @@ Element choice (design note, felupe feasibility facts): 8-node quadrilaterals / 
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
 import numpy as np
 
-from ...errors import ConvergenceError, check_range
+from ...errors import ConvergenceError, ParameterError, check_range
 
 #: Geometries of the plate model.  felupe's axisymmetric field gave a wrong elastic cylinder (radial expansion
 #: 2.9× ν·ε·r in a uniaxial check) in this set-up, so axisymmetry is not offered until that is understood.
@@ -207,10 +206,10 @@ def reaction(res, nodes: np.ndarray, component: int, dim: int) -> float:
 
 
 def check_refinement(level: int, low: int = 0, high: int = 5) -> int:
-    """Validate a mesh-refinement level (integer in [low, high])."""
+    """Validate a mesh-refinement level (an integer in [low, high])."""
     value = check_range("refinement", level, low, high, high_inclusive=True)
     if value != int(value):
-        check_range("refinement (integer)", math.nan)
+        raise ParameterError("refinement", level, f"an integer {low} … {high}")
     return int(value)
 
 

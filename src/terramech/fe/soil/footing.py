@@ -96,7 +96,6 @@ def footing_mesh(inp: FootingInput):
     """Graded 8-node mesh of the half domain x ∈ [0, W], y ∈ [-D, 0] [m], fine near the footing edge."""
     b2 = inp.width / 2
     n = inp.elements_under_half_footing
-    h = b2 / n
     xs_in = _model.graded_line(b2, n, b2, refine_end=0.5)
     # outside the footing: start at the edge element size, grow outwards
     edge_h = xs_in[-1] - xs_in[-2]
@@ -105,7 +104,6 @@ def footing_mesh(inp: FootingInput):
     depth_lines = _model.graded_line(b2 * 1.5, int(np.ceil(1.5 * n * 0.75)), inp.domain_depth * inp.width,
                                      growth=1.2)
     ys = -depth_lines[::-1]
-    del h
     return _model.quad8_mesh(xs, ys)
 
 

@@ -14,7 +14,7 @@ frictional — quasi-linear; Mohr-Coulomb and Drucker-Prager close at small sink
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -138,9 +138,7 @@ def indentation_mesh(inp: IndentationInput):
     n = 2 ** (inp.refinement + 3)
     fine = 0.4 * inp.diameter
     xs = _model.graded_line(fine, n, inp.length, growth=1.25)
-    h = fine / n
     ys = -_model.graded_line(0.6 * fine, max(int(round(0.6 * n)), 2), inp.depth, growth=1.25)[::-1]
-    del h
     return _model.quad8_mesh(xs, ys)
 
 
@@ -173,7 +171,6 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
                                            friction=inp.friction, multiplier=inp.contact_multiplier,
                                            items=[solid])
         items.append(contact)
-        pts = mesh.points
         centre_mask = np.zeros(mesh.npoints, dtype=bool)
         centre_mask[centre] = True
         boundaries = {
@@ -183,7 +180,6 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
             "centre_x": fem.Boundary(u, mask=centre_mask, skip=(False, True)),
             "centre_y": fem.Boundary(u, mask=centre_mask, skip=(True, False)),
         }
-        del pts
         sinkages = inp.diameter * inp.max_sinkage_ratio * np.arange(1, inp.increments + 1) / inp.increments
         forces = []
 
@@ -201,5 +197,5 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
     sink = np.asarray(hist.values)
     force = np.asarray(forces)
     scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
-    return IndentationResult(sink, force, sink / inp.diameter, force / scale, mesh.ncells - 0, mesh.npoints,
+    return IndentationResult(sink, force, sink / inp.diameter, force / scale, mesh.ncells, mesh.npoints,
                              2 * mesh.npoints, timer.seconds, hist.cutbacks, hist.fnorms)

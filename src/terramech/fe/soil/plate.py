@@ -12,7 +12,6 @@ Pressure = vertical force / plate area.  Elastic stiffness is compared with Gaze
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
