@@ -22,12 +22,13 @@ from terramech.soil import get_invariant_soil  # noqa: E402
 
 @pytest.mark.slow
 def test_elastic_plate_stiffness_within_10_percent_of_gazetas():
-    """Thesis plate 0.15 × 0.3048 m, quarter model on a deep block (8 L): FE within 10 % of Gazetas (1991).
+    """Thesis plate 0.15 × 0.3048 m, smooth, quarter model on a deep block (14 L): within 10 % of Gazetas (1991).
 
-    The FE model is stiffer: the rigid base at finite depth and the mesh both stiffen it (a few per cent each).
+    The FE model is stiffer: the rigid base at finite depth and the coarse mesh both stiffen it (measured: 1.134
+    rough at 8 L, 1.109 rough at 14 L, 1.076 smooth at 14 L; about 100 s with PARDISO, 78 408 dofs).
     """
     soil = SoilModel(20e6, 0.3, 1500.0, cohesion=1e3, friction_angle=math.radians(30))
-    res = plate_stiffness(PlateInput(soil, geometry="3d", refinement=0, domain=8.0))
+    res = plate_stiffness(PlateInput(soil, geometry="3d", refinement=0, domain=14.0))
     assert res.ratio == pytest.approx(1.0, abs=0.10)
     assert res.ratio > 1.0  # displacement FE on a truncated block: stiffer than the half-space
 

@@ -43,6 +43,8 @@ class PlateInput:
         Soil block half-size and depth in units of L [-].
     elastic : bool
         Linear elastic soil (for the stiffness check) instead of the plastic law.
+    rough : bool
+        Rough plate (horizontal displacement of the contact nodes held at zero) or smooth (free).
     """
 
     soil: SoilModel
@@ -54,6 +56,7 @@ class PlateInput:
     refinement: int = 1
     domain: float = 4.0
     elastic: bool = False
+    rough: bool = True
 
     def __post_init__(self) -> None:
         check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m")
@@ -174,7 +177,7 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
         if dim == 3:
             boundaries["sym_y"] = fem.Boundary(u, fy=0.0, skip=skip_all_but(1))
             boundaries["side_y"] = fem.Boundary(u, fy=float(pts[:, 1].max()), skip=skip_all_but(1))
-        for k in range(dim - 1):
+        for k in range(dim - 1 if inp.rough else 0):
             boundaries[f"plate_{k}"] = fem.Boundary(u, mask=on_plate, skip=skip_all_but(k))
         boundaries["plate"] = fem.Boundary(u, mask=on_plate, skip=skip_all_but(vert))
         sinkages = inp.max_sinkage * np.arange(1, inp.increments + 1) / inp.increments
@@ -213,12 +216,14 @@ class StiffnessResult:
 def plate_stiffness(inp: PlateInput, progress=None) -> StiffnessResult:
     """Elastic vertical stiffness [N/m] of the rigid plate (one small increment) against Gazetas (thesis Eq 3.1).
 
-    The plate input is used with ``elastic=True``, one increment of 1e-4·B.
+    The plate input is used with ``elastic=True``, a smooth plate (Gazetas's solutions are for relaxed,
+    frictionless contact) and one increment of 1e-4·B.
     """
     from dataclasses import replace
 
     from ...laws.bearing import gazetas_vertical_stiffness
 
-    run = run_plate(replace(inp, elastic=True, increments=1, max_sinkage=1e-4 * inp.width), progress=progress)
+    run = run_plate(replace(inp, elastic=True, rough=False, increments=1, max_sinkage=1e-4 * inp.width),
+                    progress=progress)
     kz = float(gazetas_vertical_stiffness(inp.soil.youngs_modulus, inp.soil.poisson_ratio, inp.width, inp.length))
     return StiffnessResult(run.initial_stiffness, kz, run)

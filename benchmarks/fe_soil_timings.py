@@ -1,0 +1,74 @@
+"""Wall times of the finite-element soil cases (issue 6 asks for them in the design note / report).
+
+Run: ``PYTHONPATH=src python benchmarks/fe_soil_timings.py [case ...]`` with cases ``bevameter-ps``,
+``bevameter-3d``, ``indent-ps``, ``footing``, ``stiffness``.  Prints one JSON line per run: elements, degrees of
+freedom, wall and CPU seconds, cutbacks and the curve.  Aims (issue 6): plane-strain curves under 1 minute, 3D
+under 15 minutes, on the 2-core project machine.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+
+
+def _report(name, res, cpu, **extra):
+    out = {"case": name, "elements": res.elements, "dofs": res.dofs, "wall_s": round(res.wall_time, 1),
+           "cpu_s": round(cpu, 1), "cutbacks": res.cutbacks, **extra}
+    print(json.dumps(out), flush=True)
+
+
+def bevameter(geometry: str) -> None:
+    from terramech.fe.soil.bevameter import BevameterInput, run_bevameter
+    from terramech.fe.soil.material import SoilModel
+    from terramech.soil import get_invariant_soil
+
+    soil = SoilModel.from_soil(get_invariant_soil("Wet Clay 1"))
+    t = time.process_time()
+    res = run_bevameter(BevameterInput(soil, geometry=geometry, max_sinkage=0.05, increments=10))
+    _report(f"bevameter-{geometry} Wet Clay 1 0.15x0.3048 m", res.plate, time.process_time() - t,
+            sinkage_m=res.sinkage.round(4).tolist(), pressure_kPa=(res.pressure / 1e3).round(2).tolist())
+
+
+def indentation() -> None:
+    from terramech.fe.soil.indentation import IndentationInput, run_indentation, thesis_soil
+
+    for kind in ("cohesive", "frictional"):
+        for law in ("mohr-coulomb", "drucker-prager"):
+            t = time.process_time()
+            res = run_indentation(IndentationInput(thesis_soil(kind, law=law), refinement=1, increments=10))
+            _report(f"indent-ps {kind} {law}", res, time.process_time() - t,
+                    s_over_d=res.sinkage_ratio.round(3).tolist(), Q_ratio=res.load_ratio.round(3).tolist())
+
+
+def footing() -> None:
+    from terramech.fe.soil.footing import FootingInput, run_footing
+    from terramech.fe.soil.material import SoilModel
+
+    soil = SoilModel(10e6, 0.3, 0.0, cohesion=10e3)
+    for level in (0, 1, 2):
+        t = time.process_time()
+        res = run_footing(FootingInput(soil, refinement=level, increments=10))
+        _report(f"footing level {level}", res, time.process_time() - t,
+                q_over_c=round(res.collapse_pressure / 10e3, 4), error=round(res.collapse_pressure / 10e3
+                                                                             / (2 + math.pi) - 1, 4))
+
+
+def stiffness() -> None:
+    from terramech.fe.soil.material import SoilModel
+    from terramech.fe.soil.plate import PlateInput, plate_stiffness
+
+    soil = SoilModel(20e6, 0.3, 1500.0, cohesion=1e3, friction_angle=math.radians(30))
+    t = time.process_time()
+    st = plate_stiffness(PlateInput(soil, geometry="3d", refinement=0, domain=14.0))
+    _report("stiffness 3d", st.plate, time.process_time() - t, fe_over_gazetas=round(st.ratio, 4))
+
+
+CASES = {"bevameter-ps": lambda: bevameter("plane-strain"), "bevameter-3d": lambda: bevameter("3d"),
+         "indent-ps": indentation, "footing": footing, "stiffness": stiffness}
+
+if __name__ == "__main__":
+    for name in sys.argv[1:] or ["bevameter-ps", "indent-ps"]:
+        CASES[name]()
