@@ -33,6 +33,17 @@ def test_elastic_plate_stiffness_within_10_percent_of_gazetas():
     assert res.ratio > 1.0  # displacement FE on a truncated block: stiffer than the half-space
 
 
+def test_axisymmetric_rigid_circular_plate_matches_boussinesq_and_gazetas():
+    """Smooth rigid circle of the thesis plate's area: K = 2·E·R/(1 - ν²) (Boussinesq/Sneddon) within 5 % and
+    Gazetas's rectangle formula within 10 % (deep block 14 L; the FE block is a little stiffer)."""
+    soil = SoilModel(20e6, 0.3, 1500.0, cohesion=1e3, friction_angle=math.radians(30))
+    inp = PlateInput(soil, geometry="axisymmetric", refinement=2, domain=14.0)
+    res = plate_stiffness(inp)
+    closed_form = 2 * soil.youngs_modulus * inp.radius / (1 - soil.poisson_ratio**2)
+    assert 1.0 < res.fe_stiffness / closed_form < 1.05
+    assert res.ratio == pytest.approx(1.0, abs=0.10)
+
+
 def test_bevameter_csv_round_trip_keeps_columns_and_plate_size(tmp_path):
     z = np.array([0.01, 0.02])
     res = BevameterResult(z, np.array([1e4, 1.5e4]), 0.15, 0.3048, plate=None)

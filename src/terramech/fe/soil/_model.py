@@ -14,9 +14,9 @@ import numpy as np
 
 from ...errors import ConvergenceError, ParameterError, check_range
 
-#: Geometries of the plate model.  felupe's axisymmetric field gave a wrong elastic cylinder (radial expansion
-#: 2.9× ν·ε·r in a uniaxial check) in this set-up, so axisymmetry is not offered until that is understood.
-GEOMETRIES = ("plane-strain", "3d")
+#: Geometries of the plate model.  felupe's axisymmetric field takes x as the axial (here: vertical) and y as the
+#: radial coordinate; it integrates over the full circumference (2π r).
+GEOMETRIES = ("plane-strain", "axisymmetric", "3d")
 
 
 def graded_line(fine_length: float, fine_count: int, total_length: float, growth: float = 1.25,

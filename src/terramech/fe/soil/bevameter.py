@@ -10,7 +10,8 @@ column             meaning
 ``sinkage_m``      plate sinkage z [m] (> 0, increasing; no z = 0 row)
 ``pressure_Pa``    mean contact pressure p = force / (B·L) [Pa]
 ``plate_width_m``  plate width B [m] (the shorter side; the same on every row of one plate)
-``plate_length_m`` plate length L [m] (>= B; ``inf`` for a plane-strain strip)
+``plate_length_m`` plate length L [m] (>= B; ``inf`` for a plane-strain strip; the axisymmetric model keeps
+                   B and L of the plate whose area its circle has)
 =================  ================================================================
 
 Several plates may be concatenated in one file (rows of each plate carry its size).  Lines starting with ``#``
@@ -51,7 +52,8 @@ class BevameterInput:
     increments, refinement : int
         As :class:`PlateInput`.
     geometry : str
-        ``"3d"`` (quarter model of the true rectangle) or ``"plane-strain"`` (strip of width B).
+        ``"axisymmetric"`` (circle of the plate's area; fast), ``"3d"`` (quarter model of the true rectangle) or
+        ``"plane-strain"`` (strip of width B).
     """
 
     soil: SoilModel
@@ -59,8 +61,8 @@ class BevameterInput:
     length: float = THESIS_PLATE[1]
     max_sinkage: float = 0.05
     increments: int = 20
-    refinement: int = 0
-    geometry: str = "3d"
+    refinement: int = 1
+    geometry: str = "axisymmetric"
 
     def plate_input(self) -> PlateInput:
         return PlateInput(self.soil, width=self.width, length=self.length, max_sinkage=self.max_sinkage,

@@ -1,9 +1,10 @@
 """Rigid rough plate pressed into the soil: elastic stiffness (soil case 3) and pressure–sinkage (case 4).
 
 The plate (B × L, B <= L) is a set of surface nodes with prescribed displacement (vertical -z, horizontal 0:
-rough and rigid).  Two geometries (an axisymmetric equal-area plate is not offered: see ``_model.GEOMETRIES``):
+rough and rigid).  Three geometries:
 
 - ``"3d"``: quarter model (symmetry planes x = 0 and y = 0), 20-node hexahedra, the true rectangle;
+- ``"axisymmetric"``: a circular plate of the same area (radius sqrt(B·L/π)), 8-node quadrilaterals;
 - ``"plane-strain"``: a strip of width B (L → ∞), 8-node quadrilaterals (cheapest; stiffer soil response).
 
 Pressure = vertical force / plate area.  Elastic stiffness is compared with Gazetas (1991) through
@@ -36,7 +37,7 @@ class PlateInput:
     increments : int
         Equal sinkage increments (each may be cut back).
     geometry : str
-        ``"3d"`` or ``"plane-strain"``.
+        ``"3d"``, ``"axisymmetric"`` or ``"plane-strain"``.
     refinement : int
         Mesh level 0…5: ``2**(level + 1)`` elements across the half width B/2.
     domain : float
@@ -67,6 +68,11 @@ class PlateInput:
         check_range("domain", self.domain, 1.0, None, low_inclusive=False)
         if self.geometry not in _model.GEOMETRIES:
             raise ParameterError("geometry", self.geometry, " or ".join(map(repr, _model.GEOMETRIES)))
+
+    @property
+    def radius(self) -> float:
+        """Radius of the circular plate of equal area [m] (axisymmetric model)."""
+        return (self.width * self.length / np.pi) ** 0.5
 
     @property
     def area(self) -> float:
@@ -121,9 +127,11 @@ def plate_mesh(inp: PlateInput):
     """The mesh of the modelled part; the plate is on z = 0 (3D) or y = 0 (2D) starting at the origin."""
     n = 2 ** (inp.refinement + 1)
     total = inp.domain * inp.length
-    half = inp.width / 2
+    half = inp.radius if inp.geometry == "axisymmetric" else inp.width / 2
     xs = _lines(half, n, total)
     depth = -_lines(half, n, total)[::-1]
+    if inp.geometry == "axisymmetric":  # felupe: x axial (vertical), y radial
+        return _model.quad8_mesh(depth, xs)
     if inp.geometry != "3d":
         return _model.quad8_mesh(xs, depth)
     ny = max(int(round(n * inp.length / inp.width)), n)
@@ -144,7 +152,8 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
     with _model.Timer() as timer:
         mesh = plate_mesh(inp)
         dim = 3 if inp.geometry == "3d" else 2
-        vert = dim - 1
+        vert = {"3d": 2, "plane-strain": 1, "axisymmetric": 0}[inp.geometry]
+        lateral = {"3d": (0, 1), "plane-strain": (0,), "axisymmetric": (1,)}[inp.geometry]
         region, fieldc = _model.solid_field(mesh, inp.geometry)
         u = fieldc[0]
         soil = inp.soil
@@ -161,28 +170,29 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
             items.append(fem.SolidBodyForce(fieldc, values=gravity))
         pts = mesh.points
         tol = 1e-9 * inp.length
-        top = np.abs(pts[:, vert]) < tol
-        if inp.geometry == "3d":
-            on_plate = top & (pts[:, 0] <= inp.width / 2 + tol) & (pts[:, 1] <= inp.length / 2 + tol)
-        else:
-            on_plate = top & (pts[:, 0] <= inp.width / 2 + tol)
+        on_plate = np.abs(pts[:, vert]) < tol
+        half_sides = {"3d": (inp.width / 2, inp.length / 2), "plane-strain": (inp.width / 2,),
+                      "axisymmetric": (inp.radius,)}[inp.geometry]
+        for k, h in zip(lateral, half_sides):
+            on_plate &= pts[:, k] <= h + tol
         plate_nodes = np.flatnonzero(on_plate)
-        xmax, depth = pts[:, 0].max(), pts[:, vert].min()
-        skip_all_but = lambda k: tuple(i != k for i in range(dim))  # noqa: E731
-        boundaries = {
-            "sym_x": fem.Boundary(u, fx=0.0, skip=skip_all_but(0)),
-            "side_x": fem.Boundary(u, fx=float(xmax), skip=skip_all_but(0)),
-            "bottom": fem.Boundary(u, mask=np.abs(pts[:, vert] - depth) < tol),
-        }
-        if dim == 3:
-            boundaries["sym_y"] = fem.Boundary(u, fy=0.0, skip=skip_all_but(1))
-            boundaries["side_y"] = fem.Boundary(u, fy=float(pts[:, 1].max()), skip=skip_all_but(1))
-        for k in range(dim - 1 if inp.rough else 0):
-            boundaries[f"plate_{k}"] = fem.Boundary(u, mask=on_plate, skip=skip_all_but(k))
-        boundaries["plate"] = fem.Boundary(u, mask=on_plate, skip=skip_all_but(vert))
+
+        def only(k: int) -> tuple:
+            return tuple(i != k for i in range(dim))
+
+        boundaries = {"bottom": fem.Boundary(u, mask=np.abs(pts[:, vert] - pts[:, vert].min()) < tol)}
+        for k in lateral:  # symmetry plane / axis at 0, roller at the far side
+            at0 = np.abs(pts[:, k]) < tol
+            far = np.abs(pts[:, k] - pts[:, k].max()) < tol
+            boundaries[f"sym_{k}"] = fem.Boundary(u, mask=at0, skip=only(k))
+            boundaries[f"side_{k}"] = fem.Boundary(u, mask=far, skip=only(k))
+            if inp.rough:
+                boundaries[f"plate_{k}"] = fem.Boundary(u, mask=on_plate, skip=only(k))
+        boundaries["plate"] = fem.Boundary(u, mask=on_plate, skip=only(vert))
         sinkages = inp.max_sinkage * np.arange(1, inp.increments + 1) / inp.increments
         forces = []
-        factor = 4.0 if dim == 3 else 2.0  # whole plate: quarter model × 4, half strip × 2
+        # whole plate: quarter model × 4, half strip × 2; felupe's axisymmetric forces are already over 2π
+        factor = {"3d": 4.0, "plane-strain": 2.0, "axisymmetric": 1.0}[inp.geometry]
 
         def set_value(s: float) -> None:
             boundaries["plate"].update(-s)
