@@ -13,6 +13,7 @@ pytest.importorskip("felupe")
 from click.testing import CliRunner  # noqa: E402
 
 from terramech.cli import main  # noqa: E402
+from terramech.errors import ParameterError  # noqa: E402
 from terramech.fe.soil.bevameter import (COLUMNS, BevameterInput, BevameterResult, read_bevameter_csv,  # noqa: E402
                                          run_bevameter, write_bevameter_csv)
 from terramech.fe.soil.material import SoilModel  # noqa: E402
@@ -56,13 +57,19 @@ def test_bevameter_csv_round_trip_keeps_columns_and_plate_size(tmp_path):
     np.testing.assert_allclose(data["plate_length_m"], 0.3048)
 
 
-def test_plane_strain_virtual_bevameter_rises_with_sinkage():
+def test_virtual_bevameter_rises_with_sinkage_below_bearing_capacity():
     soil = SoilModel.from_soil(get_invariant_soil("Wet Clay 1"))
-    res = run_bevameter(BevameterInput(soil, geometry="plane-strain", max_sinkage=0.01, increments=2))
+    res = run_bevameter(BevameterInput(soil, geometry="plane-strain", max_sinkage=0.004, increments=2))
     assert np.all(np.diff(res.pressure) > 0) and res.pressure[0] > 0
-    # a clay (φ = 1°) carries at most about its strip bearing capacity (2 + π)c plus the small friction gain
-    assert res.pressure[-1] < 1.2 * (2 + math.pi + 0.5) * soil.cohesion
-    assert math.isinf(res.length)
+    # a clay (φ = 1°) carries at most its strip bearing capacity (Nc(1°) = 5.4) plus a margin for the coarse mesh
+    assert res.pressure[-1] < 1.2 * 5.4 * soil.cohesion
+    assert res.width == 0.15 and math.isinf(res.length)
+
+
+def test_axisymmetric_model_refuses_soil_with_weight():
+    soil = SoilModel.from_soil(get_invariant_soil("Wet Clay 1"))
+    with pytest.raises(ParameterError, match="axisymmetric"):
+        run_bevameter(BevameterInput(soil, geometry="axisymmetric", max_sinkage=0.004, increments=1))
 
 
 def test_cli_footing_writes_csv_and_json(tmp_path):

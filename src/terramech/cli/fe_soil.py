@@ -117,12 +117,12 @@ def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus,
 @click.option("--length", type=Quantity("length", "m"), default="0.3048m", show_default=True,
               help="Plate length L >= B.")
 @click.option("--max-sinkage", type=Quantity("length", "m"), default="5cm", show_default=True)
-@click.option("--geometry", type=click.Choice(["axisymmetric", "3d", "plane-strain"]), default="axisymmetric",
-              show_default=True, help="Equal-area circle (fast), the true rectangle (3D quarter), or a strip.")
+@click.option("--geometry", type=click.Choice(["3d", "plane-strain", "axisymmetric"]), default="3d",
+              show_default=True, help="The true rectangle (3D quarter), a strip, or an equal-area circle "
+              "(axisymmetric: weightless soil and --stiffness only).")
 @click.option("--stiffness", is_flag=True, help="Only the elastic stiffness against Gazetas (thesis Eq 3.1).")
 @_INCS
-@click.option("--refinement", type=click.IntRange(0, 5), default=1, show_default=True,
-              help="Mesh level (each level halves the element size near the load).")
+@_REFINE
 @output_options
 def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio, density, law, match,
           width, length, max_sinkage, geometry, stiffness, increments, refinement, csv_path, plot_path, as_json):

@@ -86,6 +86,22 @@ def solid_field(mesh, geometry: str):
     return region, fem.FieldContainer([u])
 
 
+def gravity_item(fieldc, unit_weight: float, vertical_axis: int):
+    """Body force -ρg along ``vertical_axis`` as a felupe item (``felupe.SolidBodyForce``).
+
+    Not for felupe's axisymmetric field: its body-force assembly fails in felupe 11.3 and a hand-integrated
+    2πr-weighted load did not reproduce the geostatic equilibrium in a check, so weight is refused there.
+    """
+    import felupe as fem
+
+    if isinstance(fieldc[0], fem.FieldAxisymmetric):
+        raise ParameterError("geometry", "axisymmetric",
+                             "'plane-strain' or '3d' for a soil with weight (axisymmetric gravity is not validated)")
+    values = np.zeros(fieldc[0].dim)
+    values[vertical_axis] = -unit_weight
+    return fem.SolidBodyForce(fieldc, values=values)
+
+
 def sparse_solver(A, b):
     """Direct sparse solve: PARDISO (``pypardiso``, optional) when installed, else SuperLU with the MMD(AᵀA)
     ordering (design note: about 3× faster than COLAMD here).  3D models need PARDISO to be practical."""

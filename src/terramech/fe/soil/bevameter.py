@@ -52,8 +52,8 @@ class BevameterInput:
     increments, refinement : int
         As :class:`PlateInput`.
     geometry : str
-        ``"axisymmetric"`` (circle of the plate's area; fast), ``"3d"`` (quarter model of the true rectangle) or
-        ``"plane-strain"`` (strip of width B).
+        ``"3d"`` (quarter model of the true rectangle) or ``"plane-strain"`` (strip of width B).  (The
+        axisymmetric model is for weightless soil only, see ``_model.gravity_item``.)
     """
 
     soil: SoilModel
@@ -61,8 +61,8 @@ class BevameterInput:
     length: float = THESIS_PLATE[1]
     max_sinkage: float = 0.05
     increments: int = 20
-    refinement: int = 1
-    geometry: str = "axisymmetric"
+    refinement: int = 0
+    geometry: str = "3d"
 
     def plate_input(self) -> PlateInput:
         return PlateInput(self.soil, width=self.width, length=self.length, max_sinkage=self.max_sinkage,

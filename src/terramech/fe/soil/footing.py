@@ -134,7 +134,7 @@ def run_footing(inp: FootingInput, progress=None) -> FootingResult:
         items = [solid]
         if inp.soil.density > 0:
             set_geostatic_stress(solid, inp.soil, surface=0.0, vertical_axis=1)
-            items.append(fem.SolidBodyForce(fieldc, values=[0.0, -inp.soil.unit_weight]))
+            items.append(_model.gravity_item(fieldc, inp.soil.unit_weight, 1))
         x, y = mesh.points.T
         tol_x = 1e-9 * inp.width
         b2 = inp.width / 2

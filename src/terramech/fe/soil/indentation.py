@@ -166,7 +166,7 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
         items = [solid]
         if soil.density > 0:
             set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=1)
-            items.append(fem.SolidBodyForce(fieldc, values=[0.0, -soil.unit_weight]))
+            items.append(_model.gravity_item(fieldc, soil.unit_weight, 1))
         contact = fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
                                            friction=inp.friction, multiplier=inp.contact_multiplier,
                                            items=[solid])

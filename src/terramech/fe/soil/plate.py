@@ -165,9 +165,7 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
         items = [solid]
         if soil.density > 0 and not inp.elastic:
             set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=vert)
-            gravity = np.zeros(dim)
-            gravity[vert] = -soil.unit_weight
-            items.append(fem.SolidBodyForce(fieldc, values=gravity))
+            items.append(_model.gravity_item(fieldc, soil.unit_weight, vert))
         pts = mesh.points
         tol = 1e-9 * inp.length
         on_plate = np.abs(pts[:, vert]) < tol
