@@ -53,7 +53,7 @@ def _slopes(res):
 @pytest.mark.slow
 @pytest.mark.parametrize("law", ["mohr-coulomb", "drucker-prager"])
 def test_cohesive_curve_rises_monotonically_with_falling_slope(law):
-    res = _run("cohesive", law, refinement=1)
+    res = _run("cohesive", law)
     assert res.sinkage_ratio[-1] == pytest.approx(0.1)
     assert np.all(np.diff(res.load_ratio) > 0)
     slopes = _slopes(res)
@@ -64,7 +64,7 @@ def test_cohesive_curve_rises_monotonically_with_falling_slope(law):
 @pytest.mark.slow
 @pytest.mark.parametrize("law", ["mohr-coulomb", "drucker-prager"])
 def test_frictional_curve_is_quasi_linear(law):
-    res = _run("frictional", law, refinement=1)
+    res = _run("frictional", law)
     assert np.all(np.diff(res.load_ratio) > 0)
     # quasi-linear: after the first increments the secant slope changes by less than 35 %
     slopes = _slopes(res)[2:]
@@ -74,7 +74,7 @@ def test_frictional_curve_is_quasi_linear(law):
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", ["cohesive", "frictional"])
 def test_mc_and_dp_are_close_at_small_sinkage(kind):
-    mc = _run(kind, "mohr-coulomb", refinement=1)
-    dp = _run(kind, "drucker-prager", refinement=1)
+    mc = _run(kind, "mohr-coulomb")
+    dp = _run(kind, "drucker-prager")
     # thesis match: within the 2/√3 strength ratio of the two criteria in plane strain (see above)
     assert 0.9 < dp.load_ratio[0] / mc.load_ratio[0] < 2 / np.sqrt(3) + 0.01
