@@ -117,7 +117,9 @@ def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus,
 @click.option("--length", type=Quantity("length", "m"), default="0.3048m", show_default=True,
               help="Plate length L >= B.")
 @click.option("--max-sinkage", type=Quantity("length", "m"), default="5cm", show_default=True)
-@click.option("--geometry", type=click.Choice(["3d", "plane-strain"]), default="3d", show_default=True)
+@click.option("--geometry", type=click.Choice(["3d", "plane-strain", "axisymmetric"]), default="3d",
+              show_default=True, help="The true rectangle (3D quarter), a strip, or an equal-area circle "
+              "(axisymmetric: weightless soil and --stiffness only).")
 @click.option("--stiffness", is_flag=True, help="Only the elastic stiffness against Gazetas (thesis Eq 3.1).")
 @_INCS
 @_REFINE
@@ -132,8 +134,8 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
         soil = _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio,
                            density, law, match)
         if stiffness:
-            st = plate_stiffness(PlateInput(soil, width=width, length=length, geometry="3d",
-                                            refinement=refinement))
+            st = plate_stiffness(PlateInput(soil, width=width, length=length, geometry=geometry,
+                                            refinement=refinement, domain=14.0))
             emit_table({"fe_stiffness_N_m": [st.fe_stiffness], "gazetas_stiffness_N_m": [st.gazetas_stiffness],
                         "ratio": [st.ratio]}, csv_path=csv_path, as_json=as_json,
                        meta={"elements": st.plate.elements, "wall_time_s": st.plate.wall_time})

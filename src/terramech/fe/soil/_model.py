@@ -6,18 +6,17 @@ Element choice (design note, felupe feasibility facts): 8-node quadrilaterals / 
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
 import numpy as np
 
-from ...errors import ConvergenceError, check_range
+from ...errors import ConvergenceError, ParameterError, check_range
 
-#: Geometries of the plate model.  felupe's axisymmetric field gave a wrong elastic cylinder (radial expansion
-#: 2.9× ν·ε·r in a uniaxial check) in this set-up, so axisymmetry is not offered until that is understood.
-GEOMETRIES = ("plane-strain", "3d")
+#: Geometries of the plate model.  felupe's axisymmetric field takes x as the axial (here: vertical) and y as the
+#: radial coordinate; it integrates over the full circumference (2π r).
+GEOMETRIES = ("plane-strain", "axisymmetric", "3d")
 
 
 def graded_line(fine_length: float, fine_count: int, total_length: float, growth: float = 1.25,
@@ -87,9 +86,34 @@ def solid_field(mesh, geometry: str):
     return region, fem.FieldContainer([u])
 
 
+def gravity_item(fieldc, unit_weight: float, vertical_axis: int):
+    """Body force -ρg along ``vertical_axis`` as a felupe item (``felupe.SolidBodyForce``).
+
+    Not for felupe's axisymmetric field: its body-force assembly fails in felupe 11.3 and a hand-integrated
+    2πr-weighted load did not reproduce the geostatic equilibrium in a check, so weight is refused there.
+    """
+    import felupe as fem
+
+    if isinstance(fieldc[0], fem.FieldAxisymmetric):
+        raise ParameterError("geometry", "axisymmetric",
+                             "'plane-strain' or '3d' for a soil with weight (axisymmetric gravity is not validated)")
+    values = np.zeros(fieldc[0].dim)
+    values[vertical_axis] = -unit_weight
+    return fem.SolidBodyForce(fieldc, values=values)
+
+
 def sparse_solver(A, b):
-    """Sparse LU with the MMD(AᵀA) ordering (design note: about 3× faster than COLAMD here)."""
+    """Direct sparse solve: PARDISO (``pypardiso``, optional) when installed, else SuperLU with the MMD(AᵀA)
+    ordering (design note: about 3× faster than COLAMD here).  3D models need PARDISO to be practical."""
     import warnings
+
+    try:
+        import pypardiso
+    except ImportError:
+        pypardiso = None
+    if pypardiso is not None and A.shape[0] > 20000:
+        x = pypardiso.spsolve(A.tocsr(), np.asarray(b, dtype=float))
+        return x if np.all(np.isfinite(x)) else np.full(A.shape[0], np.nan)
 
     from scipy.sparse.linalg import MatrixRankWarning, spsolve
 
@@ -176,8 +200,7 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
             res = res_try
             fieldc.link(res.x)
             current = trial
-            if cuts:  # after a cutback, grow the step again gently
-                step *= 1.5
+            step *= 1.5  # grow a cut-back step again (trials never pass the increment's target)
             cuts = 0
             hist.fnorms.append([float(v) for v in res.fnorms])
         hist.values.append(current)
@@ -199,10 +222,10 @@ def reaction(res, nodes: np.ndarray, component: int, dim: int) -> float:
 
 
 def check_refinement(level: int, low: int = 0, high: int = 5) -> int:
-    """Validate a mesh-refinement level (integer in [low, high])."""
+    """Validate a mesh-refinement level (an integer in [low, high])."""
     value = check_range("refinement", level, low, high, high_inclusive=True)
     if value != int(value):
-        check_range("refinement (integer)", math.nan)
+        raise ParameterError("refinement", level, f"an integer {low} … {high}")
     return int(value)
 
 

@@ -10,7 +10,8 @@ column             meaning
 ``sinkage_m``      plate sinkage z [m] (> 0, increasing; no z = 0 row)
 ``pressure_Pa``    mean contact pressure p = force / (B·L) [Pa]
 ``plate_width_m``  plate width B [m] (the shorter side; the same on every row of one plate)
-``plate_length_m`` plate length L [m] (>= B; ``inf`` for a plane-strain strip)
+``plate_length_m`` plate length L [m] (>= B; ``inf`` for a plane-strain strip; the axisymmetric model keeps
+                   B and L of the plate whose area its circle has)
 =================  ================================================================
 
 Several plates may be concatenated in one file (rows of each plate carry its size).  Lines starting with ``#``
@@ -51,7 +52,8 @@ class BevameterInput:
     increments, refinement : int
         As :class:`PlateInput`.
     geometry : str
-        ``"3d"`` (quarter model of the true rectangle) or ``"plane-strain"`` (strip of width B).
+        ``"3d"`` (quarter model of the true rectangle) or ``"plane-strain"`` (strip of width B).  (The
+        axisymmetric model is for weightless soil only, see ``_model.gravity_item``.)
     """
 
     soil: SoilModel
