@@ -17,7 +17,7 @@ def write_csv(path: str | Path, columns: Mapping[str, Sequence[float]]) -> None:
     names = list(columns)
     rows = zip(*(np.asarray(columns[n]).tolist() for n in names))
     with open(path, "w", newline="") as fh:
-        writer = csv.writer(fh)
+        writer = csv.writer(fh, lineterminator="\n")
         writer.writerow(names)
         for row in rows:
             writer.writerow([f"{v:.10g}" if isinstance(v, float) else v for v in row])

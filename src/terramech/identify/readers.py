@@ -404,7 +404,7 @@ def write_plate_curves(path: str | Path, curves: Sequence[PlateCurve]) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as fh:
-        writer = csv.writer(fh)
+        writer = csv.writer(fh, lineterminator="\n")
         writer.writerow(["sinkage_m", "pressure_Pa", "plate_width_m", "plate_length_m"])
         for c in curves:
             for z, p in zip(c.sinkage, c.pressure):
@@ -416,7 +416,7 @@ def write_shear_curves(path: str | Path, curves: Sequence[ShearCurve]) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as fh:
-        writer = csv.writer(fh)
+        writer = csv.writer(fh, lineterminator="\n")
         writer.writerow(["displacement_m", "shear_stress_Pa", "normal_pressure_Pa"])
         for c in curves:
             for j, t in zip(c.displacement, c.shear_stress):

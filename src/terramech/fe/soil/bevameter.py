@@ -104,7 +104,7 @@ def write_bevameter_csv(path: str | Path, results: list[BevameterResult] | Bevam
     with open(path, "w", newline="") as fh:
         for line in comment.splitlines():
             fh.write(f"# {line}\n")
-        writer = csv.writer(fh)
+        writer = csv.writer(fh, lineterminator="\n")
         writer.writerow(COLUMNS)
         for r in results:
             cols = r.columns()

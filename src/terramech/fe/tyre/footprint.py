@@ -313,7 +313,7 @@ def write_stiffness_table(results: list[FootprintResult], path: Path | str,
     with open(path, "w", newline="") as fh:
         fh.write(f"# secant vertical stiffness Cz = W/deflection of the FE tyre footprint (terramech fe tyre "
                  f"footprint); {source}\n")
-        w = csv.writer(fh)
+        w = csv.writer(fh, lineterminator="\n")
         w.writerow(["pressure_Pa", "load_N", "deflection_m", "cz_N_per_m"])
         for res in sorted(results, key=lambda r: r.pressure):
             for load in loads:

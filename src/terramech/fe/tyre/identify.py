@@ -232,7 +232,7 @@ def identify(model: TyreModel, run_dir: Path | str, pressure: float = 240e3, x0:
 def _append_log(path: Path, ev: Evaluation) -> None:
     new = not path.exists()
     with open(path, "a", newline="") as fh:
-        w = csv.writer(fh)
+        w = csv.writer(fh, lineterminator="\n")
         if new:
             w.writerow(["evaluation", "belt_area_m2", "carcass_area_m2", "c10_Pa", "objective_Hz", "wall_time_s"]
                        + [f"f{k + 1}_Hz" for k in range(len(ev.frequencies))] + ["first16_labels"])
