@@ -22,6 +22,7 @@ import numpy as np
 
 from ...errors import ParameterError, check_range
 from ...soil.matching import mc_to_dp
+from ..soil import plasticity as _plasticity
 from ..soil.plasticity import dp_return, mc_return
 
 try:  # numba is optional; without it the functions below are plain Python
@@ -83,12 +84,12 @@ class MpmSoil:
     @property
     def bulk_modulus(self) -> float:
         """K = E / (3(1 − 2ν)) [Pa]."""
-        return self.youngs_modulus / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
+        return _plasticity.bulk_modulus(self.youngs_modulus, self.poisson_ratio)
 
     @property
     def shear_modulus(self) -> float:
         """G = E / (2(1 + ν)) [Pa]."""
-        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+        return _plasticity.shear_modulus(self.youngs_modulus, self.poisson_ratio)
 
     @property
     def p_wave_modulus(self) -> float:

@@ -125,6 +125,36 @@ def sparse_solver(A, b):
             return np.full(A.shape[0], np.nan)
 
 
+@dataclass(kw_only=True)
+class RunStats:
+    """Mesh size and solver statistics shared by the soil-case results (keyword-only fields, listed last).
+
+    Attributes
+    ----------
+    elements, nodes, dofs : int
+        Mesh size of the modelled part (8-node quadrilaterals / 20-node hexahedra).
+    wall_time : float
+        Seconds for the whole run.
+    cutbacks : int
+        Increment halvings taken by :func:`run_increments`.
+    fnorms : list of list of float
+        Newton residual norms of every converged solve.
+    """
+
+    elements: int
+    nodes: int
+    dofs: int
+    wall_time: float
+    cutbacks: int = 0
+    fnorms: list = field(default_factory=list)
+
+
+def run_stats(mesh, dim: int, seconds: float, hist: "IncrementHistory") -> dict:
+    """The :class:`RunStats` keyword arguments of a run on ``mesh`` with ``dim`` unknowns per node."""
+    return dict(elements=mesh.ncells, nodes=mesh.npoints, dofs=dim * mesh.npoints, wall_time=seconds,
+                cutbacks=hist.cutbacks, fnorms=hist.fnorms)
+
+
 @dataclass
 class IncrementHistory:
     """What the increment loop saw: the converged values, Newton residual norms per increment, cutbacks."""
@@ -239,3 +269,59 @@ class Timer:
 
     def __exit__(self, *exc) -> None:
         self.seconds = time.perf_counter() - self.start
+
+
+def half_model_boundaries(u, points: np.ndarray, mask: np.ndarray, name: str) -> dict:
+    """Boundaries of a plane-strain half model x ∈ [0, x_max], y ∈ [y_min, 0] pushed down on ``mask``.
+
+    Symmetry plane x = 0 and far side x = x_max on rollers (u_x = 0), bottom y = y_min fixed, and the nodes of
+    ``mask`` with u_x = 0 (``name + "_x"``, rough contact) and a prescribed u_y (``name + "_y"``, set by
+    :func:`push_down`).  ``points`` [m] are the nodes that set x_max and y_min.
+    """
+    import felupe as fem
+
+    x, y = np.asarray(points).T
+    return {
+        "symmetry": fem.Boundary(u, fx=0.0, skip=(False, True)),
+        "side": fem.Boundary(u, fx=float(x.max()), skip=(False, True)),
+        "bottom": fem.Boundary(u, fy=float(y.min())),
+        f"{name}_x": fem.Boundary(u, mask=mask, skip=(False, True)),
+        f"{name}_y": fem.Boundary(u, mask=mask, skip=(True, False)),
+    }
+
+
+def push_down(fieldc, items, boundaries, key: str, final: float, increments: int, nodes: np.ndarray,
+              component: int, factor: float = 1.0, **kwargs):
+    """Prescribe ``boundaries[key]`` = -s for s in ``increments`` equal steps to ``final`` [m]; record the force.
+
+    Parameters
+    ----------
+    key : str
+        The boundary carrying the prescribed displacement (updated with -s).
+    final : float
+        Final displacement s [m] (downwards).
+    nodes, component, factor :
+        After each converged increment the force ``factor · reaction(res, nodes, component, dim)`` is recorded
+        (see :func:`reaction`; ``factor`` turns the modelled part into the whole, e.g. 2 for a half model).
+    **kwargs
+        Passed to :func:`run_increments` (``label``, ``what_to_try``, ``progress``, ``max_cutbacks``, ...).
+
+    Returns
+    -------
+    hist : IncrementHistory
+        Displacements reached, Newton residual norms, cutbacks.
+    forces : ndarray
+        Recorded force [N] (per unit thickness in plane strain, times ``factor``) after each increment.
+    """
+    targets = final * np.arange(1, increments + 1) / increments
+    dim = fieldc[0].dim
+    forces = []
+
+    def set_value(s: float) -> None:
+        boundaries[key].update(-s)
+
+    def record(s: float, res) -> None:
+        forces.append(factor * reaction(res, nodes, component, dim))
+
+    hist = run_increments(fieldc, items, boundaries, set_value, targets, record=record, **kwargs)
+    return hist, np.asarray(forces)

@@ -9,7 +9,7 @@ associated flow and weight, about Nc·c + ½·γ·B·Nγ (Terzaghi superposition
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -60,7 +60,7 @@ class FootingInput:
 
 
 @dataclass
-class FootingResult:
+class FootingResult(_model.RunStats):
     """Result of :func:`run_footing`.
 
     Attributes
@@ -69,22 +69,12 @@ class FootingResult:
         Settlement s [m] after each increment.
     pressure : ndarray
         Mean footing pressure q [Pa] after each increment.
-    elements, nodes, dofs : int
-        Mesh size (8-node quadrilaterals).
-    wall_time : float
-        Seconds for the whole run.
-    fnorms : list of list of float
-        Newton residual norms of every converged solve.
+    elements, nodes, dofs, wall_time, cutbacks, fnorms
+        Mesh size (8-node quadrilaterals) and solver statistics (:class:`_model.RunStats`).
     """
 
     settlement: np.ndarray
     pressure: np.ndarray
-    elements: int
-    nodes: int
-    dofs: int
-    wall_time: float
-    cutbacks: int = 0
-    fnorms: list = field(default_factory=list)
 
     @property
     def collapse_pressure(self) -> float:
@@ -141,26 +131,11 @@ def run_footing(inp: FootingInput, progress=None) -> FootingResult:
         under = np.flatnonzero((np.abs(y) < tol_x) & (x <= b2 + tol_x))
         foot_mask = np.zeros(mesh.npoints, dtype=bool)
         foot_mask[under] = True
-        boundaries = {
-            "symmetry": fem.Boundary(u, fx=0.0, skip=(False, True)),
-            "side": fem.Boundary(u, fx=float(x.max()), skip=(False, True)),
-            "bottom": fem.Boundary(u, fy=float(y.min())),
-            "footing_x": fem.Boundary(u, mask=foot_mask, skip=(False, True)),
-            "footing_y": fem.Boundary(u, mask=foot_mask, skip=(True, False)),
-        }
-        settlements = inp.width * inp.max_settlement_ratio * np.arange(1, inp.increments + 1) / inp.increments
-        forces = []
-
-        def set_value(s: float) -> None:
-            boundaries["footing_y"].update(-s)
-
-        def record(s: float, res) -> None:
-            forces.append(_model.reaction(res, under, 1, 2))
-
-        hist = _model.run_increments(
-            fieldc, items, boundaries, set_value, settlements, record=record, label="strip footing",
+        boundaries = _model.half_model_boundaries(u, mesh.points, foot_mask, "footing")
+        hist, forces = _model.push_down(
+            fieldc, items, boundaries, "footing_y", inp.width * inp.max_settlement_ratio, inp.increments, under, 1,
+            label="strip footing",
             what_to_try="more increments (--increments), a smaller final settlement, or another mesh level",
             progress=progress)
-    pressure = np.asarray(forces) / b2
-    return FootingResult(np.asarray(hist.values), pressure, mesh.ncells, mesh.npoints, 2 * mesh.npoints,
-                         timer.seconds, hist.cutbacks, hist.fnorms)
+    pressure = forces / b2
+    return FootingResult(np.asarray(hist.values), pressure, **_model.run_stats(mesh, 2, timer.seconds, hist))

@@ -14,7 +14,7 @@ frictional — quasi-linear; Mohr-Coulomb and Drucker-Prager close at small sink
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -105,7 +105,7 @@ class IndentationInput:
 
 
 @dataclass
-class IndentationResult:
+class IndentationResult(_model.RunStats):
     """Result of :func:`run_indentation`.
 
     Attributes
@@ -116,21 +116,14 @@ class IndentationResult:
         Vertical force Q on the wheel [N] (plane-strain force per metre × b).
     sinkage_ratio, load_ratio : ndarray
         s/d and Q/(ρ·g·b·d²) [-].
-    elements, nodes, dofs : int
-    wall_time : float
-        Seconds.
+    elements, nodes, dofs, wall_time, cutbacks, fnorms
+        Mesh size and solver statistics (:class:`_model.RunStats`).
     """
 
     sinkage: np.ndarray
     force: np.ndarray
     sinkage_ratio: np.ndarray
     load_ratio: np.ndarray
-    elements: int
-    nodes: int
-    dofs: int
-    wall_time: float
-    cutbacks: int = 0
-    fnorms: list = field(default_factory=list)
 
 
 def indentation_mesh(inp: IndentationInput):
@@ -173,29 +166,14 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
         items.append(contact)
         centre_mask = np.zeros(mesh.npoints, dtype=bool)
         centre_mask[centre] = True
-        boundaries = {
-            "symmetry": fem.Boundary(u, fx=0.0, skip=(False, True)),
-            "side": fem.Boundary(u, fx=float(x.max()), skip=(False, True)),
-            "bottom": fem.Boundary(u, fy=float(y.min())),
-            "centre_x": fem.Boundary(u, mask=centre_mask, skip=(False, True)),
-            "centre_y": fem.Boundary(u, mask=centre_mask, skip=(True, False)),
-        }
-        sinkages = inp.diameter * inp.max_sinkage_ratio * np.arange(1, inp.increments + 1) / inp.increments
-        forces = []
-
-        def set_value(s: float) -> None:
-            boundaries["centre_y"].update(-s)
-
-        def record(s: float, res) -> None:
-            # the reaction at the prescribed centre is the force the wheel needs; symmetric half × 2, × b
-            forces.append(2.0 * inp.width * _model.reaction(res, np.array([centre]), 1, 2))
-
-        hist = _model.run_increments(
-            fieldc, items, boundaries, set_value, sinkages, record=record, label="wheel indentation",
+        boundaries = _model.half_model_boundaries(u, mesh.points, centre_mask, "centre")
+        # the reaction at the prescribed centre is the force the wheel needs; symmetric half × 2, × b
+        hist, force = _model.push_down(
+            fieldc, items, boundaries, "centre_y", inp.diameter * inp.max_sinkage_ratio, inp.increments,
+            np.array([centre]), 1, 2.0 * inp.width, label="wheel indentation",
             what_to_try="more increments, a lower contact_multiplier (e.g. 3), or another mesh level",
             progress=progress, max_cutbacks=8)
     sink = np.asarray(hist.values)
-    force = np.asarray(forces)
     scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
-    return IndentationResult(sink, force, sink / inp.diameter, force / scale, mesh.ncells, mesh.npoints,
-                             2 * mesh.npoints, timer.seconds, hist.cutbacks, hist.fnorms)
+    return IndentationResult(sink, force, sink / inp.diameter, force / scale,
+                             **_model.run_stats(mesh, 2, timer.seconds, hist))

@@ -88,12 +88,12 @@ class SoilModel:
     @property
     def bulk_modulus(self) -> float:
         """K = E / (3 (1 - 2ν)) [Pa]."""
-        return self.youngs_modulus / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
+        return plasticity.bulk_modulus(self.youngs_modulus, self.poisson_ratio)
 
     @property
     def shear_modulus(self) -> float:
         """G = E / (2 (1 + ν)) [Pa]."""
-        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+        return plasticity.shear_modulus(self.youngs_modulus, self.poisson_ratio)
 
     @property
     def unit_weight(self) -> float:

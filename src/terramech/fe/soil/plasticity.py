@@ -76,6 +76,16 @@ REGION_APEX = 4
 _SQRT_2_3 = math.sqrt(2.0 / 3.0)
 
 
+def bulk_modulus(youngs_modulus, poisson_ratio):
+    """Bulk modulus K = E / (3 (1 - 2ν)) [Pa] from Young's modulus E [Pa] and Poisson's ratio ν [-]."""
+    return youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio))
+
+
+def shear_modulus(youngs_modulus, poisson_ratio):
+    """Shear modulus G = E / (2 (1 + ν)) [Pa] from Young's modulus E [Pa] and Poisson's ratio ν [-]."""
+    return youngs_modulus / (2.0 * (1.0 + poisson_ratio))
+
+
 # ----------------------------------------------------------------------------------------------------------------
 # small helpers (jitable)
 # ----------------------------------------------------------------------------------------------------------------

@@ -13,7 +13,7 @@ Pressure = vertical force / plate area.  Elastic stiffness is compared with Gaze
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -81,7 +81,7 @@ class PlateInput:
 
 
 @dataclass
-class PlateResult:
+class PlateResult(_model.RunStats):
     """Result of :func:`run_plate`.
 
     Attributes
@@ -92,21 +92,13 @@ class PlateResult:
         Mean contact pressure [Pa] (force / area).
     force : ndarray
         Vertical force on the whole plate [N] (per metre of strip in plane strain).
-    elements, nodes, dofs : int
-        Mesh size of the modelled part.
-    wall_time : float
-        Seconds for the run.
+    elements, nodes, dofs, wall_time, cutbacks, fnorms
+        Mesh size of the modelled part and solver statistics (:class:`_model.RunStats`).
     """
 
     sinkage: np.ndarray
     pressure: np.ndarray
     force: np.ndarray
-    elements: int
-    nodes: int
-    dofs: int
-    wall_time: float
-    cutbacks: int = 0
-    fnorms: list = field(default_factory=list)
 
     @property
     def initial_stiffness(self) -> float:
@@ -187,24 +179,15 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
             if inp.rough:
                 boundaries[f"plate_{k}"] = fem.Boundary(u, mask=on_plate, skip=only(k))
         boundaries["plate"] = fem.Boundary(u, mask=on_plate, skip=only(vert))
-        sinkages = inp.max_sinkage * np.arange(1, inp.increments + 1) / inp.increments
-        forces = []
         # whole plate: quarter model × 4, half strip × 2; felupe's axisymmetric forces are already over 2π
         factor = {"3d": 4.0, "plane-strain": 2.0, "axisymmetric": 1.0}[inp.geometry]
-
-        def set_value(s: float) -> None:
-            boundaries["plate"].update(-s)
-
-        def record(s: float, res) -> None:
-            forces.append(factor * _model.reaction(res, plate_nodes, vert, dim))
-
-        hist = _model.run_increments(
-            fieldc, items, boundaries, set_value, sinkages, record=record, label=f"rigid plate ({inp.geometry})",
+        hist, force = _model.push_down(
+            fieldc, items, boundaries, "plate", inp.max_sinkage, inp.increments, plate_nodes, vert, factor,
+            label=f"rigid plate ({inp.geometry})",
             what_to_try="more increments, a smaller final sinkage, or another mesh level",
             progress=progress)
-    force = np.asarray(forces)
-    return PlateResult(np.asarray(hist.values), force / inp.area, force, mesh.ncells, mesh.npoints,
-                       dim * mesh.npoints, timer.seconds, hist.cutbacks, hist.fnorms)
+    return PlateResult(np.asarray(hist.values), force / inp.area, force,
+                       **_model.run_stats(mesh, dim, timer.seconds, hist))
 
 
 @dataclass
