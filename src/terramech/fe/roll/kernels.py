@@ -70,6 +70,15 @@ def _bspline(xi):
     return base, 0.5 * t0 * t0, 0.75 - t1 * t1, 0.5 * t2 * t2, -t0, -2.0 * t1, t2
 
 
+@_jitable
+def _stencil(x, p, origin, inv_h):
+    """Base nodes (bx, by) and the weight / derivative triples (wx, wy, dx, dy) of particle ``p`` at ``x[p]`` [m]
+    on the grid with lower-left node ``origin`` [m] and inverse spacing ``inv_h`` [1/m] (see :func:`_bspline`)."""
+    bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
+    by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
+    return bx, by, (wx0, wx1, wx2), (wy0, wy1, wy2), (dx0, dx1, dx2), (dy0, dy1, dy2)
+
+
 def bspline_np(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Vectorised :func:`_bspline`: base index (int), weights (…, 3) and derivatives (…, 3) per unit spacing."""
     base = np.floor(xi - 0.5).astype(np.int64)
@@ -216,12 +225,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         gf[n, 1] = 0.0
     # 1. particle -> grid
     for p in range(n_p):
-        bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
-        by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
-        wx = (wx0, wx1, wx2)
-        wy = (wy0, wy1, wy2)
-        dx = (dx0, dx1, dx2)
-        dy = (dy0, dy1, dy2)
+        bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
         for a in range(3):
             for b in range(3):
                 n = (bx + a) * nny + (by + b)
@@ -259,10 +263,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         gp[n, 0] = 0.0
         gp[n, 1] = 0.0
     for p in range(n_p):
-        bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
-        by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
-        wx = (wx0, wx1, wx2)
-        wy = (wy0, wy1, wy2)
+        bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
         ax = 0.0
         ay = 0.0
         vx = 0.0
@@ -293,12 +294,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
     #    position
     lp = np.empty((n_p, 4))
     for p in range(n_p):
-        bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
-        by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
-        wx = (wx0, wx1, wx2)
-        wy = (wy0, wy1, wy2)
-        dx = (dx0, dx1, dx2)
-        dy = (dy0, dy1, dy2)
+        bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
         l00 = 0.0
         l01 = 0.0
         l10 = 0.0
@@ -321,10 +317,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         gf[n, 1] = 0.0
     if smooth:
         for p in range(n_p):
-            bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
-            by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
-            wx = (wx0, wx1, wx2)
-            wy = (wy0, wy1, wy2)
+            bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
             for a in range(3):
                 for b in range(3):
                     n = (bx + a) * nny + (by + b)
@@ -333,10 +326,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
                     gf[n, 1] += wv
     deps = np.zeros(4)
     for p in range(n_p):
-        bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h)
-        by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h)
-        wx = (wx0, wx1, wx2)
-        wy = (wy0, wy1, wy2)
+        bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
         vx = 0.0
         vy = 0.0
         ev = 0.0
