@@ -42,17 +42,12 @@ def _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modu
 
 
 def _plot(path, x, y, xlabel, ylabel, title):
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(5, 3.6))
+    from ..figures._io import new_figure
+
+    fig, ax = new_figure(title, xlabel, ylabel, size=(5, 3.6))
     ax.plot(x, y, "o-", ms=3)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=9)
-    ax.grid(alpha=0.3)
     save_figure(fig, path)
     plt.close(fig)
 
