@@ -90,11 +90,12 @@ def test_lug_protrudes_below_the_rim():
 def test_gravity_column_reaches_the_k0_stress_state():
     """Elastic column loaded by gravity from zero stress settles to σyy = −ρgz and σxx/σyy = ν/(1−ν).
 
-    Compared per cell (mean of its particle rows) away from the free surface and the base (two cells at each
-    end, where the quadratic B-splines see the boundary and the particle stresses alternate by up to 20 %):
-    1.5 % on σyy, 3 % on K0 (the volumetric smoothing lowers K0 by 1–3 % in the interior; 3–4 cells above
-    the fixed base, where the smoothing averages across the fixed nodes, K0 scatters by up to 10 %).  The residual
-    kinetic energy shows the column is at rest.
+    σyy is compared per cell (mean of its particle rows), K0 per 2 × 2-cell smoothing block (the default
+    ``smoothing="block"`` holds one volumetric strain per block, so σxx varies linearly inside a block about the
+    right block mean — the B-bar/P0 discretisation error), both away from the free surface and the base (the
+    quadratic B-splines see the boundary there): 1.5 % on σyy, 3.5 % on K0 (measured 2.1 % low in the interior,
+    3.2 % in the second block below the surface).
+    The residual kinetic energy shows the column is at rest.
     """
     res = run_column(ColumnCase())
     per_cell = ColumnCase().controls.per_cell
@@ -102,10 +103,12 @@ def test_gravity_column_reaches_the_k0_stress_state():
     def cells(a):
         return a.reshape(-1, per_cell).mean(axis=1)[2:-2]
 
+    def blocks(a):
+        return a.reshape(-1, 2 * per_cell).mean(axis=1)[1:-1]
+
     np.testing.assert_allclose(cells(res.sigma_yy), cells(res.sigma_yy_exact), rtol=0.015)
-    k0 = cells(res.sigma_xx) / cells(res.sigma_yy)
-    np.testing.assert_allclose(k0[:-2], res.k0_exact, rtol=0.03)
-    np.testing.assert_allclose(k0[-2:], res.k0_exact, rtol=0.10)  # 3–4 cells above the fixed base
+    k0 = blocks(res.sigma_xx) / blocks(res.sigma_yy)
+    np.testing.assert_allclose(k0, res.k0_exact, rtol=0.035)
     weight = 2000.0 * 9.81 * 1.0 * 0.2
     assert res.kinetic_energy < 1e-6 * weight * 1.0
 
@@ -113,23 +116,23 @@ def test_gravity_column_reaches_the_k0_stress_state():
 def test_prandtl_punch_coarse_plateau_is_above_and_near_two_plus_pi():
     """Rough strip on φ = 0 soil, coarse grid (5 cells under the half-footing): the load levels off near the
     Prandtl pressure from above.  A coarse MPM overestimates (the B-spline smears the footing edge over about
-    a cell), so the coarse check is 2 + π <= plateau <= 1.25 (2 + π); the 5 % check at two finer levels is the
-    slow test below."""
+    a cell, and the 2 × 2-cell volumetric blocks are a fifth of the footing), so the coarse check is
+    2 + π <= plateau <= 1.25 (2 + π) (measured +6 %); the 5 % check at two finer levels is the slow test below."""
     res = run_punch(PunchCase(cells_per_half_width=5))
     assert PRANDTL <= res.plateau <= 1.25 * PRANDTL
-    late = res.bearing_ratio[res.settlement_ratio > 0.5 * res.settlement_ratio[-1]]
-    assert np.ptp(late) < 0.1 * res.plateau  # levelled off
+    last = res.bearing_ratio[res.settlement_ratio > 0.75 * res.settlement_ratio[-1]]
+    assert np.ptp(last) < 0.05 * res.plateau  # levelled off (measured 1 % over the last quarter)
 
 
 @pytest.mark.slow
 def test_prandtl_punch_plateau_converges_to_two_plus_pi_within_5_percent():
-    """Two levels (10 and 20 cells under the half-footing): the plateau falls with refinement, and its
-    first-order (Richardson) extrapolation lies within 5 % of 2 + π (design note validation step 2)."""
+    """Two levels (10 and 20 cells under the half-footing): the plateau falls with refinement towards 2 + π and
+    is within 5 % of it at both (design note validation step 2; measured +3.8 % and +1.5 %)."""
     coarse = run_punch(PunchCase(cells_per_half_width=10))
     fine = run_punch(PunchCase(cells_per_half_width=20))
-    assert fine.plateau < coarse.plateau
-    extrapolated = 2.0 * fine.plateau - coarse.plateau
-    assert extrapolated == pytest.approx(PRANDTL, rel=0.05)
+    assert PRANDTL < fine.plateau < coarse.plateau
+    assert coarse.plateau == pytest.approx(PRANDTL, rel=0.05)
+    assert fine.plateau == pytest.approx(PRANDTL, rel=0.05)
 
 
 def test_indentation_on_cohesive_soil_rises_with_decreasing_slope_near_the_chord_estimate():
@@ -238,8 +241,9 @@ def test_rolling_mesh_levels_agree():
 
 
 def test_cli_roll_column_prints_json_with_k0(tmp_path):
-    """``terramech fe roll column --json`` runs and its K0 column averages to ν/(1−ν) in the interior (3 %; single
-    particle rows alternate by up to 12 % at this coarse 10-cell column)."""
+    """``terramech fe roll column --json`` runs and its interior lateral stress is K0 = ν/(1−ν) times the vertical
+    one (3.5 %; measured over whole 2 × 2-cell smoothing blocks — single particle rows vary about the block mean,
+    see the column test above)."""
     import json
 
     from click.testing import CliRunner
@@ -250,7 +254,9 @@ def test_cli_roll_column_prints_json_with_k0(tmp_path):
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout.strip().splitlines()[-1])
     k0 = np.array(data["K0 [-]"])
-    assert np.mean(k0[2:-6]) == pytest.approx(0.3 / 0.7, rel=0.03)
+    syy = np.array(data["sigma_yy [Pa]"])
+    rows = slice(4, -4)  # rows 4…15 of 20: the three interior blocks of four particle rows
+    assert np.sum(k0[rows] * syy[rows]) / np.sum(syy[rows]) == pytest.approx(0.3 / 0.7, rel=0.035)
 
 
 def test_cli_roll_run_rejects_a_too_long_path():

@@ -1,7 +1,8 @@
 """``terramech fe roll …``: the plane-strain material point method for a rigid wheel on elastoplastic soil.
 
 Sub-commands follow the design note's validation order: ``column`` (gravity, K0), ``punch`` (Prandtl),
-``indent`` (wheel indentation), then ``run`` (rolling, thesis §3.4).  Quantities may carry units ("53cm",
+``indent`` (wheel indentation), then ``run`` (rolling, thesis §3.4) and ``compare`` (the rolling steady state
+beside the semi-analytical model, thesis Fig 6.14).  Quantities may carry units ("53cm",
 "10deg"); the soil is given in the thesis's dimensionless groups (c/(ρgd), E/(ρgd)).
 """
 
@@ -43,21 +44,50 @@ def _soil_options(func):
 
 @click.group()
 def roll() -> None:
-    """Rolling rigid wheel on elastoplastic soil: plane-strain explicit MPM (column, punch, indent, run)."""
+    """Rolling rigid wheel on elastoplastic soil: plane-strain explicit MPM (column, punch, indent, run, compare)."""
+
+
+def _protocol_options(func):
+    """The rolling protocol options shared by ``run`` and ``compare`` (thesis §3.4 defaults)."""
+    for opt in reversed([
+        click.option("--mode", type=click.Choice(["towed", "driven"]), default="towed", show_default=True),
+        click.option("--slip", type=float, default=0.2, show_default=True,
+                     help="Driven wheel: slip 1 − V/(omega R)."),
+        click.option("--velocity", type=float, default=0.137, show_default=True, help="Forward speed V [m/s]."),
+        click.option("--length", type=Quantity("length", "m"), default="3m", show_default=True,
+                     help="Soil length."),
+        click.option("--depth", type=Quantity("length", "m"), default="0.5m", show_default=True,
+                     help="Soil depth."),
+        click.option("--start", type=Quantity("length", "m"), default="0.74m", show_default=True,
+                     help="Initial wheel x."),
+        click.option("--run-time", type=float, default=1180.0, show_default=True,
+                     help="Rolling time in d sqrt(rho/E)."),
+        click.option("--load-ramp", type=float, default=180.0, show_default=True,
+                     help="Load ramp in d sqrt(rho/E)."),
+    ]):
+        func = opt(func)
+    return func
+
+
+def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
+                  cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp,
+                  load_ratio=1.9, lugs=0, lug_height=0.0, lug_width=0.0, frames=6):
+    from ..fe.roll.cases import RollingCase, WheelGeometry, thesis_soil
+    from ..fe.roll.mpm import Controls
+
+    soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
+                       stiffness_ratio=stiffness_ratio, model=model)
+    return RollingCase(wheel=WheelGeometry(diameter, lugs, lug_height, lug_width), soil=soil,
+                       load_ratio=load_ratio, mode=mode, slip=slip if mode == "driven" else 0.0,
+                       velocity=velocity, length=length, depth=depth, start=start, load_ramp=load_ramp,
+                       run_time=run_time, cells_per_diameter=cells_per_diameter,
+                       controls=Controls(damping=0.05, mass_scaling=mass_scaling), frames=frames)
 
 
 @roll.command("run")
 @_soil_options
-@click.option("--mode", type=click.Choice(["towed", "driven"]), default="towed", show_default=True)
-@click.option("--slip", type=float, default=0.2, show_default=True, help="Driven wheel: slip 1 − V/(omega R).")
+@_protocol_options
 @click.option("--load-ratio", type=float, default=1.9, show_default=True, help="Q/(rho g b d^2).")
-@click.option("--velocity", type=float, default=0.137, show_default=True, help="Forward speed V [m/s].")
-@click.option("--length", type=Quantity("length", "m"), default="3m", show_default=True, help="Soil length.")
-@click.option("--depth", type=Quantity("length", "m"), default="0.5m", show_default=True, help="Soil depth.")
-@click.option("--start", type=Quantity("length", "m"), default="0.74m", show_default=True,
-              help="Initial wheel x.")
-@click.option("--run-time", type=float, default=1180.0, show_default=True, help="Rolling time in d sqrt(rho/E).")
-@click.option("--load-ramp", type=float, default=180.0, show_default=True, help="Load ramp in d sqrt(rho/E).")
 @click.option("--lugs", type=int, default=0, show_default=True, help="Number of lateral treads.")
 @click.option("--lug-height", type=Quantity("length", "m"), default="0m", help="Tread height e.")
 @click.option("--lug-width", type=Quantity("length", "m"), default="0m", help="Tread width t.")
@@ -69,21 +99,16 @@ def roll() -> None:
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False, path_type=Path),
               help="Sinkage / force / profile figure.")
 def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter, cells_per_diameter,
-            mass_scaling, mode, slip, load_ratio, velocity, length, depth, start, run_time, load_ramp, lugs,
+            mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp, load_ratio, lugs,
             lug_height, lug_width, frames, out_dir, csv_path, as_json, plot_path) -> None:
     """Roll a rigid wheel under a constant load (design note soil case 6); towed or driven."""
     from ..errors import TerramechError
-    from ..fe.roll.cases import RollingCase, WheelGeometry, run_rolling, thesis_soil
-    from ..fe.roll.mpm import Controls
+    from ..fe.roll.cases import run_rolling
 
     try:
-        soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
-                           stiffness_ratio=stiffness_ratio, model=model)
-        case = RollingCase(wheel=WheelGeometry(diameter, lugs, lug_height, lug_width), soil=soil,
-                           load_ratio=load_ratio, mode=mode, slip=slip if mode == "driven" else 0.0,
-                           velocity=velocity, length=length, depth=depth, start=start, load_ramp=load_ramp,
-                           run_time=run_time, cells_per_diameter=cells_per_diameter,
-                           controls=Controls(damping=0.05, mass_scaling=mass_scaling), frames=frames)
+        case = _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
+                             cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time,
+                             load_ramp, load_ratio, lugs, lug_height, lug_width, frames)
         res = run_rolling(case, progress=_progress("roll"))
     except TerramechError as exc:
         fail(exc)
@@ -106,6 +131,60 @@ def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_rat
             write_csv(csv_path, cols)
         return
     emit_table(cols, csv_path=csv_path, meta=summary, max_rows=20)
+
+
+@roll.command("compare")
+@_soil_options
+@_protocol_options
+@click.option("--load-ratios", default="1.0,1.45,1.9", show_default=True,
+              help="Comma-separated Q/(rho g b d^2) values, one FE run each.")
+@click.option("--width", type=Quantity("length", "m"), default="16cm", show_default=True,
+              help="Wheel width b of the semi-analytical wheel (the MPM is plane strain).")
+@click.option("--shear-modulus", type=Quantity("length", "m"), default="6mm", show_default=True,
+              help="Shear deformation modulus K of the mapped soil (thesis Table 6.1 wet clays: 6 mm).")
+@click.option("--from", "from_files", type=click.Path(exists=True, dir_okay=True, path_type=Path), multiple=True,
+              help="Read FE steady states from 'run --out' folders (or their summary.json) instead of running.")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path), help="Table as CSV.")
+@click.option("--json", "as_json", is_flag=True, help="Print the table as one JSON object.")
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False, path_type=Path),
+              help="Q/(rho g b d^2) against steady s/d, FE and semi-analytical (thesis Fig 6.14).")
+def compare_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
+                cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp,
+                load_ratios, width, shear_modulus, from_files, csv_path, as_json, plot_path) -> None:
+    """Rolling FE steady state beside the semi-analytical model on the same wheel and soil (thesis Fig 6.14).
+
+    Runs the MPM at each load ratio (or reads 'run --out' results with --from), maps the FE soil to invariant
+    parameters (c, phi, E, nu, rho as they are; H = soil depth; mu = wheel friction; K = --shear-modulus) and
+    solves the semi-analytical wheel at zero torque (towed) or at the FE slip (driven).
+    """
+    from ..errors import ParameterError, TerramechError
+    from ..fe.roll.compare import (ComparisonCase, FeSteady, compare_semi_analytical, comparison_figure,
+                                   run_comparison)
+
+    try:
+        if from_files:
+            points = []
+            for path in from_files:
+                path = path / "summary.json" if path.is_dir() else path
+                points.append(FeSteady.from_summary(json.loads(path.read_text())))
+            res = compare_semi_analytical(points, width, shear_modulus)
+        else:
+            try:
+                ratios = tuple(float(v) for v in load_ratios.split(",") if v.strip())
+            except ValueError:
+                raise ParameterError("--load-ratios", load_ratios, "comma-separated numbers, e.g. 1.0,1.45,1.9")
+            template = _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio,
+                                     diameter, cells_per_diameter, mass_scaling, mode, slip, velocity, length,
+                                     depth, start, run_time, load_ramp, frames=0)
+            res = run_comparison(ComparisonCase(template, ratios, width, shear_modulus),
+                                 progress=_progress("compare"))
+    except TerramechError as exc:
+        fail(exc)
+    if plot_path is not None:
+        save_figure(comparison_figure(res), plot_path)
+    meta = {"soil (semi-analytical)": res.soil.to_dict(), "width_m": res.width,
+            "fe_particles": [r.n_particles for r in res.fe_runs], "fe_wall_time_s": [r.wall_time for r in res.fe_runs]}
+    emit_table(res.columns(), csv_path=csv_path, as_json=as_json, meta=meta)
 
 
 def _case_dict(case) -> dict:

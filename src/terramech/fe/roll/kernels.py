@@ -11,9 +11,13 @@ One time step (modified update-stress-last, MUSL; Sulsky, Zhou & Schreyer 1995; 
    position ``x_p += Δt Σ N v_i``;
 4. MUSL re-map of the new particle momentum to the grid, the boundary conditions again, and the velocity
    gradient ``L_p = Σ v_i ⊗ ∇N_ip`` from it; strain increment ``Δε = sym(L)Δt`` whose in-plane volumetric part
-   is, with ``smooth``, replaced by its grid average ``ε̄v_p = Σi N_ip (Σq N_iq V_q tr L_q)/(Σq N_iq V_q)``
-   (volumetric strain smoothing against the locking of nearly incompressible plastic flow; Mast et al. 2012,
-   a B-bar-like device: ``Δεxx``, ``Δεyy`` each get ``(ε̄v − tr L)Δt/2``, ``Δεzz`` stays 0), Jaumann rotation
+   ``tr L_p`` is replaced, by ``smooth``, with a smoothed ``ε̄v_p`` (a B-bar device against the locking of
+   isochoric plastic flow; ``Δεxx``, ``Δεyy`` each get ``(ε̄v − tr L)Δt/2``, ``Δεzz`` stays 0):
+   ``SMOOTH_BLOCK`` the volume-weighted mean of ``tr L`` over the particles in the same 2 × 2-cell block (one
+   dilatation per four velocity nodes, like the Q2–P0/Q1–P0 pressure of mixed elements; the default),
+   ``SMOOTH_CELL`` the same per cell, ``SMOOTH_NODAL`` the B-spline projection
+   ``ε̄v_p = Σi N_ip (Σq N_iq V_q tr L_q)/(Σq N_iq V_q)`` (Mast et al. 2012; as many dilatations as velocity nodes,
+   and it still locks: Prandtl +9 % at 10 cells against +4 % for the block); then the Jaumann rotation
    of the stress ``σ += (Wσ − σW)Δt`` with ``W = skew(L)``, the material update
    (:func:`material.stress_update`; its plastic multiplier is added to ``dgam``) and the volume update
    ``V_p *= 1 + ε̄v Δt``.
@@ -39,6 +43,16 @@ except ImportError:  # pragma: no cover - exercised only where numba is missing
     _numba = None
 
 HAVE_NUMBA = _numba is not None
+
+#: Volumetric strain smoothing (anti-locking) codes of the step kernels: none; nodal (B-spline projection on the
+#: velocity nodes); cell-average over 1 × 1 or 2 × 2 grid cells (code − 1 = block size in cells).
+SMOOTH_NONE = 0
+SMOOTH_NODAL = 1
+SMOOTH_CELL = 2
+SMOOTH_BLOCK = 3
+SMOOTH_COARSE = 4
+SMOOTHING_CODES = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK,
+                   "coarse": SMOOTH_COARSE}
 
 SHAPE_CIRCLE = 0  # params: (R, n_lugs, lug_height, lug_width)
 SHAPE_BOX = 1  # params: (half_width, half_height)
@@ -89,6 +103,31 @@ def bspline_np(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     w = np.stack([0.5 * t0 * t0, 0.75 - t1 * t1, 0.5 * t2 * t2], axis=-1)
     d = np.stack([-t0, -2.0 * t1, t2], axis=-1)
     return base, w, d
+
+
+@_jitable
+def _block(x, p, origin, inv_h, nny, size):
+    """Flat index of the block of ``size`` × ``size`` grid cells that holds particle ``p`` (cell-averaged
+    volumetric strain; the index is below the node count, so node arrays can hold the block sums)."""
+    cx = int(math.floor((x[p, 0] - origin[0]) * inv_h)) // size
+    cy = int(math.floor((x[p, 1] - origin[1]) * inv_h)) // size
+    return cx * ((nny - 2) // size + 1) + cy
+
+
+@_jitable
+def _coarse(x, p, origin, inv_h, nny):
+    """The four nodes (flat indices) and bilinear weights of particle ``p`` on the coarse grid of spacing 2h with
+    the same origin (the node count of the coarse grid is below the fine one, so node arrays hold its sums)."""
+    xi = (x[p, 0] - origin[0]) * inv_h * 0.5
+    yi = (x[p, 1] - origin[1]) * inv_h * 0.5
+    i = int(math.floor(xi))
+    j = int(math.floor(yi))
+    fx = xi - i
+    fy = yi - j
+    ny = nny // 2 + 2
+    c0 = i * ny + j
+    return (c0, c0 + 1, c0 + ny, c0 + ny + 1, (1.0 - fx) * (1.0 - fy), (1.0 - fx) * fy, fx * (1.0 - fy),
+            fx * fy)
 
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -315,7 +354,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
     for n in range(n_nodes):
         gf[n, 0] = 0.0
         gf[n, 1] = 0.0
-    if smooth:
+    if smooth == SMOOTH_NODAL:
         for p in range(n_p):
             bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
             for a in range(3):
@@ -324,6 +363,23 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
                     wv = wx[a] * wy[b] * vol[p]
                     gf[n, 0] += wv * (lp[p, 0] + lp[p, 3])
                     gf[n, 1] += wv
+    elif smooth == SMOOTH_COARSE:
+        for p in range(n_p):
+            c0, c1, c2, c3, w0, w1, w2, w3 = _coarse(x, p, origin, inv_h, nny)
+            tr = vol[p] * (lp[p, 0] + lp[p, 3])
+            gf[c0, 0] += w0 * tr
+            gf[c0, 1] += w0 * vol[p]
+            gf[c1, 0] += w1 * tr
+            gf[c1, 1] += w1 * vol[p]
+            gf[c2, 0] += w2 * tr
+            gf[c2, 1] += w2 * vol[p]
+            gf[c3, 0] += w3 * tr
+            gf[c3, 1] += w3 * vol[p]
+    elif smooth > SMOOTH_NODAL:
+        for p in range(n_p):
+            n = _block(x, p, origin, inv_h, nny, smooth - 1)
+            gf[n, 0] += vol[p] * (lp[p, 0] + lp[p, 3])
+            gf[n, 1] += vol[p]
     deps = np.zeros(4)
     for p in range(n_p):
         bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
@@ -336,14 +392,28 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
                 w = wx[a] * wy[b]
                 vx += w * gv[n, 0]
                 vy += w * gv[n, 1]
-                if smooth and gf[n, 1] > 0.0:
+                if smooth == SMOOTH_NODAL and gf[n, 1] > 0.0:
                     ev += w * (gf[n, 0] / gf[n, 1])
         l00 = lp[p, 0]
         l01 = lp[p, 1]
         l10 = lp[p, 2]
         l11 = lp[p, 3]
-        if not smooth:
+        if smooth == SMOOTH_NONE:
             ev = l00 + l11
+        elif smooth == SMOOTH_COARSE:
+            c0, c1, c2, c3, w0, w1, w2, w3 = _coarse(x, p, origin, inv_h, nny)
+            ev = 0.0
+            if gf[c0, 1] > 0.0:
+                ev += w0 * gf[c0, 0] / gf[c0, 1]
+            if gf[c1, 1] > 0.0:
+                ev += w1 * gf[c1, 0] / gf[c1, 1]
+            if gf[c2, 1] > 0.0:
+                ev += w2 * gf[c2, 0] / gf[c2, 1]
+            if gf[c3, 1] > 0.0:
+                ev += w3 * gf[c3, 0] / gf[c3, 1]
+        elif smooth > SMOOTH_NODAL:
+            n = _block(x, p, origin, inv_h, nny, smooth - 1)
+            ev = gf[n, 0] / gf[n, 1]
         corr = 0.5 * (ev - (l00 + l11))
         x[p, 0] += dt * vx
         x[p, 1] += dt * vy
@@ -386,6 +456,28 @@ def _weights_np(x, origin, h, nny):
     gxw = dx[:, a] * wy[:, b] * inv_h
     gyw = wx[:, a] * dy[:, b] * inv_h
     return nodes, w, gxw, gyw
+
+
+def _block_np(x, origin, h, nny, size):
+    """Vectorised :func:`_block`."""
+    cx = np.floor((x[:, 0] - origin[0]) / h).astype(np.int64) // size
+    cy = np.floor((x[:, 1] - origin[1]) / h).astype(np.int64) // size
+    return cx * ((nny - 2) // size + 1) + cy
+
+
+def _coarse_np(x, origin, h, nny):
+    """Vectorised :func:`_coarse`: nodes (n, 4) and weights (n, 4)."""
+    xi = (x[:, 0] - origin[0]) / (2.0 * h)
+    yi = (x[:, 1] - origin[1]) / (2.0 * h)
+    i = np.floor(xi).astype(np.int64)
+    j = np.floor(yi).astype(np.int64)
+    fx = xi - i
+    fy = yi - j
+    ny = nny // 2 + 2
+    c0 = i * ny + j
+    nodes = np.stack([c0, c0 + 1, c0 + ny, c0 + ny + 1], axis=1)
+    w = np.stack([(1.0 - fx) * (1.0 - fy), (1.0 - fx) * fy, fx * (1.0 - fy), fx * fy], axis=1)
+    return nodes, w
 
 
 def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind, mp,
@@ -446,10 +538,20 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         l10 += gp[nk, 1] * gxw[:, k]
         l11 += gp[nk, 1] * gyw[:, k]
     gf[:] = 0.0
-    if smooth:
+    if smooth == SMOOTH_NODAL:
         wv = w * vol[:, None]
         np.add.at(gf[:, 0], flat, (wv * (l00 + l11)[:, None]).ravel())
         np.add.at(gf[:, 1], flat, wv.ravel())
+    elif smooth == SMOOTH_COARSE:
+        cn, cw = _coarse_np(x, origin, h, nny)
+        tr = vol * (l00 + l11)
+        cflat = cn.ravel()
+        np.add.at(gf[:, 0], cflat, (cw * tr[:, None]).ravel())
+        np.add.at(gf[:, 1], cflat, (cw * vol[:, None]).ravel())
+    elif smooth > SMOOTH_NODAL:
+        blk = _block_np(x, origin, h, nny, smooth - 1)
+        np.add.at(gf[:, 0], blk, vol * (l00 + l11))
+        np.add.at(gf[:, 1], blk, vol)
     node_ev = np.where(gf[:, 1] > 0.0, gf[:, 0] / np.where(gf[:, 1] > 0.0, gf[:, 1], 1.0), 0.0)
     vx = np.zeros(n_p)
     vy = np.zeros(n_p)
@@ -458,10 +560,16 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         nk = nodes[:, k]
         vx += w[:, k] * gv[nk, 0]
         vy += w[:, k] * gv[nk, 1]
-        if smooth:
+        if smooth == SMOOTH_NODAL:
             ev += np.where(gf[nk, 1] > 0.0, w[:, k] * node_ev[nk], 0.0)
-    if not smooth:
+    if smooth == SMOOTH_NONE:
         ev = l00 + l11
+    elif smooth == SMOOTH_COARSE:
+        ev = np.zeros(n_p)
+        for k in range(4):
+            ev += np.where(gf[cn[:, k], 1] > 0.0, cw[:, k] * node_ev[cn[:, k]], 0.0)
+    elif smooth > SMOOTH_NODAL:
+        ev = node_ev[blk]
     corr = 0.5 * (ev - (l00 + l11))
     x[:, 0] += dt * vx
     x[:, 1] += dt * vy

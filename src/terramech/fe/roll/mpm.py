@@ -45,9 +45,16 @@ class Controls:
     damping : float
         Local non-viscous damping coefficient α (0 <= α < 1), Cundall 1987.
     flip : float
-        FLIP fraction of the particle velocity update (1 = pure FLIP, 0 = PIC).
-    smoothing : bool
-        Grid-averaged volumetric strain (anti-locking, see :mod:`terramech.fe.roll.kernels`).
+        FLIP fraction of the particle velocity update (1 = pure FLIP, 0 = PIC).  Default 1: any PIC part is a
+        numerical viscosity that acts every step, i.e. at a rate ∝ 1/Δt, so its stress ∝ (1 − flip)·ρ·h·c_p
+        times the strain rate ~V/h does **not** fall with refinement (measured: FLIP 0.95 adds +0.3·c to the
+        Prandtl plateau at 10 cells and +0.5·c on a 10× stiffer soil; FLIP 0.99 still +0.15·c; docs/fe_roll.md).
+    smoothing : str
+        Volumetric strain smoothing against the locking of isochoric plastic flow (see
+        :mod:`terramech.fe.roll.kernels`): ``"block"`` (default; the volumetric strain rate averaged over
+        2 × 2-cell blocks, a B-bar with one dilatation per four velocity nodes), ``"cell"`` (one per cell),
+        ``"nodal"`` (projected on the velocity nodes) or ``"none"``.  Only ``"block"`` removes the locking:
+        Prandtl plateau at 10 cells 5.34 / 5.62 / 5.60 / 5.87 for block / cell / nodal / none.
     backend : str
         ``"numba"`` (compiled) or ``"numpy"``; ``"auto"`` picks numba when installed.
     """
@@ -56,8 +63,8 @@ class Controls:
     cfl: float = 0.3
     mass_scaling: float = 1.0
     damping: float = 0.1
-    flip: float = 0.95
-    smoothing: bool = True
+    flip: float = 1.0
+    smoothing: str = "block"
     backend: str = "auto"
 
     def __post_init__(self) -> None:
@@ -66,6 +73,9 @@ class Controls:
         check_range("mass_scaling", self.mass_scaling, 1.0, None, context="Controls")
         check_range("damping", self.damping, 0.0, 1.0, context="Controls")
         check_range("flip", self.flip, 0.0, 1.0, high_inclusive=True, context="Controls")
+        if self.smoothing not in kernels.SMOOTHING_CODES:
+            raise ParameterError("smoothing", self.smoothing, "one of " + ", ".join(map(repr, kernels.SMOOTHING_CODES)),
+                                 "Controls")
         if self.backend not in ("auto", "numba", "numpy"):
             raise ParameterError("backend", self.backend, "'auto', 'numba' or 'numpy'", "Controls")
         if self.backend == "numba" and not kernels.HAVE_NUMBA:
@@ -162,7 +172,7 @@ class MpmModel:
         step = kernels.step_numba if self.backend == "numba" else kernels.step_numpy
         outside = step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic, self.fpart,
              self.origin, self.grid.cell, self.nny, self.fix, -GRAVITY * self.gravity_factor, dt,
-             self.controls.damping, self.controls.flip, self.controls.smoothing, self.kind, self.mp, self.gm, self.gp,
+             self.controls.damping, self.controls.flip, kernels.SMOOTHING_CODES[self.controls.smoothing], self.kind, self.mp, self.gm, self.gp,
              self.gf, self.gv, self.ga)
         if outside:
             self._fail()
