@@ -64,6 +64,10 @@ def _protocol_options(func):
                      help="Rolling time in d sqrt(rho/E)."),
         click.option("--load-ramp", type=float, default=180.0, show_default=True,
                      help="Load ramp in d sqrt(rho/E)."),
+        click.option("--side", type=click.Choice(["roller", "fixed"]), default="roller", show_default=True,
+                     help="Side walls (thesis §3.4: fixed)."),
+        click.option("--gravity-time", type=float, default=0.0, show_default=True,
+                     help="Gravity ramp before rolling in d sqrt(rho/E) (thesis 60; 0: geostatic start)."),
     ]):
         func = opt(func)
     return func
@@ -71,9 +75,8 @@ def _protocol_options(func):
 
 def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                   cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp,
-                  load_ratio=1.9, lugs=0, lug_height=0.0, lug_width=0.0, frames=6):
-    from ..fe.roll.cases import RollingCase, WheelGeometry, thesis_soil
-    from ..fe.roll.mpm import Controls
+                  side, gravity_time, load_ratio=1.9, lugs=0, lug_height=0.0, lug_width=0.0, frames=6):
+    from ..fe.roll.cases import RollingCase, WheelGeometry, rolling_controls, thesis_soil
 
     soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
                        stiffness_ratio=stiffness_ratio, model=model)
@@ -81,7 +84,8 @@ def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesi
                        load_ratio=load_ratio, mode=mode, slip=slip if mode == "driven" else 0.0,
                        velocity=velocity, length=length, depth=depth, start=start, load_ramp=load_ramp,
                        run_time=run_time, cells_per_diameter=cells_per_diameter,
-                       controls=Controls(damping=0.05, mass_scaling=mass_scaling), frames=frames)
+                       controls=rolling_controls(mass_scaling), frames=frames, side=side,
+                       gravity_time=gravity_time)
 
 
 @roll.command("run")
@@ -99,8 +103,8 @@ def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesi
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False, path_type=Path),
               help="Sinkage / force / profile figure.")
 def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter, cells_per_diameter,
-            mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp, load_ratio, lugs,
-            lug_height, lug_width, frames, out_dir, csv_path, as_json, plot_path) -> None:
+            mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp, side, gravity_time,
+            load_ratio, lugs, lug_height, lug_width, frames, out_dir, csv_path, as_json, plot_path) -> None:
     """Roll a rigid wheel under a constant load (design note soil case 6); towed or driven."""
     from ..errors import TerramechError
     from ..fe.roll.cases import run_rolling
@@ -108,7 +112,7 @@ def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_rat
     try:
         case = _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                              cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time,
-                             load_ramp, load_ratio, lugs, lug_height, lug_width, frames)
+                             load_ramp, side, gravity_time, load_ratio, lugs, lug_height, lug_width, frames)
         res = run_rolling(case, progress=_progress("roll"))
     except TerramechError as exc:
         fail(exc)
@@ -150,7 +154,8 @@ def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_rat
               help="Q/(rho g b d^2) against steady s/d, FE and semi-analytical (thesis Fig 6.14).")
 def compare_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                 cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp,
-                load_ratios, width, shear_modulus, from_files, csv_path, as_json, plot_path) -> None:
+                side, gravity_time, load_ratios, width, shear_modulus, from_files, csv_path, as_json,
+                plot_path) -> None:
     """Rolling FE steady state beside the semi-analytical model on the same wheel and soil (thesis Fig 6.14).
 
     Runs the MPM at each load ratio (or reads 'run --out' results with --from), maps the FE soil to invariant
@@ -175,7 +180,7 @@ def compare_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion
                 raise ParameterError("--load-ratios", load_ratios, "comma-separated numbers, e.g. 1.0,1.45,1.9")
             template = _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio,
                                      diameter, cells_per_diameter, mass_scaling, mode, slip, velocity, length,
-                                     depth, start, run_time, load_ramp, frames=0)
+                                     depth, start, run_time, load_ramp, side, gravity_time, frames=0)
             res = run_comparison(ComparisonCase(template, ratios, width, shear_modulus),
                                  progress=_progress("compare"))
     except TerramechError as exc:

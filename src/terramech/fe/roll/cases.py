@@ -46,6 +46,18 @@ def thesis_soil(cohesion_ratio: float = 1.25, friction_angle: float = 0.0, dilat
                    model=model)
 
 
+def rolling_controls(mass_scaling: float = 10.0) -> Controls:
+    """Numerical controls of the rolling runs: local damping 0.05, ``mass_scaling`` (default 10) and FLIP 0.95.
+
+    Pure FLIP (the validation default, no numerical viscosity) is unstable over the ~10⁴-step rolling runs:
+    the particle velocity noise grows (8 cells per diameter: the kinetic energy rose from 1 to 100 J/m and the
+    run diverged at 7.9 s; FLIP 0.99 gave an inertia ratio of 0.014 and an erratic slip).  The 5 % PIC part
+    damps it at the price of a numerical viscosity ∝ √mass_scaling; its share of the rolling resistance was
+    measured by rerunning without mass scaling (docs/fe_roll.md).
+    """
+    return Controls(damping=0.05, mass_scaling=mass_scaling, flip=0.95)
+
+
 def _loop(model: MpmModel, n_steps: int, record: Callable[[int], None], every: int,
           progress: Progress | None) -> None:
     for k in range(n_steps):
@@ -305,11 +317,11 @@ class IndentationResult:
     cell: float
 
 
-def _wheel_grid(length: float, depth: float, diameter: float, cells_per_diameter: int) -> Grid:
+def _wheel_grid(length: float, depth: float, diameter: float, cells_per_diameter: int, side: str = "roller") -> Grid:
     h = diameter / cells_per_diameter
     length = round(length / h) * h
     depth = round(depth / h) * h
-    return Grid(length=length, depth=depth, cell=h, clearance=0.75 * diameter)
+    return Grid(length=length, depth=depth, cell=h, clearance=0.75 * diameter, side=side)
 
 
 def run_indentation(case: IndentationCase, progress: Progress | None = None) -> IndentationResult:
@@ -383,6 +395,13 @@ class RollingCase:
         Relative change of the window means that counts as steady.
     frames : int
         Number of deformed-soil snapshots kept.
+    side : str
+        Side walls: ``"roller"`` (x fixed; design note) or ``"fixed"`` (x and y; thesis §3.4 "base and outer
+        sidewalls fully constrained").
+    gravity_time : float
+        0: the soil starts in its geostatic (K0) state.  > 0: thesis §3.4's first step — gravity ramped from zero
+        over ``gravity_time`` T* (thesis 60) with the wheel resting unloaded on the soil; velocity and load ramp
+        start after it, and every time above (load ramp, run time, steady window) counts from its end.
     """
 
     wheel: WheelGeometry = WheelGeometry()
@@ -400,14 +419,17 @@ class RollingCase:
     friction: float = 0.5
     inertia_ratio: float = 0.05
     wheel_damping: float = 0.1
-    controls: Controls = Controls(damping=0.05, mass_scaling=10.0)
+    controls: Controls = field(default_factory=rolling_controls)
     steady_window: float = 0.5
     steady_tolerance: float = 0.05
     records: int = 400
     frames: int = 6
+    side: str = "roller"
+    gravity_time: float = 0.0
 
     def __post_init__(self) -> None:
         ctx = "RollingCase"
+        check_range("gravity_time", self.gravity_time, 0.0, None, context=ctx)
         check_range("load_ratio", self.load_ratio, 0.0, None, low_inclusive=False, context=ctx)
         if self.mode not in ("towed", "driven"):
             raise ParameterError("mode", self.mode, "'towed' or 'driven'", ctx)
@@ -578,22 +600,25 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     t0 = _time.perf_counter()
     soil, wheel = case.soil, case.wheel
     d, r = wheel.diameter, wheel.radius
-    grid = _wheel_grid(case.length, case.depth, d, case.cells_per_diameter)
+    grid = _wheel_grid(case.length, case.depth, d, case.cells_per_diameter, case.side)
     ctrl = case.controls
     tu = case.time_unit
-    t_load = case.load_ramp * tu
-    t_total = case.run_time * tu
+    t_grav = case.gravity_time * tu
+    t_load = t_grav + case.load_ramp * tu  # end of the load ramp [s]
+    t_total = t_grav + case.run_time * tu
     q = case.load
     mass = ctrl.mass_scaling * q / GRAVITY
     inertia = case.inertia_ratio * mass * r * r
     damp = case.wheel_damping * 2.0 * math.sqrt(soil.youngs_modulus * mass)
     omega = None
     if case.mode == "driven":
-        omega = step_on(-case.velocity / (r * (1.0 - case.slip)), 0.0)
+        omega = step_on(-case.velocity / (r * (1.0 - case.slip)), t_grav)
     body = RigidBody(SHAPE_CIRCLE, wheel.shape_params(), np.array([case.start, grid.depth + r]), mass=mass,
-                     inertia=inertia, vx=step_on(case.velocity, 0.0), vy=None, omega=omega,
-                     fy=ramp(-q, 0.0, t_load), damping_y=damp)
-    model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(case.friction), initial_stress="geostatic")
+                     inertia=inertia, vx=step_on(case.velocity, t_grav), vy=None, omega=omega,
+                     fy=ramp(-q, t_grav, t_load - t_grav), damping_y=damp)
+    model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(case.friction),
+                     initial_stress="zero" if t_grav > 0.0 else "geostatic")
+    gravity = ramp(1.0, 0.0, t_grav)
     n_steps = int(math.ceil(t_total / model.dt))
     every = max(1, n_steps // case.records)
     frame_at = set(np.linspace(0, n_steps, case.frames).astype(int).tolist()) if case.frames else set()
@@ -610,6 +635,8 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     if 0 in frame_at:
         snapshot()
     for k in range(n_steps):
+        if t_grav > 0.0:
+            model.gravity_factor = gravity(model.time)
         model.step()
         acc += (body.drive[0], model.contact_resultant[1], body.drive[2])
         n_acc += 1
