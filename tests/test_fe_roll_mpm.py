@@ -296,3 +296,13 @@ def test_less_load_gives_less_steady_sinkage_on_frictional_soil():
     low = _thesis_run("psi0_q1.52", cells_per_diameter=12, soil=_frictional(0.0), load_ratio=1.52)
     assert high.steady.reached and low.steady.reached
     assert low.steady.sinkage < high.steady.sinkage
+
+
+@pytest.mark.slow
+def test_light_towed_wheel_on_cohesive_soil_reaches_a_steady_state():
+    """Cohesive thesis soil, Q/(ρgbd²) = 1.0 (thesis Fig 3.10's lighter loads): the steady-state criterion holds
+    within 1180 T* (measured: window change 0.7 %, s/d 0.0072 after a peak of 0.0133), and the steady sinkage is
+    below the transient peak (thesis Fig 3.10)."""
+    res = _thesis_run("q1.0", cells_per_diameter=12, load_ratio=1.0)
+    assert res.steady.reached
+    assert 0.0 < res.steady.sinkage < res.peak_sinkage

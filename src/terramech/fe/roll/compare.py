@@ -43,7 +43,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ...constants import GRAVITY
-from ...errors import ParameterError, SoilFailureError, check_range
+from ...errors import ConvergenceError, ParameterError, check_range
 from ...soil.parameters import Soil
 from .cases import RollingCase, RollingResult, run_rolling
 from .material import MpmSoil
@@ -103,8 +103,9 @@ def semi_analytical_point(soil: Soil, diameter: float, width: float, load_ratio:
         lo, hi = -0.5, 0.5
         t_lo, t_hi = torque(lo), torque(hi)
         if not t_lo < 0.0 < t_hi:
-            raise SoilFailureError(f"the semi-analytical torque does not change sign on slip {lo}…{hi} "
-                                   f"({t_lo:.4g} … {t_hi:.4g} N·m): no free-rolling point")
+            raise ConvergenceError(f"the semi-analytical torque does not change sign on slip {lo}…{hi} "
+                                   f"({t_lo:.4g} … {t_hi:.4g} N·m): no free-rolling point to compare with a "
+                                   "towed FE wheel; compare a driven run (--mode driven --slip …) instead")
         slip = brentq(torque, lo, hi, xtol=1e-8)
     res = solve(wheel, soil, load, slip, **solve_kw)
     d = diameter

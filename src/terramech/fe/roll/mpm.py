@@ -170,10 +170,11 @@ class MpmModel:
         else:
             self.fpart[:] = 0.0
         step = kernels.step_numba if self.backend == "numba" else kernels.step_numpy
+        smooth = kernels.SMOOTHING_CODES[self.controls.smoothing]
         outside = step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic, self.fpart,
-             self.origin, self.grid.cell, self.nny, self.fix, -GRAVITY * self.gravity_factor, dt,
-             self.controls.damping, self.controls.flip, kernels.SMOOTHING_CODES[self.controls.smoothing], self.kind, self.mp, self.gm, self.gp,
-             self.gf, self.gv, self.ga)
+                       self.origin, self.grid.cell, self.nny, self.fix, -GRAVITY * self.gravity_factor, dt,
+                       self.controls.damping, self.controls.flip, smooth, self.kind, self.mp, self.gm, self.gp,
+                       self.gf, self.gv, self.ga)
         if outside:
             self._fail()
         if self.body is not None:
