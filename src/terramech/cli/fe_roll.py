@@ -187,8 +187,10 @@ def compare_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion
         fail(exc)
     if plot_path is not None:
         save_figure(comparison_figure(res), plot_path)
-    meta = {"soil (semi-analytical)": res.soil.to_dict(), "width_m": res.width,
-            "fe_particles": [r.n_particles for r in res.fe_runs], "fe_wall_time_s": [r.wall_time for r in res.fe_runs]}
+    meta = {"soil (semi-analytical)": res.soil.to_dict(), "width_m": res.width}
+    if res.fe_runs:
+        meta.update(fe_particles=[r.n_particles for r in res.fe_runs],
+                    fe_wall_time_s=[r.wall_time for r in res.fe_runs])
     emit_table(res.columns(), csv_path=csv_path, as_json=as_json, meta=meta)
 
 
