@@ -68,6 +68,9 @@ def _protocol_options(func):
                      help="Side walls (thesis §3.4: fixed)."),
         click.option("--gravity-time", type=float, default=0.0, show_default=True,
                      help="Gravity ramp before rolling in d sqrt(rho/E) (thesis 60; 0: geostatic start)."),
+        click.option("--smoothing", type=click.Choice(["block", "nodal", "cell", "coarse", "none"]),
+                     default="block", show_default=True,
+                     help="Volumetric strain smoothing (nodal for dilatant soils, see docs/fe_roll.md)."),
     ]):
         func = opt(func)
     return func
@@ -75,7 +78,8 @@ def _protocol_options(func):
 
 def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                   cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp,
-                  side, gravity_time, load_ratio=1.9, lugs=0, lug_height=0.0, lug_width=0.0, frames=6):
+                  side, gravity_time, smoothing, load_ratio=1.9, lugs=0, lug_height=0.0, lug_width=0.0,
+                  frames=6):
     from ..fe.roll.cases import RollingCase, WheelGeometry, rolling_controls, thesis_soil
 
     soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
@@ -84,7 +88,7 @@ def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesi
                        load_ratio=load_ratio, mode=mode, slip=slip if mode == "driven" else 0.0,
                        velocity=velocity, length=length, depth=depth, start=start, load_ramp=load_ramp,
                        run_time=run_time, cells_per_diameter=cells_per_diameter,
-                       controls=rolling_controls(mass_scaling), frames=frames, side=side,
+                       controls=rolling_controls(mass_scaling, smoothing), frames=frames, side=side,
                        gravity_time=gravity_time)
 
 
@@ -104,7 +108,8 @@ def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesi
               help="Sinkage / force / profile figure.")
 def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter, cells_per_diameter,
             mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp, side, gravity_time,
-            load_ratio, lugs, lug_height, lug_width, frames, out_dir, csv_path, as_json, plot_path) -> None:
+            smoothing, load_ratio, lugs, lug_height, lug_width, frames, out_dir, csv_path, as_json,
+            plot_path) -> None:
     """Roll a rigid wheel under a constant load (design note soil case 6); towed or driven."""
     from ..errors import TerramechError
     from ..fe.roll.cases import run_rolling
@@ -112,7 +117,8 @@ def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_rat
     try:
         case = _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                              cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time,
-                             load_ramp, side, gravity_time, load_ratio, lugs, lug_height, lug_width, frames)
+                             load_ramp, side, gravity_time, smoothing, load_ratio, lugs, lug_height, lug_width,
+                             frames)
         res = run_rolling(case, progress=_progress("roll"))
     except TerramechError as exc:
         fail(exc)
@@ -154,7 +160,7 @@ def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_rat
               help="Q/(rho g b d^2) against steady s/d, FE and semi-analytical (thesis Fig 6.14).")
 def compare_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                 cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp,
-                side, gravity_time, load_ratios, width, shear_modulus, from_files, csv_path, as_json,
+                side, gravity_time, smoothing, load_ratios, width, shear_modulus, from_files, csv_path, as_json,
                 plot_path) -> None:
     """Rolling FE steady state beside the semi-analytical model on the same wheel and soil (thesis Fig 6.14).
 
@@ -180,7 +186,7 @@ def compare_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion
                 raise ParameterError("--load-ratios", load_ratios, "comma-separated numbers, e.g. 1.0,1.45,1.9")
             template = _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio,
                                      diameter, cells_per_diameter, mass_scaling, mode, slip, velocity, length,
-                                     depth, start, run_time, load_ramp, side, gravity_time, frames=0)
+                                     depth, start, run_time, load_ramp, side, gravity_time, smoothing, frames=0)
             res = run_comparison(ComparisonCase(template, ratios, width, shear_modulus),
                                  progress=_progress("compare"))
     except TerramechError as exc:

@@ -46,8 +46,10 @@ def thesis_soil(cohesion_ratio: float = 1.25, friction_angle: float = 0.0, dilat
                    model=model)
 
 
-def rolling_controls(mass_scaling: float = 10.0) -> Controls:
-    """Numerical controls of the rolling runs: local damping 0.05, ``mass_scaling`` (default 10) and FLIP 0.95.
+def rolling_controls(mass_scaling: float = 10.0, smoothing: str = "block") -> Controls:
+    """Numerical controls of the rolling runs: local damping 0.05, ``mass_scaling`` (default 10), FLIP 0.95 and
+    the volumetric ``smoothing`` (default ``"block"``; use ``"nodal"`` for dilatant soils: with the block, a
+    φ = 45°, ψ = 10° soil heaved without bound, see docs/fe_roll.md).
 
     Pure FLIP (the validation default, no numerical viscosity) is unstable over the ~10⁴-step rolling runs:
     the particle velocity noise grows (8 cells per diameter: the kinetic energy rose from 1 to 100 J/m and the
@@ -55,7 +57,7 @@ def rolling_controls(mass_scaling: float = 10.0) -> Controls:
     damps it at the price of a numerical viscosity ∝ √mass_scaling; its share of the rolling resistance was
     measured by rerunning without mass scaling (docs/fe_roll.md).
     """
-    return Controls(damping=0.05, mass_scaling=mass_scaling, flip=0.95)
+    return Controls(damping=0.05, mass_scaling=mass_scaling, flip=0.95, smoothing=smoothing)
 
 
 def _loop(model: MpmModel, n_steps: int, record: Callable[[int], None], every: int,
