@@ -102,17 +102,31 @@ def gravity_item(fieldc, unit_weight: float, vertical_axis: int):
     return fem.SolidBodyForce(fieldc, values=values)
 
 
-def sparse_solver(A, b):
-    """Direct sparse solve: PARDISO (``pypardiso``, optional) when installed, else SuperLU with the MMD(AᵀA)
-    ordering (design note: about 3× faster than COLAMD here).  3D models need PARDISO to be practical."""
-    import warnings
-
+def _pardiso():
+    """The ``pypardiso`` module (optional extra ``pardiso``) or None."""
     try:
         import pypardiso
     except ImportError:
-        pypardiso = None
-    if pypardiso is not None and A.shape[0] > 20000:
-        x = pypardiso.spsolve(A.tocsr(), np.asarray(b, dtype=float))
+        return None
+    return pypardiso
+
+
+def sparse_solver(A, b):
+    """Direct sparse solve of ``A x = b``: PARDISO (``pypardiso``, optional extra ``pardiso``) when installed,
+    else SuperLU with the MMD(Aᵀ + A) ordering.
+
+    Measured on the 2D soil tangents (1 351 / 9 235 free dof, one thread): PARDISO 1–3 ms / 9–23 ms per solve,
+    SuperLU MMD(Aᵀ + A) 8–18 ms / 117 ms, SuperLU COLAMD (scipy's default) 7–9 ms / 340 ms.  A singular matrix
+    gives NaNs (the Newton solve then fails and the increment is cut back).
+    """
+    import warnings
+
+    pypardiso = _pardiso()
+    if pypardiso is not None:
+        try:
+            x = pypardiso.spsolve(A.tocsr(), np.asarray(b, dtype=float))
+        except Exception:  # PyPardisoError on a singular/ill-posed matrix  # noqa: BLE001
+            return np.full(A.shape[0], np.nan)
         return x if np.all(np.isfinite(x)) else np.full(A.shape[0], np.nan)
 
     from scipy.sparse.linalg import MatrixRankWarning, spsolve
@@ -120,9 +134,104 @@ def sparse_solver(A, b):
     with warnings.catch_warnings():
         warnings.simplefilter("error", MatrixRankWarning)
         try:
-            return spsolve(A, b, permc_spec="MMD_AT_PLUS_A")
-        except MatrixRankWarning:  # singular tangent: NaNs make felupe's Newton fail, the increment is cut back
+            return spsolve(A.tocsc(), b, permc_spec="MMD_AT_PLUS_A")
+        except MatrixRankWarning:  # singular tangent: NaNs make the Newton solve fail, the increment is cut back
             return np.full(A.shape[0], np.nan)
+
+
+@dataclass
+class NewtonResult:
+    """One converged (or failed) Newton solve of :func:`newton`.
+
+    Attributes
+    ----------
+    fun : ndarray
+        Residual f_int - f_ext of every degree of freedom [N] at the last iterate (reactions at prescribed ones).
+    fnorms : list of float
+        Relative residual norm ‖r₁‖ / ‖r₀‖ after each iteration (r₁: free dof, r₀: prescribed dof).
+    success : bool
+    iterations : int
+    """
+
+    fun: np.ndarray
+    fnorms: list
+    success: bool
+    iterations: int
+
+
+def _assemble_vector(items, size: int) -> np.ndarray:
+    r = np.zeros(size)
+    for item in items:
+        v = item.assemble.vector(field=item.field)
+        if item.assemble.multiplier is not None:
+            v = v * item.assemble.multiplier
+        v = v.toarray().ravel() if hasattr(v, "toarray") else np.asarray(v).ravel()
+        r[: v.size] += v
+    return r
+
+
+def _assemble_matrix(items, size: int):
+    K = None
+    for item in items:
+        k = item.assemble.matrix(field=item.field)
+        if item.assemble.multiplier is not None:
+            k = k * item.assemble.multiplier
+        k = k.tocsr()
+        if k.shape != (size, size):
+            k.resize((size, size))
+        K = k if K is None else K + k
+    return K
+
+
+def newton(fieldc, items, dof0: np.ndarray, dof1: np.ndarray, ext0: np.ndarray, *, tol: float = 1e-8,
+           maxiter: int = 12, solver=sparse_solver, eps: float = 1e-3) -> NewtonResult:
+    """Newton–Raphson with the consistent tangent for the prescribed values ``ext0`` at ``dof0``.
+
+    The first iteration applies the prescribed increment with the tangent of the start state (felupe's
+    partitioned solve); each iteration assembles the items' residual and tangent once.  Converged when the
+    free-dof residual norm falls below ``tol`` × (norm of the reactions + ``eps``) — felupe's criterion — or
+    when the correction is at machine precision (‖Δx‖ ≤ 10⁻¹⁰ ‖x‖) with the residual below 10³·``tol``.  The
+    trial state variables of the items are accepted only on success (``results.update_statevars``); on failure
+    the field is left at the last iterate (the caller restores it).
+
+    Fails early (``success=False``) on a NaN solve or when the residual has grown 10⁶-fold.
+    """
+    u = fieldc[0]
+    flat = u.values.reshape(-1)
+    size = flat.size
+    r = _assemble_vector(items, size)
+    fnorms: list = []
+    first = True
+    success = False
+    iteration = 0
+    for iteration in range(1, maxiter + 1):
+        K = _assemble_matrix(items, size)
+        K1 = K[dof1]
+        rhs = -r[dof1]
+        d0 = ext0 - flat[dof0]
+        if first and np.any(d0):
+            rhs = rhs - K1[:, dof0] @ d0
+        dx = solver(K1[:, dof1], rhs)
+        if not np.all(np.isfinite(dx)):
+            break
+        flat[dof1] += dx
+        if first:
+            flat[dof0] = ext0
+            first = False
+        r = _assemble_vector(items, size)
+        fnorm = float(np.linalg.norm(r[dof1]) / (eps + np.linalg.norm(r[dof0])))
+        fnorms.append(fnorm)
+        if not np.isfinite(fnorm) or (len(fnorms) > 2 and fnorm > 1e6 * max(fnorms[0], tol)):
+            break
+        # converged: residual below tol, or (round-off floor of a stiff, barely loaded model) a correction at machine
+        # precision with a residual that is already small
+        at_floor = np.linalg.norm(dx) <= 1e-10 * np.linalg.norm(flat) and fnorm < 1e3 * tol
+        if fnorm < tol or at_floor:
+            success = True
+            for item in items:
+                item.results.update_statevars()
+            break
+    return NewtonResult(r, fnorms, success, iteration)
 
 
 @dataclass(kw_only=True)
@@ -134,9 +243,11 @@ class RunStats:
     elements, nodes, dofs : int
         Mesh size of the modelled part (8-node quadrilaterals / 20-node hexahedra).
     wall_time : float
-        Seconds for the whole run.
+        Seconds for the whole run (wall clock).
+    cpu_time : float
+        CPU seconds of this process for the whole run (``time.process_time``).
     cutbacks : int
-        Increment halvings taken by :func:`run_increments`.
+        Failed Newton solves that were retried with a smaller step by :func:`run_increments`.
     fnorms : list of list of float
         Newton residual norms of every converged solve.
     """
@@ -145,19 +256,26 @@ class RunStats:
     nodes: int
     dofs: int
     wall_time: float
+    cpu_time: float = float("nan")
     cutbacks: int = 0
     fnorms: list = field(default_factory=list)
 
+    @property
+    def newton_iterations(self) -> int:
+        """Newton iterations of the converged solves."""
+        return sum(len(f) for f in self.fnorms)
 
-def run_stats(mesh, dim: int, seconds: float, hist: "IncrementHistory") -> dict:
+
+def run_stats(mesh, dim: int, timer: "Timer", hist: "IncrementHistory") -> dict:
     """The :class:`RunStats` keyword arguments of a run on ``mesh`` with ``dim`` unknowns per node."""
+    seconds, cpu = (timer.seconds, timer.cpu_seconds) if isinstance(timer, Timer) else (float(timer), float("nan"))
     return dict(elements=mesh.ncells, nodes=mesh.npoints, dofs=dim * mesh.npoints, wall_time=seconds,
-                cutbacks=hist.cutbacks, fnorms=hist.fnorms)
+                cpu_time=cpu, cutbacks=hist.cutbacks, fnorms=hist.fnorms)
 
 
 @dataclass
 class IncrementHistory:
-    """What the increment loop saw: the converged values, Newton residual norms per increment, cutbacks."""
+    """What the increment loop saw: the converged values, Newton residual norms per solve, failed solves."""
 
     values: list = field(default_factory=list)
     fnorms: list = field(default_factory=list)
@@ -167,28 +285,37 @@ class IncrementHistory:
 def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None], targets: Sequence[float], *,
                    record: Callable[[float, object], None], label: str, what_to_try: str,
                    progress: Callable[[int], None] | None = None, max_cutbacks: int = 6,
-                   tol: float = 1e-8, maxiter: int = 16) -> IncrementHistory:
-    """Drive the load parameter through ``targets``, one Newton solve per increment, halving failed increments.
+                   tol: float = 1e-8, maxiter: int = 12, first_step: float = 0.25, growth: float = 1.5,
+                   easy_iterations: int = 6, extrapolate: bool = True) -> IncrementHistory:
+    """Drive the load parameter through ``targets`` with adaptive sub-steps (one Newton solve each).
+
+    The sub-step size is carried from one increment to the next: it starts at ``first_step`` × the first
+    increment (the first plastic steps are the hard ones), grows by ``growth`` after a solve that took at most
+    ``easy_iterations`` Newton iterations (never past the next target), and is halved after a failed solve.
+    With ``extrapolate`` each sub-step starts from the linear extrapolation of the last two converged states of
+    the free unknowns (a better Newton start in steady plastic flow); the prescribed values are set exactly.
 
     Parameters
     ----------
     fieldc : felupe.FieldContainer
-        The unknowns (updated in place after each converged increment).
+        The unknowns (updated in place after each converged sub-step).
     items : list
         felupe items (solid bodies, body forces, contacts).
     boundaries : dict
         felupe boundaries; ``set_value(v)`` updates those that carry the load parameter ``v``.
     targets : sequence of float
-        Load parameter after each increment (e.g. settlement [m]), increasing.
+        Load parameter after each increment (e.g. settlement [m]), increasing; recorded there.
     record : callable
-        ``record(value, newton_result)`` after each converged increment (reactions, stresses, ...).
+        ``record(value, newton_result)`` after each target is reached (reactions, stresses, ...).
     label, what_to_try : str
         Used in the :class:`ConvergenceError` message.
     progress : callable, optional
         ``progress(k)`` after each requested increment k = 1 … len(targets) (e.g.
         ``terramech.cli._common.stderr_progress``).
     max_cutbacks : int
-        How many successive halvings a step may take before giving up (reset after each converged step).
+        How many successive halvings a sub-step may take before giving up (reset after each converged solve).
+    tol, maxiter : float, int
+        Newton tolerance (relative residual) and iteration limit per solve (:func:`newton`).
 
     Raises
     ------
@@ -199,20 +326,27 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
 
     hist = IncrementHistory()
     current, res = 0.0, None
+    step = first_step * (targets[0] if len(targets) else 0.0)
+    previous = None  # (load parameter, free values) of the converged state before the current one
     for k, target in enumerate(targets):
-        step = target - current
         cuts = 0
         while current < target - 1e-12 * max(abs(target), 1e-30):
             trial = min(current + step, target)
+            if target - trial < 0.2 * step:  # no sliver sub-step before a target
+                trial = target
             set_value(trial)
-            backup = [f.values.copy() for f in fieldc.fields]  # a failed solve may leave garbage in place
+            # a failed solve leaves its last iterate in the field; the items' state variables are only accepted on
+            # success, so the field values are all there is to restore
+            backup = [f.values.copy() for f in fieldc.fields]
             dof0, dof1 = fem.dof.partition(fieldc, boundaries)
             ext0 = fem.dof.apply(fieldc, boundaries, dof0)
+            if extrapolate and previous is not None and current > previous[0]:
+                flat = fieldc[0].values.reshape(-1)
+                flat += (trial - current) / (current - previous[0]) * (flat - previous[1])
             try:
-                res_try = fem.newtonraphson(fieldc, items=items, dof0=dof0, dof1=dof1, ext0=ext0, tol=tol,
-                                            maxiter=maxiter, solver=sparse_solver, verbose=0)
-                ok = bool(res_try.success)
-            except (fem.NewtonConvergenceError, np.linalg.LinAlgError, RuntimeError):
+                res_try = newton(fieldc, items, dof0, dof1, ext0, tol=tol, maxiter=maxiter)
+                ok = res_try.success
+            except (np.linalg.LinAlgError, RuntimeError, ValueError):
                 ok = False
             if not ok:
                 for f, values in zip(fieldc.fields, backup):
@@ -225,12 +359,15 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
                         f"{label}: Newton did not converge in increment {k + 1} of {len(targets)} "
                         f"(load parameter {current:.6g} -> {trial:.6g}, after {max_cutbacks} successive cutbacks). "
                         f"Try: {what_to_try}")
-                step /= 2.0
+                step = (trial - current) / 2.0
                 continue
             res = res_try
-            fieldc.link(res.x)
+            previous = (current, backup[0].reshape(-1))
+            if res.iterations <= easy_iterations:
+                step = (trial - current) * growth
+            else:
+                step = trial - current
             current = trial
-            step *= 1.5  # grow a cut-back step again (trials never pass the increment's target)
             cuts = 0
             hist.fnorms.append([float(v) for v in res.fnorms])
         hist.values.append(current)
@@ -260,15 +397,18 @@ def check_refinement(level: int, low: int = 0, high: int = 5) -> int:
 
 
 class Timer:
-    """Wall-clock timer (``with Timer() as t: ...; t.seconds``)."""
+    """Wall-clock and CPU timer (``with Timer() as t: ...; t.seconds, t.cpu_seconds``)."""
 
     def __enter__(self) -> "Timer":
         self.start = time.perf_counter()
+        self.cpu_start = time.process_time()
         self.seconds = 0.0
+        self.cpu_seconds = 0.0
         return self
 
     def __exit__(self, *exc) -> None:
         self.seconds = time.perf_counter() - self.start
+        self.cpu_seconds = time.process_time() - self.cpu_start
 
 
 def half_model_boundaries(u, points: np.ndarray, mask: np.ndarray, name: str) -> dict:

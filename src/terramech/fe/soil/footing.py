@@ -138,4 +138,4 @@ def run_footing(inp: FootingInput, progress=None) -> FootingResult:
             what_to_try="more increments (--increments), a smaller final settlement, or another mesh level",
             progress=progress)
     pressure = forces / b2
-    return FootingResult(np.asarray(hist.values), pressure, **_model.run_stats(mesh, 2, timer.seconds, hist))
+    return FootingResult(np.asarray(hist.values), pressure, **_model.run_stats(mesh, 2, timer, hist))

@@ -176,4 +176,4 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
     sink = np.asarray(hist.values)
     scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
     return IndentationResult(sink, force, sink / inp.diameter, force / scale,
-                             **_model.run_stats(mesh, 2, timer.seconds, hist))
+                             **_model.run_stats(mesh, 2, timer, hist))
