@@ -72,15 +72,29 @@ def hex20_mesh(x_lines, y_lines, z_lines):
     return fem.mesh.Grid(x_lines, y_lines, z_lines).convert(order=2)
 
 
-def solid_field(mesh, geometry: str):
-    """Region with reduced integration and the displacement field container of the given geometry."""
+#: Gauss–Legendre orders of the element integration: 2×2 (×2) "reduced" points, 3×3 (×3) "full" points.
+INTEGRATIONS = {"reduced": 1, "full": 2}
+
+
+def solid_field(mesh, geometry: str, integration: str = "reduced"):
+    """Region and displacement field container of the given geometry.
+
+    ``integration="reduced"`` (default): 2×2 (2×2×2) Gauss points for the 8-node quadrilaterals (20-node
+    hexahedra), the classic remedy for the locking of full integration under isochoric plastic flow
+    (Sloan & Randolph 1982; de Borst & Vermeer 1984); the one spurious zero-energy mode of a reduced-integrated
+    quad8 does not propagate through a mesh of several elements (checked by a test on the footing mesh).
+    ``"full"``: 3×3 (3×3×3) points.
+    """
     import felupe as fem
 
+    if integration not in INTEGRATIONS:
+        raise ParameterError("integration", integration, " or ".join(map(repr, INTEGRATIONS)))
+    order = INTEGRATIONS[integration]
     if geometry == "3d":
-        region = fem.RegionQuadraticHexahedron(mesh, quadrature=fem.GaussLegendre(order=1, dim=3))
+        region = fem.RegionQuadraticHexahedron(mesh, quadrature=fem.GaussLegendre(order=order, dim=3))
         u = fem.Field(region, dim=3)
     else:
-        region = fem.RegionQuadraticQuad(mesh, quadrature=fem.GaussLegendre(order=1, dim=2))
+        region = fem.RegionQuadraticQuad(mesh, quadrature=fem.GaussLegendre(order=order, dim=2))
         cls = fem.FieldPlaneStrain if geometry == "plane-strain" else fem.FieldAxisymmetric
         u = cls(region, dim=2)
     return region, fem.FieldContainer([u])
@@ -151,12 +165,15 @@ class NewtonResult:
         Relative residual norm ‖r₁‖ / ‖r₀‖ after each iteration (r₁: free dof, r₀: prescribed dof).
     success : bool
     iterations : int
+    stalled : bool
+        Accepted on the stalled-residual criterion (see :func:`newton`), not on ``tol``.
     """
 
     fun: np.ndarray
     fnorms: list
     success: bool
     iterations: int
+    stalled: bool = False
 
 
 def _assemble_vector(items, size: int) -> np.ndarray:
@@ -184,7 +201,8 @@ def _assemble_matrix(items, size: int):
 
 
 def newton(fieldc, items, dof0: np.ndarray, dof1: np.ndarray, ext0: np.ndarray, *, tol: float = 1e-8,
-           maxiter: int = 12, solver=sparse_solver, eps: float = 1e-3) -> NewtonResult:
+           maxiter: int = 12, solver=sparse_solver, eps: float = 1e-3, line_search: int = 3,
+           stall_tol: float = 1e-5) -> NewtonResult:
     """Newton–Raphson with the consistent tangent for the prescribed values ``ext0`` at ``dof0``.
 
     The first iteration applies the prescribed increment with the tangent of the start state (felupe's
@@ -194,7 +212,18 @@ def newton(fieldc, items, dof0: np.ndarray, dof1: np.ndarray, ext0: np.ndarray, 
     trial state variables of the items are accepted only on success (``results.update_statevars``); on failure
     the field is left at the last iterate (the caller restores it).
 
-    Fails early (``success=False``) on a NaN solve or when the residual has grown 10⁶-fold.
+    From the second iteration on, a full step that raises the free-dof residual norm is backtracked
+    (α = 1/2, 1/4, … up to ``line_search`` halvings; the best α is kept, 0 switches this off).
+
+    Non-associated flow (ψ < φ) can make a quadrature point at the yield surface toggle between the elastic and
+    the plastic branch from one iteration to the next; Newton then cycles at a residual of the order of the step
+    (measured: frictional indentation, one point of 748).  When the residual converges slowly (less than
+    halved in the last iteration, from the third on) the iterate is accepted if its norm is below ``stall_tol``
+    (``stalled=True`` in the result; Abaqus's default criterion is 5·10⁻³ of the average force); when it has
+    stalled (the last three norms no better than half the best before them) above ``stall_tol`` the solve fails
+    at once so that the caller cuts the step.  A solve that ends unconverged but saw an iterate below
+    ``stall_tol`` returns that iterate (also ``stalled=True``).  Fails early (``success=False``) also on a NaN solve
+    or when the residual has grown 10⁶-fold.
     """
     u = fieldc[0]
     flat = u.values.reshape(-1)
@@ -202,8 +231,9 @@ def newton(fieldc, items, dof0: np.ndarray, dof1: np.ndarray, ext0: np.ndarray, 
     r = _assemble_vector(items, size)
     fnorms: list = []
     first = True
-    success = False
+    success = stalled_accept = False
     iteration = 0
+    best = (np.inf, None)  # (fnorm, field values) of the best iterate
     for iteration in range(1, maxiter + 1):
         K = _assemble_matrix(items, size)
         K1 = K[dof1]
@@ -214,11 +244,28 @@ def newton(fieldc, items, dof0: np.ndarray, dof1: np.ndarray, ext0: np.ndarray, 
         dx = solver(K1[:, dof1], rhs)
         if not np.all(np.isfinite(dx)):
             break
+        base = flat[dof1].copy()
         flat[dof1] += dx
         if first:
             flat[dof0] = ext0
-            first = False
+        previous = np.linalg.norm(r[dof1])
         r = _assemble_vector(items, size)
+        if line_search and not first and np.linalg.norm(r[dof1]) > previous:
+            # backtracking on the residual norm: the full step made it worse (perfect plasticity and contact
+            # switching make Newton cycle); keep the best of alpha = 1, 1/2, 1/4, ...
+            trial = (np.linalg.norm(r[dof1]), 1.0, r)
+            for alpha in 0.5 ** np.arange(1, line_search + 1):
+                flat[dof1] = base + alpha * dx
+                r_a = _assemble_vector(items, size)
+                norm_a = np.linalg.norm(r_a[dof1])
+                if norm_a < trial[0]:
+                    trial = (norm_a, alpha, r_a)
+                if norm_a < previous:
+                    break
+            flat[dof1] = base + trial[1] * dx
+            r = trial[2] if trial[1] == alpha else _assemble_vector(items, size)  # the items hold the last trial
+            dx = trial[1] * dx
+        first = False
         fnorm = float(np.linalg.norm(r[dof1]) / (eps + np.linalg.norm(r[dof0])))
         fnorms.append(fnorm)
         if not np.isfinite(fnorm) or (len(fnorms) > 2 and fnorm > 1e6 * max(fnorms[0], tol)):
@@ -226,12 +273,27 @@ def newton(fieldc, items, dof0: np.ndarray, dof1: np.ndarray, ext0: np.ndarray, 
         # converged: residual below tol, or (round-off floor of a stiff, barely loaded model) a correction at machine
         # precision with a residual that is already small
         at_floor = np.linalg.norm(dx) <= 1e-10 * np.linalg.norm(flat) and fnorm < 1e3 * tol
-        if fnorm < tol or at_floor:
+        # stalled: the last three residuals are no better than half the best before them (a quadrature point
+        # toggling across the kink of the elastic-plastic return; its residual is of the order of the step)
+        stalled = len(fnorms) >= 5 and min(fnorms[-3:]) > 0.5 * min(fnorms[:-3])
+        slow = len(fnorms) >= 3 and fnorm > 0.5 * fnorms[-2]  # no longer converging quadratically
+        if fnorm < tol or at_floor or ((stalled or slow) and fnorm < stall_tol):
             success = True
+            stalled_accept = not (fnorm < tol or at_floor)
             for item in items:
                 item.results.update_statevars()
             break
-    return NewtonResult(r, fnorms, success, iteration)
+        if fnorm < best[0]:
+            best = (fnorm, flat.copy())
+        if stalled:
+            break
+    if not success and best[0] < stall_tol:  # cycling: take the best iterate seen
+        flat[...] = best[1]
+        r = _assemble_vector(items, size)  # the items' trial state of that iterate
+        success = stalled_accept = True
+        for item in items:
+            item.results.update_statevars()
+    return NewtonResult(r, fnorms, success, iteration, stalled_accept)
 
 
 @dataclass(kw_only=True)
@@ -250,6 +312,8 @@ class RunStats:
         Failed Newton solves that were retried with a smaller step by :func:`run_increments`.
     fnorms : list of list of float
         Newton residual norms of every converged solve.
+    stalled_solves : int
+        Converged solves accepted on the stalled-residual criterion of :func:`newton` (residual < ``stall_tol``).
     """
 
     elements: int
@@ -259,6 +323,7 @@ class RunStats:
     cpu_time: float = float("nan")
     cutbacks: int = 0
     fnorms: list = field(default_factory=list)
+    stalled_solves: int = 0
 
     @property
     def newton_iterations(self) -> int:
@@ -270,7 +335,7 @@ def run_stats(mesh, dim: int, timer: "Timer", hist: "IncrementHistory") -> dict:
     """The :class:`RunStats` keyword arguments of a run on ``mesh`` with ``dim`` unknowns per node."""
     seconds, cpu = (timer.seconds, timer.cpu_seconds) if isinstance(timer, Timer) else (float(timer), float("nan"))
     return dict(elements=mesh.ncells, nodes=mesh.npoints, dofs=dim * mesh.npoints, wall_time=seconds,
-                cpu_time=cpu, cutbacks=hist.cutbacks, fnorms=hist.fnorms)
+                cpu_time=cpu, cutbacks=hist.cutbacks, fnorms=hist.fnorms, stalled_solves=hist.stalled)
 
 
 @dataclass
@@ -280,13 +345,14 @@ class IncrementHistory:
     values: list = field(default_factory=list)
     fnorms: list = field(default_factory=list)
     cutbacks: int = 0
+    stalled: int = 0
 
 
 def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None], targets: Sequence[float], *,
                    record: Callable[[float, object], None], label: str, what_to_try: str,
                    progress: Callable[[int], None] | None = None, max_cutbacks: int = 6,
                    tol: float = 1e-8, maxiter: int = 12, first_step: float = 0.25, growth: float = 1.5,
-                   easy_iterations: int = 6, extrapolate: bool = True) -> IncrementHistory:
+                   easy_iterations: int = 6, extrapolate: bool = True, stall_tol: float = 1e-5) -> IncrementHistory:
     """Drive the load parameter through ``targets`` with adaptive sub-steps (one Newton solve each).
 
     The sub-step size is carried from one increment to the next: it starts at ``first_step`` × the first
@@ -314,8 +380,9 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
         ``terramech.cli._common.stderr_progress``).
     max_cutbacks : int
         How many successive halvings a sub-step may take before giving up (reset after each converged solve).
-    tol, maxiter : float, int
-        Newton tolerance (relative residual) and iteration limit per solve (:func:`newton`).
+    tol, maxiter, stall_tol : float, int, float
+        Newton tolerance (relative residual), iteration limit and stalled-residual acceptance per solve
+        (:func:`newton`).
 
     Raises
     ------
@@ -344,7 +411,7 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
                 flat = fieldc[0].values.reshape(-1)
                 flat += (trial - current) / (current - previous[0]) * (flat - previous[1])
             try:
-                res_try = newton(fieldc, items, dof0, dof1, ext0, tol=tol, maxiter=maxiter)
+                res_try = newton(fieldc, items, dof0, dof1, ext0, tol=tol, maxiter=maxiter, stall_tol=stall_tol)
                 ok = res_try.success
             except (np.linalg.LinAlgError, RuntimeError, ValueError):
                 ok = False
@@ -370,6 +437,7 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
             current = trial
             cuts = 0
             hist.fnorms.append([float(v) for v in res.fnorms])
+            hist.stalled += int(res.stalled)
         hist.values.append(current)
         record(current, res)
         if progress is not None:

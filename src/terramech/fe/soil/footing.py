@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...errors import check_range
+from ...errors import ParameterError, check_range
 from . import _model
 from .material import SoilModel, felupe_material, set_geostatic_stress
 
@@ -36,6 +36,9 @@ class FootingInput:
         Mesh level 0…5: ``2**(level + 2)`` elements under the half footing (4, 8, 16, 32, …).
     domain_width, domain_depth : float
         Half width and depth of the soil block in units of B [-].
+    integration : str
+        ``"reduced"`` (2×2 Gauss points per 8-node quadrilateral, default) or ``"full"`` (3×3; locks under
+        plastic flow: collapse loads several per cent higher), see :func:`_model.solid_field`.
     """
 
     soil: SoilModel
@@ -45,6 +48,7 @@ class FootingInput:
     refinement: int = 1
     domain_width: float = 4.0
     domain_depth: float = 3.0
+    integration: str = "reduced"
 
     def __post_init__(self) -> None:
         check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m")
@@ -53,6 +57,8 @@ class FootingInput:
         _model.check_refinement(self.refinement)
         check_range("domain_width", self.domain_width, 1.0, None, low_inclusive=False)
         check_range("domain_depth", self.domain_depth, 0.5, None, low_inclusive=False)
+        if self.integration not in _model.INTEGRATIONS:
+            raise ParameterError("integration", self.integration, " or ".join(map(repr, _model.INTEGRATIONS)))
 
     @property
     def elements_under_half_footing(self) -> int:
@@ -117,7 +123,7 @@ def run_footing(inp: FootingInput, progress=None) -> FootingResult:
 
     with _model.Timer() as timer:
         mesh = footing_mesh(inp)
-        region, fieldc = _model.solid_field(mesh, "plane-strain")
+        region, fieldc = _model.solid_field(mesh, "plane-strain", inp.integration)
         u = fieldc[0]
         umat = felupe_material(inp.soil)
         solid = fem.SolidBody(umat, fieldc)

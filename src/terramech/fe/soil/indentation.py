@@ -162,7 +162,7 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
             items.append(_model.gravity_item(fieldc, soil.unit_weight, 1))
         contact = fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
                                            friction=inp.friction, multiplier=inp.contact_multiplier,
-                                           items=[solid])
+                                           items=[solid], multiplier_update="once")
         items.append(contact)
         centre_mask = np.zeros(mesh.npoints, dtype=bool)
         centre_mask[centre] = True
