@@ -1,7 +1,7 @@
 """Wall times of the finite-element soil cases (issue 6 asks for them in the design note / report).
 
 Run: ``PYTHONPATH=src python benchmarks/fe_soil_timings.py [case ...]`` with cases ``bevameter-ps``,
-``bevameter-3d``, ``indent-ps``, ``footing``, ``stiffness``.  Prints one JSON line per run: elements, degrees of
+``bevameter-3d``, ``indent-ps``, ``footing``, ``footing-phi30``, ``stiffness``.  Prints one JSON line per run: elements, degrees of
 freedom, wall and CPU seconds, cutbacks and the curve.  Aims (issue 6): plane-strain curves under 1 minute, 3D
 under 15 minutes, on the 2-core project machine.
 """
@@ -16,7 +16,8 @@ import time
 
 def _report(name, res, cpu, **extra):
     out = {"case": name, "elements": res.elements, "dofs": res.dofs, "wall_s": round(res.wall_time, 1),
-           "cpu_s": round(cpu, 1), "cutbacks": res.cutbacks, **extra}
+           "cpu_s": round(cpu, 1), "cutbacks": res.cutbacks, "newton_iterations": res.newton_iterations,
+           "stalled_solves": res.stalled_solves, **extra}
     print(json.dumps(out), flush=True)
 
 
@@ -56,6 +57,19 @@ def footing() -> None:
                                                                              / (2 + math.pi) - 1, 4))
 
 
+def footing_phi30() -> None:
+    from terramech.fe.soil.footing import FootingInput, reference_pressure, run_footing
+    from terramech.fe.soil.material import SoilModel
+
+    phi = math.radians(30)
+    soil = SoilModel(50e6, 0.3, 1500.0, cohesion=20e3, friction_angle=phi, dilation_angle=phi)
+    for level in (0, 1, 2):
+        t = time.process_time()
+        res = run_footing(FootingInput(soil, width=0.5, refinement=level, increments=10, max_settlement_ratio=0.05))
+        _report(f"footing phi=30 level {level}", res, time.process_time() - t,
+                q_over_reference=round(res.collapse_pressure / reference_pressure(soil, 0.5), 4))
+
+
 def stiffness() -> None:
     from terramech.fe.soil.material import SoilModel
     from terramech.fe.soil.plate import PlateInput, plate_stiffness
@@ -67,7 +81,7 @@ def stiffness() -> None:
 
 
 CASES = {"bevameter-ps": lambda: bevameter("plane-strain"), "bevameter-3d": lambda: bevameter("3d"),
-         "indent-ps": indentation, "footing": footing, "stiffness": stiffness}
+         "indent-ps": indentation, "footing": footing, "footing-phi30": footing_phi30, "stiffness": stiffness}
 
 if __name__ == "__main__":
     for name in sys.argv[1:] or ["bevameter-ps", "indent-ps"]:

@@ -104,7 +104,9 @@ def test_prandtl_error_falls_with_refinement_and_is_below_3_percent():
 
 @pytest.mark.slow
 def test_frictional_associated_footing_matches_bearing_capacity_formula():
-    """φ = 30°, ψ = φ, weight: within 10 % of Nc·c + ½γBNγ (Vesić 1973 Nγ = 2 (Nq + 1) tanφ)."""
+    """φ = 30°, ψ = φ, weight: within 10 % of Nc·c + ½γBNγ (Vesić 1973 Nγ = 2 (Nq + 1) tanφ).  Measured
+    q / (Nc·c + ½γBNγ) = 1.109 / 1.074 / 1.052 on levels 0 / 1 / 2 (the FE collapse load is an upper bound and
+    the superposition of Nc and Nγ is conservative)."""
     soil = SoilModel(50e6, 0.3, 1500.0, cohesion=20e3, friction_angle=math.radians(30),
                      dilation_angle=math.radians(30))
     res = run_footing(FootingInput(soil, width=0.5, refinement=1, increments=10, max_settlement_ratio=0.05))

@@ -2,7 +2,8 @@
 
 The thesis's trends are the assertions: cohesive — Q rises monotonically with a decreasing slope; frictional —
 quasi-linear; Mohr-Coulomb and Drucker-Prager (thesis match) close at small sinkage.  Default run: the start of
-the cohesive curve (two increments, coarsest mesh); slow: the four full curves to s/d = 0.1.
+the cohesive curve (two increments, coarsest mesh); slow: the cohesive curves to s/d = 0.1 (level 1), the
+frictional curves to s/d = 0.005 (level 0) and, expected to fail, to s/d = 0.1.
 """
 
 from __future__ import annotations
@@ -51,12 +52,12 @@ def _slopes(res):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason="level-0 mesh (measured): Q/(ρgbd²) rises with falling slope to s/d = 0.08 "
-                   "(MC 3.57, DP 4.13) then drops 1-2 % (MC 3.52, DP 4.07 at 0.1) as the coarse contact front "
-                   "jumps node to node; the level-1 curve did not finish in 20 min on the loaded 2-core machine")
 @pytest.mark.parametrize("law", ["mohr-coulomb", "drucker-prager"])
 def test_cohesive_curve_rises_monotonically_with_falling_slope(law):
-    res = _run("cohesive", law)
+    """Level 1 (532 quad8), 10 increments to s/d = 0.1.  Measured MC: Q/(ρgbd²) = 1.20, 1.85, 2.23, 2.58, 2.88,
+    3.13, 3.39, 3.45, 3.57, 3.59 (the level-0 mesh, 187 quad8, drops 1-2 % after s/d = 0.08 as its coarse contact
+    front jumps from node to node; level 1 does not)."""
+    res = _run("cohesive", law, refinement=1)
     assert res.sinkage_ratio[-1] == pytest.approx(0.1)
     assert np.all(np.diff(res.load_ratio) > 0)
     slopes = _slopes(res)
@@ -64,9 +65,14 @@ def test_cohesive_curve_rises_monotonically_with_falling_slope(law):
     assert slopes[-3:].mean() < 0.5 * slopes[0]
 
 
+FRICTIONAL_LIMIT = ("measured: the frictional soil (c = 0.0125 ρgd, φ = 45°, ψ = 0) stops converging at s ≈ 4 mm "
+                    "(s/d ≈ 0.008, MC) and 14 mm (s/d ≈ 0.026, DP) on the level-0 mesh (ConvergenceError after 8 "
+                    "successive cutbacks): quadrature points toggle between the elastic and the plastic branch of "
+                    "the non-associated return and Newton cycles; level 1 stops earlier (0.7 mm, MC)")
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason="measured: the frictional soil (c = 0.0125 ρgd, φ = 45°, ψ = 0) stops converging at "
-                   "s ≈ 1.0 mm (MC) / 1.5 mm (DP) on the level-0 mesh even with 8 successive cutbacks (ConvergenceError)")
+@pytest.mark.xfail(strict=False, reason=FRICTIONAL_LIMIT)
 @pytest.mark.parametrize("law", ["mohr-coulomb", "drucker-prager"])
 def test_frictional_curve_is_quasi_linear(law):
     res = _run("frictional", law)
@@ -77,11 +83,22 @@ def test_frictional_curve_is_quasi_linear(law):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kind", ["cohesive", pytest.param("frictional", marks=pytest.mark.xfail(
-    strict=False, reason="measured: the frictional soil (c = 0.0125 ρgd, φ = 45°, ψ = 0) stops converging at "
-                   "s ≈ 1.0 mm (MC) / 1.5 mm (DP) on the level-0 mesh even with 8 successive cutbacks (ConvergenceError)"))])
+@pytest.mark.parametrize("law", ["mohr-coulomb", "drucker-prager"])
+def test_frictional_start_is_quasi_linear_unlike_cohesive(law):
+    """The part of the frictional curve that converges (s/d ≤ 0.005, level 0): the secant stiffness Q/s at the
+    end keeps at least 70 % of its first value (measured MC 0.83, DP 1.03), where the cohesive curve has lost
+    more than half of it by s/d = 0.05 (measured MC level 0: 0.53 at 0.05, 0.30 at 0.1)."""
+    res = _run("frictional", law, ratio=0.005, increments=5)
+    assert np.all(np.diff(res.load_ratio) > 0)
+    secant = res.load_ratio / res.sinkage_ratio
+    assert secant[-1] > 0.7 * secant[0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", ["cohesive", "frictional"])
 def test_mc_and_dp_are_close_at_small_sinkage(kind):
-    mc = _run(kind, "mohr-coulomb")
-    dp = _run(kind, "drucker-prager")
+    """First increment s/d = 0.001 (level 0).  Measured DP/MC: cohesive 1.13, frictional 1.14."""
+    mc = _run(kind, "mohr-coulomb", ratio=0.005, increments=5)
+    dp = _run(kind, "drucker-prager", ratio=0.005, increments=5)
     # thesis match: within the 2/√3 strength ratio of the two criteria in plane strain (see above)
     assert 0.9 < dp.load_ratio[0] / mc.load_ratio[0] < 2 / np.sqrt(3) + 0.01

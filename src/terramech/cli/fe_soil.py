@@ -97,7 +97,8 @@ def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus,
     cols = {"settlement_m": res.settlement, "settlement_ratio": res.settlement / width,
             "pressure_Pa": res.pressure, "pressure_over_reference": res.pressure / ref}
     meta = {"law": _law_name(law), "elements": res.elements, "nodes": res.nodes, "wall_time_s": res.wall_time,
-            "reference_pressure_Pa (Nc c + 0.5 gamma B Ngamma)": ref, "cutbacks": res.cutbacks}
+            "cpu_time_s": res.cpu_time, "reference_pressure_Pa (Nc c + 0.5 gamma B Ngamma)": ref,
+            "cutbacks": res.cutbacks, "stalled_solves": res.stalled_solves}
     emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta)
     if plot_path:
         _plot(plot_path, res.settlement / width, res.pressure / ref, "s/B", "q / (Nc c + ½γB Nγ)",
@@ -179,7 +180,8 @@ def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, incre
     cols = {"sinkage_ratio": res.sinkage_ratio, "load_ratio": res.load_ratio, "sinkage_m": res.sinkage,
             "force_N": res.force}
     meta = {"soil": soil.name, "law": _law_name(law), "elements": res.elements, "nodes": res.nodes,
-            "wall_time_s": res.wall_time, "cutbacks": res.cutbacks}
+            "wall_time_s": res.wall_time, "cpu_time_s": res.cpu_time, "cutbacks": res.cutbacks,
+            "stalled_solves": res.stalled_solves}
     emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta)
     if plot_path:
         _plot(plot_path, res.sinkage_ratio, res.load_ratio, "s/d", "Q/(ρ g b d²)",
