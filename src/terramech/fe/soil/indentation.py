@@ -72,7 +72,8 @@ class IndentationInput:
     domain_length, domain_depth : float
         Half length and depth of the soil block [m] (default 2·d and 1·d).
     contact_multiplier : float
-        Penalty scale of the contact (felupe ``multiplier``; times the mean soil stiffness).
+        Penalty scale of the contact (felupe ``multiplier``): times the mean elastic stiffness of the soil at the
+        contact nodes, evaluated once at the start (``multiplier_update="once"``).
     """
 
     soil: SoilModel
