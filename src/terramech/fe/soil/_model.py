@@ -72,15 +72,29 @@ def hex20_mesh(x_lines, y_lines, z_lines):
     return fem.mesh.Grid(x_lines, y_lines, z_lines).convert(order=2)
 
 
-def solid_field(mesh, geometry: str):
-    """Region with reduced integration and the displacement field container of the given geometry."""
+#: Gauss–Legendre orders of the element integration: 2×2 (×2) "reduced" points, 3×3 (×3) "full" points.
+INTEGRATIONS = {"reduced": 1, "full": 2}
+
+
+def solid_field(mesh, geometry: str, integration: str = "reduced"):
+    """Region and displacement field container of the given geometry.
+
+    ``integration="reduced"`` (default): 2×2 (2×2×2) Gauss points for the 8-node quadrilaterals (20-node
+    hexahedra), the classic remedy for the locking of full integration under isochoric plastic flow
+    (Sloan & Randolph 1982; de Borst & Vermeer 1984); the one spurious zero-energy mode of a reduced-integrated
+    quad8 does not propagate through a mesh of several elements (checked by a test on the footing mesh).
+    ``"full"``: 3×3 (3×3×3) points.
+    """
     import felupe as fem
 
+    if integration not in INTEGRATIONS:
+        raise ParameterError("integration", integration, " or ".join(map(repr, INTEGRATIONS)))
+    order = INTEGRATIONS[integration]
     if geometry == "3d":
-        region = fem.RegionQuadraticHexahedron(mesh, quadrature=fem.GaussLegendre(order=1, dim=3))
+        region = fem.RegionQuadraticHexahedron(mesh, quadrature=fem.GaussLegendre(order=order, dim=3))
         u = fem.Field(region, dim=3)
     else:
-        region = fem.RegionQuadraticQuad(mesh, quadrature=fem.GaussLegendre(order=1, dim=2))
+        region = fem.RegionQuadraticQuad(mesh, quadrature=fem.GaussLegendre(order=order, dim=2))
         cls = fem.FieldPlaneStrain if geometry == "plane-strain" else fem.FieldAxisymmetric
         u = cls(region, dim=2)
     return region, fem.FieldContainer([u])
@@ -102,17 +116,31 @@ def gravity_item(fieldc, unit_weight: float, vertical_axis: int):
     return fem.SolidBodyForce(fieldc, values=values)
 
 
-def sparse_solver(A, b):
-    """Direct sparse solve: PARDISO (``pypardiso``, optional) when installed, else SuperLU with the MMD(AᵀA)
-    ordering (design note: about 3× faster than COLAMD here).  3D models need PARDISO to be practical."""
-    import warnings
-
+def _pardiso():
+    """The ``pypardiso`` module (optional extra ``pardiso``) or None."""
     try:
         import pypardiso
     except ImportError:
-        pypardiso = None
-    if pypardiso is not None and A.shape[0] > 20000:
-        x = pypardiso.spsolve(A.tocsr(), np.asarray(b, dtype=float))
+        return None
+    return pypardiso
+
+
+def sparse_solver(A, b):
+    """Direct sparse solve of ``A x = b``: PARDISO (``pypardiso``, optional extra ``pardiso``) when installed,
+    else SuperLU with the MMD(Aᵀ + A) ordering.
+
+    Measured on the 2D soil tangents (1 351 / 9 235 free dof, one thread): PARDISO 1–3 ms / 9–23 ms per solve,
+    SuperLU MMD(Aᵀ + A) 8–18 ms / 117 ms, SuperLU COLAMD (scipy's default) 7–9 ms / 340 ms.  A singular matrix
+    gives NaNs (the Newton solve then fails and the increment is cut back).
+    """
+    import warnings
+
+    pypardiso = _pardiso()
+    if pypardiso is not None:
+        try:
+            x = pypardiso.spsolve(A.tocsr(), np.asarray(b, dtype=float))
+        except Exception:  # PyPardisoError on a singular/ill-posed matrix  # noqa: BLE001
+            return np.full(A.shape[0], np.nan)
         return x if np.all(np.isfinite(x)) else np.full(A.shape[0], np.nan)
 
     from scipy.sparse.linalg import MatrixRankWarning, spsolve
@@ -120,9 +148,152 @@ def sparse_solver(A, b):
     with warnings.catch_warnings():
         warnings.simplefilter("error", MatrixRankWarning)
         try:
-            return spsolve(A, b, permc_spec="MMD_AT_PLUS_A")
-        except MatrixRankWarning:  # singular tangent: NaNs make felupe's Newton fail, the increment is cut back
+            return spsolve(A.tocsc(), b, permc_spec="MMD_AT_PLUS_A")
+        except MatrixRankWarning:  # singular tangent: NaNs make the Newton solve fail, the increment is cut back
             return np.full(A.shape[0], np.nan)
+
+
+@dataclass
+class NewtonResult:
+    """One converged (or failed) Newton solve of :func:`newton`.
+
+    Attributes
+    ----------
+    fun : ndarray
+        Residual f_int - f_ext of every degree of freedom [N] at the last iterate (reactions at prescribed ones).
+    fnorms : list of float
+        Relative residual norm ‖r₁‖ / ‖r₀‖ after each iteration (r₁: free dof, r₀: prescribed dof).
+    success : bool
+    iterations : int
+    stalled : bool
+        Accepted on the stalled-residual criterion (see :func:`newton`), not on ``tol``.
+    """
+
+    fun: np.ndarray
+    fnorms: list
+    success: bool
+    iterations: int
+    stalled: bool = False
+
+
+def _assemble_vector(items, size: int) -> np.ndarray:
+    r = np.zeros(size)
+    for item in items:
+        v = item.assemble.vector(field=item.field)
+        if item.assemble.multiplier is not None:
+            v = v * item.assemble.multiplier
+        v = v.toarray().ravel() if hasattr(v, "toarray") else np.asarray(v).ravel()
+        r[: v.size] += v
+    return r
+
+
+def _assemble_matrix(items, size: int):
+    K = None
+    for item in items:
+        k = item.assemble.matrix(field=item.field)
+        if item.assemble.multiplier is not None:
+            k = k * item.assemble.multiplier
+        k = k.tocsr()
+        if k.shape != (size, size):
+            k.resize((size, size))
+        K = k if K is None else K + k
+    return K
+
+
+def newton(fieldc, items, dof0: np.ndarray, dof1: np.ndarray, ext0: np.ndarray, *, tol: float = 1e-8,
+           maxiter: int = 12, solver=sparse_solver, eps: float = 1e-3, line_search: int = 3,
+           stall_tol: float = 1e-5) -> NewtonResult:
+    """Newton–Raphson with the consistent tangent for the prescribed values ``ext0`` at ``dof0``.
+
+    The first iteration applies the prescribed increment with the tangent of the start state (felupe's
+    partitioned solve); each iteration assembles the items' residual and tangent once.  Converged when the
+    free-dof residual norm falls below ``tol`` × (norm of the reactions + ``eps``) — felupe's criterion — or
+    when the correction is at machine precision (‖Δx‖ ≤ 10⁻¹⁰ ‖x‖) with the residual below 10³·``tol``.  The
+    trial state variables of the items are accepted only on success (``results.update_statevars``); on failure
+    the field is left at the last iterate (the caller restores it).
+
+    From the second iteration on, a full step that raises the free-dof residual norm is backtracked
+    (α = 1/2, 1/4, … up to ``line_search`` halvings; the best α is kept, 0 switches this off).
+
+    Non-associated flow (ψ < φ) can make a quadrature point at the yield surface toggle between the elastic and
+    the plastic branch from one iteration to the next; Newton then cycles at a residual of the order of the step
+    (measured: frictional indentation, one point of 748).  When the residual converges slowly (less than
+    halved in the last iteration, from the third on) the iterate is accepted if its norm is below ``stall_tol``
+    (``stalled=True`` in the result; Abaqus's default criterion is 5·10⁻³ of the average force); when it has
+    stalled (the last three norms no better than half the best before them) above ``stall_tol`` the solve fails
+    at once so that the caller cuts the step.  A solve that ends unconverged but saw an iterate below
+    ``stall_tol`` returns that iterate (also ``stalled=True``).  Fails early (``success=False``) also on a NaN solve
+    or when the residual has grown 10⁶-fold.
+    """
+    u = fieldc[0]
+    flat = u.values.reshape(-1)
+    size = flat.size
+    r = _assemble_vector(items, size)
+    fnorms: list = []
+    first = True
+    success = stalled_accept = False
+    iteration = 0
+    best = (np.inf, None)  # (fnorm, field values) of the best iterate
+    for iteration in range(1, maxiter + 1):
+        K = _assemble_matrix(items, size)
+        K1 = K[dof1]
+        rhs = -r[dof1]
+        d0 = ext0 - flat[dof0]
+        if first and np.any(d0):
+            rhs = rhs - K1[:, dof0] @ d0
+        dx = solver(K1[:, dof1], rhs)
+        if not np.all(np.isfinite(dx)):
+            break
+        base = flat[dof1].copy()
+        flat[dof1] += dx
+        if first:
+            flat[dof0] = ext0
+        previous = np.linalg.norm(r[dof1])
+        r = _assemble_vector(items, size)
+        if line_search and not first and np.linalg.norm(r[dof1]) > previous:
+            # backtracking on the residual norm: the full step made it worse (perfect plasticity and contact
+            # switching make Newton cycle); keep the best of alpha = 1, 1/2, 1/4, ...
+            trial = (np.linalg.norm(r[dof1]), 1.0, r)
+            for alpha in 0.5 ** np.arange(1, line_search + 1):
+                flat[dof1] = base + alpha * dx
+                r_a = _assemble_vector(items, size)
+                norm_a = np.linalg.norm(r_a[dof1])
+                if norm_a < trial[0]:
+                    trial = (norm_a, alpha, r_a)
+                if norm_a < previous:
+                    break
+            flat[dof1] = base + trial[1] * dx
+            r = trial[2] if trial[1] == alpha else _assemble_vector(items, size)  # the items hold the last trial
+            dx = trial[1] * dx
+        first = False
+        fnorm = float(np.linalg.norm(r[dof1]) / (eps + np.linalg.norm(r[dof0])))
+        fnorms.append(fnorm)
+        if not np.isfinite(fnorm) or (len(fnorms) > 2 and fnorm > 1e6 * max(fnorms[0], tol)):
+            break
+        # converged: residual below tol, or (round-off floor of a stiff, barely loaded model) a correction at machine
+        # precision with a residual that is already small
+        at_floor = np.linalg.norm(dx) <= 1e-10 * np.linalg.norm(flat) and fnorm < 1e3 * tol
+        # stalled: the last three residuals are no better than half the best before them (a quadrature point
+        # toggling across the kink of the elastic-plastic return; its residual is of the order of the step)
+        stalled = len(fnorms) >= 5 and min(fnorms[-3:]) > 0.5 * min(fnorms[:-3])
+        slow = len(fnorms) >= 3 and fnorm > 0.5 * fnorms[-2]  # no longer converging quadratically
+        if fnorm < tol or at_floor or ((stalled or slow) and fnorm < stall_tol):
+            success = True
+            stalled_accept = not (fnorm < tol or at_floor)
+            for item in items:
+                item.results.update_statevars()
+            break
+        if fnorm < best[0]:
+            best = (fnorm, flat.copy())
+        if stalled:
+            break
+    if not success and best[0] < stall_tol:  # cycling: take the best iterate seen
+        flat[...] = best[1]
+        r = _assemble_vector(items, size)  # the items' trial state of that iterate
+        success = stalled_accept = True
+        for item in items:
+            item.results.update_statevars()
+    return NewtonResult(r, fnorms, success, iteration, stalled_accept)
 
 
 @dataclass(kw_only=True)
@@ -134,61 +305,84 @@ class RunStats:
     elements, nodes, dofs : int
         Mesh size of the modelled part (8-node quadrilaterals / 20-node hexahedra).
     wall_time : float
-        Seconds for the whole run.
+        Seconds for the whole run (wall clock).
+    cpu_time : float
+        CPU seconds of this process for the whole run (``time.process_time``).
     cutbacks : int
-        Increment halvings taken by :func:`run_increments`.
+        Failed Newton solves that were retried with a smaller step by :func:`run_increments`.
     fnorms : list of list of float
         Newton residual norms of every converged solve.
+    stalled_solves : int
+        Converged solves accepted on the stalled-residual criterion of :func:`newton` (residual < ``stall_tol``).
     """
 
     elements: int
     nodes: int
     dofs: int
     wall_time: float
+    cpu_time: float = float("nan")
     cutbacks: int = 0
     fnorms: list = field(default_factory=list)
+    stalled_solves: int = 0
+
+    @property
+    def newton_iterations(self) -> int:
+        """Newton iterations of the converged solves."""
+        return sum(len(f) for f in self.fnorms)
 
 
-def run_stats(mesh, dim: int, seconds: float, hist: "IncrementHistory") -> dict:
+def run_stats(mesh, dim: int, timer: "Timer", hist: "IncrementHistory") -> dict:
     """The :class:`RunStats` keyword arguments of a run on ``mesh`` with ``dim`` unknowns per node."""
+    seconds, cpu = (timer.seconds, timer.cpu_seconds) if isinstance(timer, Timer) else (float(timer), float("nan"))
     return dict(elements=mesh.ncells, nodes=mesh.npoints, dofs=dim * mesh.npoints, wall_time=seconds,
-                cutbacks=hist.cutbacks, fnorms=hist.fnorms)
+                cpu_time=cpu, cutbacks=hist.cutbacks, fnorms=hist.fnorms, stalled_solves=hist.stalled)
 
 
 @dataclass
 class IncrementHistory:
-    """What the increment loop saw: the converged values, Newton residual norms per increment, cutbacks."""
+    """What the increment loop saw: the converged values, Newton residual norms per solve, failed solves."""
 
     values: list = field(default_factory=list)
     fnorms: list = field(default_factory=list)
     cutbacks: int = 0
+    stalled: int = 0
 
 
 def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None], targets: Sequence[float], *,
                    record: Callable[[float, object], None], label: str, what_to_try: str,
                    progress: Callable[[int], None] | None = None, max_cutbacks: int = 6,
-                   tol: float = 1e-8, maxiter: int = 16) -> IncrementHistory:
-    """Drive the load parameter through ``targets``, one Newton solve per increment, halving failed increments.
+                   tol: float = 1e-8, maxiter: int = 12, first_step: float = 0.25, growth: float = 1.5,
+                   easy_iterations: int = 6, extrapolate: bool = True, stall_tol: float = 1e-5) -> IncrementHistory:
+    """Drive the load parameter through ``targets`` with adaptive sub-steps (one Newton solve each).
+
+    The sub-step size is carried from one increment to the next: it starts at ``first_step`` × the first
+    increment (the first plastic steps are the hard ones), grows by ``growth`` after a solve that took at most
+    ``easy_iterations`` Newton iterations (never past the next target), and is halved after a failed solve.
+    With ``extrapolate`` each sub-step starts from the linear extrapolation of the last two converged states of
+    the free unknowns (a better Newton start in steady plastic flow); the prescribed values are set exactly.
 
     Parameters
     ----------
     fieldc : felupe.FieldContainer
-        The unknowns (updated in place after each converged increment).
+        The unknowns (updated in place after each converged sub-step).
     items : list
         felupe items (solid bodies, body forces, contacts).
     boundaries : dict
         felupe boundaries; ``set_value(v)`` updates those that carry the load parameter ``v``.
     targets : sequence of float
-        Load parameter after each increment (e.g. settlement [m]), increasing.
+        Load parameter after each increment (e.g. settlement [m]), increasing; recorded there.
     record : callable
-        ``record(value, newton_result)`` after each converged increment (reactions, stresses, ...).
+        ``record(value, newton_result)`` after each target is reached (reactions, stresses, ...).
     label, what_to_try : str
         Used in the :class:`ConvergenceError` message.
     progress : callable, optional
         ``progress(k)`` after each requested increment k = 1 … len(targets) (e.g.
         ``terramech.cli._common.stderr_progress``).
     max_cutbacks : int
-        How many successive halvings a step may take before giving up (reset after each converged step).
+        How many successive halvings a sub-step may take before giving up (reset after each converged solve).
+    tol, maxiter, stall_tol : float, int, float
+        Newton tolerance (relative residual), iteration limit and stalled-residual acceptance per solve
+        (:func:`newton`).
 
     Raises
     ------
@@ -199,20 +393,27 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
 
     hist = IncrementHistory()
     current, res = 0.0, None
+    step = first_step * (targets[0] if len(targets) else 0.0)
+    previous = None  # (load parameter, free values) of the converged state before the current one
     for k, target in enumerate(targets):
-        step = target - current
         cuts = 0
         while current < target - 1e-12 * max(abs(target), 1e-30):
             trial = min(current + step, target)
+            if target - trial < 0.2 * step:  # no sliver sub-step before a target
+                trial = target
             set_value(trial)
-            backup = [f.values.copy() for f in fieldc.fields]  # a failed solve may leave garbage in place
+            # a failed solve leaves its last iterate in the field; the items' state variables are only accepted on
+            # success, so the field values are all there is to restore
+            backup = [f.values.copy() for f in fieldc.fields]
             dof0, dof1 = fem.dof.partition(fieldc, boundaries)
             ext0 = fem.dof.apply(fieldc, boundaries, dof0)
+            if extrapolate and previous is not None and current > previous[0]:
+                flat = fieldc[0].values.reshape(-1)
+                flat += (trial - current) / (current - previous[0]) * (flat - previous[1])
             try:
-                res_try = fem.newtonraphson(fieldc, items=items, dof0=dof0, dof1=dof1, ext0=ext0, tol=tol,
-                                            maxiter=maxiter, solver=sparse_solver, verbose=0)
-                ok = bool(res_try.success)
-            except (fem.NewtonConvergenceError, np.linalg.LinAlgError, RuntimeError):
+                res_try = newton(fieldc, items, dof0, dof1, ext0, tol=tol, maxiter=maxiter, stall_tol=stall_tol)
+                ok = res_try.success
+            except (np.linalg.LinAlgError, RuntimeError, ValueError):
                 ok = False
             if not ok:
                 for f, values in zip(fieldc.fields, backup):
@@ -225,14 +426,18 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
                         f"{label}: Newton did not converge in increment {k + 1} of {len(targets)} "
                         f"(load parameter {current:.6g} -> {trial:.6g}, after {max_cutbacks} successive cutbacks). "
                         f"Try: {what_to_try}")
-                step /= 2.0
+                step = (trial - current) / 2.0
                 continue
             res = res_try
-            fieldc.link(res.x)
+            previous = (current, backup[0].reshape(-1))
+            if res.iterations <= easy_iterations:
+                step = (trial - current) * growth
+            else:
+                step = trial - current
             current = trial
-            step *= 1.5  # grow a cut-back step again (trials never pass the increment's target)
             cuts = 0
             hist.fnorms.append([float(v) for v in res.fnorms])
+            hist.stalled += int(res.stalled)
         hist.values.append(current)
         record(current, res)
         if progress is not None:
@@ -260,15 +465,18 @@ def check_refinement(level: int, low: int = 0, high: int = 5) -> int:
 
 
 class Timer:
-    """Wall-clock timer (``with Timer() as t: ...; t.seconds``)."""
+    """Wall-clock and CPU timer (``with Timer() as t: ...; t.seconds, t.cpu_seconds``)."""
 
     def __enter__(self) -> "Timer":
         self.start = time.perf_counter()
+        self.cpu_start = time.process_time()
         self.seconds = 0.0
+        self.cpu_seconds = 0.0
         return self
 
     def __exit__(self, *exc) -> None:
         self.seconds = time.perf_counter() - self.start
+        self.cpu_seconds = time.process_time() - self.cpu_start
 
 
 def half_model_boundaries(u, points: np.ndarray, mask: np.ndarray, name: str) -> dict:

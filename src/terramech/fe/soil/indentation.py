@@ -72,7 +72,8 @@ class IndentationInput:
     domain_length, domain_depth : float
         Half length and depth of the soil block [m] (default 2·d and 1·d).
     contact_multiplier : float
-        Penalty scale of the contact (felupe ``multiplier``; times the mean soil stiffness).
+        Penalty scale of the contact (felupe ``multiplier``): times the mean elastic stiffness of the soil at the
+        contact nodes, evaluated once at the start (``multiplier_update="once"``).
     """
 
     soil: SoilModel
@@ -162,7 +163,7 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
             items.append(_model.gravity_item(fieldc, soil.unit_weight, 1))
         contact = fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
                                            friction=inp.friction, multiplier=inp.contact_multiplier,
-                                           items=[solid])
+                                           items=[solid], multiplier_update="once")
         items.append(contact)
         centre_mask = np.zeros(mesh.npoints, dtype=bool)
         centre_mask[centre] = True
@@ -176,4 +177,4 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
     sink = np.asarray(hist.values)
     scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
     return IndentationResult(sink, force, sink / inp.diameter, force / scale,
-                             **_model.run_stats(mesh, 2, timer.seconds, hist))
+                             **_model.run_stats(mesh, 2, timer, hist))
