@@ -54,6 +54,12 @@ def _njit(fn):
     return numba.njit(cache=True, error_model="numpy")(fn) if AVAILABLE else fn
 
 
+def _inline(fn):
+    """:func:`_njit`, inlined into its callers at the Numba IR level (the per-node helpers: a call costs as much
+    as their arithmetic, and LLVM does not inline across numba functions)."""
+    return numba.njit(cache=True, error_model="numpy", inline="always")(fn) if AVAILABLE else fn
+
+
 # ---------------------------------------------------------------------------- compiled copies of stress.py
 @_njit
 def contact_angle(z, radius):
@@ -81,14 +87,14 @@ def local_sinkage(theta, theta0, theta_m, theta_r, radius):
     return local_sinkage_hoisted(theta, math.sin(0.5 * theta0) ** 2, theta0, theta_m, theta_r, radius)
 
 
-@_njit
+@_inline
 def segment_plate(cos_theta, sin_half_step, radius, width):
     """(B, L) of the segment centred on θ: R·(sin(θ + Δ/2) − sin(θ − Δ/2)) = 2R·cos θ·sin(Δ/2)."""
     length = max(2.0 * radius * cos_theta * sin_half_step, 2.2250738585072014e-308)
     return min(length, width), max(length, width)
 
 
-@_njit
+@_inline
 def plate_hoisted(mode, cos_theta, sin_half_step, patch, radius, width):
     """:func:`plate` with the segment's sin(Δ/2) and the patch length ℓ [m] computed once per contact."""
     if mode == 0:
@@ -98,9 +104,44 @@ def plate_hoisted(mode, cos_theta, sin_half_step, patch, radius, width):
     return width, max(patch, width)
 
 
-@_njit
+_HALF_PI = 0.5 * math.pi
+SMALL_RATIO = 1e-2  # B/L below which Ω·B comes from its series (truncation ~r⁸/30 < 4e-18)
+LARGE_ATAN = 1e3  # atan(x) = π/2 − atan(1/x) by its series above this (truncation x⁻⁹/9 < 1e-27)
+
+
+@_inline
+def atan_large(x):
+    """math.atan(x), for x > LARGE_ATAN as π/2 − (y − y³/3 + y⁵/5 − y⁷/7), y = 1/x (exact to rounding).
+
+    In ``segment`` mode the LSA law's depth ratios (H − z)/B are ~10³…10⁴ (B ~ 0.1 mm): no libm call there.
+    """
+    if x > LARGE_ATAN:
+        y = 1.0 / x
+        y2 = y * y
+        return _HALF_PI - y * (1.0 - y2 * (1.0 / 3.0 - y2 * (0.2 - y2 * (1.0 / 7.0))))
+    return math.atan(x)
+
+
+@_inline
+def rigid_plate_factor(ratio):
+    """Ω/B-free part asinh(r)/r + asinh(1/r) of the LSA law (``laws.pressure._lsa_kernel``), r = B/L.
+
+    Below SMALL_RATIO (``segment`` plates: r ~ 5e-4) by the series 1 + ln(2/r) + r²/12 − 3r⁴/160 + 5r⁶/672:
+    one logarithm instead of two asinh (same value to rounding).
+    """
+    if ratio < SMALL_RATIO:
+        r2 = ratio * ratio
+        return 1.0 + math.log(2.0 / ratio) + r2 * (1.0 / 12.0 - r2 * (3.0 / 160.0 - r2 * (5.0 / 672.0)))
+    return math.asinh(ratio) / ratio + math.asinh(1.0 / ratio)
+
+
+@_inline
 def pressure(law, z, plate_b, plate_l, p):
-    """:class:`terramech.wheel.stress.PressureLaw` (LSA: ``laws.pressure._lsa_kernel``; Bekker; Reece)."""
+    """:class:`terramech.wheel.stress.PressureLaw` (LSA: ``laws.pressure._lsa_kernel``; Bekker; Reece).
+
+    LSA written with one division for both depth ratios, :func:`atan_large` and :func:`rigid_plate_factor`
+    (the same numbers to rounding: ``tests/test_kernel_compiled.py``).
+    """
     k = P_LAWPAR
     if law == 0:
         k_c, k_cr, k_z, k_zr, k_b, k_el, h, a0 = p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], p[k + 5], \
@@ -108,11 +149,11 @@ def pressure(law, z, plate_b, plate_l, p):
         ratio = plate_b / plate_l
         bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * plate_b
         depth_ratio = (h - z) / plate_b
-        a1 = math.atan((0.5 * math.pi) * depth_ratio)
-        a2 = math.atan(depth_ratio / a0)
-        omega_w = (math.asinh(ratio) / ratio + math.asinh(1.0 / ratio)) * plate_b
+        a1 = atan_large(_HALF_PI * depth_ratio)
+        a2 = atan_large(depth_ratio / a0)
+        omega_w = rigid_plate_factor(ratio) * plate_b
         ez = z / k_el
-        return (0.5 * math.pi) * ez * bi / (a1 * ez + a2 * omega_w * bi)
+        return _HALF_PI * ez * bi / (a1 * ez + a2 * omega_w * bi)
     n, k1, k2 = p[k], p[k + 1], p[k + 2]
     if law == 1:
         return (k1 / plate_b + k2) * z ** n
@@ -196,47 +237,60 @@ KINK_MAX = 4  # as kernel.KINK_MAX
 SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(), + one per rule node
 
 
-@_njit
+@_inline
 def _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
     """σ, τx, τy, the two kink switches (jx; τ_soil − μσ), sin θ, cos θ at θ (``kernel._Stresses.at`` and
-    ``switches``).  ``step`` is (sin(Δ/2) of the segment, sin²(θ0/2), the patch length)."""
+    ``switches``).  ``step`` is (sin(Δ/2) of the segment, sin²(θ0/2), the patch length).
+
+    The same formulas as the originals, with the per-node transcendental calls cut to sin θ, cos θ (front zone:
+    sin²(θ/2) = sin²θ / (2(1 + cos θ))), one sine in the rear zone, the LSA law's one logarithm
+    (:func:`pressure`) and one expm1: the friction cap limits the magnitude τ before it is split into x and y.
+    """
     sin_half_step, s0, patch = step
     width = p[P_WIDTH]
     sin_th, cos_th = math.sin(theta), math.cos(theta)
     mode = int(p[P_PLATE])
     b_side, l_side = plate_hoisted(mode, cos_th, sin_half_step, patch, radius, width)
-    sigma = pressure(int(p[P_LAW]), local_sinkage_hoisted(theta, s0, t0, tm, tr, radius), b_side, l_side, p)
+    if theta >= tm:  # local_sinkage_hoisted, front zone
+        half = sin_th * sin_th / (2.0 * (1.0 + cos_th))
+    else:
+        span = tm - tr
+        half = math.sin(0.5 * (t0 - (theta - tr) / (span if span > 0.0 else 1.0) * (t0 - tm))) ** 2
+    sigma = pressure(int(p[P_LAW]), max(2.0 * radius * (s0 - half), 0.0), b_side, l_side, p)
     jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
     jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
-    tan_phi = p[P_TANPHI]
-    sx, sy = shear(sigma, jx, jy, p[P_C], tan_phi, p[P_KX], p[P_KY], -1.0)
-    if cap >= 0.0:  # shear() with the cap, from the uncapped components (one exp instead of two)
-        tau_soil = math.hypot(sx, sy)
+    ux = jx / p[P_KX]
+    uy = jy / p[P_KY]
+    u = abs(ux) if uy == 0.0 else math.hypot(ux, uy)  # shear(): hypot(x, 0) = |x| exactly
+    tau = 0.0 if u == 0.0 else (p[P_C] + sigma * p[P_TANPHI]) * -math.expm1(-u)
+    sw_cap = 1.0
+    if cap >= 0.0:
         limit = cap * sigma
-        if tau_soil > limit:
-            scale = limit / tau_soil
-            return sigma, sx * scale, sy * scale, jx, tau_soil - limit, sin_th, cos_th
-        return sigma, sx, sy, jx, tau_soil - limit, sin_th, cos_th
-    return sigma, sx, sy, jx, 1.0, sin_th, cos_th
+        sw_cap = tau - limit
+        if tau > limit:
+            tau = limit
+    if u == 0.0:
+        return sigma, 0.0, 0.0, jx, sw_cap, sin_th, cos_th
+    return sigma, tau * ux / u, tau * uy / u, jx, sw_cap, sin_th, cos_th
 
 
-@_njit
+@_inline
 def _sign(v):
     return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
 
 
-@_njit
-def _add_node(theta, wk, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, sums, row):
-    """Add one node's weighted force integrands to ``sums`` (and store them in ``row``); return the switches."""
-    sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
-    row[0] = wk * tx * cos_th
-    row[1] = wk * sigma * sin_th
-    row[2] = wk * (sigma * cos_th + tx * sin_th)
-    row[3] = wk * tx
-    row[4] = wk * ty * cos_th
-    for k in range(5):
-        sums[k] += row[k]
-    return jx, sw_cap
+@_inline
+def _switch(kind, theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+    """Kink switch ``kind`` at θ: 0 the shear displacement jx (one sine), 1 τ_soil − μσ (a whole node)."""
+    if kind == 0:
+        return radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - math.sin(theta)))
+    return _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[4]
+
+
+@_inline
+def _integrands(wk, sigma, tx, ty, sin_th, cos_th):
+    """``wk`` × :func:`terramech.wheel.stress.force_integrands` (thrust, compaction, Fz, torque, lateral)."""
+    return wk * tx * cos_th, wk * sigma * sin_th, wk * (sigma * cos_th + tx * sin_th), wk * tx, wk * ty * cos_th
 
 
 @_njit
@@ -244,37 +298,59 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
               work, contrib):
     """Integrals over [lo, hi] into ``sums`` (``kernel._interval``): graded rule, and the Gauss panels that
     contain a kink replaced by Gauss rules of the same order on their pieces.  ``work`` (2·KINK_MAX+1, 5) and
-    ``contrib`` (nodes, 5) are scratch."""
-    for k in range(5):
-        sums[k] = 0.0
+    ``contrib`` (>= panels, 5) are scratch: the scan's sum per panel, so that a split panel's is taken off."""
     length = hi - lo
     n = x.shape[0]
+    n_pan = panels.shape[0]
     found = work[:2 * KINK_MAX]
-    row = work[2 * KINK_MAX]
+    for q in range(n_pan):
+        for k in range(5):
+            contrib[q, k] = 0.0
+    s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
     n_k = 0
     prev_jx = prev_cap = prev_theta = 0.0
+    q = 0 if toward_hi else n_pan - 1
     for j in range(n):  # θ ascending in both orientations
         kk = j if toward_hi else n - 1 - j
+        if toward_hi:
+            while kk >= int(panels[q, 2]) + int(panels[q, 3]):
+                q += 1
+        else:
+            while kk < int(panels[q, 2]):
+                q -= 1
         theta = lo + length * x[kk] if toward_hi else hi - length * x[kk]
-        jx, sw_cap = _add_node(theta, length * w[kk], radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p,
-                               sums, contrib[kk])
+        wk = length * w[kk]
+        sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step,
+                                                          sin_t0, p)
+        r0, r1, r2, r3, r4 = _integrands(wk, sigma, tx, ty, sin_th, cos_th)
+        s_0 += r0
+        s_1 += r1
+        s_2 += r2
+        s_3 += r3
+        s_4 += r4
+        contrib[q, 0] += r0
+        contrib[q, 1] += r1
+        contrib[q, 2] += r2
+        contrib[q, 3] += r3
+        contrib[q, 4] += r4
         if j > 0:
             for kind in range(2):
                 now, before = (jx, prev_jx) if kind == 0 else (sw_cap, prev_cap)
                 if _sign(now) * _sign(before) < 0.0 and n_k < found.shape[0]:
                     found[n_k, 0], found[n_k, 1], found[n_k, 2] = prev_theta, theta, kind
+                    found[n_k, 3], found[n_k, 4] = before, now
                     n_k += 1
         prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
+    sums[0], sums[1], sums[2], sums[3], sums[4] = s_0, s_1, s_2, s_3, s_4
     if n_k == 0:
         return
     tol = KINK_RTOL * (hi - lo)
-    for j in range(n_k):  # Illinois on the switch function (kernel._kinks)
+    for j in range(n_k):  # Illinois on the switch function (kernel._kinks), from the scan's values
         a, b, kind = found[j, 0], found[j, 1], int(found[j, 2])
-        fa = _node(a, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
-        fb = _node(b, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+        fa, fb = found[j, 3], found[j, 4]
         for _ in range(KINK_ITER):
             c = b - fb * (b - a) / (fb - fa)
-            fc = _node(c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3 + kind]
+            fc = _switch(kind, c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
             if _sign(fc) == _sign(fb):
                 fa = 0.5 * fa
             else:
@@ -304,10 +380,9 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         j_end = j
         while j_end + 1 < n_k and int(found[j_end + 1, 1]) == q:
             j_end += 1
-        x_lo, x_hi, first, size = panels[q, 0], panels[q, 1], int(panels[q, 2]), int(panels[q, 3])
-        for i in range(first, first + size):  # drop the panel's scan contribution
-            for k in range(5):
-                sums[k] -= contrib[i, k]
+        x_lo, x_hi, size = panels[q, 0], panels[q, 1], int(panels[q, 3])
+        for k in range(5):  # drop the panel's scan contribution
+            sums[k] -= contrib[q, k]
         p_lo = lo + length * x_lo if toward_hi else hi - length * x_hi
         p_hi = lo + length * x_hi if toward_hi else hi - length * x_lo
         left = p_lo
@@ -315,8 +390,16 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             right = found[m, 0] if m <= j_end else p_hi
             piece = right - left
             for i in range(size):
-                _add_node(left + piece * panels[q, 4 + i], piece * panels[q, 4 + n_max + i], radius, t0, tm, tr,
-                          slip, tan_a, cap, step, sin_t0, p, sums, row)
+                theta = left + piece * panels[q, 4 + i]
+                wk = piece * panels[q, 4 + n_max + i]
+                sigma, tx, ty, _, _, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step,
+                                                            sin_t0, p)
+                r0, r1, r2, r3, r4 = _integrands(wk, sigma, tx, ty, sin_th, cos_th)
+                sums[0] += r0
+                sums[1] += r1
+                sums[2] += r2
+                sums[3] += r3
+                sums[4] += r4
             left = right
         j = j_end + 1
 
@@ -461,24 +544,51 @@ def _table_guess(table, load):
     return math.exp(y), 1.0 / dy
 
 
+@_njit
+def table_sinkage(ztab, load):
+    """``kernel.table_sinkage`` for one load: the static sinkage [m] of a ``kernel.static_table``; −1 outside its
+    range or for an empty table."""
+    if ztab.shape[0] == 0:
+        return -1.0
+    n_pan, degree, u0, h = int(ztab[0]), int(ztab[1]), ztab[2], ztab[3]
+    xu = (math.log(load) - u0) / h
+    if not (xu >= 0.0 and xu <= n_pan):
+        return -1.0
+    k = min(max(int(math.floor(xu)), 0), n_pan - 1)
+    t = 2.0 * (xu - k) - 1.0
+    base = TABLE_HEAD + k * (degree + 1)
+    b1 = b2 = 0.0
+    for j in range(degree, 0, -1):
+        b1, b2 = 2.0 * t * b1 - b2 + ztab[base + j], b1
+    return math.exp(t * b1 - b2 + ztab[base])
+
+
+TABLE_HEAD = 4  # as kernel._TABLE_HEAD
+
+
 # ------------------------------------------------------------------------------------------ one point
 @_njit
-def point(load, slip, alpha, z_static_known, guess, guess_load, p, x, w, panels, table, out, acc, scratch):
+def point(load, slip, alpha, z_static_known, guess, guess_load, p, x, w, panels, table, ztab, out, acc, scratch):
     """The whole kernel flow for one operating point, into ``out`` (columns :data:`OUT`).
 
     ``z_static_known > 0`` skips the static root (same load as the previous point); ``guess > 0`` warm-starts
     it: the static sinkage under ``guess_load`` (> 0; the neighbouring operating point's), scaled to this load with
     the table's slope, z·(W/W_guess)^(1/slope), or as given (``guess_load <= 0``).  Without a guess the start
-    value comes from ``table`` (``kernel.guess_from_table``).  ``out[status]`` is 0, or a
-    FAIL_* code (the caller raises the error with the NumPy back-end's message).
+    value comes from ``table`` (``kernel.guess_from_table``).  A load inside the range of ``ztab`` (a
+    ``kernel.static_table``, or an empty array) takes its static sinkage, no root search, and the load as the
+    static force.  ``out[status]`` is 0, or a FAIL_* code (the caller raises the error with the NumPy back-end's
+    message).
     """
     out[O_STATUS] = OK
     radius0 = p[P_RADIUS]
     deflection = load / p[P_STIFFNESS] if p[P_STIFFNESS] > 0.0 else 0.0
     z_cap = p[P_ZCAP]
     fz_static = 0.0
+    z_tab = -1.0 if z_static_known > 0.0 else table_sinkage(ztab, load)
     if z_static_known > 0.0:
         z_s = z_static_known
+    elif z_tab > 0.0:
+        z_s, fz_static = z_tab, load
     else:
         top = math.exp(table[1, table.shape[1] - 1])
         if deflection > 0.0:
@@ -542,7 +652,7 @@ def at_sinkage(z, slip, alpha, deflection, p, x, w, panels, out, acc, scratch):
 
 
 @_njit
-def batch(load, slip, alpha, guess, p, x, w, panels, table, out):
+def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
     """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused, and
     warm-starts the next search otherwise (unless ``guess`` gives start values)."""
     acc = np.zeros(5)
@@ -557,7 +667,8 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, out):
             start, start_load = guess[k], -1.0
         else:  # the neighbouring (previous) operating point's static sinkage
             start, start_load = prev_z, prev_load
-        point(load[k], slip[k], alpha[k], known, start, start_load, p, x, w, panels, table, out[k], acc, scratch)
+        point(load[k], slip[k], alpha[k], known, start, start_load, p, x, w, panels, table, ztab, out[k], acc,
+              scratch)
         if out[k, O_STATUS] != OK:
             return k
         prev_load, prev_z = load[k], out[k, O_ZS]
@@ -621,7 +732,11 @@ def parameters(pb: Any) -> np.ndarray:
     return p
 
 
-def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, warm_start: Any) -> dict[str, Any]:
+NO_TABLE = np.zeros(0)  # an empty static-sinkage table: root search
+
+
+def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, warm_start: Any,
+             static_table: Any = None) -> dict[str, Any]:
     """Batch evaluation with the compiled loop; the arrays :func:`terramech.wheel.kernel.evaluate` needs.
 
     On a failure (soil cannot carry the load, digging in, no convergence) the NumPy back-end is run on the
@@ -631,11 +746,11 @@ def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, war
         np.ascontiguousarray(np.broadcast_to(np.asarray(warm_start, dtype=float), load.shape))
     out = np.empty((load.size, N_OUT))
     bad = batch(load, slip, alpha, guess, pb_parameters(pb), pb.rule.x, pb.rule.w, pb.rule.panels,
-                pb.guess_table, out)
+                pb.guess_table, NO_TABLE if static_table is None else static_table, out)
     if bad >= 0:
         from .kernel import _evaluate_numpy
 
-        _evaluate_numpy(pb, load[bad:bad + 1], slip[bad:bad + 1], alpha[bad:bad + 1], None)
+        _evaluate_numpy(pb, load[bad:bad + 1], slip[bad:bad + 1], alpha[bad:bad + 1], None, static_table)
         from ..errors import ConvergenceError
 
         raise ConvergenceError(f"compiled kernel failed at operating point {bad} (status "

@@ -541,8 +541,19 @@ def _combine_numpy(pb: Problem, radius: np.ndarray, z_outer: np.ndarray, slip: n
     return total
 
 
-def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-    """Static sinkage [m] and solved radius [m] for each load (thesis Eq 6.4; tyre: Eq 6.19–6.20)."""
+def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None, rtol: float = ROOT_RTOL,
+                  table: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Static sinkage [m] and solved radius [m] for each load (thesis Eq 6.4; tyre: Eq 6.19–6.20).
+
+    With a ``table`` (:func:`static_table`) the loads inside its range take its sinkage, the others are solved.
+    """
+    if table is not None and table.size:
+        z = table_sinkage(table, load)
+        inside = z > 0.0
+        if inside.any():
+            if not inside.all():
+                z[~inside] = _static_numpy(pb, load[~inside], None if guess is None else guess[~inside], rtol)[0]
+            return z, pb.radius_of(z, pb.deflection(load))
     defl = pb.deflection(load)
     width, law, opt = pb.wheel.width, pb.law, pb.options
 
@@ -563,8 +574,85 @@ def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None) -> tu
     if guess is not None:
         start = guess
     z = solve_sinkage(force, load, np.full(load.shape, _Z_FLOOR * pb.wheel.radius), np.full(load.shape, pb.z_cap),
-                      start, slope)
+                      start, slope, rtol)
     return z, pb.radius_of(z, defl)
+
+
+# ------------------------------------------------------------------------------- static sinkage as a function of load
+TABLE_DEGREE = 10  # Chebyshev degree per panel of the static-sinkage table
+TABLE_RTOL = 1e-12  # |Δ ln z| the table is built to (checked between its nodes against the root search)
+TABLE_ROOT_RTOL = 1e-14  # the root search at the table's nodes and check points
+TABLE_PANELS = (16, 256)  # first and largest panel count (doubled in between)
+_TABLE_HEAD = 4  # [panels, degree, ln W of the first panel's start, panel width in ln W], then the coefficients
+
+
+def static_table(pb: Problem, degree: int = TABLE_DEGREE, rtol: float = TABLE_RTOL) -> np.ndarray:
+    """The static sinkage z_s(W) of a problem as a piecewise Chebyshev interpolant of ln z_s in ln W.
+
+    The static sinkage (thesis Eq 6.4; a tyre's substitute circle, Eq 6.19–6.20) depends on the load only, so a
+    stepper that meets a new load at every call can read it from a table built once instead of searching a root
+    (2–4 evaluations of the static force per call).  Panels of equal width in ln W span the loads the rigid circle
+    carries between 10⁻⁴·z_cap and z_cap (the start-value table's range); each holds the interpolant of degree
+    ``degree`` through the root-searched ln z_s at its Chebyshev points (root tolerance 1e-14).  The panel count
+    doubles (16 … 256) until, at the midpoints between the nodes of every panel, the interpolant is within
+    ``rtol`` (in ln z, i.e. relative) of the root search; if some panels still miss it (z_s(W) is not smooth
+    where the sinkage nears the radius: the contact angle nears π/2), the table keeps the longest run of panels
+    that meet it.  Loads outside the table's range are left to the root search (:func:`table_sinkage` gives −1
+    there).
+
+    Returns
+    -------
+    ndarray
+        Flat: [panels, degree, ln W₀, panel width h in ln W, Chebyshev coefficients of panel 0, 1, …] (read-only);
+        what :func:`evaluate` (``static_table=``) and the compiled back-end read.  Empty if no panel meets
+        ``rtol`` (then every load is root-searched).
+    """
+    u_lo, u_hi = float(pb.guess_table[1, 0]), float(pb.guess_table[1, -1])
+    t = np.cos(np.pi * (np.arange(degree + 1) + 0.5) / (degree + 1))[::-1]  # Chebyshev points, first kind
+    check = 0.5 * (t[1:] + t[:-1])
+    vander = np.polynomial.chebyshev.chebvander(t, degree)
+    n_pan = TABLE_PANELS[0]
+    while True:
+        h = (u_hi - u_lo) / n_pan
+        start = u_lo + h * np.arange(n_pan)[:, None]
+        ln_z = np.log(_static_numpy(pb, np.exp(start + 0.5 * h * (t + 1.0)).ravel(), None,
+                                    TABLE_ROOT_RTOL)[0]).reshape(n_pan, -1)
+        coef = np.linalg.solve(vander, ln_z.T).T  # (panels, degree + 1)
+        u_check = start + 0.5 * h * (check + 1.0)
+        z_check = _static_numpy(pb, np.exp(u_check).ravel(), None, TABLE_ROOT_RTOL)[0].reshape(n_pan, -1)
+        fit = np.polynomial.chebyshev.chebval(check, coef.T)  # (panels, check points)
+        good = np.max(np.abs(fit - np.log(z_check)), axis=1) <= rtol
+        if good.all() or n_pan >= TABLE_PANELS[1]:
+            break
+        n_pan *= 2
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], good.astype(int), [0]))))  # [start, end) of good runs
+    if edges.size == 0:
+        return np.zeros(0)
+    k = int(np.argmax(edges[1::2] - edges[::2]))
+    first, last = int(edges[2 * k]), int(edges[2 * k + 1])
+    table = np.concatenate(([last - first, degree, u_lo + h * first, h], coef[first:last].ravel()))
+    table.setflags(write=False)
+    return table
+
+
+def table_sinkage(table: np.ndarray, load: np.ndarray) -> np.ndarray:
+    """Static sinkage [m] from a :func:`static_table` for each load W [N]; −1 outside the table's range.
+
+    Clenshaw's recurrence on the panel holding ln W (as the compiled ``_compiled.table_sinkage``).
+    """
+    load = np.asarray(load, dtype=float)
+    if table.size == 0:
+        return np.full(load.shape, -1.0)
+    n_pan, degree, u0, h = int(table[0]), int(table[1]), table[2], table[3]
+    x = (np.log(load) - u0) / h
+    inside = (x >= 0.0) & (x <= n_pan)
+    k = np.clip(np.floor(np.where(inside, x, 0.0)).astype(int), 0, n_pan - 1)
+    t = 2.0 * (x - k) - 1.0
+    coef = table[_TABLE_HEAD:].reshape(n_pan, degree + 1)[k]
+    b1, b2 = np.zeros(x.shape), np.zeros(x.shape)
+    for j in range(degree, 0, -1):
+        b1, b2 = 2.0 * t * b1 - b2 + coef[..., j], b1
+    return np.where(inside, np.exp(np.where(inside, t * b1 - b2 + coef[..., 0], 0.0)), -1.0)
 
 
 def _dynamic_numpy(pb: Problem, load: np.ndarray, z_static: np.ndarray, radius: np.ndarray, slip: np.ndarray,
@@ -633,7 +721,7 @@ def _points(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tup
 
 
 def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backend: str = "auto",
-             warm_start: Any = None) -> WheelResult:
+             warm_start: Any = None, static_table: np.ndarray | None = None) -> WheelResult:
     """Wheel result for a batch of operating points of one wheel and soil (see :func:`solve`).
 
     Parameters
@@ -646,32 +734,37 @@ def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backen
         ``auto``: numba when installed.
     warm_start : float or array_like, optional
         Start values [m] of the static sinkage search (for example the previous call's ``static_sinkage``).
+    static_table : ndarray, optional
+        :func:`static_table` of this problem: the loads inside its range take the table's static sinkage (within
+        its 1e-12 relative) instead of a root search; ``static_vertical_force`` is then the load.
     """
     shape, w, i, alpha = _points(load, slip, slip_angle, pb.options)
     which = _backend(backend)
     if which == "numba":
         from . import _compiled
 
-        arrays = _compiled.evaluate(pb, w, i, alpha, warm_start)
+        arrays = _compiled.evaluate(pb, w, i, alpha, warm_start, static_table)
     else:
-        arrays = _evaluate_numpy(pb, w, i, alpha, warm_start)
+        arrays = _evaluate_numpy(pb, w, i, alpha, warm_start, static_table)
     return _result(pb, shape, w, i, alpha, arrays)
 
 
 def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
-                    warm_start: Any) -> dict[str, np.ndarray]:
+                    warm_start: Any, table: np.ndarray | None = None) -> dict[str, np.ndarray]:
     loads, inverse = np.unique(w, return_inverse=True)  # the static sinkage depends on the load only
     guess = None
     if warm_start is not None:
         guess = np.broadcast_to(np.asarray(warm_start, dtype=float), w.shape)
         guess = np.array([guess[inverse == k][0] for k in range(loads.size)]) if loads.size < w.size else guess
-    z_s, r_s = _static_numpy(pb, loads, guess)
+    z_s, r_s = _static_numpy(pb, loads, guess, table=table)
     z_static, radius = z_s[inverse], r_s[inverse]
     z_dyn, res = _dynamic_numpy(pb, w, z_static, radius, i, alpha, None)
     c, phi, _, _ = _solver.shear_parameters(pb.soil)
     bulldozing = bulldozing_force(z_dyn, pb.wheel.width, alpha, c, phi, pb.soil.unit_weight)
     fz_static = static_force_numpy(z_static, radius, pb.wheel.width, pb.law, pb.options.plate,
                                    pb.options.segments, pb.rule)
+    if table is not None and table.size:  # the table's sinkage balances the load (to its 1e-12 in ln z)
+        fz_static = np.where(table_sinkage(table, w) > 0.0, w, fz_static)
     return dict(res, dynamic_sinkage=z_dyn, static_sinkage=z_static, substitute_radius=radius,
                 lateral_force_bulldozing=bulldozing, static_vertical_force=fz_static)
 

@@ -111,6 +111,11 @@ class WheelStepper:
     backend : {"auto", "numpy", "numba"}
         ``numba`` (extra ``fast``) makes a call cost microseconds and allocate nothing; ``numpy`` gives the same
         numbers and allocates.
+    load_table : bool
+        Read the static sinkage of a new load from a table of z_s(W) built once here
+        (:func:`terramech.wheel.kernel.static_table`, within 1e-12 relative of the root search, a few ms to
+        build) instead of searching its root at every call (default True; loads outside the table's range are
+        root-searched).  ``static_vertical_force`` is then the load.
     **options
         Model options of :func:`terramech.wheel.solve` (``pressure_law``, ``plate``, ``segments``, ``a0``,
         ``a1``, ``kr``, ``vertical_balance``, ``lsa_a0``).
@@ -123,9 +128,13 @@ class WheelStepper:
     """
 
     def __init__(self, wheel: Any, soil: Any, *, accuracy: float = _kernel.DEFAULT_ACCURACY,
-                 backend: str = "auto", **options: Any) -> None:
+                 backend: str = "auto", load_table: bool = True, **options: Any) -> None:
         self.problem = _kernel.problem(wheel, soil, accuracy=accuracy, **options)
         self.backend = _kernel._backend(backend)
+        #: The static-sinkage table (:func:`terramech.wheel.kernel.static_table`), or None.
+        self.static_table = _kernel.static_table(self.problem) if load_table else None
+        self._a0, self._a1 = self.problem.options.a0, self.problem.options.a1
+        self._zs_col = _C["static_sinkage"]
         n = len(_C) + 1  # + status column of the compiled back-end
         self._out = np.zeros(n)
         self._plus, self._minus = np.zeros(n), np.zeros(n)
@@ -141,7 +150,7 @@ class WheelStepper:
             self._acc = np.zeros(5)
             self._scratch = c.scratch_for(self.problem.rule)
             self._panels = self.problem.rule.panels
-        self._slip_range = (-1.0, 1.0)
+            self._ztab = c.NO_TABLE if self.static_table is None else self.static_table
 
     # ------------------------------------------------------------------------------------------------ calls
     def step(self, load: float, slip: float, slip_angle: float = 0.0, derivatives: bool = False) -> StepForces:
@@ -155,7 +164,7 @@ class WheelStepper:
         if not load > 0.0:
             check_range("load", load, 0.0, None, low_inclusive=False, unit="N")
         self._load_point(self._out, load, slip, slip_angle)
-        self._last_load, self._last_static = load, self._out[_C["static_sinkage"]]
+        self._last_load, self._last_static = load, float(self._out[self._zs_col])
         self.forces._have = False
         if derivatives:
             lo, hi, h = self._slip_pair(slip)
@@ -209,7 +218,7 @@ class WheelStepper:
             check_range("slip", slip, -1.0, 1.0, unit="-")
         if not -np.pi / 2 < slip_angle < np.pi / 2:
             check_range("slip_angle", slip_angle, -np.pi / 2, np.pi / 2, low_inclusive=False, unit="rad")
-        ratio = self.problem.options.a0 + self.problem.options.a1 * slip
+        ratio = self._a0 + self._a1 * slip
         if not 0.0 <= ratio <= 1.0:
             _solver.operating_points(slip, slip_angle, self.problem.options)
 
@@ -223,14 +232,15 @@ class WheelStepper:
         if self.backend == "numba":
             c = self._c
             c.point(load, slip, alpha, known, self._last_static, self._last_load, self._p, self._x, self._w,
-                    self._panels, self._table, out, self._acc, self._scratch)
+                    self._panels, self._table, self._ztab, out, self._acc, self._scratch)
             if out[c.O_STATUS] != c.OK:  # let the NumPy back-end raise the proper error
                 _kernel.evaluate(self.problem, load, slip, alpha, backend="numpy")
                 raise ConvergenceError(f"compiled kernel failed (status {int(out[c.O_STATUS])}) at load {load:g} N, "
                                        f"slip {slip:g}, slip angle {alpha:g} rad")
             return
         warm = self._last_static if self._last_static > 0 else None
-        res = _kernel.evaluate(self.problem, load, slip, alpha, backend="numpy", warm_start=warm)
+        res = _kernel.evaluate(self.problem, load, slip, alpha, backend="numpy", warm_start=warm,
+                               static_table=self.static_table)
         for name, k in _C.items():
             out[k] = float(getattr(res, name))
 
