@@ -293,6 +293,19 @@ def _integrands(wk, sigma, tx, ty, sin_th, cos_th):
     return wk * tx * cos_th, wk * sigma * sin_th, wk * (sigma * cos_th + tx * sin_th), wk * tx, wk * ty * cos_th
 
 
+@_inline
+def _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k):
+    """Record the sign changes of the two switches between the previous sample and θ in ``found`` (rows
+    [θ before, θ, kind, switch before, switch at θ]); returns the new count."""
+    for kind in range(2):
+        now, before = (jx, prev_jx) if kind == 0 else (sw_cap, prev_cap)
+        if _sign(now) * _sign(before) < 0.0 and n_k < found.shape[0]:
+            found[n_k, 0], found[n_k, 1], found[n_k, 2] = prev_theta, theta, kind
+            found[n_k, 3], found[n_k, 4] = before, now
+            n_k += 1
+    return n_k
+
+
 @_njit
 def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
               work, contrib):
@@ -308,9 +321,16 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             contrib[q, k] = 0.0
     s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
     n_k = 0
-    prev_jx = prev_cap = prev_theta = 0.0
+    # the switches at the interval's ends are sampled too, except at θ0 (the hi end of the front interval,
+    # toward_hi), where both vanish (kernel._kinks)
+    prev_jx, prev_cap = _node(lo, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3:5]
+    prev_theta = lo
     q = 0 if toward_hi else n_pan - 1
-    for j in range(n):  # θ ascending in both orientations
+    for j in range(n + (0 if toward_hi else 1)):  # θ ascending in both orientations; then θ = hi
+        if j == n:
+            jx, sw_cap = _node(hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3:5]
+            n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, hi, found, n_k)
+            break
         kk = j if toward_hi else n - 1 - j
         if toward_hi:
             while kk >= int(panels[q, 2]) + int(panels[q, 3]):
@@ -333,13 +353,7 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         contrib[q, 2] += r2
         contrib[q, 3] += r3
         contrib[q, 4] += r4
-        if j > 0:
-            for kind in range(2):
-                now, before = (jx, prev_jx) if kind == 0 else (sw_cap, prev_cap)
-                if _sign(now) * _sign(before) < 0.0 and n_k < found.shape[0]:
-                    found[n_k, 0], found[n_k, 1], found[n_k, 2] = prev_theta, theta, kind
-                    found[n_k, 3], found[n_k, 4] = before, now
-                    n_k += 1
+        n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k)
         prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
     sums[0], sums[1], sums[2], sums[3], sums[4] = s_0, s_1, s_2, s_3, s_4
     if n_k == 0:

@@ -231,11 +231,16 @@ def _integrals(fields: _Stresses, theta: np.ndarray, weight: np.ndarray) -> dict
     return {name: f[name] * weight for name in _FORCES}
 
 
-def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+           sample_hi: bool) -> tuple[np.ndarray, np.ndarray]:
     """Kinks inside the intervals: (point index, θ) of each, at most KINK_MAX per point (the first in θ).
 
-    Sign changes of the switch functions between neighbouring nodes ``theta``, located by Illinois iterations.
+    Sign changes of the switch functions between neighbouring nodes ``theta`` and the interval's ends (``lo``;
+    ``hi`` with ``sample_hi``: not at θ0, where both switches vanish), located by Illinois iterations.  A kink
+    between an end and the first node (e.g. the friction cap taking over just in front of θM) is found too.
     """
+    ends = (lo[:, None], theta, hi[:, None]) if sample_hi else (lo[:, None], theta)
+    theta = np.concatenate(ends, axis=1)
     order = np.argsort(theta, axis=1)
     th = np.take_along_axis(theta, order, axis=1)
     sw = fields.switches(th)
@@ -276,7 +281,7 @@ def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool
     theta = lo[:, None] + length * rule.x if toward_hi else hi[:, None] - length * rule.x
     contrib = _integrals(fields, theta, length * rule.w)
     sums = {name: v.sum(axis=1) for name, v in contrib.items()}
-    rows, kink = _kinks(fields, theta, lo, hi)
+    rows, kink = _kinks(fields, theta, lo, hi, not toward_hi)
     if rows.size == 0:
         return sums
     pan = rule.panels
