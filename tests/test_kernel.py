@@ -248,3 +248,46 @@ def test_batch_over_soils_equals_one_soil_at_a_time():
             assert rel(batch.drawbar_pull[r, c], one.drawbar_pull) < 1e-10
             assert rel(batch.dynamic_sinkage[r, c], one.dynamic_sinkage) < 1e-10
     assert batch.drawbar_pull[0, 0] == batch.drawbar_pull[0, 2]  # the same soil twice: the same problem
+
+
+@pytest.mark.parametrize("slip", [-0.318, 0.27])
+def test_friction_cap_kink_between_theta_m_and_the_first_node_is_split(slip):
+    """Loam, 4 kN: the rubber friction cap takes over just in front of θM, before the front interval's first
+    Gauss node; the switch is sampled at θM too, so the kink is found and the default accuracy holds there
+    (missed, the error was 2e-5 on drawbar pull; elsewhere on the curve it is < 1e-6)."""
+    soil = get_soil("Loam")
+    ref = K.solve(WHEEL, soil, 4000.0, slip, accuracy=1e-13)
+    z = float(ref.dynamic_sinkage)
+    t0, tm, tr = (float(a) for a in contact_angles(z, slip, WHEEL.radius))
+    pb = K.problem(WHEEL, soil)
+    fields = K._Stresses(np.array([[WHEEL.radius]]), WHEEL.width, *(np.array([[v]]) for v in (t0, tm, tr, slip, 0.0)),
+                         pb.law, pb.options, soil.tyre_friction)
+    first = tm + (t0 - tm) * pb.rule.x[0]  # the front interval's first node
+    cap_switch = fields.switches(np.array([[tm, first]]))[1, 0]
+    assert cap_switch[0] * cap_switch[1] < 0  # the kink this test is about lies in that gap
+    for backend in ("numpy", "auto"):  # auto: numba where installed
+        res = K.solve(WHEEL, soil, 4000.0, slip, backend=backend)
+        scale = abs(float(ref.thrust)) + abs(float(ref.compaction_resistance))
+        assert abs(float(res.drawbar_pull - ref.drawbar_pull)) < 2e-6 * scale
+        assert rel(res.torque, ref.torque) < 2e-6
+
+
+@pytest.mark.parametrize("wheel, soil_name", [(WHEEL, "Loam"), (RigidWheel(0.4364, 0.315), "Wet Clay 1"),
+                                              (PneumaticTyre(0.4364, 0.215, vertical_stiffness=2e5), "Sandy Loam")])
+def test_static_table_reproduces_the_root_search_of_the_static_sinkage(wheel, soil_name):
+    """kernel.static_table: ln z_s(ln W) by Chebyshev panels, built to 1e-12 against the root search; at random
+    loads in its range it agrees with the root search run to 1e-14, and outside the range it defers (−1)."""
+    pb = K.problem(wheel, get_soil(soil_name))
+    table = K.static_table(pb)
+    n_pan, u0, h = int(table[0]), table[2], table[3]
+    assert n_pan >= 8 and np.exp(u0) < 500.0 and np.exp(u0 + n_pan * h) > 1e4  # light … heavy loads covered
+    loads = np.exp(np.random.default_rng(3).uniform(u0, u0 + n_pan * h, 200))
+    z_root = K._static_numpy(pb, loads, None, K.TABLE_ROOT_RTOL)[0]
+    assert rel(K.table_sinkage(table, loads), z_root) < 3e-12  # 1e-12 at the check points, 3x between them
+    assert np.all(np.diff(K.table_sinkage(table, np.sort(loads))) > 0)  # monotone: heavier sinks deeper
+    outside = np.exp([u0 - 0.1, u0 + n_pan * h + 0.1])
+    assert np.all(K.table_sinkage(table, outside) == -1.0)
+    res = K.solve(wheel, get_soil(soil_name), np.concatenate((loads[:5], outside[:1])), 0.2)
+    tab = K.evaluate(pb, np.concatenate((loads[:5], outside[:1])), 0.2, static_table=table)
+    assert rel(tab.static_sinkage, res.static_sinkage) < 2e-10  # the root search's own 1e-11 on Fz / slope
+    assert rel(tab.drawbar_pull, res.drawbar_pull, np.abs(res.thrust) + np.abs(res.compaction_resistance)) < 1e-9

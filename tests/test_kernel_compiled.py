@@ -61,6 +61,35 @@ def test_pressure_laws_equal_stress_py(law, soil):
         assert close(C.pressure(C.LAW_IDS[law], z, b, length, p), float(pl(z, b, length)), 1e-11)
 
 
+def test_lsa_fast_paths_equal_the_library_functions_on_both_sides_of_their_thresholds():
+    """atan_large (series of atan(1/x) above 1e3) and rigid_plate_factor (series of asinh(r)/r + asinh(1/r)
+    below r = 1e-2), the two shortcuts of the compiled LSA law, to rounding (rtol 1e-15)."""
+    xs = np.concatenate((10 ** RNG.uniform(-2, 6, N), C.LARGE_ATAN * np.array([1 - 1e-12, 1 + 1e-12])))
+    for x in xs:
+        assert close(C.atan_large(x), math.atan(x), 1e-15)
+    rs = np.concatenate((10 ** RNG.uniform(-6, 0, N), C.SMALL_RATIO * np.array([1 - 1e-12, 1 + 1e-12])))
+    for r in rs:
+        assert close(C.rigid_plate_factor(r), math.asinh(r) / r + math.asinh(1.0 / r), 2e-15)
+    soil = get_soil("Wet Clay 1")
+    p = C.parameters(K.problem(RigidWheel(0.4, 0.2), soil))  # segment plates: both shortcuts taken
+    for _ in range(N):
+        z, b = RNG.uniform(0, 0.5) * 0.8 * soil.hardpan_depth, 10 ** RNG.uniform(-5, -3.5)
+        assert close(C.pressure(0, z, b, 0.2, p), float(st.PressureLaw("lsa", soil)(z, b, 0.2)), 1e-13)
+
+
+def test_compiled_table_sinkage_equals_the_kernels():
+    pb = K.problem(RigidWheel(0.4364, 0.215), get_soil("Sandy Loam"))
+    table = K.static_table(pb)
+    u0, u1 = table[2], table[2] + table[0] * table[3]
+    loads = np.exp(np.concatenate((RNG.uniform(u0 - 0.5, u1 + 0.5, N), [u0, u1])))
+    ref = K.table_sinkage(table, loads)
+    for k, w in enumerate(loads):
+        z = C.table_sinkage(table, w)
+        assert (z == -1.0 and ref[k] == -1.0) or close(z, ref[k], 1e-14)
+    assert (ref == -1.0).any() and (ref > 0).any()
+    assert C.table_sinkage(C.NO_TABLE, 3000.0) == -1.0
+
+
 def test_plate_sides_equal_the_kernels_segment_and_patch_plates():
     for _ in range(N):
         r, width = RNG.uniform(0.2, 0.8), RNG.uniform(0.1, 0.4)

@@ -35,6 +35,31 @@ def test_stepper_forces_equal_the_kernel_at_the_same_operating_points(backend):
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
+def test_load_table_gives_the_root_searched_forces_inside_and_outside_its_range(backend):
+    """The stepper's static-sinkage table (kernel.static_table, 1e-12 in ln z) against a stepper that searches
+    the root at every new load: the same forces to the root search's own tolerance; a load below the table's
+    range (1 N) is root-searched by the table stepper too."""
+    tab = WheelStepper(WHEEL, SOIL, backend=backend)
+    root = WheelStepper(WHEEL, SOIL, backend=backend, load_table=False)
+    assert tab.static_table.size > 0 and root.static_table is None
+    below = 0.5 * np.exp(tab.static_table[2])
+    for load, slip, alpha in ((3000.0, 0.2, 0.0), (3217.5, -0.3, 0.1), (812.0, 0.6, -0.2), (below, 0.1, 0.0)):
+        a, b = tab.step(load, slip, alpha).as_dict(), root.step(load, slip, alpha).as_dict()
+        for name in ("drawbar_pull", "torque", "vertical_force", "dynamic_sinkage", "static_sinkage"):
+            assert abs(a[name] - b[name]) <= 2e-10 * abs(b[name]), (name, load)
+        assert abs(a["static_vertical_force"] - load) <= 1e-9 * load  # the table's sinkage balances the load
+
+
+def test_load_table_stepper_is_the_same_on_both_back_ends():
+    pytest.importorskip("numba")
+    a, b = WheelStepper(WHEEL, SOIL, backend="numpy"), WheelStepper(WHEEL, SOIL, backend="numba")
+    for load in (2500.0, 3333.3, 4100.0):
+        fa, fb = a.step(load, 0.25, 0.05).as_dict(), b.step(load, 0.25, 0.05).as_dict()
+        for name, value in fa.items():
+            assert abs(fb[name] - value) <= 1e-12 * max(abs(value), 1e-300) + 1e-15, name
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
 def test_derivatives_match_finite_differences_of_the_kernel(backend):
     stepper = WheelStepper(WHEEL, SOIL, backend=backend)
     f = stepper.step(3000.0, 0.25, 0.1, derivatives=True)
