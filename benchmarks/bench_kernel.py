@@ -159,29 +159,39 @@ def speed_table(repeat: int, quick: bool) -> None:
     for sname in soils:
         soil = get_soil(sname)
         pb = K.problem(wheel, soil)
-        stepper = WheelStepper(wheel, soil)
+        c0, t0 = time.process_time(), time.perf_counter()
+        stepper = WheelStepper(wheel, soil)  # builds the static-sinkage table of the load
+        built = (time.perf_counter() - t0, time.process_time() - c0)
+        rooted = WheelStepper(wheel, soil, load_table=False)
         plain = WheelStepper(wheel, soil, rubber_friction=False)
-        loads = LOAD * (1.0 + 0.01 * np.sin(np.arange(64)))  # changing loads: a new static root every call
-        state = {"k": 0}
+        loads = LOAD * (1.0 + 0.01 * np.sin(np.arange(64)))  # changing loads: a new static sinkage every call
+        check_stepper(stepper, wheel, soil, loads)
 
-        def step_changing() -> None:
-            state["k"] = (state["k"] + 1) % loads.size
-            stepper.step(loads[state["k"]], 0.2)
+        def changing(st: WheelStepper) -> Callable[[], Any]:
+            state = {"k": 0}
+
+            def call() -> None:
+                state["k"] = (state["k"] + 1) % loads.size
+                st.step(loads[state["k"]], 0.2)
+            return call
 
         rows = {
             "thesis scheme, 1 point (solve, N=1000)": lambda: solve(wheel, soil, LOAD, 0.2),
             "kernel, 1 point (kernel.solve, one-shot)": lambda: K.solve(wheel, soil, LOAD, 0.2),
             "kernel, 1 point (kernel.evaluate, problem reused)": lambda: K.evaluate(pb, LOAD, 0.2),
-            "kernel, 1 point (stepper, new load each call)": step_changing,
-            "kernel, 1 point (stepper, same load: no root)": lambda: stepper.step(LOAD, 0.2),
-            "kernel, 1 point (stepper, rubber_friction=False)": lambda: plain.step(loads[state["k"]], 0.2),
+            "kernel, 1 point (stepper, new load each call)": changing(stepper),
+            "kernel, 1 point (stepper, new load, root search)": changing(rooted),
+            "kernel, 1 point (stepper, same load)": lambda: stepper.step(LOAD, 0.2),
+            "kernel, 1 point (stepper, new load, no rubber fric.)": changing(plain),
             "thesis scheme, 101-point curve (solve)": lambda: solve(wheel, soil, LOAD, SLIPS),
             "kernel, 101-point curve (kernel.solve, one-shot)": lambda: K.solve(wheel, soil, LOAD, SLIPS),
             "kernel, 101-point curve (kernel.evaluate)": lambda: K.evaluate(pb, LOAD, SLIPS),
             "kernel NumPy back-end, 101-point curve": lambda: K.evaluate(pb, LOAD, SLIPS, backend="numpy"),
         }
         res = {name: timed(fn, repeat) for name, fn in rows.items()}
-        print(f"\n  soil {sname}, wheel d = 0.8728 m, b = 0.215 m, load {LOAD:g} N, slip 0.2 (curve: −0.5…0.9)")
+        print(f"\n  soil {sname}, wheel d = 0.8728 m, b = 0.215 m, load {LOAD:g} N, slip 0.2 (curve: −0.5…0.9); "
+              f"stepper built in {built[0] * 1e3:.1f} ms wall, {built[1] * 1e3:.1f} ms CPU (load table: "
+              f"{int(stepper.static_table[0])} panels)")
         base_point = res["thesis scheme, 1 point (solve, N=1000)"]
         base_curve = res["thesis scheme, 101-point curve (solve)"]
         print(f"  {'':52s} {'wall median [min … max] µs':>36s} {'CPU µs':>10s} {'µs/point':>9s} "
@@ -191,6 +201,23 @@ def speed_table(repeat: int, quick: bool) -> None:
             per_point = med / (SLIPS.size if "curve" in name else 1)
             print(f"  {name:52s} {med * 1e6:11.1f} [{lo * 1e6:9.1f} … {hi * 1e6:9.1f}] {cpu * 1e6:10.1f} "
                   f"{per_point * 1e6:9.2f} {1 / per_point:9.0f} {base[0] / med:7.1f} {base[3] / cpu:7.1f}")
+
+
+def check_stepper(stepper: WheelStepper, wheel: Any, soil: Any, loads: np.ndarray) -> None:
+    """Largest relative difference between the stepper (load table) and kernel.solve (root search) at the timed
+    loads, slips −0.5…0.9: the table's sinkage is within 1e-12, the root search's within ~1e-11."""
+    slips = SLIPS[::10]
+    ref = K.solve(wheel, soil, loads[:, None], slips[None, :])
+    worst = dict.fromkeys(QUANTITIES, 0.0)
+    for k, load in enumerate(loads):
+        for j, slip in enumerate(slips):
+            f = stepper.step(load, slip)
+            at = {q: float(np.asarray(getattr(ref, q))[k, j]) for q in QUANTITIES + ("thrust", "compaction_resistance")}
+            for q in QUANTITIES:  # drawbar pull relative to |thrust| + |compaction resistance| (as errors())
+                scale = abs(at["thrust"]) + abs(at["compaction_resistance"]) if q == "drawbar_pull" else abs(at[q])
+                worst[q] = max(worst[q], abs(f[q] - at[q]) / scale)
+    print(f"\n  stepper (load table) vs kernel.solve (root search), {loads.size} loads x {slips.size} slips: "
+          + ", ".join(f"{q} {v:.1e}" for q, v in worst.items()))
 
 
 def main() -> None:

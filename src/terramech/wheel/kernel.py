@@ -92,14 +92,15 @@ def _rule_parameters(accuracy: float) -> tuple[int, int, float, int, float]:
 
     Tuned on the thesis soils and wheels (benchmarks/bench_kernel.py prints the achieved errors): the bulk panel
     needs ~log(1/accuracy)/(2 ln ρ) nodes (ρ ≈ 2.3 for a singularity at the graded end and σ = 0.15); the graded
-    panels go down to a relative size ~accuracy, below which whatever the integrand does contributes at most
-    ~accuracy of the integral (it is bounded).  At accuracy 1e-5: 31 nodes per interval, worst achieved error
-    2e-5 on drawbar pull and torque over the thesis soils (a sparser rule, σ = 0.1 with 23 nodes, reached 1e-4:
-    too close to the target).
+    panels go down to a relative size ~10·accuracy, below which whatever the integrand does contributes less
+    than ~accuracy of the integral (it is bounded, and the panel's two nodes still integrate it).  At accuracy
+    1e-5: 27 nodes per interval (7 on the bulk panel, 6 graded panels), worst achieved error 1.9e-5 on torque,
+    1.5e-5 on sinkage over the thesis soils and the option cases (grading two levels deeper, 31 nodes, gave the
+    same errors; a 6-node bulk panel, 9e-5 on sinkage, and σ = 0.1, 7e-5, came too close to the 1e-4 target).
     """
     digits = -math.log10(accuracy)
     sigma = 0.15
-    levels = max(1, int(math.ceil(math.log(accuracy) / math.log(sigma))))
+    levels = max(1, int(math.ceil(math.log(10.0 * accuracy) / math.log(sigma))))
     n_bulk = max(3, int(math.ceil(0.9 * digits + 2)))
     n_min = 2 if digits <= 6 else 3
     return n_bulk, levels, sigma, n_min, 1.0
