@@ -291,3 +291,18 @@ def test_static_table_reproduces_the_root_search_of_the_static_sinkage(wheel, so
     tab = K.evaluate(pb, np.concatenate((loads[:5], outside[:1])), 0.2, static_table=table)
     assert rel(tab.static_sinkage, res.static_sinkage) < 2e-10  # the root search's own 1e-11 on Fz / slope
     assert rel(tab.drawbar_pull, res.drawbar_pull, np.abs(res.thrust) + np.abs(res.compaction_resistance)) < 1e-9
+
+
+@pytest.mark.parametrize("backend", ["numpy", "auto"])
+def test_enforced_balance_curve_warm_started_from_neighbours_equals_points_solved_alone(backend):
+    """Under vertical_balance="enforce" the compiled loop starts each slip's sinkage search from its neighbours'
+    (extrapolated in slip); the curve must equal every point solved on its own (cold start from Eq 6.6), to the
+    dynamic root tolerance 1e-13 on Fz (the sinkage to ~1e-13 / (d ln Fz/d ln z))."""
+    soil = get_soil("Wet Clay 2")
+    slips = np.linspace(-0.5, 0.9, 29)
+    curve = K.solve(WHEEL, soil, 3500.0, slips, 0.1, vertical_balance="enforce", backend=backend)
+    assert np.allclose(curve.vertical_force, 3500.0, rtol=1e-12)  # Fz = W at every slip
+    for k in (0, 7, 15, 28):
+        one = K.solve(WHEEL, soil, 3500.0, slips[k], 0.1, vertical_balance="enforce", backend=backend)
+        for name in ("dynamic_sinkage", "torque", "thrust", "compaction_resistance", "lateral_force"):
+            assert rel(np.asarray(getattr(curve, name))[k], getattr(one, name)) < 1e-11, (name, k)

@@ -47,6 +47,7 @@ N_OUT = len(OUT)
 OK, FAIL_STATIC, FAIL_DIG_IN, FAIL_ENFORCE, FAIL_CONVERGENCE = 0, 1, 2, 3, 4
 _Z_FLOOR = 1e-12  # as kernel._Z_FLOOR
 ROOT_RTOL = 1e-11  # as kernel.ROOT_RTOL
+DYNAMIC_ROOT_RTOL = 1e-13  # as kernel.DYNAMIC_ROOT_RTOL
 JUMP_TOL = 1e-8  # as kernel.JUMP_TOL
 
 
@@ -419,14 +420,27 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
 
 
 @_njit
+def contact_angles(z, radius, slip, p):
+    """(θ0, θM, θr) of a rigid circle sunk z at slip i (:func:`terramech.wheel.solver.contact_angles`)."""
+    t0 = contact_angle(z, radius)
+    return t0, (p[P_A0] + p[P_A1] * slip) * t0, -contact_angle(p[P_KR] * z, radius)
+
+
+@_njit
+def outer_angles(radius, z_outer, slip, p):
+    """The angles :func:`wheel_forces` reports: those of the wheel's first (outer) surface."""
+    q = P_PARTS
+    z, _ = surface_contact(z_outer, p[q + 2], p[q + 3], p[q + 4], p[q + 5])
+    return contact_angles(z, radius - p[q + 1], slip, p)
+
+
+@_njit
 def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch):
     """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
 
     ``scratch``: (:data:`SCRATCH_ROWS` + nodes, 5) work array (:func:`scratch_for`).  Returns (θ0, θM, θr).
     """
-    t0 = contact_angle(z, radius)
-    tm = (p[P_A0] + p[P_A1] * slip) * t0
-    tr = -contact_angle(p[P_KR] * z, radius)
+    t0, tm, tr = contact_angles(z, radius, slip, p)
     for k in range(5):
         acc[k] = 0.0
     if z <= 0.0:
@@ -500,12 +514,13 @@ def _dynamic_residual(u, load, radius, slip, alpha, p, x, w, panels, acc, scratc
 def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w, panels, acc, scratch):
     """Safeguarded secant on ln F(ln z) in [z_floor, z_cap] (``kernel.solve_sinkage`` for one point).
 
-    ``kind`` 0: static force, 1: dynamic vertical force.  Returns (z, ln F(z) − ln W), z = −1 without
-    convergence.
+    ``kind`` 0: static force, 1: dynamic vertical force.  Returns (z, ln F(z) − ln W, the last secant slope
+    d ln F/d ln z or ``slope0``), z = −1 without convergence.  The last evaluation is at the returned z (kind 1:
+    ``acc`` holds the wheel forces there).
     """
     lo = math.log(_Z_FLOOR * p[P_RADIUS])
     hi = math.log(p[P_ZCAP])
-    tol = math.log1p(ROOT_RTOL)
+    tol = math.log1p(ROOT_RTOL if kind == 0 else DYNAMIC_ROOT_RTOL)
     u = min(max(math.log(guess), lo), hi)
     u_prev = g_prev = math.nan
     width_before = hi - lo
@@ -518,13 +533,14 @@ def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w,
             lo = u
         else:
             hi = u
-        if abs(g) <= tol or hi - lo <= tol:
-            if abs(g) > JUMP_TOL:  # the bracket collapsed onto a jump of F over W: no root
-                return -1.0, g
-            return math.exp(u), g
         du, dg = u - u_prev, g - g_prev
         secant = math.isfinite(du) and du != 0.0 and dg * du > 0.0
-        new = u - g / (dg / du if secant else slope0)
+        slope = dg / du if secant else slope0
+        if abs(g) <= tol or hi - lo <= tol:
+            if abs(g) > JUMP_TOL:  # the bracket collapsed onto a jump of F over W: no root
+                return -1.0, g, slope
+            return math.exp(u), g, slope
+        new = u - g / slope
         bad = not (lo < new < hi)
         if it % 3 == 2:
             if hi - lo > 0.5 * width_before:
@@ -532,7 +548,7 @@ def _secant(kind, load, deflection, radius, slip, alpha, guess, slope0, p, x, w,
             width_before = hi - lo
         u_prev, g_prev = u, g
         u = 0.5 * (lo + hi) if bad else new
-    return -1.0, 0.0
+    return -1.0, 0.0, slope0
 
 
 @_njit
@@ -582,7 +598,8 @@ TABLE_HEAD = 4  # as kernel._TABLE_HEAD
 
 # ------------------------------------------------------------------------------------------ one point
 @_njit
-def point(load, slip, alpha, z_static_known, guess, guess_load, p, x, w, panels, table, ztab, out, acc, scratch):
+def point(load, slip, alpha, z_static_known, guess, guess_load, dyn_guess, dyn_slope, p, x, w, panels, table,
+          ztab, out, acc, scratch):
     """The whole kernel flow for one operating point, into ``out`` (columns :data:`OUT`).
 
     ``z_static_known > 0`` skips the static root (same load as the previous point); ``guess > 0`` warm-starts
@@ -590,8 +607,10 @@ def point(load, slip, alpha, z_static_known, guess, guess_load, p, x, w, panels,
     the table's slope, z·(W/W_guess)^(1/slope), or as given (``guess_load <= 0``).  Without a guess the start
     value comes from ``table`` (``kernel.guess_from_table``).  A load inside the range of ``ztab`` (a
     ``kernel.static_table``, or an empty array) takes its static sinkage, no root search, and the load as the
-    static force.  ``out[status]`` is 0, or a FAIL_* code (the caller raises the error with the NumPy back-end's
-    message).
+    static force.  Under ``vertical_balance="enforce"`` the dynamic sinkage search starts from ``dyn_guess`` [m]
+    with the slope ``dyn_slope`` (d ln Fz/d ln z) where they are > 0 (warm start: the neighbouring operating
+    points'), else from Eq 6.6 with slope 1.  ``out[status]`` is 0, or a FAIL_* code (the caller raises the
+    error with the NumPy back-end's message).  Returns the dynamic search's last slope (0 under "thesis").
     """
     out[O_STATUS] = OK
     radius0 = p[P_RADIUS]
@@ -609,33 +628,33 @@ def point(load, slip, alpha, z_static_known, guess, guess_load, p, x, w, panels,
             top = static_force(z_cap, substitute(radius0, deflection, z_cap), p, x, w)
         if top < load:
             out[O_STATUS] = FAIL_STATIC
-            return
+            return 0.0
         start, slope = _table_guess(table, load)
         if guess > 0.0:
             start = guess if guess_load <= 0.0 else guess * math.exp((math.log(load) - math.log(guess_load)) / slope)
-        z_s, g_s = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, panels, acc,
-                           scratch)
+        z_s, g_s, _ = _secant(0, load, deflection, radius0, slip, alpha, start, slope, p, x, w, panels, acc,
+                              scratch)
         fz_static = math.exp(g_s + math.log(load))  # the static force at z_s, from the last root evaluation
         if z_s < 0.0:
             out[O_STATUS] = FAIL_CONVERGENCE
-            return
+            return 0.0
     radius = substitute(radius0, deflection, z_s)
+    dyn_last = 0.0
     if p[P_BALANCE] == 0.0:
         z_dyn = z_s * dynamic_factor(slip)
         if z_dyn > z_cap:
             out[O_STATUS] = FAIL_DIG_IN
-            return
-    else:
-        wheel_forces(radius, z_cap, slip, alpha, p, x, w, panels, acc, scratch)
-        if acc[2] < load:
-            out[O_STATUS] = FAIL_ENFORCE
-            return
-        start = min(z_s * dynamic_factor(slip), z_cap)
-        z_dyn, _ = _secant(1, load, deflection, radius, slip, alpha, start, 1.0, p, x, w, panels, acc, scratch)
+            return 0.0
+        t0, tm, tr = wheel_forces(radius, z_dyn, slip, alpha, p, x, w, panels, acc, scratch)
+    else:  # Fz = W; the load-carrying check (Fz(z_cap) >= W) only where the search fails
+        start = min(z_s * dynamic_factor(slip), z_cap) if not dyn_guess > 0.0 else min(dyn_guess, z_cap)
+        z_dyn, _, dyn_last = _secant(1, load, deflection, radius, slip, alpha, start,
+                                     dyn_slope if dyn_slope > 0.0 else 1.0, p, x, w, panels, acc, scratch)
         if z_dyn < 0.0:
-            out[O_STATUS] = FAIL_CONVERGENCE
-            return
-    t0, tm, tr = wheel_forces(radius, z_dyn, slip, alpha, p, x, w, panels, acc, scratch)
+            wheel_forces(radius, z_cap, slip, alpha, p, x, w, panels, acc, scratch)
+            out[O_STATUS] = FAIL_ENFORCE if acc[2] < load else FAIL_CONVERGENCE
+            return 0.0
+        t0, tm, tr = outer_angles(radius, z_dyn, slip, p)  # acc: the forces of the search's last evaluation
     for k in range(5):
         out[k] = acc[k]
     out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
@@ -646,6 +665,7 @@ def point(load, slip, alpha, z_static_known, guess, guess_load, p, x, w, panels,
     elif z_static_known != out[O_ZS] or out[O_RADIUS] != radius:
         out[O_FZS] = static_force(z_s, radius, p, x, w)
     out[O_ZS], out[O_RADIUS] = z_s, radius
+    return dyn_last
 
 
 @_njit
@@ -668,11 +688,26 @@ def at_sinkage(z, slip, alpha, deflection, p, x, w, panels, out, acc, scratch):
 @_njit
 def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
     """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused, and
-    warm-starts the next search otherwise (unless ``guess`` gives start values)."""
+    warm-starts the next search otherwise (unless ``guess`` gives start values).  Under ``enforce`` the dynamic
+    sinkage search of a point with the previous point's load and slip angle starts from the neighbours' sinkage,
+    extrapolated linearly in (slip, ln z) from the two previous points, with the previous search's slope."""
     acc = np.zeros(5)
     scratch = np.zeros((SCRATCH_ROWS + x.shape[0], 5))
     prev_load, prev_z = -1.0, -1.0
+    run = 0  # consecutive points of the same load and slip angle before this one
+    dyn_slope = -1.0
     for k in range(load.shape[0]):
+        same = k > 0 and load[k] == load[k - 1] and alpha[k] == alpha[k - 1]
+        run = run + 1 if same else 0
+        dyn_guess = -1.0
+        if run >= 1:
+            dyn_guess = out[k - 1, O_ZDYN]
+            if run >= 2 and slip[k - 1] != slip[k - 2]:
+                z1, z0 = out[k - 1, O_ZDYN], out[k - 2, O_ZDYN]
+                dyn_guess = z1 * math.exp((math.log(z1) - math.log(z0)) * (slip[k] - slip[k - 1])
+                                          / (slip[k - 1] - slip[k - 2]))
+        else:
+            dyn_slope = -1.0
         known = prev_z if load[k] == prev_load else -1.0
         if known > 0.0:  # same static state as the previous row: point() keeps its static force
             out[k, O_ZS], out[k, O_RADIUS], out[k, O_FZS] = out[k - 1, O_ZS], out[k - 1, O_RADIUS], \
@@ -681,8 +716,8 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
             start, start_load = guess[k], -1.0
         else:  # the neighbouring (previous) operating point's static sinkage
             start, start_load = prev_z, prev_load
-        point(load[k], slip[k], alpha[k], known, start, start_load, p, x, w, panels, table, ztab, out[k], acc,
-              scratch)
+        dyn_slope = point(load[k], slip[k], alpha[k], known, start, start_load, dyn_guess, dyn_slope, p, x, w,
+                          panels, table, ztab, out[k], acc, scratch)
         if out[k, O_STATUS] != OK:
             return k
         prev_load, prev_z = load[k], out[k, O_ZS]

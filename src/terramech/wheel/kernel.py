@@ -53,6 +53,9 @@ DEFAULT_ACCURACY = 1e-5
 _FORCES = st.INTEGRANDS
 _TINY = np.finfo(float).tiny
 ROOT_RTOL = 1e-11  # relative tolerance |F − W|/W of the sinkage searches
+# ... of the dynamic one under vertical_balance="enforce": tighter, so that the back-ends, which start it from
+# different values (the compiled loop from the neighbouring slips), agree to ~1e-13
+DYNAMIC_ROOT_RTOL = 1e-13
 JUMP_TOL = 1e-8  # |ln F − ln W| left when the bracket has collapsed: above it, F jumps over W (no root)
 GUESS_POINTS = 24  # sinkages in the table of the static force (start values)
 _Z_FLOOR = 1e-12  # smallest sinkage of the root bracket, relative to the radius (as the solver)
@@ -679,7 +682,7 @@ def _dynamic_numpy(pb: Problem, load: np.ndarray, z_static: np.ndarray, radius: 
                 f"{float(load.max()):.6g} N", float(top.min()))
         start = _solver.dynamic_sinkage(z_static, slip) if guess is None else guess
         z_dyn = solve_sinkage(force, load, np.full(load.shape, _Z_FLOOR * pb.wheel.radius),
-                              np.full(load.shape, pb.z_cap), np.minimum(start, pb.z_cap))
+                              np.full(load.shape, pb.z_cap), np.minimum(start, pb.z_cap), rtol=DYNAMIC_ROOT_RTOL)
     return z_dyn, _combine_numpy(pb, radius, z_dyn, slip, alpha)
 
 

@@ -134,7 +134,8 @@ class WheelStepper:
         #: The static-sinkage table (:func:`terramech.wheel.kernel.static_table`), or None.
         self.static_table = _kernel.static_table(self.problem) if load_table else None
         self._a0, self._a1 = self.problem.options.a0, self.problem.options.a1
-        self._zs_col = _C["static_sinkage"]
+        self._zs_col, self._zd_col = _C["static_sinkage"], _C["dynamic_sinkage"]
+        self._dyn = (-1.0, -1.0)  # start value [m] and slope of the dynamic (enforce) search: the last call's
         n = len(_C) + 1  # + status column of the compiled back-end
         self._out = np.zeros(n)
         self._plus, self._minus = np.zeros(n), np.zeros(n)
@@ -231,12 +232,15 @@ class WheelStepper:
         known = self._last_static if load == self._last_load else -1.0
         if self.backend == "numba":
             c = self._c
-            c.point(load, slip, alpha, known, self._last_static, self._last_load, self._p, self._x, self._w,
-                    self._panels, self._table, self._ztab, out, self._acc, self._scratch)
+            slope = c.point(load, slip, alpha, known, self._last_static, self._last_load, self._dyn[0], self._dyn[1],
+                            self._p, self._x, self._w, self._panels, self._table, self._ztab, out, self._acc,
+                            self._scratch)
             if out[c.O_STATUS] != c.OK:  # let the NumPy back-end raise the proper error
                 _kernel.evaluate(self.problem, load, slip, alpha, backend="numpy")
                 raise ConvergenceError(f"compiled kernel failed (status {int(out[c.O_STATUS])}) at load {load:g} N, "
                                        f"slip {slip:g}, slip angle {alpha:g} rad")
+            if slope > 0.0:  # enforce: the next dynamic sinkage search starts here
+                self._dyn = (float(out[self._zd_col]), slope)
             return
         warm = self._last_static if self._last_static > 0 else None
         res = _kernel.evaluate(self.problem, load, slip, alpha, backend="numpy", warm_start=warm,
