@@ -155,7 +155,8 @@ def speed_table(repeat: int, quick: bool) -> None:
     wheel = WHEELS["d0.8728 b0.215"]
     soils = TIMED_SOILS[:1] if quick else TIMED_SOILS
     print(f"\nTimings, single core, {repeat} repeats: wall median [min … max] per call, CPU-time median; speed-up "
-          "= thesis wall median / kernel wall median (and the same ratio of CPU medians)")
+          "= thesis wall median / kernel wall median (and the same ratio of CPU medians); points/s from the wall "
+          "median")
     for sname in soils:
         soil = get_soil(sname)
         pb = K.problem(wheel, soil)
@@ -195,12 +196,14 @@ def speed_table(repeat: int, quick: bool) -> None:
         base_point = res["thesis scheme, 1 point (solve, N=1000)"]
         base_curve = res["thesis scheme, 101-point curve (solve)"]
         print(f"  {'':52s} {'wall median [min … max] µs':>36s} {'CPU µs':>10s} {'µs/point':>9s} "
-              f"{'points/s':>9s} {'×wall':>7s} {'×CPU':>7s}")
+              f"{'CPU µs/pt':>9s} {'points/s':>9s} {'×wall':>7s} {'×CPU':>7s}")
         for name, (med, lo, hi, cpu) in res.items():
             base = base_curve if "curve" in name else base_point
-            per_point = med / (SLIPS.size if "curve" in name else 1)
+            points = SLIPS.size if "curve" in name else 1
+            per_point = med / points
             print(f"  {name:52s} {med * 1e6:11.1f} [{lo * 1e6:9.1f} … {hi * 1e6:9.1f}] {cpu * 1e6:10.1f} "
-                  f"{per_point * 1e6:9.2f} {1 / per_point:9.0f} {base[0] / med:7.1f} {base[3] / cpu:7.1f}")
+                  f"{per_point * 1e6:9.2f} {cpu / points * 1e6:9.2f} {1 / per_point:9.0f} {base[0] / med:7.1f} "
+                  f"{base[3] / cpu:7.1f}")
 
 
 def check_stepper(stepper: WheelStepper, wheel: Any, soil: Any, loads: np.ndarray) -> None:

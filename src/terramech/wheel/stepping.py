@@ -5,8 +5,9 @@ wheel, the soil and the options once (:func:`terramech.wheel.kernel.problem`), k
 per call takes
 
 - ``step(load, slip, slip_angle)``: the thesis flow (static sinkage under the load W, Lyasko's dynamic sinkage
-  or, with ``vertical_balance="enforce"``, Fz = W), warm-started from the previous call (the same load reuses the
-  static sinkage outright), or
+  or, with ``vertical_balance="enforce"``, Fz = W); the static sinkage of a new load is read from a table of
+  z_s(W) built once (:func:`terramech.wheel.kernel.static_table`, 1e-12), the ``enforce`` search is
+  warm-started from the previous call, or
 - ``at_sinkage(sinkage, slip, slip_angle)``: forces at a given dynamic sinkage, e.g. from a vertical degree of
   freedom of the simulator (no root search; the vertical force is then the soil's reaction),
 
