@@ -53,6 +53,9 @@ DEFAULT_ACCURACY = 1e-5
 _FORCES = st.INTEGRANDS
 _TINY = np.finfo(float).tiny
 ROOT_RTOL = 1e-11  # relative tolerance |F − W|/W of the sinkage searches
+# ... of the dynamic one under vertical_balance="enforce": tighter, so that the back-ends, which start it from
+# different values (the compiled loop from the neighbouring slips), agree to ~1e-13
+DYNAMIC_ROOT_RTOL = 1e-13
 JUMP_TOL = 1e-8  # |ln F − ln W| left when the bracket has collapsed: above it, F jumps over W (no root)
 GUESS_POINTS = 24  # sinkages in the table of the static force (start values)
 _Z_FLOOR = 1e-12  # smallest sinkage of the root bracket, relative to the radius (as the solver)
@@ -92,14 +95,15 @@ def _rule_parameters(accuracy: float) -> tuple[int, int, float, int, float]:
 
     Tuned on the thesis soils and wheels (benchmarks/bench_kernel.py prints the achieved errors): the bulk panel
     needs ~log(1/accuracy)/(2 ln ρ) nodes (ρ ≈ 2.3 for a singularity at the graded end and σ = 0.15); the graded
-    panels go down to a relative size ~accuracy, below which whatever the integrand does contributes at most
-    ~accuracy of the integral (it is bounded).  At accuracy 1e-5: 31 nodes per interval, worst achieved error
-    2e-5 on drawbar pull and torque over the thesis soils (a sparser rule, σ = 0.1 with 23 nodes, reached 1e-4:
-    too close to the target).
+    panels go down to a relative size ~10·accuracy, below which whatever the integrand does contributes less
+    than ~accuracy of the integral (it is bounded, and the panel's two nodes still integrate it).  At accuracy
+    1e-5: 27 nodes per interval (7 on the bulk panel, 6 graded panels), worst achieved error 1.9e-5 on torque,
+    1.5e-5 on sinkage over the thesis soils and the option cases (grading two levels deeper, 31 nodes, gave the
+    same errors; a 6-node bulk panel, 9e-5 on sinkage, and σ = 0.1, 7e-5, came too close to the 1e-4 target).
     """
     digits = -math.log10(accuracy)
     sigma = 0.15
-    levels = max(1, int(math.ceil(math.log(accuracy) / math.log(sigma))))
+    levels = max(1, int(math.ceil(math.log(10.0 * accuracy) / math.log(sigma))))
     n_bulk = max(3, int(math.ceil(0.9 * digits + 2)))
     n_min = 2 if digits <= 6 else 3
     return n_bulk, levels, sigma, n_min, 1.0
@@ -231,11 +235,16 @@ def _integrals(fields: _Stresses, theta: np.ndarray, weight: np.ndarray) -> dict
     return {name: f[name] * weight for name in _FORCES}
 
 
-def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+           sample_hi: bool) -> tuple[np.ndarray, np.ndarray]:
     """Kinks inside the intervals: (point index, θ) of each, at most KINK_MAX per point (the first in θ).
 
-    Sign changes of the switch functions between neighbouring nodes ``theta``, located by Illinois iterations.
+    Sign changes of the switch functions between neighbouring nodes ``theta`` and the interval's ends (``lo``;
+    ``hi`` with ``sample_hi``: not at θ0, where both switches vanish), located by Illinois iterations.  A kink
+    between an end and the first node (e.g. the friction cap taking over just in front of θM) is found too.
     """
+    ends = (lo[:, None], theta, hi[:, None]) if sample_hi else (lo[:, None], theta)
+    theta = np.concatenate(ends, axis=1)
     order = np.argsort(theta, axis=1)
     th = np.take_along_axis(theta, order, axis=1)
     sw = fields.switches(th)
@@ -276,7 +285,7 @@ def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool
     theta = lo[:, None] + length * rule.x if toward_hi else hi[:, None] - length * rule.x
     contrib = _integrals(fields, theta, length * rule.w)
     sums = {name: v.sum(axis=1) for name, v in contrib.items()}
-    rows, kink = _kinks(fields, theta, lo, hi)
+    rows, kink = _kinks(fields, theta, lo, hi, not toward_hi)
     if rows.size == 0:
         return sums
     pan = rule.panels
@@ -541,8 +550,19 @@ def _combine_numpy(pb: Problem, radius: np.ndarray, z_outer: np.ndarray, slip: n
     return total
 
 
-def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-    """Static sinkage [m] and solved radius [m] for each load (thesis Eq 6.4; tyre: Eq 6.19–6.20)."""
+def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None, rtol: float = ROOT_RTOL,
+                  table: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Static sinkage [m] and solved radius [m] for each load (thesis Eq 6.4; tyre: Eq 6.19–6.20).
+
+    With a ``table`` (:func:`static_table`) the loads inside its range take its sinkage, the others are solved.
+    """
+    if table is not None and table.size:
+        z = table_sinkage(table, load)
+        inside = z > 0.0
+        if inside.any():
+            if not inside.all():
+                z[~inside] = _static_numpy(pb, load[~inside], None if guess is None else guess[~inside], rtol)[0]
+            return z, pb.radius_of(z, pb.deflection(load))
     defl = pb.deflection(load)
     width, law, opt = pb.wheel.width, pb.law, pb.options
 
@@ -563,8 +583,85 @@ def _static_numpy(pb: Problem, load: np.ndarray, guess: np.ndarray | None) -> tu
     if guess is not None:
         start = guess
     z = solve_sinkage(force, load, np.full(load.shape, _Z_FLOOR * pb.wheel.radius), np.full(load.shape, pb.z_cap),
-                      start, slope)
+                      start, slope, rtol)
     return z, pb.radius_of(z, defl)
+
+
+# ------------------------------------------------------------------------------- static sinkage as a function of load
+TABLE_DEGREE = 10  # Chebyshev degree per panel of the static-sinkage table
+TABLE_RTOL = 1e-12  # |Δ ln z| the table is built to (checked between its nodes against the root search)
+TABLE_ROOT_RTOL = 1e-14  # the root search at the table's nodes and check points
+TABLE_PANELS = (16, 256)  # first and largest panel count (doubled in between)
+_TABLE_HEAD = 4  # [panels, degree, ln W of the first panel's start, panel width in ln W], then the coefficients
+
+
+def static_table(pb: Problem, degree: int = TABLE_DEGREE, rtol: float = TABLE_RTOL) -> np.ndarray:
+    """The static sinkage z_s(W) of a problem as a piecewise Chebyshev interpolant of ln z_s in ln W.
+
+    The static sinkage (thesis Eq 6.4; a tyre's substitute circle, Eq 6.19–6.20) depends on the load only, so a
+    stepper that meets a new load at every call can read it from a table built once instead of searching a root
+    (2–4 evaluations of the static force per call).  Panels of equal width in ln W span the loads the rigid circle
+    carries between 10⁻⁴·z_cap and z_cap (the start-value table's range); each holds the interpolant of degree
+    ``degree`` through the root-searched ln z_s at its Chebyshev points (root tolerance 1e-14).  The panel count
+    doubles (16 … 256) until, at the midpoints between the nodes of every panel, the interpolant is within
+    ``rtol`` (in ln z, i.e. relative) of the root search; if some panels still miss it (z_s(W) is not smooth
+    where the sinkage nears the radius: the contact angle nears π/2), the table keeps the longest run of panels
+    that meet it.  Loads outside the table's range are left to the root search (:func:`table_sinkage` gives −1
+    there).
+
+    Returns
+    -------
+    ndarray
+        Flat: [panels, degree, ln W₀, panel width h in ln W, Chebyshev coefficients of panel 0, 1, …] (read-only);
+        what :func:`evaluate` (``static_table=``) and the compiled back-end read.  Empty if no panel meets
+        ``rtol`` (then every load is root-searched).
+    """
+    u_lo, u_hi = float(pb.guess_table[1, 0]), float(pb.guess_table[1, -1])
+    t = np.cos(np.pi * (np.arange(degree + 1) + 0.5) / (degree + 1))[::-1]  # Chebyshev points, first kind
+    check = 0.5 * (t[1:] + t[:-1])
+    vander = np.polynomial.chebyshev.chebvander(t, degree)
+    n_pan = TABLE_PANELS[0]
+    while True:
+        h = (u_hi - u_lo) / n_pan
+        start = u_lo + h * np.arange(n_pan)[:, None]
+        ln_z = np.log(_static_numpy(pb, np.exp(start + 0.5 * h * (t + 1.0)).ravel(), None,
+                                    TABLE_ROOT_RTOL)[0]).reshape(n_pan, -1)
+        coef = np.linalg.solve(vander, ln_z.T).T  # (panels, degree + 1)
+        u_check = start + 0.5 * h * (check + 1.0)
+        z_check = _static_numpy(pb, np.exp(u_check).ravel(), None, TABLE_ROOT_RTOL)[0].reshape(n_pan, -1)
+        fit = np.polynomial.chebyshev.chebval(check, coef.T)  # (panels, check points)
+        good = np.max(np.abs(fit - np.log(z_check)), axis=1) <= rtol
+        if good.all() or n_pan >= TABLE_PANELS[1]:
+            break
+        n_pan *= 2
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], good.astype(int), [0]))))  # [start, end) of good runs
+    if edges.size == 0:
+        return np.zeros(0)
+    k = int(np.argmax(edges[1::2] - edges[::2]))
+    first, last = int(edges[2 * k]), int(edges[2 * k + 1])
+    table = np.concatenate(([last - first, degree, u_lo + h * first, h], coef[first:last].ravel()))
+    table.setflags(write=False)
+    return table
+
+
+def table_sinkage(table: np.ndarray, load: np.ndarray) -> np.ndarray:
+    """Static sinkage [m] from a :func:`static_table` for each load W [N]; −1 outside the table's range.
+
+    Clenshaw's recurrence on the panel holding ln W (as the compiled ``_compiled.table_sinkage``).
+    """
+    load = np.asarray(load, dtype=float)
+    if table.size == 0:
+        return np.full(load.shape, -1.0)
+    n_pan, degree, u0, h = int(table[0]), int(table[1]), table[2], table[3]
+    x = (np.log(load) - u0) / h
+    inside = (x >= 0.0) & (x <= n_pan)
+    k = np.clip(np.floor(np.where(inside, x, 0.0)).astype(int), 0, n_pan - 1)
+    t = 2.0 * (x - k) - 1.0
+    coef = table[_TABLE_HEAD:].reshape(n_pan, degree + 1)[k]
+    b1, b2 = np.zeros(x.shape), np.zeros(x.shape)
+    for j in range(degree, 0, -1):
+        b1, b2 = 2.0 * t * b1 - b2 + coef[..., j], b1
+    return np.where(inside, np.exp(np.where(inside, t * b1 - b2 + coef[..., 0], 0.0)), -1.0)
 
 
 def _dynamic_numpy(pb: Problem, load: np.ndarray, z_static: np.ndarray, radius: np.ndarray, slip: np.ndarray,
@@ -585,7 +682,7 @@ def _dynamic_numpy(pb: Problem, load: np.ndarray, z_static: np.ndarray, radius: 
                 f"{float(load.max()):.6g} N", float(top.min()))
         start = _solver.dynamic_sinkage(z_static, slip) if guess is None else guess
         z_dyn = solve_sinkage(force, load, np.full(load.shape, _Z_FLOOR * pb.wheel.radius),
-                              np.full(load.shape, pb.z_cap), np.minimum(start, pb.z_cap))
+                              np.full(load.shape, pb.z_cap), np.minimum(start, pb.z_cap), rtol=DYNAMIC_ROOT_RTOL)
     return z_dyn, _combine_numpy(pb, radius, z_dyn, slip, alpha)
 
 
@@ -633,7 +730,7 @@ def _points(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tup
 
 
 def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backend: str = "auto",
-             warm_start: Any = None) -> WheelResult:
+             warm_start: Any = None, static_table: np.ndarray | None = None) -> WheelResult:
     """Wheel result for a batch of operating points of one wheel and soil (see :func:`solve`).
 
     Parameters
@@ -646,32 +743,37 @@ def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backen
         ``auto``: numba when installed.
     warm_start : float or array_like, optional
         Start values [m] of the static sinkage search (for example the previous call's ``static_sinkage``).
+    static_table : ndarray, optional
+        :func:`static_table` of this problem: the loads inside its range take the table's static sinkage (within
+        its 1e-12 relative) instead of a root search; ``static_vertical_force`` is then the load.
     """
     shape, w, i, alpha = _points(load, slip, slip_angle, pb.options)
     which = _backend(backend)
     if which == "numba":
         from . import _compiled
 
-        arrays = _compiled.evaluate(pb, w, i, alpha, warm_start)
+        arrays = _compiled.evaluate(pb, w, i, alpha, warm_start, static_table)
     else:
-        arrays = _evaluate_numpy(pb, w, i, alpha, warm_start)
+        arrays = _evaluate_numpy(pb, w, i, alpha, warm_start, static_table)
     return _result(pb, shape, w, i, alpha, arrays)
 
 
 def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
-                    warm_start: Any) -> dict[str, np.ndarray]:
+                    warm_start: Any, table: np.ndarray | None = None) -> dict[str, np.ndarray]:
     loads, inverse = np.unique(w, return_inverse=True)  # the static sinkage depends on the load only
     guess = None
     if warm_start is not None:
         guess = np.broadcast_to(np.asarray(warm_start, dtype=float), w.shape)
         guess = np.array([guess[inverse == k][0] for k in range(loads.size)]) if loads.size < w.size else guess
-    z_s, r_s = _static_numpy(pb, loads, guess)
+    z_s, r_s = _static_numpy(pb, loads, guess, table=table)
     z_static, radius = z_s[inverse], r_s[inverse]
     z_dyn, res = _dynamic_numpy(pb, w, z_static, radius, i, alpha, None)
     c, phi, _, _ = _solver.shear_parameters(pb.soil)
     bulldozing = bulldozing_force(z_dyn, pb.wheel.width, alpha, c, phi, pb.soil.unit_weight)
     fz_static = static_force_numpy(z_static, radius, pb.wheel.width, pb.law, pb.options.plate,
                                    pb.options.segments, pb.rule)
+    if table is not None and table.size:  # the table's sinkage balances the load (to its 1e-12 in ln z)
+        fz_static = np.where(table_sinkage(table, w) > 0.0, w, fz_static)
     return dict(res, dynamic_sinkage=z_dyn, static_sinkage=z_static, substitute_radius=radius,
                 lateral_force_bulldozing=bulldozing, static_vertical_force=fz_static)
 
