@@ -23,9 +23,9 @@ def _model(belt_area: float | None, carcass_area: float | None, c10: float | Non
     from ..fe.tyre.model import TyreModel
 
     ctx = click.get_current_context(silent=True)
-    align = bool(ctx and ctx.meta.get("align_zones"))
-    model = TyreModel().with_mesh(n_meridional=n_meridional, n_tread=n_tread, sector_angle=float(np.radians(sector_deg)),
-                                  align_zones=align)
+    align = bool(ctx.meta.get("align_zones", True)) if ctx else True
+    model = TyreModel().with_mesh(n_meridional=n_meridional, n_tread=n_tread,
+                                  sector_angle=float(np.radians(sector_deg)), align_zones=align)
     changes = {k: v for k, v in (("belt_area", belt_area), ("carcass_area", carcass_area), ("c10", c10))
                if v is not None}
     return model.with_materials(**changes) if changes else model
@@ -42,10 +42,10 @@ def model_options(func):
         click.option("--n-tread", type=int, default=2, show_default=True, help="Element rows in the tread."),
         click.option("--sector-deg", type=float, default=2.0, show_default=True,
                      help="Cyclic sector angle [deg] (360/N)."),
-        click.option("--align-zones", is_flag=True, expose_value=False,
+        click.option("--align-zones/--no-align-zones", default=True, show_default=True, expose_value=False,
                      callback=lambda ctx, param, value: ctx.meta.__setitem__("align_zones", value),
-                     help="Stations at the belt edges and the clamp radius (mesh-converged to 0.37 % at 48x2 vs "
-                          "96x4; the reported identification used the default, unaligned stations)."),
+                     help="Stations at the belt edges and the clamp radius (mesh-converged: 0.52 % max change of "
+                          "the 16 frequencies between 48x2 and 96x4)."),
         click.option("--workers", type=click.IntRange(1, 2), default=1, show_default=True,
                      help="Parallel ccx jobs (at most 2 on shared machines)."),
         click.option("--run-dir", type=click.Path(file_okay=False, path_type=Path), default=Path("out/tyre"),
@@ -74,8 +74,9 @@ def tyre() -> None:
 @click.option("--pressure", type=Quantity("pressure"), default="240kPa", show_default=True,
               help="Inflation pressure.")
 @click.option("--diameters", type=int, default=5, show_default=True, help="Nodal diameters 0..N-1.")
-@click.option("--pressure-load", type=click.Choice(["nodal", "follower"]), default="nodal", show_default=True,
-              help="Inflation as fixed nodal forces or as a ccx follower pressure (see terramech.fe.tyre.deck).")
+@click.option("--pressure-load", type=click.Choice(["follower", "nodal"]), default="follower", show_default=True,
+              help="Inflation as a follower pressure (load stiffness in the frequency step) or as fixed nodal "
+                   "forces (see terramech.fe.tyre.deck).")
 @click.option("--convergence", is_flag=True,
               help="Mesh convergence instead: the 16 Table 4.2 modes on n_meridional x n_tread = N/2 x T/2 (at "
                    "least 1), N x T and 2N x 2T.")
@@ -245,7 +246,8 @@ def _floats(text: str) -> list[float]:
 @click.option("--reuse", is_flag=True, help="Read runs kept in --run-dir made from the same deck instead of "
               "running ccx again.")
 @click.option("--data-out", type=click.Path(dir_okay=False, path_type=Path),
-              help="Write the Cz(pressure, load) table here (the package reads data/footprint_cz.csv).")
+              help="Write the Cz(pressure, load) table here (the package ships "
+                   "src/terramech/wheel/data/p235_75r17_cz.csv).")
 @output_options
 def footprint(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, workers, run_dir, pressures,
               belt_angles, belt_study_pressure, travel, increments, n_contact, n_rest, reuse, data_out, csv_path,

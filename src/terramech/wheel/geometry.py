@@ -114,7 +114,8 @@ class PneumaticTyre(_WheelBase):
     """A pneumatic tyre modelled by the Bekker/Harnisch substitute circle, thesis §6.4 and design note §7.
 
     Give exactly one of ``vertical_stiffness`` and ``inflation_pressure``.  Without a tyre-specific relation the
-    inflation pressure is turned into a stiffness by the documented fallback of :func:`stiffness_from_inflation`.
+    inflation pressure is turned into a stiffness by the documented fallback of :func:`stiffness_from_inflation`;
+    :meth:`from_stiffness_table` takes Cz from a tyre's FE footprint table by inflation pressure and load.
 
     Parameters
     ----------
@@ -162,13 +163,39 @@ class PneumaticTyre(_WheelBase):
         """Tyre deflection δ = W / Cz [m] under the vertical load W [N] (thesis Eq 6.20)."""
         return float(load) / self.stiffness
 
+    @classmethod
+    def from_stiffness_table(cls, radius: float, width: float, inflation_pressure: float, load: float,
+                             table: str = "P235/75R17", **kwargs) -> "PneumaticTyre":
+        """A tyre whose ``vertical_stiffness`` is the secant Cz(inflation pressure, load) of a stiffness table.
+
+        Parameters
+        ----------
+        radius, width : float
+            Unloaded radius [m] and width [m] (P235/75R17: 0.381 m, 0.235 m).
+        inflation_pressure : float
+            [Pa], within the table (P235/75R17: 160–242 kPa).
+        load : float
+            Working vertical load W [N] at which the secant stiffness is taken (P235/75R17: 0.5–7 kN); the
+            deflection at that load is then the table's, δ = W/Cz (thesis Eq 6.20).
+        table : str
+            A tyre of :data:`terramech.wheel.tyre_tables.TABLES` (the FE footprint of thesis §5.2.1) or a CSV
+            path in that format.
+        **kwargs
+            Other fields (``tread_height``, ``void_ratio``, ``name``).
+        """
+        from .tyre_tables import vertical_stiffness
+
+        cz = float(vertical_stiffness(inflation_pressure, load, table))
+        return cls(radius, width, vertical_stiffness=cz, **kwargs)
+
 
 def stiffness_from_inflation(inflation_pressure: float | None) -> float:
     """Fallback vertical stiffness Cz [N/m] of a tyre inflated to ``inflation_pressure`` [Pa].
 
     Linear between (80 kPa, 1e5 N/m) and (250 kPa, 5e5 N/m), the range the thesis states in §6.4; outside that
     range no value is invented and a :class:`~terramech.errors.ParameterError` asks for the stiffness instead.
-    A tyre-specific relation Cz(pressure, load) should come from the FE footprint results when available.
+    A tyre-specific relation Cz(pressure, load) comes from an FE footprint table:
+    :meth:`PneumaticTyre.from_stiffness_table`.
     """
     (p_lo, p_hi), (k_lo, k_hi) = INFLATION_RANGE_PA, STIFFNESS_RANGE_N_M
     p = check_range("inflation_pressure", inflation_pressure, p_lo, p_hi, high_inclusive=True,

@@ -29,7 +29,7 @@ class ConvergenceResult:
 
 def mesh_convergence(model: TyreModel, pressure: float, run_dir: Path | str,
                      meshes: Sequence[tuple[int, int]] = ((24, 1), (48, 2), (96, 4)), workers: int = 1,
-                     pressure_load: str = "nodal") -> ConvergenceResult:
+                     pressure_load: str = "follower") -> ConvergenceResult:
     """Run the modal analysis on each (n_meridional, n_tread) mesh and match the 16 Table 4.2 modes."""
     targets = table_4_2()
     rows, times = [], []

@@ -4,19 +4,23 @@ inflation; fixed bead nodes kept off the slave side of the cyclic tie).
 
 How the inflation pressure is applied (``ModalJob.pressure_load``):
 
-- ``"nodal"`` (default): the pressure on the undeformed inner surface as fixed nodal forces (``*CLOAD``).  The
-  prestress (the cords' tension) enters the frequency step; no pressure load stiffness does.  Checked: applying
-  a computed mode's inertial load ω²·M·φ as a static load after the same inflation returns φ to 1.000 (c = 0
-  lateral 32.73 Hz and torsional 41.17 Hz modes of the default tyre at 240 kPa): the eigenproblem is the static
-  tangent of ccx.
-- ``"follower"``: ``*DLOAD … P1`` on the inner faces, a follower load (exact in the static step).  CalculiX 2.20
-  then adds a pressure load stiffness to the perturbation frequency step that is inconsistent with its own
-  static tangent: the same check returns only 0.284 (lateral mode, 14.14 Hz) and 0.442 (torsional, 22.43 Hz) of
-  φ, i.e. frequencies of 26.5 and 33.8 Hz for those shapes under the static follower tangent; the lateral mode is
-  7.2 Hz at 0 kPa and only 14.1 Hz at 240 kPa, and the torsional frequency falls with pressure (25.1 → 22.4 Hz).
-  The follower static tangent being right, these are the better estimates of the physical c = 0 frequencies:
-  ``"nodal"`` leaves out the real follower load stiffness and overestimates them by about 20 % (32.7 vs 26.5 Hz,
-  41.2 vs 33.8 Hz), a limit of this model that the identification absorbs into C10.
+- ``"follower"`` (default): ``*DLOAD … P1`` on the inner faces, a follower load, exact in the static step.  The
+  frequency step then needs the pressure's load stiffness (the pressure turns with the wall), and CalculiX 2.20
+  counts it twice in a ``*STEP, PERTURBATION`` frequency step after a static step with a ``*DLOAD``: with the
+  inflation's ``*DLOAD`` left active the frequencies come out as if the load stiffness were doubled.  The deck
+  therefore re-states the load in the perturbation step at half its value (``*DLOAD, OP=NEW`` with p/2): the
+  prestress comes from the static step unchanged, the load stiffness once.  Checked two ways
+  (``tests/fe_tyre/test_tyre_follower.py``): (1) a thin elastic ring under internal follower pressure in the same
+  cyclic-symmetry set-up gives the closed-form in-plane frequencies of a ring under hydrostatic pressure,
+  ρA·ω² = n²(n²−1)/(n²+1)·[EI(n²−1)/R⁴ + q/R] (q the line load; within 0.3 % for n = 2, 3), where the
+  doubled load stiffness is 6.6 % high and no load stiffness 6.6 % low; (2) on the tyre, applying a computed
+  c = 0 mode's inertial load ω²·M·φ as a static load (follower inflation, ccx's own Newton tangent) returns φ
+  (ratio 0.996 lateral, 0.993 torsional, :mod:`.checks`); without the fix the same check returned 0.28 / 0.44.
+- ``"nodal"``: the pressure on the undeformed inner surface as fixed nodal forces (``*CLOAD``): dead loads that
+  keep their direction.  The prestress enters the frequency step, no load stiffness does; a dead radial load
+  field even resists a rigid rotation of the crown about the axle (torque −dθ·Σ r·F_r), which stiffens the
+  torsional mode.  Kept for comparison (it is what this model used before the follower fix: c = 0 lateral and
+  torsional 32.7 and 41.2 Hz instead of 26.9 and 33.6 Hz on a 16×1 mesh at 240 kPa).
 """
 
 from __future__ import annotations
@@ -27,7 +31,7 @@ import numpy as np
 
 from ...errors import ParameterError, check_range
 from .geometry import SectorMesh, sector_mesh, section_mesh
-from .materials import TyreMaterials, aniso_constants
+from .materials import TyreMaterials, aniso_constants, rubber_material_lines
 from .model import ElementMaterials, TyreModel, element_materials
 
 
@@ -40,7 +44,7 @@ class ModalJob:
     pressure: float
     diameter: int
     n_modes: int = 6
-    pressure_load: str = "nodal"
+    pressure_load: str = "follower"
 
     def __post_init__(self) -> None:
         check_range("pressure", self.pressure, 0.0, 2e6, unit="Pa", context="ModalJob")
@@ -55,7 +59,9 @@ class ModalJob:
             raise ParameterError("pressure_load", self.pressure_load, f"one of {PRESSURE_LOADS}", "ModalJob")
 
 
-PRESSURE_LOADS = ("nodal", "follower")
+PRESSURE_LOADS = ("follower", "nodal")
+#: share of the inflation pressure re-stated in the frequency step (CalculiX 2.20 doubles the load stiffness)
+FREQUENCY_STEP_LOAD_FACTOR = 0.5
 
 
 def inner_pressure_forces(mesh: SectorMesh, pressure: float) -> np.ndarray:
@@ -102,9 +108,7 @@ def write_nodes_and_elements(mesh: SectorMesh, em: ElementMaterials, mat: TyreMa
     out += ["*ELSET, ELSET=E_RUBBER", _id_lines(rubber)]
     out += ["*ELSET, ELSET=E_INNER", _id_lines(np.flatnonzero(j_el == 0) + 1)]
     out += ["*ORIENTATION, NAME=CYL, SYSTEM=CYLINDRICAL", "0., 0., 0., 0., 0., 1."]
-    out += ["*MATERIAL, NAME=RUBBER", "*HYPERELASTIC, MOONEY-RIVLIN", f"{mat.c10:.9g}, {mat.c01:.9g}, {mat.d1:.9g}",
-            "*DENSITY", f"{mat.rubber_density:.9g}"]
-    out += ["*SOLID SECTION, ELSET=E_RUBBER, MATERIAL=RUBBER"]
+    out += rubber_material_lines(mat) + ["*SOLID SECTION, ELSET=E_RUBBER, MATERIAL=RUBBER"]
     for e in np.flatnonzero(kinds != "rubber"):
         layer = em.layers[(int(i_el[e]), int(j_el[e]))]
         name = f"L{e + 1}"
@@ -122,31 +126,47 @@ def modal_deck(job: ModalJob) -> str:
     em = element_materials(model, sm)
     out = ["*HEADING", f"terramech tyre sector: inflation {job.pressure:g} Pa, modes of nodal diameter {job.diameter}"]
     out += write_nodes_and_elements(mesh, em, model.materials)
-    ns, nl = sm.nodes_rz.shape[:2]
+    out += cyclic_modal_steps(mesh, sm.clamped, job.pressure, job.diameter, job.n_modes, job.pressure_load)
+    return "\n".join(out) + "\n"
+
+
+def cyclic_modal_steps(mesh: SectorMesh, clamped: np.ndarray, pressure: float, diameter: int, n_modes: int,
+                       pressure_load: str = "follower") -> list[str]:
+    """Deck lines after the model data: the cyclic tie of the sector's two faces, the clamped nodes, the
+    inflation step (pressure [Pa] on the elements of set ``E_INNER``, face 1) and the frequency step of one nodal
+    diameter (module docstring for ``pressure_load``).  ``clamped`` (n_stations, n_levels) bool marks the
+    section nodes held fixed; the deck must define ``E_INNER``."""
+    ns, nl = clamped.shape
     ii, jj = np.meshgrid(np.arange(ns), np.arange(nl), indexing="ij")
-    fixed = sm.clamped[ii, jj]
+    fixed = clamped[ii, jj]
     fixed_ids = np.concatenate([mesh.node_id(ii[fixed], jj[fixed], 0), mesh.node_id(ii[fixed], jj[fixed], 1)])
     slave = mesh.node_id(ii[~fixed], jj[~fixed], 0)
-    out += ["*NSET, NSET=FIXED", _id_lines(np.sort(fixed_ids)), "*NSET, NSET=SLAVE", _id_lines(np.sort(slave))]
+    out = []
+    if len(fixed_ids):
+        out += ["*NSET, NSET=FIXED", _id_lines(np.sort(fixed_ids))]
+    out += ["*NSET, NSET=SLAVE", _id_lines(np.sort(slave))]
     out += ["*SURFACE, NAME=SSLAVE, TYPE=NODE", "SLAVE", "*SURFACE, NAME=SMASTER, TYPE=ELEMENT"]
     out += [f"{e + 1}, S4" for e in range(len(mesh.elements))]
-    n_sectors = sectors_in_circle(model.mesh.sector_angle)
+    n_sectors = sectors_in_circle(mesh.angle)
     out += ["*TIE, NAME=CYC, CYCLIC SYMMETRY", "SSLAVE, SMASTER",
             f"*CYCLIC SYMMETRY MODEL, N={n_sectors}, NGRAPH=1, TIE=CYC", "0., 0., 0., 0., 0., 1."]
-    out += ["*BOUNDARY", "FIXED, 1, 3"]
-    if job.pressure > 0:
+    if len(fixed_ids):
+        out += ["*BOUNDARY", "FIXED, 1, 3"]
+    if pressure > 0:
         out += ["*STEP, NLGEOM, INC=200", "*STATIC", "0.125, 1.0, 1e-6, 0.5"]
-        if job.pressure_load == "follower":
-            out += ["*DLOAD", f"E_INNER, P1, {job.pressure:.9g}"]
+        if pressure_load == "follower":
+            out += ["*DLOAD", f"E_INNER, P1, {pressure:.9g}"]
         else:
-            forces = inner_pressure_forces(mesh, job.pressure)
+            forces = inner_pressure_forces(mesh, pressure)
             loaded = np.flatnonzero(np.any(forces != 0, axis=1))
             out += ["*CLOAD"] + [f"{k + 1}, {d + 1}, {forces[k, d]:.9g}" for k in loaded for d in range(3)]
         out += ["*END STEP"]
         out += ["*STEP, PERTURBATION"]
+        if pressure_load == "follower":
+            out += ["*DLOAD, OP=NEW", f"E_INNER, P1, {FREQUENCY_STEP_LOAD_FACTOR * pressure:.9g}"]
     else:
         out += ["*STEP"]
-    out += ["*FREQUENCY", f"{job.n_modes}",
-            f"*SELECT CYCLIC SYMMETRY MODES, NMIN={job.diameter}, NMAX={job.diameter}",
+    out += ["*FREQUENCY", f"{n_modes}",
+            f"*SELECT CYCLIC SYMMETRY MODES, NMIN={diameter}, NMAX={diameter}",
             "*NODE FILE", "U", "*END STEP"]
-    return "\n".join(out) + "\n"
+    return out

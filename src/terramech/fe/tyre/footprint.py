@@ -17,8 +17,7 @@ from __future__ import annotations
 
 import csv
 import re
-from dataclasses import dataclass, field
-from importlib import resources
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +26,7 @@ from ...errors import ConvergenceError, ParameterError, check_range
 from .ccx import run_ccx
 from .deck import _fmt_rows, _id_lines
 from .geometry import section_mesh
-from .materials import aniso_constants
+from .materials import aniso_constants, rubber_material_lines
 from .model import TyreModel, element_materials
 
 
@@ -125,8 +124,7 @@ def footprint_deck(job: FootprintJob) -> str:
     out += ["*ELSET, ELSET=E_RUBBER", _id_lines(np.flatnonzero(kinds == "rubber") + 1)]
     out += ["*ELSET, ELSET=E_INNER", _id_lines(np.flatnonzero(sj == 0) + 1)]
     out += ["*ORIENTATION, NAME=CYL, SYSTEM=CYLINDRICAL", "0., 0., 0., 0., 0., 1."]
-    out += ["*MATERIAL, NAME=RUBBER", "*HYPERELASTIC, MOONEY-RIVLIN", f"{mat.c10:.9g}, {mat.c01:.9g}, {mat.d1:.9g}",
-            "*DENSITY", f"{mat.rubber_density:.9g}", "*SOLID SECTION, ELSET=E_RUBBER, MATERIAL=RUBBER"]
+    out += rubber_material_lines(mat) + ["*SOLID SECTION, ELSET=E_RUBBER, MATERIAL=RUBBER"]
     for (i, j), layer in em.layers.items():
         if i < mid:
             continue
@@ -292,86 +290,26 @@ def footprint_result(job: FootprintJob, folder: Path, wall_time: float, complete
 
 # ---- vertical stiffness table for the semi-analytical pneumatic tyre -------------------------------------------
 
-DATA_FILE = "data/footprint_cz.csv"
-
-
-@dataclass(frozen=True)
-class StiffnessTable:
-    """Deflection [m] against load [N] for several inflation pressures [Pa] (from FE footprint runs)."""
-
-    pressure: np.ndarray  #: (n_p,)
-    load: np.ndarray  #: (n_w,) common load grid
-    deflection: np.ndarray  #: (n_p, n_w)
-    source: str = field(default="")
+#: the package's P235/75R17 table, read by terramech.wheel.tyre_tables (the wheel model reads data, not FE code)
+DATA_FILE = Path(__file__).resolve().parents[2] / "wheel" / "data" / "p235_75r17_cz.csv"
+#: columns of the table (terramech.wheel.tyre_tables.COLUMNS; repeated here so that fe needs no wheel import)
+TABLE_COLUMNS = ("tyre", "pressure_Pa", "load_N", "deflection_m", "cz_N_per_m", "source")
 
 
 def write_stiffness_table(results: list[FootprintResult], path: Path | str,
-                          loads: np.ndarray = np.arange(500.0, 7001.0, 500.0), source: str = "") -> None:
-    """Write deflection and secant Cz on a common load grid for each pressure (CSV with a source comment)."""
+                          loads: np.ndarray = np.arange(500.0, 7001.0, 500.0), source: str = "",
+                          tyre: str = "P235/75R17") -> None:
+    """Write deflection and secant Cz = W/δ on a common load grid for each pressure, one row per (pressure, load),
+    in the format :func:`terramech.wheel.tyre_tables.read_stiffness_table` reads (``source`` goes in every row)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as fh:
-        fh.write(f"# secant vertical stiffness Cz = W/deflection of the FE tyre footprint (terramech fe tyre "
-                 f"footprint); {source}\n")
+        fh.write("# Secant vertical stiffness Cz = W/deflection of the FE tyre on a rigid plane (thesis §5.2.1), read "
+                 "by terramech.wheel.tyre_tables; written by `terramech fe tyre footprint --data-out`.\n")
         w = csv.writer(fh, lineterminator="\n")
-        w.writerow(["pressure_Pa", "load_N", "deflection_m", "cz_N_per_m"])
+        w.writerow(TABLE_COLUMNS)
         for res in sorted(results, key=lambda r: r.pressure):
             for load in loads:
                 if res.load.max() >= load:
                     d = res.deflection_at(float(load))
-                    w.writerow([f"{res.pressure:.6g}", f"{load:.6g}", f"{d:.6e}", f"{load / d:.6e}"])
-
-
-def read_stiffness_table(path: Path | str | None = None) -> StiffnessTable:
-    """Read a table written by :func:`write_stiffness_table` (default: the package's P235/75R17 data file)."""
-    if path is None:
-        text = resources.files(__package__).joinpath(DATA_FILE).read_text()
-    else:
-        text = Path(path).read_text()
-    lines = [ln for ln in text.splitlines() if ln.strip()]
-    source = " ".join(ln.lstrip("# ") for ln in lines if ln.startswith("#"))
-    rows = list(csv.DictReader(ln for ln in lines if not ln.startswith("#")))
-    p = np.array([float(r["pressure_Pa"]) for r in rows])
-    w = np.array([float(r["load_N"]) for r in rows])
-    d = np.array([float(r["deflection_m"]) for r in rows])
-    pressures = np.unique(p)
-    loads = np.unique(w)
-    grid = np.full((len(pressures), len(loads)), np.nan)
-    for pi, wi, di in zip(p, w, d):
-        grid[np.searchsorted(pressures, pi), np.searchsorted(loads, wi)] = di
-    if np.isnan(grid).any():
-        raise ParameterError("stiffness table", str(path), "every pressure computed at every load of the grid")
-    return StiffnessTable(pressure=pressures, load=loads, deflection=grid, source=source)
-
-
-def vertical_stiffness(inflation_pressure_Pa, load_N, table: StiffnessTable | None = None):
-    """Secant vertical stiffness Cz = W/δ [N/m] of the FE P235/75R17 at an inflation pressure [Pa] and load [N].
-
-    Bilinear interpolation of the deflection in (pressure, load) over the footprint table (default: the package
-    data file), then Cz = load/deflection; vectorised over both arguments.  Outside the table's pressure or
-    load range a ParameterError says what range is covered (no extrapolation).  For the semi-analytical pneumatic
-    tyre, deflection δ = W/Cz (design note semi-analytical §7, thesis §6.4).
-    """
-    table = table if table is not None else read_stiffness_table()
-    p = np.asarray(inflation_pressure_Pa, dtype=float)
-    w = np.asarray(load_N, dtype=float)
-    if np.any(p < table.pressure[0]) or np.any(p > table.pressure[-1]):
-        raise ParameterError("inflation_pressure_Pa", p, f"within {table.pressure[0]:g}..{table.pressure[-1]:g} Pa "
-                             "(the FE footprint table)")
-    if np.any(w < table.load[0]) or np.any(w > table.load[-1]):
-        raise ParameterError("load_N", w, f"within {table.load[0]:g}..{table.load[-1]:g} N (the FE footprint table)")
-    pb, wb = np.broadcast_arrays(p, w)
-    ip = np.clip(np.searchsorted(table.pressure, pb, side="right") - 1, 0, max(len(table.pressure) - 2, 0))
-    iw = np.clip(np.searchsorted(table.load, wb, side="right") - 1, 0, len(table.load) - 2)
-    if len(table.pressure) == 1:
-        tp = np.zeros_like(pb)
-        d0 = table.deflection[0, iw]
-        d1 = table.deflection[0, iw + 1]
-        lo_hi = (d0, d1, d0, d1)
-    else:
-        tp = (pb - table.pressure[ip]) / (table.pressure[ip + 1] - table.pressure[ip])
-        lo_hi = (table.deflection[ip, iw], table.deflection[ip, iw + 1], table.deflection[ip + 1, iw],
-                 table.deflection[ip + 1, iw + 1])
-    tw = (wb - table.load[iw]) / (table.load[iw + 1] - table.load[iw])
-    d = ((1 - tp) * ((1 - tw) * lo_hi[0] + tw * lo_hi[1]) + tp * ((1 - tw) * lo_hi[2] + tw * lo_hi[3]))
-    return wb / d
+                    w.writerow([tyre, f"{res.pressure:.6g}", f"{load:.6g}", f"{d:.6e}", f"{load / d:.6e}", source])

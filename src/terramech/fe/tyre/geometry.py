@@ -51,6 +51,10 @@ class TyreSection:
         (r, z) of the carcass line on the lower sidewall [m] (appendix B1: (0.2625, 0.1024)).
     max_width_radius : float
         Radius of the widest point of the section [m].
+    carcass_end_radius : float or None
+        Radius [m] where the carcass cords end on the lower sidewall (design note and thesis appendix B1: the
+        carcass membrane runs from (0.3635, 0) to (0.2625, ±0.1024) m; below it the section is rubber and the
+        bead).  None: cords down to the bead.
     bead_clamp_radius : float
         Radius below which the bead region is held rigidly [m]: the steel bead core (thesis appendix B1: a bead
         element of steel, E = 210 GPa) and the rim seat and flange (17 in rim, flange 17.5 mm high).
@@ -79,6 +83,7 @@ class TyreSection:
     lower_sidewall_point: tuple[float, float] = (0.2625, 0.1024)
     max_width_radius: float = 0.300
     bead_clamp_radius: float = 0.2336
+    carcass_end_radius: float | None = None
     tread_thickness: float | None = None
     sidewall_thickness: float = 0.0075
     bead_thickness: float = 0.016
@@ -196,12 +201,19 @@ def _zone_stations(section: TyreSection, spline: CubicSpline, fine: np.ndarray, 
     s_belt = float(np.interp(section.belt_half_width, z_right[: np.argmax(z_right) + 1],
                              s_right[: np.argmax(z_right) + 1]))
     lower = s_right > s_belt
-    s_clamp = float(np.interp(section.bead_clamp_radius, r_right[lower][::-1], s_right[lower][::-1]))
-    lengths = np.array([s_belt, s_clamp - s_belt, total / 2 - s_clamp])
+    at_radius = lambda r: float(np.interp(r, r_right[lower][::-1], s_right[lower][::-1]))  # noqa: E731
+    marks = [s_belt]
+    if section.carcass_end_radius is not None:
+        marks.append(at_radius(section.carcass_end_radius))
+    marks.append(at_radius(section.bead_clamp_radius))
+    edges = np.r_[0.0, marks, total / 2]
+    lengths = np.diff(edges)
     counts = np.maximum(1, np.round(n_half * lengths / lengths.sum()).astype(int))
-    counts[1] = n_half - counts[0] - counts[2]
-    edges = np.r_[0.0, np.cumsum(lengths)]
-    parts = [np.linspace(edges[k], edges[k + 1], counts[k] + 1)[(1 if k else 0):] for k in range(3)]
+    widest = int(np.argmax(lengths[1:])) + 1  # the sidewall zone takes up the rounding
+    counts[widest] = n_half - (counts.sum() - counts[widest])
+    if counts[widest] < 1:
+        raise ParameterError("n_meridional", 2 * n_half, "more elements: every zone needs at least one")
+    parts = [np.linspace(edges[k], edges[k + 1], counts[k] + 1)[(1 if k else 0):] for k in range(len(lengths))]
     return np.concatenate(parts)
 
 
@@ -257,7 +269,7 @@ class MeshSpec:
     n_tread: int = 2
     sector_angle: float = float(np.radians(2.0))
     grading: float = 1.0
-    align_zones: bool = False  #: stations at the belt edges and the clamp radius (see carcass_line)
+    align_zones: bool = True  #: stations at the belt edges and the clamp radius (see carcass_line)
 
     def __post_init__(self) -> None:
         if self.n_meridional < 8 or self.n_meridional % 2:
@@ -280,6 +292,7 @@ class SectionMesh:
     row_kind: tuple[str, ...]  #: kind of each element row
     line: SectionLine
     in_belt: np.ndarray  #: (n_stations − 1,) bool: element column lies between the belt edges
+    in_carcass: np.ndarray  #: (n_stations − 1,) bool: element column carries carcass cords
     clamped: np.ndarray  #: (n_stations, n_levels) bool: node held by the rim
     meridian: np.ndarray  #: (n_stations − 1, 2) unit meridional tangent (dr, dz) at element-column centres
 
@@ -300,6 +313,10 @@ def section_mesh(section: TyreSection, mesh: MeshSpec = MeshSpec()) -> SectionMe
     rows = (ROW_INNER, ROW_CARCASS, ROW_BELT) + (ROW_TREAD,) * mesh.n_tread
     zc = 0.5 * (line.z[1:] + line.z[:-1])
     in_belt = np.abs(zc) < section.belt_half_width
+    uc, rc = 0.5 * (line.u[1:] + line.u[:-1]), 0.5 * (line.r[1:] + line.r[:-1])
+    in_carcass = np.ones(len(zc), dtype=bool)
+    if section.carcass_end_radius is not None:
+        in_carcass = (uc < 0.5) | (rc > section.carcass_end_radius)
     # rim and bead core: the end line at each bead and every bead-region node below the clamp radius
     clamped = np.zeros(nodes.shape[:2], dtype=bool)
     clamped[0, :] = clamped[-1, :] = True
@@ -310,7 +327,8 @@ def section_mesh(section: TyreSection, mesh: MeshSpec = MeshSpec()) -> SectionMe
     mer = 0.5 * (line.tangent[1:] + line.tangent[:-1])
     mer /= np.hypot(*mer.T)[:, None]
     _check_positive_areas(nodes)
-    return SectionMesh(nodes_rz=nodes, row_kind=rows, line=line, in_belt=in_belt, clamped=clamped, meridian=mer)
+    return SectionMesh(nodes_rz=nodes, row_kind=rows, line=line, in_belt=in_belt, in_carcass=in_carcass,
+                       clamped=clamped, meridian=mer)
 
 
 def _quad_areas(nodes: np.ndarray) -> np.ndarray:

@@ -29,7 +29,13 @@ class TyreMaterials:
     Attributes
     ----------
     c10, c01 : float
-        Mooney-Rivlin constants [Pa] (thesis Eq 4.1: C10 = 1e6, C01 = 0).
+        Long-term Mooney-Rivlin constants [Pa] (thesis Eq 4.1: C10 = 1e6, C01 = 0; the thesis deck's
+        ``*HYPERELASTIC, MODULI=LONG TERM``, appendix B1).
+    prony_g1 : float
+        Shear relaxation ratio of the rubber's one-term Prony series (thesis §4.3: g1 = 0.3, k1 = 0).  The thesis
+        uses it only to turn the long-term constants into instantaneous ones, C_inst = C/(1 − g1), which its
+        static and frequency analyses use (§4.3: "the instantaneous static elastic solutions were obtained");
+        so do ours (:attr:`instantaneous_c10`).  The bulk modulus is unchanged (k1 = 0).
     d1 : float
         Mooney-Rivlin compressibility [1/Pa] (5.085e-8).
     rubber_density : float
@@ -48,6 +54,7 @@ class TyreMaterials:
 
     c10: float = 1.0e6
     c01: float = 0.0
+    prony_g1: float = 0.3
     d1: float = 5.085e-8
     rubber_density: float = 1100.0
     belt_area: float = 3.64826e-7
@@ -64,6 +71,7 @@ class TyreMaterials:
         ctx = "TyreMaterials"
         check_range("c10", self.c10, 0.0, low_inclusive=False, unit="Pa", context=ctx)
         check_range("c01", self.c01, 0.0, unit="Pa", context=ctx)
+        check_range("prony_g1", self.prony_g1, 0.0, 1.0, high_inclusive=False, context=ctx)
         check_range("d1", self.d1, 0.0, low_inclusive=False, unit="1/Pa", context=ctx)
         for name in ("rubber_density", "belt_area", "belt_spacing", "belt_modulus", "belt_density", "carcass_area",
                      "carcass_spacing", "carcass_modulus", "carcass_density"):
@@ -71,9 +79,19 @@ class TyreMaterials:
         check_range("belt_angle", self.belt_angle, 0.0, np.pi / 2, high_inclusive=True, unit="rad", context=ctx)
 
     @property
+    def instantaneous_c10(self) -> float:
+        """Instantaneous C10 = C10/(1 − g1) [Pa] (thesis §4.3), the value the analyses use."""
+        return self.c10 / (1.0 - self.prony_g1)
+
+    @property
+    def instantaneous_c01(self) -> float:
+        """Instantaneous C01 = C01/(1 − g1) [Pa]."""
+        return self.c01 / (1.0 - self.prony_g1)
+
+    @property
     def shear_modulus(self) -> float:
-        """Small-strain shear modulus of the rubber, 2(C10 + C01) [Pa]."""
-        return 2.0 * (self.c10 + self.c01)
+        """Instantaneous small-strain shear modulus of the rubber, 2(C10 + C01)/(1 − g1) [Pa]."""
+        return 2.0 * (self.instantaneous_c10 + self.instantaneous_c01)
 
     @property
     def bulk_modulus(self) -> float:
@@ -151,3 +169,10 @@ def belt_layer(mat: TyreMaterials, meridian_rz: np.ndarray, row_thickness: float
     for sign in (1.0, -1.0):
         tensor = tensor + cord_tensor(cord_direction(meridian_rz, sign * mat.belt_angle), mat.belt_modulus, f)
     return LayerMaterial(tensor, mat.rubber_density + 2.0 * f * mat.belt_density)
+
+
+def rubber_material_lines(mat: TyreMaterials, name: str = "RUBBER") -> list[str]:
+    """ccx deck lines of the rubber: Mooney-Rivlin with the instantaneous constants (thesis §4.3) and density."""
+    return [f"*MATERIAL, NAME={name}", "*HYPERELASTIC, MOONEY-RIVLIN",
+            f"{mat.instantaneous_c10:.9g}, {mat.instantaneous_c01:.9g}, {mat.d1:.9g}",
+            "*DENSITY", f"{mat.rubber_density:.9g}"]

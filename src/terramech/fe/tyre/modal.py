@@ -175,7 +175,7 @@ class ModalResult:
 
 def modal_analysis(model: TyreModel, pressure: float, run_dir: Path | str, diameters: Sequence[int] = range(6),
                    n_modes: int = 6, workers: int = 1, timeout: float = 600.0,
-                   progress: Callable[[int], None] | None = None, pressure_load: str = "nodal") -> ModalResult:
+                   progress: Callable[[int], None] | None = None, pressure_load: str = "follower") -> ModalResult:
     """Inflate the tyre to ``pressure`` [Pa] and compute its modes for each nodal diameter in ``diameters``.
 
     Parameters

@@ -50,7 +50,7 @@ def element_materials(model: TyreModel, sm: SectionMesh | None = None) -> Elemen
     layers: dict[tuple[int, int], LayerMaterial] = {}
     for j, row in enumerate(sm.row_kind):
         for i in range(n_s):
-            if row == ROW_CARCASS:
+            if row == ROW_CARCASS and sm.in_carcass[i]:
                 layer = carcass_layer(mat, sm.meridian[i], thick[i, j])
             elif row == ROW_BELT and sm.in_belt[i]:
                 layer = belt_layer(mat, sm.meridian[i], thick[i, j])
