@@ -3,11 +3,14 @@
 Design variables (thesis Table 4.1): belt rebar area ∈ [1e-7, 1e-5] m², carcass rebar area ∈ [1e-8, 1e-5] m²,
 Mooney-Rivlin C10 ∈ [1e5, 1e7] Pa.  Objective (Eq 4.2): sqrt(Σ (f_i − f_i,target)²) over the 16 frequencies of
 Table 4.2, each target matched to the computed mode of the same label [c, m] and family (not by order).  SciPy's
-SLSQP (the thesis used MATLAB fmincon's SQP) works on y = log10(x / x0) / 0.5 (half-decade units, bounds mapped
-accordingly) and on the objective divided by its starting value, so that its first quasi-Newton step (the
-negative gradient) moves the variables by a fraction of a decade instead of jumping to a bound; the gradient is
-a forward difference.  Every objective evaluation (one modal analysis, one ccx job per diameter) is logged with
-its parameters, frequencies and objective.
+SLSQP (the thesis used MATLAB fmincon's SQP) works on y = log10(x / x0) / 0.1 (tenth-of-a-decade units, bounds
+mapped accordingly) and on the objective divided by its starting value, so that its first quasi-Newton step (the
+negative gradient) changes a variable by tens of percent instead of jumping to a bound (with half-decade units
+the first step took C10 from 1e6 to its bound 1e5, where the inflation diverged); the gradient is a forward
+difference.  An evaluation whose ccx run fails (e.g. an inflation that diverges for a very soft rubber) is
+logged as failed and returns 3 × the starting objective, so that SLSQP's line search steps back instead of the
+identification stopping.  Every objective evaluation (one modal analysis, one ccx job per diameter) is logged
+with its parameters, frequencies and objective.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from ...errors import ParameterError
+from .ccx import CcxFailedError
 from .modal import ModalResult, modal_analysis
 from .model import TyreModel
 
@@ -35,7 +39,9 @@ THESIS_INITIAL = (2.11868e-7, 4.20835e-7, 1e6)
 THESIS_OPTIMISED = (3.64826e-7, 8.01133e-8, 1e6 + 0.01489)
 VARIABLES = ("belt_area", "carcass_area", "c10")
 #: decades per unit of the optimiser's variables
-DECADE_SCALE = 0.5
+DECADE_SCALE = 0.1
+#: objective of a failed evaluation, in units of the starting objective
+FAILED_OBJECTIVE_FACTOR = 3.0
 
 
 @dataclass(frozen=True)
@@ -102,6 +108,7 @@ class Evaluation:
     frequencies: tuple[float, ...]  #: matched to Table 4.2's rows [Hz]
     labels: tuple[str, ...]  #: computed labels of the first 16 roots, for the record
     wall_time: float  #: [s]
+    failed: str = ""  #: the ccx error of a failed evaluation (its objective is then a penalty), else ""
 
 
 @dataclass(frozen=True)
@@ -138,7 +145,7 @@ class _BudgetExhausted(Exception):
 
 
 def identify(model: TyreModel, run_dir: Path | str, pressure: float = 240e3, x0: tuple = THESIS_INITIAL,
-             max_evaluations: int = 40, workers: int = 1, n_modes: int = 6, fd_step: float = 0.02,
+             max_evaluations: int = 40, workers: int = 1, n_modes: int = 6, fd_step: float = 0.1,
              ftol: float = 1e-4, progress: Callable[[Evaluation], None] | None = None) -> IdentificationResult:
     """Identify (belt area, carcass area, C10) by SLSQP against thesis Table 4.2 (module docstring).
 
@@ -155,7 +162,7 @@ def identify(model: TyreModel, run_dir: Path | str, pressure: float = 240e3, x0:
     max_evaluations : int
         Objective evaluations allowed (each is one modal analysis; the gradient's count too).
     fd_step : float
-        Forward-difference step in the scaled variables (half-decade units: 0.02 is a 2.3 % change).
+        Forward-difference step in the scaled variables (tenth-of-a-decade units: 0.1 is a 2.3 % change).
     ftol : float
         SLSQP's tolerance on the change of the scaled objective (objective / starting objective).
     """
@@ -184,13 +191,22 @@ def identify(model: TyreModel, run_dir: Path | str, pressure: float = 240e3, x0:
         belt, carcass, c10 = to_phys(np.asarray(y))
         trial = model.with_materials(belt_area=float(belt), carcass_area=float(carcass), c10=float(c10))
         t0 = time.perf_counter()
-        res = modal_analysis(trial, pressure, run_dir / f"eval_{len(history):03d}", diameters=targets.diameters,
-                             n_modes=n_modes, workers=workers)
-        freqs = matched_frequencies(res, targets)
-        ev = Evaluation(index=len(history), belt_area=float(belt), carcass_area=float(carcass), c10=float(c10),
-                        objective=objective(freqs, targets), frequencies=tuple(float(f) for f in freqs),
-                        labels=tuple(f"{md.label}{md.family[0]}" for md in res.first(16)),
-                        wall_time=time.perf_counter() - t0)
+        try:
+            res = modal_analysis(trial, pressure, run_dir / f"eval_{len(history):03d}", diameters=targets.diameters,
+                                 n_modes=n_modes, workers=workers)
+        except CcxFailedError as exc:
+            if not history:
+                raise
+            ev = Evaluation(index=len(history), belt_area=float(belt), carcass_area=float(carcass), c10=float(c10),
+                            objective=FAILED_OBJECTIVE_FACTOR * history[0].objective,
+                            frequencies=tuple([float("nan")] * len(targets.frequency)), labels=(),
+                            wall_time=time.perf_counter() - t0, failed=str(exc).splitlines()[0])
+        else:
+            freqs = matched_frequencies(res, targets)
+            ev = Evaluation(index=len(history), belt_area=float(belt), carcass_area=float(carcass), c10=float(c10),
+                            objective=objective(freqs, targets), frequencies=tuple(float(f) for f in freqs),
+                            labels=tuple(f"{md.label}{md.family[0]}" for md in res.first(16)),
+                            wall_time=time.perf_counter() - t0)
         cache[key] = ev
         history.append(ev)
         _append_log(log_path, ev)
@@ -224,7 +240,7 @@ def identify(model: TyreModel, run_dir: Path | str, pressure: float = 240e3, x0:
         message = str(res.message)
     except _BudgetExhausted:
         message = f"stopped: the budget of {max_evaluations} objective evaluations was used"
-    best = min(history, key=lambda e: e.objective)
+    best = min((e for e in history if not e.failed), key=lambda e: e.objective)
     return IdentificationResult(initial=history[0], best=best, history=tuple(history), message=message,
                                 wall_time=time.perf_counter() - start, targets=targets)
 
@@ -235,10 +251,10 @@ def _append_log(path: Path, ev: Evaluation) -> None:
         w = csv.writer(fh, lineterminator="\n")
         if new:
             w.writerow(["evaluation", "belt_area_m2", "carcass_area_m2", "c10_Pa", "objective_Hz", "wall_time_s"]
-                       + [f"f{k + 1}_Hz" for k in range(len(ev.frequencies))] + ["first16_labels"])
+                       + [f"f{k + 1}_Hz" for k in range(len(ev.frequencies))] + ["first16_labels", "failed"])
         w.writerow([ev.index, f"{ev.belt_area:.6e}", f"{ev.carcass_area:.6e}", f"{ev.c10:.6e}",
                     f"{ev.objective:.4f}", f"{ev.wall_time:.2f}"] + [f"{f:.3f}" for f in ev.frequencies]
-                   + [" ".join(ev.labels)])
+                   + [" ".join(ev.labels), ev.failed])
 
 
 def result_json(result: IdentificationResult) -> str:
