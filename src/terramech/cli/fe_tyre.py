@@ -296,8 +296,11 @@ def footprint(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, w
                 meta[f"deflection at {w / 1e3:g} kN, {tag} [cm]"] = round(r.deflection_at(w) * 100, 3)
     meta["thesis §5.2.1"] = "2.23 cm at 242 kPa, 5 kN; 2.91 cm at 200 kPa"
     if data_out is not None and plain:
-        write_stiffness_table(plain, data_out, source=f"mesh n_meridional={n_meridional}, n_tread={n_tread}, "
-                              f"n_contact={n_contact}, n_rest={n_rest}; thesis Table 4.2 optimised rebar areas")
+        mat = model.materials
+        write_stiffness_table(plain, data_out, source=(
+            f"terramech fe tyre footprint, CalculiX 2.20; mesh {n_meridional}x{n_tread}, {n_contact}+{n_rest} "
+            f"circumferential, {increments} increments; A_belt {mat.belt_area:.4g} m2, A_carcass "
+            f"{mat.carcass_area:.4g} m2, C10 {mat.c10:.4g} Pa (long-term)"))
         click.echo(f"wrote {data_out}", err=True)
     emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta, max_rows=60)
     if plot_path:
