@@ -12,7 +12,7 @@ How the inflation pressure is applied (``ModalJob.pressure_load``):
   prestress comes from the static step unchanged, the load stiffness once.  Checked two ways
   (``tests/fe_tyre/test_tyre_follower.py``): (1) a thin elastic ring under internal follower pressure in the same
   cyclic-symmetry set-up gives the closed-form in-plane frequencies of a ring under hydrostatic pressure,
-  ρA·ω² = n²(n²−1)/(n²+1)·[EI(n²−1)/R⁴ + q/R] (q the line load; within 0.3 % for n = 2, 3), where the
+  ρA·ω² = n²(n²−1)/(n²+1)·[EI(n²−1)/R⁴ + q/R] (q the line load; within 0.25 % for n = 2, 3), where the
   doubled load stiffness is 6.6 % high and no load stiffness 6.6 % low; (2) on the tyre, applying a computed
   c = 0 mode's inertial load ω²·M·φ as a static load (follower inflation, ccx's own Newton tangent) returns φ
   (ratio 0.996 lateral, 0.993 torsional, :mod:`.checks`); without the fix the same check returned 0.28 / 0.44.
