@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import click
 
-from ..errors import TerramechError
+from ..errors import ParameterError, TerramechError
 from ._common import Quantity, emit_table, fail, output_options, save_figure, stderr_progress
 
 _LAW = click.option("--law", type=click.Choice(["mc", "dp"]), default="mc", show_default=True,
@@ -39,6 +39,17 @@ def _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modu
         base = SoilModel(youngs_modulus=youngs_modulus, poisson_ratio=poisson_ratio, density=density,
                          cohesion=cohesion, friction_angle=friction_angle, dilation_angle=dilation_angle or 0.0)
     return base.drucker_prager(match) if law == "dp" else base
+
+
+def _soil_meta(soil) -> dict:
+    """The FE soil's parameters in display units, for the CSV comment and JSON meta (the fit's inputs)."""
+    import math
+
+    if soil.law != "mohr-coulomb":
+        return {"tan_beta": soil.tan_beta, "dp_cohesion_kPa": soil.dp_cohesion / 1e3}
+    return {"cohesion_kPa": soil.cohesion / 1e3, "friction_angle_deg": math.degrees(soil.friction_angle),
+            "dilation_angle_deg": math.degrees(soil.dilation_angle), "youngs_modulus_MPa": soil.youngs_modulus / 1e6,
+            "poisson_ratio": soil.poisson_ratio, "density_kg_m3": soil.density}
 
 
 def _plot(path, x, y, xlabel, ylabel, title):
@@ -116,11 +127,15 @@ def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus,
               show_default=True, help="The true rectangle (3D quarter), a strip, or an equal-area circle "
               "(axisymmetric: weightless soil and --stiffness only).")
 @click.option("--stiffness", is_flag=True, help="Only the elastic stiffness against Gazetas (thesis Eq 3.1).")
+@click.option("--block-depth", type=Quantity("length", "m"), default=None,
+              help="Depth (and half size) of the soil block on its rigid base, which acts as LSA's hardpan H "
+                   "[default 4 L; 14 L with --stiffness].")
 @_INCS
 @_REFINE
 @output_options
 def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio, density, law, match,
-          width, length, max_sinkage, geometry, stiffness, increments, refinement, csv_path, plot_path, as_json):
+          width, length, max_sinkage, geometry, stiffness, block_depth, increments, refinement, csv_path, plot_path,
+          as_json):
     """Virtual bevameter: rigid plate pressure–sinkage curve (CSV in the format 'terramech fit lsa' reads)."""
     try:
         from ..fe.soil.bevameter import BevameterInput, run_bevameter, write_bevameter_csv
@@ -128,25 +143,33 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
 
         soil = _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio,
                            density, law, match)
+        if block_depth is not None and not block_depth > length:
+            raise ParameterError("block_depth", block_depth, f"> the plate length {length:g} m", "terramech fe plate")
+        domain = None if block_depth is None else block_depth / length
         if stiffness:
             st = plate_stiffness(PlateInput(soil, width=width, length=length, geometry=geometry,
-                                            refinement=refinement, domain=14.0))
+                                            refinement=refinement, domain=domain or 14.0))
             emit_table({"fe_stiffness_N_m": [st.fe_stiffness], "gazetas_stiffness_N_m": [st.gazetas_stiffness],
                         "ratio": [st.ratio]}, csv_path=csv_path, as_json=as_json,
                        meta={"elements": st.plate.elements, "wall_time_s": st.plate.wall_time})
             return
         inp = BevameterInput(soil, width=width, length=length, max_sinkage=max_sinkage, increments=increments,
-                             refinement=refinement, geometry=geometry)
+                             refinement=refinement, geometry=geometry, domain=domain or 4.0)
         res = run_bevameter(inp, progress=stderr_progress(increments, "plate increments"))
     except TerramechError as exc:
         fail(exc)
     meta = {"soil": soil.name or "custom", "law": _law_name(law), "geometry": geometry,
-            "elements": res.plate.elements, "nodes": res.plate.nodes, "wall_time_s": res.plate.wall_time,
-            "cutbacks": res.plate.cutbacks}
+            **_soil_meta(soil), "block_depth_m (rigid base: LSA hardpan H)": inp.domain * length,
+            "elements": res.plate.elements, "nodes": res.plate.nodes, "dofs": res.plate.dofs,
+            "wall_time_s": res.plate.wall_time, "cutbacks": res.plate.cutbacks}
     emit_table(res.columns(), as_json=as_json, meta=meta)
     if csv_path is not None:
         write_bevameter_csv(csv_path, res, comment="\n".join(f"{k}: {v}" for k, v in meta.items()))
         click.echo(f"wrote {csv_path}", err=True)
+        if geometry == "plane-strain":
+            from ..identify.readers import STRIP_REFUSED
+
+            click.echo(f"note: 'terramech fit lsa' will refuse this file: {STRIP_REFUSED}", err=True)
     if plot_path:
         _plot(plot_path, res.sinkage * 1e3, res.pressure / 1e3, "sinkage [mm]", "pressure [kPa]",
               f"virtual bevameter {width:g} × {length:g} m, {soil.name}")
@@ -161,27 +184,33 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
 @click.option("--width", type=Quantity("length", "m"), default="0.16m", show_default=True)
 @click.option("--max-sinkage-ratio", type=float, default=0.1, show_default=True, help="Final s/d.")
 @click.option("--friction", type=float, default=0.5, show_default=True, help="Wheel–soil friction.")
+@click.option("--geometry", type=click.Choice(["plane-strain", "3d"]), default="plane-strain", show_default=True,
+              help="Plane-strain half model, or the 3D quarter model of the wheel of width b (slow: minutes).")
+@click.option("--contact-multiplier", type=float, default=10.0, show_default=True,
+              help="Contact penalty scale (times the mean soil stiffness); 3 converges faster in 3D.")
 @_INCS
 @_REFINE
 @output_options
-def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, increments, refinement, csv_path,
-           plot_path, as_json):
-    """Rigid wheel indentation (plane strain): Q/(ρ g b d²) against s/d."""
+def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geometry, contact_multiplier,
+           increments, refinement, csv_path, plot_path, as_json):
+    """Rigid wheel indentation (plane strain or 3D): Q/(ρ g b d²) against s/d."""
     try:
-        from ..fe.soil.indentation import IndentationInput, run_indentation, thesis_soil
+        from ..fe.soil.indentation import IndentationInput, run_indentation, run_indentation_3d, thesis_soil
 
         soil = thesis_soil(kind, diameter=diameter, law=_law_name(law), match=match)
         inp = IndentationInput(soil, diameter=diameter, width=width, max_sinkage_ratio=max_sinkage_ratio,
-                               increments=increments, friction=friction, refinement=refinement)
-        res = run_indentation(inp, progress=stderr_progress(increments, "indentation increments"))
+                               increments=increments, friction=friction, refinement=refinement,
+                               contact_multiplier=contact_multiplier)
+        run = run_indentation_3d if geometry == "3d" else run_indentation
+        res = run(inp, progress=stderr_progress(increments, "indentation increments"))
     except TerramechError as exc:
         fail(exc)
     cols = {"sinkage_ratio": res.sinkage_ratio, "load_ratio": res.load_ratio, "sinkage_m": res.sinkage,
             "force_N": res.force}
-    meta = {"soil": soil.name, "law": _law_name(law), "elements": res.elements, "nodes": res.nodes,
-            "wall_time_s": res.wall_time, "cutbacks": res.cutbacks}
+    meta = {"soil": soil.name, "law": _law_name(law), "geometry": geometry, "elements": res.elements,
+            "nodes": res.nodes, "dofs": res.dofs, "wall_time_s": res.wall_time, "cutbacks": res.cutbacks}
     emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta)
     if plot_path:
         _plot(plot_path, res.sinkage_ratio, res.load_ratio, "s/d", "Q/(ρ g b d²)",
-              f"rigid wheel indentation, {soil.name}, {res.elements} elements")
+              f"rigid wheel indentation ({geometry}), {soil.name}, {res.elements} elements")
 

@@ -62,6 +62,11 @@ class DataFileError(TerramechError):
 #: plate shapes a curve may have ("circle": width = length = diameter)
 PLATE_SHAPES = ("rectangle", "circle")
 
+#: Why a strip (plate length = inf, e.g. a plane-strain virtual bevameter) is refused.
+STRIP_REFUSED = ("plate length inf (a plane-strain strip): the LSA law has no strip limit, since its rigid-plate "
+                 "factor ω grows as ln(2L/B) without bound (design note §3), so a strip curve cannot be fitted; "
+                 "run the virtual bevameter on the true rectangle (terramech fe plate --geometry 3d)")
+
 
 @dataclass(frozen=True, eq=False)
 class PlateCurve:
@@ -105,8 +110,9 @@ class PlateCurve:
                                 f"{', '.join(repr(x) for x in PLATE_SHAPES)}")
         _check_curve(self.label or "plate curve", z, p, ("sinkage", "pressure"), self.lines)
         if not (b > 0 and math.isfinite(ell)):
+            strip = f"; {STRIP_REFUSED}" if b > 0 and ell == math.inf else ""
             raise DataFileError(self.label or "plate curve", self.lines[0] if self.lines else 0,
-                                f"plate size {b} x {ell} m: expected positive, finite sides")
+                                f"plate size {b} x {ell} m: expected positive, finite sides{strip}")
 
     @property
     def bekker_width(self) -> float:
@@ -289,6 +295,8 @@ def _group(path: Path, columns: dict[str, _Column], label_index: int | None, row
     """Rows → curves keyed by the values of ``key_names`` and the label, in order of first appearance."""
     groups: dict[tuple, tuple[list[int], dict[str, list[float]]]] = {}
     for line_no, cells in rows:
+        if "plate_length" in columns and cells[columns["plate_length"].index].strip().lower() in ("inf", "+inf"):
+            raise DataFileError(path, line_no, f"{columns['plate_length'].header} = inf: {STRIP_REFUSED}")
         values = {q: _number(path, line_no, cells[c.index], c.header) * c.factor for q, c in columns.items()}
         key = tuple(values[k] for k in key_names if k in values)
         if label_index is not None:

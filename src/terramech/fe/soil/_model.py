@@ -102,16 +102,19 @@ def gravity_item(fieldc, unit_weight: float, vertical_axis: int):
     return fem.SolidBodyForce(fieldc, values=values)
 
 
-def sparse_solver(A, b):
+def sparse_solver(A, b, min_pardiso_dofs: int = 20000):
     """Direct sparse solve: PARDISO (``pypardiso``, optional) when installed, else SuperLU with the MMD(AᵀA)
-    ordering (design note: about 3× faster than COLAMD here).  3D models need PARDISO to be practical."""
+    ordering (design note: about 3× faster than COLAMD here).  3D models need PARDISO to be practical.
+
+    PARDISO is used for systems of more than ``min_pardiso_dofs`` unknowns (3D models pass 0: a 17 655-dof
+    hex20 tangent took 3.9 s with PARDISO and 19.9 s with SuperLU, one thread each)."""
     import warnings
 
     try:
         import pypardiso
     except ImportError:
         pypardiso = None
-    if pypardiso is not None and A.shape[0] > 20000:
+    if pypardiso is not None and A.shape[0] > min_pardiso_dofs:
         x = pypardiso.spsolve(A.tocsr(), np.asarray(b, dtype=float))
         return x if np.all(np.isfinite(x)) else np.full(A.shape[0], np.nan)
 
@@ -123,6 +126,13 @@ def sparse_solver(A, b):
             return spsolve(A, b, permc_spec="MMD_AT_PLUS_A")
         except MatrixRankWarning:  # singular tangent: NaNs make felupe's Newton fail, the increment is cut back
             return np.full(A.shape[0], np.nan)
+
+
+def solver_for(geometry: str) -> Callable:
+    """The linear solver of a model: :func:`sparse_solver`, with PARDISO at any size for ``"3d"``."""
+    if geometry == "3d":
+        return lambda A, b: sparse_solver(A, b, min_pardiso_dofs=0)
+    return sparse_solver
 
 
 @dataclass(kw_only=True)
@@ -167,7 +177,7 @@ class IncrementHistory:
 def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None], targets: Sequence[float], *,
                    record: Callable[[float, object], None], label: str, what_to_try: str,
                    progress: Callable[[int], None] | None = None, max_cutbacks: int = 6,
-                   tol: float = 1e-8, maxiter: int = 16) -> IncrementHistory:
+                   tol: float = 1e-8, maxiter: int = 16, solver: Callable = sparse_solver) -> IncrementHistory:
     """Drive the load parameter through ``targets``, one Newton solve per increment, halving failed increments.
 
     Parameters
@@ -189,6 +199,8 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
         ``terramech.cli._common.stderr_progress``).
     max_cutbacks : int
         How many successive halvings a step may take before giving up (reset after each converged step).
+    solver : callable
+        ``solver(A, b) -> x`` for the Newton corrections (default :func:`sparse_solver`).
 
     Raises
     ------
@@ -210,7 +222,7 @@ def run_increments(fieldc, items, boundaries, set_value: Callable[[float], None]
             ext0 = fem.dof.apply(fieldc, boundaries, dof0)
             try:
                 res_try = fem.newtonraphson(fieldc, items=items, dof0=dof0, dof1=dof1, ext0=ext0, tol=tol,
-                                            maxiter=maxiter, solver=sparse_solver, verbose=0)
+                                            maxiter=maxiter, solver=solver, verbose=0)
                 ok = bool(res_try.success)
             except (fem.NewtonConvergenceError, np.linalg.LinAlgError, RuntimeError):
                 ok = False

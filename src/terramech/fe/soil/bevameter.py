@@ -53,7 +53,11 @@ class BevameterInput:
         As :class:`PlateInput`.
     geometry : str
         ``"3d"`` (quarter model of the true rectangle) or ``"plane-strain"`` (strip of width B).  (The
-        axisymmetric model is for weightless soil only, see ``_model.gravity_item``.)
+        axisymmetric model is for weightless soil only, see ``_model.gravity_item``.)  Only the rectangle can be
+        fitted by ``terramech fit lsa``: LSA has no strip limit (``identify.readers.STRIP_REFUSED``).
+    domain : float
+        Soil block depth and half size in units of L [-] (:class:`PlateInput`).  The block stands on a rigid
+        base, which plays the part of LSA's hardpan: its depth ``domain·L`` is the H a fit should find.
     """
 
     soil: SoilModel
@@ -63,10 +67,17 @@ class BevameterInput:
     increments: int = 20
     refinement: int = 0
     geometry: str = "3d"
+    domain: float = 4.0
+
+    @property
+    def block_depth(self) -> float:
+        """Depth of the soil block [m] (the rigid base: LSA's hardpan depth H)."""
+        return self.domain * self.length
 
     def plate_input(self) -> PlateInput:
         return PlateInput(self.soil, width=self.width, length=self.length, max_sinkage=self.max_sinkage,
-                          increments=self.increments, geometry=self.geometry, refinement=self.refinement)
+                          increments=self.increments, geometry=self.geometry, refinement=self.refinement,
+                          domain=self.domain)
 
 
 @dataclass

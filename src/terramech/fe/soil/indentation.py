@@ -177,3 +177,115 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
     scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
     return IndentationResult(sink, force, sink / inp.diameter, force / scale,
                              **_model.run_stats(mesh, 2, timer.seconds, hist))
+
+
+# ------------------------------------------------------------------------------------------ 3D quarter model
+#: Default lateral half extent of the 3D soil block, in wheel diameters (from the wheel's mid-plane).
+LATERAL_EXTENT_3D = 1.0
+
+
+def indentation_mesh_3d(inp: IndentationInput, lateral_extent: float | None = None):
+    """Graded 20-node mesh of the 3D quarter model: x ∈ [0, length] (travel direction, axle plane x = 0),
+    y ∈ [0, lateral] (axle direction, wheel mid-plane y = 0), z ∈ [-depth, 0].
+
+    Fine zones: ``2**(level + 2)`` elements over 0.4·d from the axle plane (half the plane-strain density: the
+    3D model has to fit in minutes) and ``max(2**(level + 1), 2)`` over the half width b/2 (refined towards the
+    wheel edge, where the contact pressure is singular); x and z are graded by the rule of
+    :func:`indentation_mesh`, so the x–z lines of 3D level k + 1 are those of plane-strain level k.
+
+    Parameters
+    ----------
+    inp : IndentationInput
+        Wheel, soil block (``length``, ``depth``) and mesh level.
+    lateral_extent : float, optional
+        Half width of the soil block [m] (default ``LATERAL_EXTENT_3D``·d), ``>= b/2``.  ``b/2`` exactly puts
+        the roller side at the wheel edge: the model is then plane strain (a check of the 3D model).
+    """
+    lateral = LATERAL_EXTENT_3D * inp.diameter if lateral_extent is None else lateral_extent
+    half_b = inp.width / 2
+    check_range("lateral_extent", lateral, half_b, None, unit="m", context="3D indentation block (>= b/2)")
+    n = 2 ** (inp.refinement + 2)
+    fine = 0.4 * inp.diameter
+    xs = _model.graded_line(fine, n, inp.length, growth=1.25)
+    ny = max(2 ** (inp.refinement + 1), 2)
+    ys = _model.graded_line(half_b, ny, lateral, growth=1.3, refine_end=0.5)
+    zs = -_model.graded_line(0.6 * fine, max(int(round(0.6 * n)), 2), inp.depth, growth=1.25)[::-1]
+    return _model.hex20_mesh(xs, ys, zs)
+
+
+def _quarter_model_boundaries(u, points: np.ndarray, centre: int) -> dict:
+    """Boundaries of the 3D quarter model: symmetry planes x = 0 and y = 0 and the far sides x, y on rollers,
+    the bottom fixed, the wheel centre held in x and y with a prescribed z (``"centre_z"``)."""
+    import felupe as fem
+
+    tol = 1e-9 * float(np.ptp(points))
+    mask = np.zeros(len(points), dtype=bool)
+    mask[centre] = True
+    soil = ~mask
+    x, y, z = np.asarray(points).T
+    only = {0: (False, True, True), 1: (True, False, True), 2: (True, True, False)}
+    out = {}
+    for k, (name, coord) in enumerate((("x", x), ("y", y))):
+        out[f"symmetry_{name}"] = fem.Boundary(u, mask=soil & (np.abs(coord) < tol), skip=only[k])
+        out[f"side_{name}"] = fem.Boundary(u, mask=soil & (np.abs(coord - coord[soil].max()) < tol), skip=only[k])
+    out["bottom"] = fem.Boundary(u, mask=soil & (np.abs(z - z[soil].min()) < tol))
+    out["centre_xy"] = fem.Boundary(u, mask=mask, skip=(False, False, True))
+    out["centre_z"] = fem.Boundary(u, mask=mask, skip=only[2])
+    return out
+
+
+def run_indentation_3d(inp: IndentationInput, progress=None, *,
+                       lateral_extent: float | None = None) -> IndentationResult:
+    """Push the rigid wheel of width b vertically into the soil: 3D quarter model; load–sinkage curve.
+
+    The half model of the thesis (symmetry plane through the wheel's mid-plane y = 0) is cut once more at the
+    axle plane x = 0, which a vertical push leaves symmetric too, so a quarter of the wheel and soil is
+    modelled (exact for indentation; not for rolling).  The wheel is ``felupe.ContactRigidCylinder`` with its
+    axis along y, in contact with the surface nodes |y| <= b/2 (a cylinder of finite width b); 20-node
+    hexahedra with reduced integration, gravity (geostatic K0 stress and body force), PARDISO solves.
+    Q = 4 × the reaction at the wheel centre.
+
+    Parameters
+    ----------
+    inp : IndentationInput
+        As for :func:`run_indentation` (``refinement`` sets the 3D mesh, see :func:`indentation_mesh_3d`).
+    progress : callable, optional
+        ``progress(k)`` after each increment.
+    lateral_extent : float, optional
+        Half width of the soil block [m] (default d).
+
+    Raises
+    ------
+    ConvergenceError
+        If an increment does not converge after the cutbacks (the message names it and what to try).
+    """
+    import felupe as fem
+
+    with _model.Timer() as timer:
+        mesh = indentation_mesh_3d(inp, lateral_extent)
+        radius = inp.diameter / 2
+        x, y, z = mesh.points.T.copy()
+        tol = 1e-9 * inp.diameter
+        top = np.flatnonzero((np.abs(z) < tol) & (x <= 0.45 * inp.diameter) & (y <= inp.width / 2 + tol))
+        mesh.update(points=np.vstack([mesh.points, [0.0, 0.0, radius]]))
+        centre = mesh.npoints - 1
+        region, fieldc = _model.solid_field(mesh, "3d")
+        soil = inp.soil
+        solid = fem.SolidBody(felupe_material(soil), fieldc)
+        items = [solid]
+        if soil.density > 0:
+            set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=2)
+            items.append(_model.gravity_item(fieldc, soil.unit_weight, 2))
+        items.append(fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
+                                              axis=[0.0, 1.0, 0.0], friction=inp.friction,
+                                              multiplier=inp.contact_multiplier, items=[solid]))
+        boundaries = _quarter_model_boundaries(fieldc[0], mesh.points, centre)
+        hist, force = _model.push_down(
+            fieldc, items, boundaries, "centre_z", inp.diameter * inp.max_sinkage_ratio, inp.increments,
+            np.array([centre]), 2, 4.0, label="wheel indentation (3D quarter model)",
+            what_to_try="more increments, a lower contact_multiplier (e.g. 3), or another mesh level",
+            progress=progress, max_cutbacks=8, solver=_model.solver_for("3d"))
+    sink = np.asarray(hist.values)
+    scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
+    return IndentationResult(sink, force, sink / inp.diameter, force / scale,
+                             **_model.run_stats(mesh, 3, timer.seconds, hist))

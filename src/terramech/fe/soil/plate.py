@@ -185,7 +185,7 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
             fieldc, items, boundaries, "plate", inp.max_sinkage, inp.increments, plate_nodes, vert, factor,
             label=f"rigid plate ({inp.geometry})",
             what_to_try="more increments, a smaller final sinkage, or another mesh level",
-            progress=progress)
+            progress=progress, solver=_model.solver_for(inp.geometry))
     return PlateResult(np.asarray(hist.values), force / inp.area, force,
                        **_model.run_stats(mesh, dim, timer.seconds, hist))
 

@@ -1,0 +1,67 @@
+"""Rigid wheel indentation, 3D quarter model (design note, soil case 5; thesis Figs 3.8, 3.9, 6.2).
+
+Default run: the mesh and its checks.  Slow: the 3D model with its roller side at the wheel edge is plane
+strain, so on the same x–z lines it must come close to the plane-strain half model (a check of the symmetry
+planes, the finite-width contact set, the quarter → whole factor and the geostatic state); and the full
+cohesive curve to s/d = 0.1 with the thesis's trend (monotonic rise, falling slope).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("felupe")
+
+from terramech.errors import ParameterError  # noqa: E402
+from terramech.fe.soil.indentation import (IndentationInput, indentation_mesh, indentation_mesh_3d,  # noqa: E402
+                                           run_indentation, run_indentation_3d, thesis_soil)
+
+D, B = 0.53, 0.16
+
+
+def _small(refinement: int, **kw) -> IndentationInput:
+    """A small soil block (0.5 d long, 0.3 d deep): enough for a model-to-model comparison, fast."""
+    return IndentationInput(thesis_soil("cohesive"), refinement=refinement, domain_length=0.5 * D,
+                            domain_depth=0.3 * D, **kw)
+
+
+def test_3d_mesh_uses_the_plane_strain_lines_one_level_up():
+    ps = indentation_mesh(_small(0))
+    q = indentation_mesh_3d(_small(1), lateral_extent=B / 2)
+    np.testing.assert_allclose(np.unique(q.points[:, 0]), np.unique(ps.points[:, 0]))
+    np.testing.assert_allclose(np.unique(q.points[:, 2]), np.unique(ps.points[:, 1]))
+
+
+@pytest.mark.slow
+def test_3d_quarter_model_with_rollers_at_the_wheel_edge_approaches_plane_strain():
+    """Rollers at y = 0 and y = b/2 with the wheel over the whole block width make the 3D model plane strain,
+    so on the same x–z lines Q should equal the plane-strain Q, up to the contact discretisation: on a 20-node
+    face a uniform pressure gives the corner nodes negative shares, so the penalty contact lets them lift off
+    (measured: none of the 5 corner nodes inside the contact arc is active at s/d = 0.002) and the 3D model is
+    softer.  Measured 3D / plane strain = 0.915 at s/d = 0.002 and 0.953 at 0.004 (about 85 s).  Asserted:
+    3D softer, within 10 %, and the gap closing as the contact grows over more elements."""
+    kw = dict(max_sinkage_ratio=0.004, increments=2, contact_multiplier=3.0)
+    ps = run_indentation(_small(0, **kw))
+    q = run_indentation_3d(_small(1, **kw), lateral_extent=B / 2)
+    assert q.dofs > ps.dofs
+    np.testing.assert_allclose(q.sinkage_ratio, ps.sinkage_ratio)
+    ratio = q.load_ratio / ps.load_ratio
+    assert np.all((ratio > 0.9) & (ratio < 1.0))
+    assert ratio[1] > ratio[0]
+
+
+def test_3d_block_narrower_than_the_wheel_is_refused():
+    with pytest.raises(ParameterError, match="lateral_extent"):
+        indentation_mesh_3d(_small(0), lateral_extent=0.5 * B / 2)
+
+
+@pytest.mark.slow
+def test_3d_cohesive_curve_rises_monotonically_with_falling_slope():
+    """Thesis §3.4 trend for the cohesive soil, 3D quarter model, level 0 (measured: see docs/fe-soil.md)."""
+    res = run_indentation_3d(IndentationInput(thesis_soil("cohesive"), refinement=0, increments=20,
+                                              max_sinkage_ratio=0.1, contact_multiplier=3.0))
+    assert res.sinkage_ratio[-1] == pytest.approx(0.1)
+    assert np.all(np.diff(res.load_ratio) > 0)
+    slopes = np.diff(np.concatenate([[0.0], res.load_ratio])) / np.diff(np.concatenate([[0.0], res.sinkage_ratio]))
+    assert slopes[-3:].mean() < 0.5 * slopes[0]
