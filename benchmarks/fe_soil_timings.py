@@ -1,7 +1,7 @@
 """Wall times of the finite-element soil cases (issue 6 asks for them in the design note / report).
 
 Run: ``PYTHONPATH=src python benchmarks/fe_soil_timings.py [case ...]`` with cases ``bevameter-ps``,
-``bevameter-3d``, ``indent-ps``, ``footing``, ``stiffness``.  Prints one JSON line per run: elements, degrees of
+``bevameter-3d``, ``indent-ps``, ``indent-3d``, ``footing``, ``stiffness``.  Prints one JSON line per run: elements, degrees of
 freedom, wall and CPU seconds, cutbacks and the curve.  Aims (issue 6): plane-strain curves under 1 minute, 3D
 under 15 minutes, on the 2-core project machine.
 """
@@ -25,9 +25,12 @@ def bevameter(geometry: str) -> None:
     from terramech.fe.soil.material import SoilModel
     from terramech.soil import get_invariant_soil
 
-    soil = SoilModel.from_soil(get_invariant_soil("Wet Clay 1"))
+    table = get_invariant_soil("Wet Clay 1")
+    soil = SoilModel.from_soil(table)
+    # 3D: the worked example of docs/fe-soil.md (block depth = the Table 6.1 hardpan depth, 0.58 m)
+    domain = table.hardpan_depth / 0.3048 if geometry == "3d" else 4.0
     t = time.process_time()
-    res = run_bevameter(BevameterInput(soil, geometry=geometry, max_sinkage=0.05, increments=10))
+    res = run_bevameter(BevameterInput(soil, geometry=geometry, max_sinkage=0.05, increments=10, domain=domain))
     _report(f"bevameter-{geometry} Wet Clay 1 0.15x0.3048 m", res.plate, time.process_time() - t,
             sinkage_m=res.sinkage.round(4).tolist(), pressure_kPa=(res.pressure / 1e3).round(2).tolist())
 
@@ -41,6 +44,17 @@ def indentation() -> None:
             res = run_indentation(IndentationInput(thesis_soil(kind, law=law), refinement=1, increments=10))
             _report(f"indent-ps {kind} {law}", res, time.process_time() - t,
                     s_over_d=res.sinkage_ratio.round(3).tolist(), Q_ratio=res.load_ratio.round(3).tolist())
+
+
+def indentation_3d() -> None:
+    """3D quarter model, cohesive soil, MC, level 0, 20 increments to s/d = 0.1 (contact multiplier 3)."""
+    from terramech.fe.soil.indentation import IndentationInput, run_indentation_3d, thesis_soil
+
+    t = time.process_time()
+    res = run_indentation_3d(IndentationInput(thesis_soil("cohesive"), refinement=0, increments=20,
+                                              contact_multiplier=3.0))
+    _report("indent-3d cohesive mohr-coulomb", res, time.process_time() - t,
+            s_over_d=res.sinkage_ratio.round(3).tolist(), Q_ratio=res.load_ratio.round(3).tolist())
 
 
 def footing() -> None:
@@ -67,7 +81,7 @@ def stiffness() -> None:
 
 
 CASES = {"bevameter-ps": lambda: bevameter("plane-strain"), "bevameter-3d": lambda: bevameter("3d"),
-         "indent-ps": indentation, "footing": footing, "stiffness": stiffness}
+         "indent-ps": indentation, "indent-3d": indentation_3d, "footing": footing, "stiffness": stiffness}
 
 if __name__ == "__main__":
     for name in sys.argv[1:] or ["bevameter-ps", "indent-ps"]:
