@@ -103,3 +103,14 @@ def test_committed_virtual_bevameter_curve_is_the_output_of_the_fe_model(tmp_pat
     np.testing.assert_allclose(new.sinkage, old.sinkage, rtol=1e-9)
     np.testing.assert_allclose(new.pressure, old.pressure, rtol=1e-6)  # Newton tolerance 1e-8 (relative)
     assert math.isfinite(new.length)
+
+
+def test_plane_strain_bevameter_csv_warns_that_lsa_cannot_fit_it(tmp_path):
+    pytest.importorskip("felupe")
+    path = tmp_path / "strip.csv"
+    out = CliRunner().invoke(main, ["fe", "plate", "--soil", "Wet Clay 1", "--geometry", "plane-strain",
+                                    "--max-sinkage", "2mm", "--increments", "1", "--csv", str(path)])
+    assert out.exit_code == 0, out.output
+    assert "will refuse this file" in out.output and "no strip limit" in out.output
+    with pytest.raises(DataFileError, match="no strip limit"):
+        read_plate_curves(path)
