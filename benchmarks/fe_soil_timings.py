@@ -27,10 +27,13 @@ def bevameter(geometry: str) -> None:
 
     table = get_invariant_soil("Wet Clay 1")
     soil = SoilModel.from_soil(table)
-    # 3D: the worked example of docs/fe-soil.md (block depth = the Table 6.1 hardpan depth, 0.58 m)
+    # 3D: the worked example of docs/fe-soil.md (block depth = the Table 6.1 hardpan depth, 0.58 m; far-field
+    # growth 1.7: 490 hex20, 7 728 dof)
     domain = table.hardpan_depth / 0.3048 if geometry == "3d" else 4.0
     t = time.process_time()
-    res = run_bevameter(BevameterInput(soil, geometry=geometry, max_sinkage=0.05, increments=10, domain=domain))
+    growth = 1.7 if geometry == "3d" else 1.3
+    res = run_bevameter(BevameterInput(soil, geometry=geometry, max_sinkage=0.05, increments=10, domain=domain,
+                                       growth=growth))
     _report(f"bevameter-{geometry} Wet Clay 1 0.15x0.3048 m", res.plate, time.process_time() - t,
             sinkage_m=res.sinkage.round(4).tolist(), pressure_kPa=(res.pressure / 1e3).round(2).tolist())
 

@@ -92,11 +92,11 @@ def test_fit_lsa_on_the_fe_curve_recovers_the_cohesion_of_the_fe_soil():
 
 @pytest.mark.slow
 def test_committed_virtual_bevameter_curve_is_the_output_of_the_fe_model(tmp_path):
-    """Re-run the worked example's FE command (3D quarter model, level 0, about 20 min on 2 shared cores)."""
+    """Re-run the worked example's FE command (3D quarter model, level 0, 490 hex20; see docs/fe-soil.md)."""
     pytest.importorskip("felupe")
     out_path = tmp_path / "bev.csv"
     res = CliRunner().invoke(main, ["fe", "plate", "--soil", "Wet Clay 1", "--geometry", "3d",
-                                    "--block-depth", "0.58m", "--max-sinkage", "5cm", "--increments", "10",
+                                    "--block-depth", "0.58m", "--mesh-growth", "1.7", "--max-sinkage", "5cm", "--increments", "10",
                                     "--csv", str(out_path)])
     assert res.exit_code == 0, res.output
     new, old = read_plate_curves(out_path)[0], read_plate_curves(CURVE)[0]

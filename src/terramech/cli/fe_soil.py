@@ -130,12 +130,14 @@ def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus,
 @click.option("--block-depth", type=Quantity("length", "m"), default=None,
               help="Depth (and half size) of the soil block on its rigid base, which acts as LSA's hardpan H "
                    "[default 4 L; 14 L with --stiffness].")
+@click.option("--mesh-growth", type=click.FloatRange(1.0, 3.0), default=1.3, show_default=True,
+              help="Element size ratio beyond the plate's edge zone (larger: coarser far field, faster).")
 @_INCS
 @_REFINE
 @output_options
 def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio, density, law, match,
-          width, length, max_sinkage, geometry, stiffness, block_depth, increments, refinement, csv_path, plot_path,
-          as_json):
+          width, length, max_sinkage, geometry, stiffness, block_depth, mesh_growth, increments, refinement, csv_path,
+          plot_path, as_json):
     """Virtual bevameter: rigid plate pressure–sinkage curve (CSV in the format 'terramech fit lsa' reads)."""
     try:
         from ..fe.soil.bevameter import BevameterInput, run_bevameter, write_bevameter_csv
@@ -148,18 +150,19 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
         domain = None if block_depth is None else block_depth / length
         if stiffness:
             st = plate_stiffness(PlateInput(soil, width=width, length=length, geometry=geometry,
-                                            refinement=refinement, domain=domain or 14.0))
+                                            refinement=refinement, domain=domain or 14.0, growth=mesh_growth))
             emit_table({"fe_stiffness_N_m": [st.fe_stiffness], "gazetas_stiffness_N_m": [st.gazetas_stiffness],
                         "ratio": [st.ratio]}, csv_path=csv_path, as_json=as_json,
                        meta={"elements": st.plate.elements, "wall_time_s": st.plate.wall_time})
             return
         inp = BevameterInput(soil, width=width, length=length, max_sinkage=max_sinkage, increments=increments,
-                             refinement=refinement, geometry=geometry, domain=domain or 4.0)
+                             refinement=refinement, geometry=geometry, domain=domain or 4.0, growth=mesh_growth)
         res = run_bevameter(inp, progress=stderr_progress(increments, "plate increments"))
     except TerramechError as exc:
         fail(exc)
     meta = {"soil": soil.name or "custom", "law": _law_name(law), "geometry": geometry,
             **_soil_meta(soil), "block_depth_m (rigid base: LSA hardpan H)": inp.domain * length,
+            "refinement": refinement, "mesh_growth": mesh_growth, "increments": increments,
             "elements": res.plate.elements, "nodes": res.plate.nodes, "dofs": res.plate.dofs,
             "wall_time_s": res.plate.wall_time, "cutbacks": res.plate.cutbacks}
     emit_table(res.columns(), as_json=as_json, meta=meta)

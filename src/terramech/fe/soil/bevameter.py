@@ -58,6 +58,8 @@ class BevameterInput:
     domain : float
         Soil block depth and half size in units of L [-] (:class:`PlateInput`).  The block stands on a rigid
         base, which plays the part of LSA's hardpan: its depth ``domain·L`` is the H a fit should find.
+    growth : float
+        Element growth ratio of the far field (:class:`PlateInput`).
     """
 
     soil: SoilModel
@@ -68,6 +70,7 @@ class BevameterInput:
     refinement: int = 0
     geometry: str = "3d"
     domain: float = 4.0
+    growth: float = 1.3
 
     @property
     def block_depth(self) -> float:
@@ -77,7 +80,7 @@ class BevameterInput:
     def plate_input(self) -> PlateInput:
         return PlateInput(self.soil, width=self.width, length=self.length, max_sinkage=self.max_sinkage,
                           increments=self.increments, geometry=self.geometry, refinement=self.refinement,
-                          domain=self.domain)
+                          domain=self.domain, growth=self.growth)
 
 
 @dataclass

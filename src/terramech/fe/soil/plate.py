@@ -46,6 +46,9 @@ class PlateInput:
         Linear elastic soil (for the stiffness check) instead of the plastic law.
     rough : bool
         Rough plate (horizontal displacement of the contact nodes held at zero) or smooth (free).
+    growth : float
+        Ratio of successive element sizes beyond the plate's edge zone [-] (1.3; larger: a coarser far field,
+        fewer unknowns: 1.7 gives 490 instead of 1 200 hex20 for the thesis plate on a 0.58 m block).
     """
 
     soil: SoilModel
@@ -58,6 +61,7 @@ class PlateInput:
     domain: float = 4.0
     elastic: bool = False
     rough: bool = True
+    growth: float = 1.3
 
     def __post_init__(self) -> None:
         check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m")
@@ -66,6 +70,7 @@ class PlateInput:
         check_range("increments", self.increments, 1, 10000, high_inclusive=True)
         _model.check_refinement(self.refinement)
         check_range("domain", self.domain, 1.0, None, low_inclusive=False)
+        check_range("growth", self.growth, 1.0, 3.0, high_inclusive=True)
         if self.geometry not in _model.GEOMETRIES:
             raise ParameterError("geometry", self.geometry, " or ".join(map(repr, _model.GEOMETRIES)))
 
@@ -106,12 +111,12 @@ class PlateResult(_model.RunStats):
         return float(self.force[0] / self.sinkage[0])
 
 
-def _lines(half: float, n: int, total: float) -> np.ndarray:
+def _lines(half: float, n: int, total: float, growth: float = 1.3) -> np.ndarray:
     """Fine zone [0, half] with n elements refined towards the plate edge, then a zone of edge-sized elements
     of the same extent, then growing elements to ``total``."""
     inner = _model.graded_line(half, n, half, refine_end=0.5)
     edge_h = inner[-1] - inner[-2]
-    outer = half + _model.graded_line(max(n // 2, 1) * edge_h, max(n // 2, 1), total - half, growth=1.3)
+    outer = half + _model.graded_line(max(n // 2, 1) * edge_h, max(n // 2, 1), total - half, growth=growth)
     return np.concatenate([inner, outer[1:]])
 
 
@@ -120,14 +125,14 @@ def plate_mesh(inp: PlateInput):
     n = 2 ** (inp.refinement + 1)
     total = inp.domain * inp.length
     half = inp.radius if inp.geometry == "axisymmetric" else inp.width / 2
-    xs = _lines(half, n, total)
-    depth = -_lines(half, n, total)[::-1]
+    xs = _lines(half, n, total, inp.growth)
+    depth = -_lines(half, n, total, inp.growth)[::-1]
     if inp.geometry == "axisymmetric":  # felupe: x axial (vertical), y radial
         return _model.quad8_mesh(depth, xs)
     if inp.geometry != "3d":
         return _model.quad8_mesh(xs, depth)
     ny = max(int(round(n * inp.length / inp.width)), n)
-    ys = _lines(inp.length / 2, ny, total)
+    ys = _lines(inp.length / 2, ny, total, inp.growth)
     return _model.hex20_mesh(xs, ys, depth)
 
 
