@@ -79,15 +79,20 @@ def test_fit_lsa_reads_the_3d_virtual_bevameter_file_as_written():
     assert _comment_value("block_depth_m (rigid base: LSA hardpan H)") == pytest.approx(SOIL.hardpan_depth)
 
 
-def test_fit_lsa_on_the_fe_curve_recovers_the_cohesion_of_the_fe_soil():
-    """The calibration loop: the LSA cohesion fitted to the FE curve of a Mohr-Coulomb soil (c = 13.05 kPa,
-    φ = 1°) with E and ν held at the FE values.  Tolerance 30 %: LSA is a reconstructed closed form (design
-    note §3), the FE a coarse 3D mesh, so the two curves differ in shape; φ of a clay is not identifiable from
-    one plate (its Nq, Nγ terms are below the misfit) and is not asserted."""
+def test_fit_lsa_on_the_fe_curve_finds_the_cohesion_but_cannot_separate_c_phi_h_from_one_clay_plate():
+    """The calibration loop on the worked example: LSA fitted to the FE curve of a Mohr-Coulomb soil
+    (c = 13.05 kPa, φ = 1°, rigid base at 0.58 m) with E and ν held at the FE values.
+
+    Measured: c = 13.6 kPa, φ = 0 (bound), H = 0.28 m, rms 7.1 %.  Asserted: the best-fit cohesion within
+    30 % of the FE input (LSA is a reconstructed closed form, design note §3, and the FE a coarse 3D mesh: the
+    FE curve reaches its plateau within 1 cm, LSA's hyperbola approaches it as 1/z, so the shapes differ), the
+    misfit below 10 %, and that the fit says c and φ are not identifiable: one clay plate whose pressure is
+    flat beyond 1 cm fixes only the plateau c·Nc·sc/D1, not c, φ and H separately (correlation c–φ ≈ −1)."""
     fit = _fit_json()
     c = fit["parameters"]["cohesion"]["value"]
     assert c == pytest.approx(SOIL.cohesion, rel=0.3)
     assert fit["rms_relative_error"] < 0.1
+    assert {"cohesion", "friction_angle"} <= set(fit["unidentifiable"])
 
 
 @pytest.mark.slow
