@@ -33,7 +33,9 @@ optional ``curve`` label, in order of first appearance.  Within a curve the inde
 shear displacement) must increase strictly; no value may be negative or NaN.  Rows with zero sinkage or zero
 displacement are kept in the curve (they are the origin) but carry no information for a fit.  Every error names
 the file and the line.  The virtual bevameter of the finite-element workflow writes
-``sinkage_m,pressure_Pa,plate_width_m,plate_length_m``, which this reader takes as it is.
+``sinkage_m,pressure_Pa,plate_width_m,plate_length_m``, which this reader takes as it is, except a plane-strain
+strip (``plate_length_m = inf``): the LSA law has no strip limit, so that is refused with the reason
+(:data:`STRIP_REFUSED`).
 """
 
 from __future__ import annotations
