@@ -333,9 +333,8 @@ class RunStats:
 
 def run_stats(mesh, dim: int, timer: "Timer", hist: "IncrementHistory") -> dict:
     """The :class:`RunStats` keyword arguments of a run on ``mesh`` with ``dim`` unknowns per node."""
-    seconds, cpu = (timer.seconds, timer.cpu_seconds) if isinstance(timer, Timer) else (float(timer), float("nan"))
-    return dict(elements=mesh.ncells, nodes=mesh.npoints, dofs=dim * mesh.npoints, wall_time=seconds,
-                cpu_time=cpu, cutbacks=hist.cutbacks, fnorms=hist.fnorms, stalled_solves=hist.stalled)
+    return dict(elements=mesh.ncells, nodes=mesh.npoints, dofs=dim * mesh.npoints, wall_time=timer.seconds,
+                cpu_time=timer.cpu_seconds, cutbacks=hist.cutbacks, fnorms=hist.fnorms, stalled_solves=hist.stalled)
 
 
 @dataclass
