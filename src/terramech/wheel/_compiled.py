@@ -232,7 +232,7 @@ def static_force(z, radius, p, x, w):
     return 2.0 * radius * width * ts * total
 
 
-KINK_RTOL = 1e-12  # as kernel.KINK_RTOL
+KINK_RTOL = 1e-7  # as kernel.KINK_RTOL
 KINK_ITER = 60  # as kernel.KINK_ITER
 KINK_MAX = 4  # as kernel.KINK_MAX
 SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(), + one per rule node

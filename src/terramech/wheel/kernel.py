@@ -181,7 +181,9 @@ def static_force_numpy(z: np.ndarray, radius: np.ndarray, width: float, law: st.
 
 
 #: A kink is located by Illinois (regula falsi) iterations to this fraction of its interval (at most KINK_ITER).
-KINK_RTOL = 1e-12
+#: The integrand's slope jumps there, so a position error δ costs ~|jump|·δ²: 1e-7 of the interval is ~1e-14 of
+#: the integral (1e-12 took a few more switch evaluations, ~5 % of a curve point, for nothing).
+KINK_RTOL = 1e-7
 KINK_ITER = 60
 #: Most kinks looked for in one interval.
 KINK_MAX = 4
