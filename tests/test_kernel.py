@@ -38,11 +38,15 @@ def rel(a, b, scale=None):
 
 
 # ------------------------------------------------------------------------------------------------- quadrature
-def test_graded_rule_is_exact_for_polynomials_and_resolves_an_end_point_singularity():
-    rule = K.graded_rule(1e-5)
+@pytest.mark.parametrize("accuracy", [1e-5, 1e-7])
+def test_graded_rule_is_exact_for_polynomials_and_resolves_an_end_point_singularity(accuracy):
+    rule = K.graded_rule(accuracy)
     assert np.all(np.diff(rule.x) > 0) and 0 < rule.x[0] and rule.x[-1] < 1
-    for k in range(4):  # every panel has >= 2 Gauss nodes: exact for cubics
-        assert abs(rule.w @ rule.x ** k - 1 / (k + 1)) < 1e-13
+    # geometric grading (accuracy < SINH_MIN_ACCURACY): every panel has >= 2 Gauss nodes, exact for cubics; the
+    # sinh end panels (Gauss in u = asinh(s/d)) integrate cubics to 1 % of the accuracy target (3e-8 at 1e-5)
+    exact = accuracy < K.SINH_MIN_ACCURACY
+    for k in range(4):
+        assert abs(rule.w @ rule.x ** k - 1 / (k + 1)) < (1e-13 if exact else 1e-2 * accuracy)
     # (1 − x)^0.1: Bekker's z^n at the end of the contact (n = 0.11 for heavy clay); exact 1/1.1
     assert abs(rule.w @ (1 - rule.x) ** 0.1 - 1 / 1.1) < 1e-5
     # s/(s + d), s = 1 − x, pole 1e-6 of the interval beyond its end: the shape of the LSA law at small local

@@ -388,7 +388,8 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         while q + 1 < panels.shape[0] and panels[q + 1, 0] <= xk:
             q += 1
         found[j, 1] = q
-    n_max = (panels.shape[1] - 4) // 2
+    n_max = (panels.shape[1] - 5) // 2
+    end = hi if toward_hi else lo  # the graded end (s = 0)
     j = 0
     while j < n_k:  # one group of kinks per panel
         q = int(found[j, 1])
@@ -400,13 +401,23 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             sums[k] -= contrib[q, k]
         p_lo = lo + length * x_lo if toward_hi else hi - length * x_hi
         p_hi = lo + length * x_hi if toward_hi else hi - length * x_lo
+        scale = panels[q, 4 + 2 * n_max]  # > 0: a sinh panel (kernel._sinh_nodes)
         left = p_lo
         for m in range(j, j_end + 2):
             right = found[m, 0] if m <= j_end else p_hi
             piece = right - left
+            u_a = u_b = 0.0
+            if scale > 0.0:
+                u_a, u_b = math.asinh(abs(left - end) / length / scale), math.asinh(abs(right - end) / length / scale)
             for i in range(size):
-                theta = left + piece * panels[q, 4 + i]
-                wk = piece * panels[q, 4 + n_max + i]
+                if scale > 0.0:
+                    e_u = math.exp(u_b + (u_a - u_b) * panels[q, 4 + i])  # sinh and cosh from one exp
+                    s_node = scale * 0.5 * (e_u - 1.0 / e_u)
+                    theta = end - length * s_node if toward_hi else end + length * s_node
+                    wk = length * scale * 0.5 * (e_u + 1.0 / e_u) * abs(u_a - u_b) * panels[q, 4 + n_max + i]
+                else:
+                    theta = left + piece * panels[q, 4 + i]
+                    wk = piece * panels[q, 4 + n_max + i]
                 sigma, tx, ty, _, _, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step,
                                                             sin_t0, p)
                 r0, r1, r2, r3, r4 = _integrands(wk, sigma, tx, ty, sin_th, cos_th)

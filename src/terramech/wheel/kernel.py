@@ -109,6 +109,23 @@ def _rule_parameters(accuracy: float) -> tuple[int, int, float, int, float]:
     return n_bulk, levels, sigma, n_min, 1.0
 
 
+#: Below this accuracy target the rule is graded geometrically all the way; at and above it the graded panels
+#: are replaced by one Gauss panel in u, s = d·sinh(u) (d = SINH_SCALE: the LSA law's pole lies ~1e-4…1e-3 of
+#: the interval beyond its end), which resolves that boundary layer with fewer nodes (docs/kernel.md).
+SINH_MIN_ACCURACY = 1e-6
+SINH_SCALE = 3e-4
+SINH_PANELS = 2  # equal parts of the u range
+SINH_NODES = 1.2  # nodes per sinh panel per digit of accuracy
+
+
+def _sinh_nodes(s_a: Any, s_b: Any, scale: Any, t01: np.ndarray, w01: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes x = 1 − s and weights of Gauss in u = asinh(s/d) over s ∈ [s_b, s_a] (any order; arrays broadcast as
+    (pieces, 1) against the Gauss nodes ``t01``/weights ``w01`` on [0, 1])."""
+    u_a, u_b = np.arcsinh(s_a / scale), np.arcsinh(s_b / scale)
+    u = u_b + (u_a - u_b) * t01
+    return 1.0 - scale * np.sinh(u), scale * np.cosh(u) * np.abs(u_a - u_b) * w01
+
+
 @lru_cache(maxsize=32)
 def graded_rule(accuracy: float = DEFAULT_ACCURACY) -> Rule:
     """Composite Gauss–Legendre rule on [0, 1], geometrically graded towards x = 1 (hp-grading).
@@ -116,6 +133,10 @@ def graded_rule(accuracy: float = DEFAULT_ACCURACY) -> Rule:
     With s = 1 − x the panels are [σ^(k+1), σ^k] (k = 0 … K−1) and [0, σ^K]; the node count falls by one per
     level from the bulk panel's.  This resolves an end-point singularity (zⁿ of Bekker's law) or a near pole
     (the LSA law's elastic term at small local sinkage) at a cost that grows with log(1/accuracy) only.
+    For ``accuracy >= SINH_MIN_ACCURACY`` (the default 1e-5 included) the graded panels on [0, σ] are replaced
+    by SINH_PANELS Gauss panels in u = asinh(s/d), d = SINH_SCALE, of ⌈SINH_NODES·log10(1/accuracy)⌉ nodes
+    each (19 nodes in all at 1e-5 instead of 27; a kink in such a panel is split in u, :func:`_interval`).
+    The last column of ``panels`` holds d (0: a plain Gauss panel).
 
     Parameters
     ----------
@@ -124,20 +145,32 @@ def graded_rule(accuracy: float = DEFAULT_ACCURACY) -> Rule:
     """
     accuracy = check_range("accuracy", accuracy, 1e-14, 1e-2, high_inclusive=True, unit="- (relative error)")
     n_bulk, levels, sigma, n_min, drop = _rule_parameters(accuracy)
-    edges = [sigma ** k for k in range(levels + 1)] + [0.0]  # s-edges, decreasing: 1, σ, σ², …, σ^K, 0
-    sizes = [max(n_min, n_bulk - int(drop * k)) for k in range(levels + 1)]
-    n_max = max(sizes)
+    if accuracy >= SINH_MIN_ACCURACY:  # bulk panel, then one sinh-mapped panel on [0, σ] (SINH_SCALE)
+        u_max = math.asinh(sigma / SINH_SCALE)
+        s_edges = [sigma] + [SINH_SCALE * math.sinh(u_max * (1.0 - (k + 1) / SINH_PANELS))
+                             for k in range(SINH_PANELS)]
+        n_sinh = int(math.ceil(SINH_NODES * -math.log10(accuracy)))
+        specs = [(1.0, sigma, n_bulk, 0.0)] + [(s_edges[k], s_edges[k + 1], n_sinh, SINH_SCALE)
+                                               for k in range(SINH_PANELS)]
+    else:
+        edges = [sigma ** k for k in range(levels + 1)] + [0.0]  # s-edges, decreasing: 1, σ, σ², …, σ^K, 0
+        specs = [(edges[k], edges[k + 1], max(n_min, n_bulk - int(drop * k)), 0.0) for k in range(levels + 1)]
+    n_max = max(spec[2] for spec in specs)
     xs, ws, rows, start = [], [], [], 0
-    for k in range(levels + 1):  # in increasing x: the bulk panel first
-        s_hi, s_lo = edges[k], edges[k + 1]
-        t, wt = np.polynomial.legendre.leggauss(sizes[k])
+    for s_hi, s_lo, size, scale in specs:  # in increasing x: the bulk panel first
+        t, wt = np.polynomial.legendre.leggauss(size)
         t01, w01 = 0.5 * (t + 1.0), 0.5 * wt
         x_lo, x_hi = 1.0 - s_hi, 1.0 - s_lo
-        xs.append(x_lo + (x_hi - x_lo) * t01)
-        ws.append((x_hi - x_lo) * w01)
-        pad = n_max - sizes[k]
-        rows.append(np.concatenate(([x_lo, x_hi, start, sizes[k]], t01, np.full(pad, 0.5), w01, np.zeros(pad))))
-        start += sizes[k]
+        if scale > 0.0:
+            xp, wp = _sinh_nodes(s_hi, s_lo, scale, t01, w01)
+        else:
+            xp, wp = x_lo + (x_hi - x_lo) * t01, (x_hi - x_lo) * w01
+        order = np.argsort(xp)
+        xs.append(xp[order])
+        ws.append(wp[order])
+        pad = n_max - size
+        rows.append(np.concatenate(([x_lo, x_hi, start, size], t01, np.full(pad, 0.5), w01, np.zeros(pad), [scale])))
+        start += size
     x, w, panels = np.concatenate(xs), np.concatenate(ws), np.array(rows)
     for a in (x, w, panels):
         a.setflags(write=False)
@@ -291,7 +324,7 @@ def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool
     if rows.size == 0:
         return sums
     pan = rule.panels
-    n_max = (pan.shape[1] - 4) // 2
+    n_max = (pan.shape[1] - 5) // 2
     span = (hi - lo)[rows]
     xk = (kink - lo[rows]) / span if toward_hi else (hi[rows] - kink) / span
     panel = np.clip(np.searchsorted(pan[:, 0], xk, side="right") - 1, 0, pan.shape[0] - 1)
@@ -313,8 +346,19 @@ def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool
     b = np.concatenate((kink, p_hi[last]))
     prow = np.concatenate((rows, rows[last]))
     ppan = np.concatenate((panel, panel[last]))
-    t, wt = pan[ppan, 4:4 + n_max], pan[ppan, 4 + n_max:]
-    piece = _integrals(fields.take(prow), a[:, None] + (b - a)[:, None] * t, (b - a)[:, None] * wt)
+    t, wt = pan[ppan, 4:4 + n_max], pan[ppan, 4 + n_max:4 + 2 * n_max]
+    theta_p, weight_p = a[:, None] + (b - a)[:, None] * t, (b - a)[:, None] * wt
+    scale = pan[ppan, -1]
+    mapped = scale > 0.0
+    if mapped.any():  # a piece of a sinh panel: Gauss in u = asinh(s/d), s the distance to the graded end
+        length_p = (hi - lo)[prow[mapped]][:, None]
+        end = (hi if toward_hi else lo)[prow[mapped]][:, None]
+        s_a, s_b = np.abs(a[mapped, None] - end) / length_p, np.abs(b[mapped, None] - end) / length_p
+        x_p, w_p = _sinh_nodes(s_a, s_b, scale[mapped, None], t[mapped], wt[mapped])
+        s_p = 1.0 - x_p
+        theta_p[mapped] = end - length_p * s_p if toward_hi else end + length_p * s_p
+        weight_p[mapped] = length_p * w_p
+    piece = _integrals(fields.take(prow), theta_p, weight_p)
     # scan contributions of the replaced panels
     g_rows, g_pan = rows[first], panel[first]
     idx = np.arange(rule.size)
