@@ -26,7 +26,8 @@ copies of the same functions (:mod:`terramech.wheel._compiled`, each tested agai
 original) in a loop over points; it is what makes one operating point cost microseconds.
 
 The accuracy parameter ``accuracy`` is the target relative error of the integrals (default 1e-5, achieved
-errors on the thesis soils 1e-7 … 2e-5); it sets the grading depth and the number of nodes.  See docs/kernel.md.
+errors on the thesis soils and option cases 5e-8 … 4e-5); it sets the grading depth (or, at >= 1e-6, the sinh
+end panels) and the number of nodes.  See docs/kernel.md.
 """
 
 from __future__ import annotations
@@ -96,8 +97,9 @@ def _rule_parameters(accuracy: float) -> tuple[int, int, float, int, float]:
     Tuned on the thesis soils and wheels (benchmarks/bench_kernel.py prints the achieved errors): the bulk panel
     needs ~log(1/accuracy)/(2 ln ρ) nodes (ρ ≈ 2.3 for a singularity at the graded end and σ = 0.15); the graded
     panels go down to a relative size ~10·accuracy, below which whatever the integrand does contributes less
-    than ~accuracy of the integral (it is bounded, and the panel's two nodes still integrate it).  At accuracy
-    1e-5: 27 nodes per interval (7 on the bulk panel, 6 graded panels), worst achieved error 1.9e-5 on torque,
+    than ~accuracy of the integral (it is bounded, and the panel's two nodes still integrate it).  (At
+    ``accuracy >= SINH_MIN_ACCURACY`` only the bulk panel's count is used: the rest is sinh end panels,
+    :func:`graded_rule`.)  Graded all the way at accuracy 1e-5: 27 nodes per interval (7 on the bulk panel, 6 graded panels), worst achieved error 1.9e-5 on torque,
     1.5e-5 on sinkage over the thesis soils and the option cases (grading two levels deeper, 31 nodes, gave the
     same errors; a 6-node bulk panel, 9e-5 on sinkage, and σ = 0.1, 7e-5, came too close to the 1e-4 target).
     """
