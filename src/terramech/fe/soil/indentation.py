@@ -86,6 +86,8 @@ class IndentationInput:
     domain_length: float | None = None
     domain_depth: float | None = None
     contact_multiplier: float = 10.0
+    stall_tol: float = 1e-5
+    viscous_ratio: float = 0.0
 
     def __post_init__(self) -> None:
         check_range("diameter", self.diameter, 0.0, None, low_inclusive=False, unit="m")
@@ -94,6 +96,8 @@ class IndentationInput:
         check_range("increments", self.increments, 1, 10000, high_inclusive=True)
         check_range("friction", self.friction, 0.0, None, unit="-")
         check_range("contact_multiplier", self.contact_multiplier, 0.0, None, low_inclusive=False)
+        check_range("stall_tol", self.stall_tol, 0.0, 0.1, low_inclusive=False, high_inclusive=True)
+        check_range("viscous_ratio", self.viscous_ratio, 0.0, None)
         _model.check_refinement(self.refinement)
 
     @property
@@ -156,7 +160,7 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
         region, fieldc = _model.solid_field(mesh, "plane-strain")
         u = fieldc[0]
         soil = inp.soil
-        solid = fem.SolidBody(felupe_material(soil), fieldc)
+        solid = fem.SolidBody(felupe_material(soil, viscous_ratio=inp.viscous_ratio), fieldc)
         items = [solid]
         if soil.density > 0:
             set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=1)
@@ -173,7 +177,7 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
             fieldc, items, boundaries, "centre_y", inp.diameter * inp.max_sinkage_ratio, inp.increments,
             np.array([centre]), 1, 2.0 * inp.width, label="wheel indentation",
             what_to_try="more increments, a lower contact_multiplier (e.g. 3), or another mesh level",
-            progress=progress, max_cutbacks=8)
+            progress=progress, max_cutbacks=8, stall_tol=inp.stall_tol)
     sink = np.asarray(hist.values)
     scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
     return IndentationResult(sink, force, sink / inp.diameter, force / scale,

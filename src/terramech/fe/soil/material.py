@@ -140,8 +140,13 @@ class SoilModel:
         return model.drucker_prager(match) if law == "drucker-prager" else model
 
 
-def _soil_function(de, en, sn, zn, bulk, shear, kind, a, b, c, apex_stiffness=1e-3, tangent=True, **kwargs):
+def _soil_function(de, en, sn, zn, bulk, shear, kind, a, b, c, apex_stiffness=1e-3, viscous_ratio=0.0,
+                   tangent=True, **kwargs):
     """felupe ``MaterialStrain`` function: trial stress, return mapping, consistent tangent.
+
+    With ``viscous_ratio`` r = Δt/η > 0 the return is Duvaut-Lions viscoplastic (Simo & Hughes 1998, §2.7):
+    σ = (σ_trial + r·σ_inviscid)/(1 + r), tangent (C + r·C_ep)/(1 + r); r is per Newton solve (the relaxation
+    time η is a fixed fraction 1/r of each pseudo-time sub-step).  0 (default) is the inviscid return.
 
     At apex returns the consistent tangent is zero; ``apex_stiffness`` × the elastic tangent is used there
     instead, so that a patch of soil at the apex (cohesionless surface soil) does not make the stiffness
@@ -156,20 +161,25 @@ def _soil_function(de, en, sn, zn, bulk, shear, kind, a, b, c, apex_stiffness=1e
     out = plasticity._many(kind, trial_pts, bulk, shear, a, b, c, tangent)
     stress = np.moveaxis(out[0], (-2, -1), (0, 1))
     state = [zn[0] + out[1][None], out[2][None].astype(float)]
+    if viscous_ratio > 0:
+        stress = (trial + viscous_ratio * stress) / (1.0 + viscous_ratio)
     dsde = None
     if tangent:
         tan = out[3]
         apex = out[2] == plasticity.REGION_APEX
         if apex.any():  # the consistent apex tangent is zero: keep a small elastic stiffness for Newton
             tan[apex] = apex_stiffness * plasticity.elastic_tangent(bulk, shear)
+        if viscous_ratio > 0:
+            tan = (plasticity.elastic_tangent(bulk, shear) + viscous_ratio * tan) / (1.0 + viscous_ratio)
         dsde = np.moveaxis(tan, (-4, -3, -2, -1), (0, 1, 2, 3))
     return dsde, stress, state
 
 
-def felupe_material(model: SoilModel, apex_stiffness: float = 1e-3):
+def felupe_material(model: SoilModel, apex_stiffness: float = 1e-3, viscous_ratio: float = 0.0):
     """A ``felupe.MaterialStrain`` (small strain) of the soil ``model``.
 
-    ``apex_stiffness``: fraction of the elastic tangent used at apex returns (see ``_soil_function``).
+    ``apex_stiffness``: fraction of the elastic tangent used at apex returns; ``viscous_ratio``: Δt/η of the
+    optional Duvaut-Lions regularisation, 0 = inviscid (see ``_soil_function``).
 
     State variables per quadrature point: accumulated plastic multiplier Σ Δγ [-] and the region code of the last
     return (``plasticity.REGION_*``).  felupe keeps the strain and stress of the last converged increment itself.
@@ -179,7 +189,7 @@ def felupe_material(model: SoilModel, apex_stiffness: float = 1e-3):
     kind, a, b, c = model.strength()
     return fem.MaterialStrain(material=_soil_function, dim=3, statevars=((1,), (1,)), framework="small-strain",
                               bulk=model.bulk_modulus, shear=model.shear_modulus, kind=kind, a=a, b=b, c=c,
-                              apex_stiffness=apex_stiffness)
+                              apex_stiffness=apex_stiffness, viscous_ratio=viscous_ratio)
 
 
 def quadrature_points(field) -> np.ndarray:
