@@ -219,3 +219,45 @@ def test_per_point_functions_compile_with_numba():
     for fn, args in ((P.dp_return, (TB_TC, D_TC, 0.2)), (P.mc_return, (math.sin(PHI), C, 0.1))):
         compiled = numba.njit(cache=True)(fn)  # cached: the Mohr-Coulomb compile takes ~10 s
         np.testing.assert_allclose(compiled(trial, K, G, *args)[0], fn(trial, K, G, *args)[0], rtol=1e-12)
+
+
+def _viscous_point(de, ratio):
+    """One Mohr-Coulomb point through the felupe material function (``material._soil_function``)."""
+    from terramech.fe.soil import material
+
+    bulk, shear = P.bulk_modulus(10e6, 0.3), P.shear_modulus(10e6, 0.3)
+    sn = np.diag([-20e3, -20e3, -20e3]).reshape(3, 3, 1, 1)
+    dsde, stress, _ = material._soil_function(de.reshape(3, 3, 1, 1), None, sn, [np.zeros((1, 1, 1))] * 2, bulk,
+                                              shear, 1, math.sin(math.radians(30)), 5e3, 0.0, viscous_ratio=ratio)
+    return dsde[..., 0, 0], stress[..., 0, 0]
+
+
+@pytest.mark.parametrize("ratio", [0.5, 10.0])
+def test_duvaut_lions_tangent_is_the_derivative_of_its_stress(ratio):
+    """The viscoplastic (Duvaut-Lions) stress map's tangent against central differences (1e-4 relative: the
+    differences' truncation error on a smooth plane of the return)."""
+    de = np.array([[-2e-2, 0, 0], [0, 8e-3, 0], [0, 0, 3e-3]])
+    tan, _ = _viscous_point(de, ratio)
+    assert _viscous_point(de, 0.0)[1][0, 0] > _viscous_point(de, 1e-12)[1][0, 0]  # a plastic step
+    h = 1e-8
+    for i, j in ((0, 0), (1, 1), (0, 1)):
+        e = np.zeros((3, 3))
+        e[i, j] = e[j, i] = h / (2.0 if i != j else 1.0)
+        fd = (_viscous_point(de + e, ratio)[1] - _viscous_point(de - e, ratio)[1]) / (2 * h)
+        an = np.einsum("ijkl,kl->ij", tan, e / h)
+        np.testing.assert_allclose(an, fd, rtol=1e-4, atol=1e-4 * np.abs(tan).max())
+
+
+def test_duvaut_lions_overstress_falls_as_one_over_one_plus_ratio():
+    """Plastic step: σ − σ_inviscid = (σ_trial − σ_inviscid)/(1 + r), so r → ∞ recovers the inviscid return and
+    the overstress is outside the yield surface (F > 0); an elastic step is unchanged."""
+    de = np.array([[-2e-2, 0, 0], [0, 8e-3, 0], [0, 0, 3e-3]])
+    _, inviscid = _viscous_point(de, 0.0)
+    _, trial = _viscous_point(de, 1e-12)  # r -> 0: the trial stress
+    for ratio in (1.0, 9.0, 99.0):
+        _, s = _viscous_point(de, ratio)
+        np.testing.assert_allclose(s - inviscid, (trial - inviscid) / (1 + ratio), rtol=1e-6,
+                                   atol=1e-9 * np.abs(trial).max())
+        assert P.mc_yield(s, math.sin(math.radians(30)), 5e3) > 0
+    small = 1e-3 * de
+    np.testing.assert_allclose(_viscous_point(small, 5.0)[1], _viscous_point(small, 0.0)[1], rtol=1e-12)
