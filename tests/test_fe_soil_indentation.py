@@ -68,7 +68,9 @@ def test_cohesive_curve_rises_monotonically_with_falling_slope(law):
 FRICTIONAL_LIMIT = ("measured: the frictional soil (c = 0.0125 ρgd, φ = 45°, ψ = 0) stops converging at s ≈ 4 mm "
                     "(s/d ≈ 0.008, MC) and 14 mm (s/d ≈ 0.026, DP) on the level-0 mesh (ConvergenceError after 8 "
                     "successive cutbacks): quadrature points toggle between the elastic and the plastic branch of "
-                    "the non-associated return and Newton cycles; level 1 stops earlier (0.7 mm, MC)")
+                    "the non-associated return and Newton cycles; level 1 stops earlier (0.7 mm, MC).  A looser "
+                    "stall_tol (1e-4 ... 5e-3) stops earlier; a Duvaut-Lions return converges only where it "
+                    "raises the cohesive curve by 30-84 % (docs/fe-soil.md)")
 
 
 @pytest.mark.slow
