@@ -116,6 +116,31 @@ def gravity_item(fieldc, unit_weight: float, vertical_axis: int):
     return fem.SolidBodyForce(fieldc, values=values)
 
 
+def soil_items(fieldc, soil, umat, vertical_axis: int, gravity: bool = True) -> list:
+    """The items of a soil model: ``[solid]`` (a ``felupe.SolidBody`` of ``umat``), and for a soil with weight
+    (``gravity`` and density > 0) its geostatic initial stress below the surface z = 0 and the body force.
+
+    Parameters
+    ----------
+    soil : SoilModel
+        The soil (its unit weight and K0 give the initial stress).
+    umat : felupe material
+        Usually :func:`.material.felupe_material` of ``soil``.
+    vertical_axis : int
+        Index of the vertical direction (1 in plane strain, 2 in 3D).
+    """
+    import felupe as fem
+
+    from .material import set_geostatic_stress
+
+    solid = fem.SolidBody(umat, fieldc)
+    items = [solid]
+    if gravity and soil.density > 0:
+        set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=vertical_axis)
+        items.append(gravity_item(fieldc, soil.unit_weight, vertical_axis))
+    return items
+
+
 def _pardiso():
     """The ``pypardiso`` module (optional extra ``pardiso``) or None."""
     try:

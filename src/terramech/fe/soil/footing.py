@@ -15,7 +15,7 @@ import numpy as np
 
 from ...errors import ParameterError, check_range
 from . import _model
-from .material import SoilModel, felupe_material, set_geostatic_stress
+from .material import SoilModel, felupe_material
 
 
 @dataclass(frozen=True)
@@ -119,18 +119,11 @@ def run_footing(inp: FootingInput, progress=None) -> FootingResult:
     ConvergenceError
         If an increment does not converge after the cutbacks.
     """
-    import felupe as fem
-
     with _model.Timer() as timer:
         mesh = footing_mesh(inp)
         region, fieldc = _model.solid_field(mesh, "plane-strain", inp.integration)
         u = fieldc[0]
-        umat = felupe_material(inp.soil)
-        solid = fem.SolidBody(umat, fieldc)
-        items = [solid]
-        if inp.soil.density > 0:
-            set_geostatic_stress(solid, inp.soil, surface=0.0, vertical_axis=1)
-            items.append(_model.gravity_item(fieldc, inp.soil.unit_weight, 1))
+        items = _model.soil_items(fieldc, inp.soil, felupe_material(inp.soil), 1)
         x, y = mesh.points.T
         tol_x = 1e-9 * inp.width
         b2 = inp.width / 2

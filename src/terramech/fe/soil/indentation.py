@@ -21,7 +21,7 @@ import numpy as np
 from ...constants import GRAVITY
 from ...errors import ParameterError, check_range
 from . import _model
-from .material import SoilModel, felupe_material, set_geostatic_stress
+from .material import SoilModel, felupe_material
 
 THESIS_SOILS = ("cohesive", "frictional")
 
@@ -160,11 +160,8 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
         region, fieldc = _model.solid_field(mesh, "plane-strain")
         u = fieldc[0]
         soil = inp.soil
-        solid = fem.SolidBody(felupe_material(soil, viscous_ratio=inp.viscous_ratio), fieldc)
-        items = [solid]
-        if soil.density > 0:
-            set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=1)
-            items.append(_model.gravity_item(fieldc, soil.unit_weight, 1))
+        items = _model.soil_items(fieldc, soil, felupe_material(soil, viscous_ratio=inp.viscous_ratio), 1)
+        solid = items[0]
         contact = fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
                                            friction=inp.friction, multiplier=inp.contact_multiplier,
                                            items=[solid], multiplier_update="once")
@@ -276,11 +273,8 @@ def run_indentation_3d(inp: IndentationInput, progress=None, *,
         centre = mesh.npoints - 1
         region, fieldc = _model.solid_field(mesh, "3d")
         soil = inp.soil
-        solid = fem.SolidBody(felupe_material(soil), fieldc)
-        items = [solid]
-        if soil.density > 0:
-            set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=2)
-            items.append(_model.gravity_item(fieldc, soil.unit_weight, 2))
+        items = _model.soil_items(fieldc, soil, felupe_material(soil), 2)
+        solid = items[0]
         items.append(fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
                                               axis=[0.0, 1.0, 0.0], friction=inp.friction,
                                               multiplier=inp.contact_multiplier, items=[solid]))

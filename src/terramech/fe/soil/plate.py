@@ -19,7 +19,7 @@ import numpy as np
 
 from ...errors import ParameterError, check_range
 from . import _model
-from .material import SoilModel, felupe_material, set_geostatic_stress
+from .material import SoilModel, felupe_material
 
 
 @dataclass(frozen=True)
@@ -158,11 +158,7 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
             umat = fem.LinearElastic(E=soil.youngs_modulus, nu=soil.poisson_ratio)
         else:
             umat = felupe_material(soil)
-        solid = fem.SolidBody(umat, fieldc)
-        items = [solid]
-        if soil.density > 0 and not inp.elastic:
-            set_geostatic_stress(solid, soil, surface=0.0, vertical_axis=vert)
-            items.append(_model.gravity_item(fieldc, soil.unit_weight, vert))
+        items = _model.soil_items(fieldc, soil, umat, vert, gravity=not inp.elastic)
         pts = mesh.points
         tol = 1e-9 * inp.length
         on_plate = np.abs(pts[:, vert]) < tol
