@@ -61,6 +61,11 @@ def _inline(fn):
     return numba.njit(cache=True, error_model="numpy", inline="always")(fn) if AVAILABLE else fn
 
 
+def _njit_vector(fn):
+    """:func:`_njit` with fused multiply-adds allowed (the vector node pass, :func:`_nodes_fast`)."""
+    return numba.njit(cache=True, error_model="numpy", fastmath={"contract"})(fn) if AVAILABLE else fn
+
+
 # ---------------------------------------------------------------------------- compiled copies of stress.py
 @_njit
 def contact_angle(z, radius):
@@ -307,31 +312,204 @@ def _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k):
     return n_k
 
 
+# ------------------------------------------------------------------ vector node pass (LSA, segment plates)
+# Polynomials instead of libm calls, so that LLVM vectorises the node loop (numba's SVML vector maths is not
+# available): Taylor series, truncated where the next term is below 1e-17 on the ranges the fast path admits
+# (:func:`_fast_constants` checks them per interval; elsewhere the scalar :func:`_node` runs).
+_SIN = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(12))  # x, x³, …, x²³: |x| <= π/2
+_COS = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(13))  # 1, x², …, x²⁴
+_EXP = tuple((-1.0) ** k / math.factorial(k) for k in range(17))  # e^(−v), 0 <= v <= 40/64
+_EXPM1 = tuple((-1.0) ** (k + 1) / math.factorial(k + 1) for k in range(15))  # expm1(−u), 0 <= u < 0.5
+_LOG = tuple(2.0 / (2 * k + 1) for k in range(16))  # ln x = 2 atanh(y), y = (x − 1)/(x + 1), |y| <= 0.35
+_ATAN = tuple((-1.0) ** k / (2 * k + 1) for k in range(8))  # atan x = π/2 − atan(y), y = 1/x <= 1/VECTOR_ATAN
+EXP_SQUARINGS = 6  # e^(−u) = (e^(−u/64))^64
+EXP_CLAMP = 40.0  # e^(−40) = 4e-18: expm1(−u) = −1 to rounding above
+LOG_Y_MAX = 0.35  # |y| of the ln-series (truncation |y|³²/33 < 1e-16)
+VECTOR_ATAN = 10.0  # smallest depth ratio of the vector pass' atan series (truncation y¹⁷/17 < 1e-18)
+LANES = 4  # the node buffer is padded to a multiple of this (the vector width LLVM compiles the loop to)
+NODE_COLS = 7  # σ, τx, τy, jx, τ_soil − μσ, sin θ, cos θ (as _node)
+
+
+@_inline
+def poly_sin(x):
+    """sin x for |x| <= π/2 (Taylor to x²³: error < 2e-18)."""
+    x2 = x * x
+    return x * (_SIN[0] + x2 * (_SIN[1] + x2 * (_SIN[2] + x2 * (_SIN[3] + x2 * (_SIN[4] + x2 * (_SIN[5] + x2 * (_SIN[6] + x2 * (_SIN[7] + x2 * (_SIN[8] + x2 * (_SIN[9] + x2 * (_SIN[10] + x2 * (_SIN[11]))))))))))))
+
+
+@_inline
+def poly_cos(x):
+    """cos x for |x| <= π/2 (Taylor to x²⁴: error < 1e-19)."""
+    x2 = x * x
+    return _COS[0] + x2 * (_COS[1] + x2 * (_COS[2] + x2 * (_COS[3] + x2 * (_COS[4] + x2 * (_COS[5] + x2 * (_COS[6] + x2 * (_COS[7] + x2 * (_COS[8] + x2 * (_COS[9] + x2 * (_COS[10] + x2 * (_COS[11] + x2 * (_COS[12]))))))))))))
+
+
+@_inline
+def poly_expm1_neg(u):
+    """expm1(−u) for u >= 0: a Taylor series below 0.5, else (e^(−u/64))^64 − 1 (relative error ~1e-14)."""
+    v = min(u, EXP_CLAMP) * (1.0 / 64.0)
+    e = _EXP[0] + v * (_EXP[1] + v * (_EXP[2] + v * (_EXP[3] + v * (_EXP[4] + v * (_EXP[5] + v * (_EXP[6] + v * (_EXP[7] + v * (_EXP[8] + v * (_EXP[9] + v * (_EXP[10] + v * (_EXP[11] + v * (_EXP[12] + v * (_EXP[13] + v * (_EXP[14] + v * (_EXP[15] + v * (_EXP[16]))))))))))))))))
+    for _ in range(EXP_SQUARINGS):
+        e = e * e
+    return u * (_EXPM1[0] + u * (_EXPM1[1] + u * (_EXPM1[2] + u * (_EXPM1[3] + u * (_EXPM1[4] + u * (_EXPM1[5] + u * (_EXPM1[6] + u * (_EXPM1[7] + u * (_EXPM1[8] + u * (_EXPM1[9] + u * (_EXPM1[10] + u * (_EXPM1[11] + u * (_EXPM1[12] + u * (_EXPM1[13] + u * (_EXPM1[14]))))))))))))))) if u < 0.5 else e - 1.0
+
+
+@_inline
+def poly_log(x):
+    """ln x for |x − 1|/(x + 1) <= LOG_Y_MAX (atanh series to y²³)."""
+    y = (x - 1.0) / (x + 1.0)
+    y2 = y * y
+    return y * (_LOG[0] + y2 * (_LOG[1] + y2 * (_LOG[2] + y2 * (_LOG[3] + y2 * (_LOG[4] + y2 * (_LOG[5] + y2 * (_LOG[6] + y2 * (_LOG[7] + y2 * (_LOG[8] + y2 * (_LOG[9] + y2 * (_LOG[10] + y2 * (_LOG[11] + y2 * (_LOG[12] + y2 * (_LOG[13] + y2 * (_LOG[14] + y2 * (_LOG[15]))))))))))))))))
+
+
+@_inline
+def poly_atan_large(y):
+    """atan(1/y) for 0 < y <= 1/VECTOR_ATAN: π/2 − (y − y³/3 + … − y¹⁵/15) (:func:`atan_large` to rounding)."""
+    y2 = y * y
+    return _HALF_PI - y * (_ATAN[0] + y2 * (_ATAN[1] + y2 * (_ATAN[2] + y2 * (_ATAN[3] + y2 * (_ATAN[4] + y2 * (_ATAN[5] + y2 * (_ATAN[6] + y2 * (_ATAN[7]))))))))
+
+
+@_njit
+def _fast_constants(lo, hi, radius, t0, z, sin_half_step, p):
+    """Whether the vector pass may run on [lo, hi] (θ [rad]), and its constants (ln(L/(R·sin(Δ/2)·c)), 1/c).
+
+    It reproduces :func:`_node` for the LSA law with ``segment`` plates where, on the whole interval, the plate
+    ratio B/L is below SMALL_RATIO (the series branch of :func:`rigid_plate_factor`), the depth ratios are above
+    VECTOR_ATAN (:func:`poly_atan_large`), and cos θ/c stays within the ln-series' range, c = √(cos_min·cos_max).
+    """
+    if p[P_LAW] != 0.0 or p[P_PLATE] != 0.0 or not hi > lo:
+        return False, 0.0, 0.0
+    c_max = 1.0 if lo <= 0.0 <= hi else math.cos(min(abs(lo), abs(hi)))
+    c_min = math.cos(max(abs(lo), abs(hi)))
+    if not c_min > 0.0:
+        return False, 0.0, 0.0
+    c_mid = math.sqrt(c_min * c_max)
+    y = (c_max - c_mid) / (c_max + c_mid)
+    b_max = 2.0 * radius * c_max * sin_half_step
+    k = P_LAWPAR
+    depth = (p[k + 6] - z) / b_max  # local sinkage <= z
+    ok = (y <= LOG_Y_MAX and b_max < SMALL_RATIO * p[P_WIDTH] and b_max > 0.0
+          and min(_HALF_PI, 1.0 / p[k + 7]) * depth > VECTOR_ATAN)
+    return ok, math.log(p[P_WIDTH] / (radius * sin_half_step * c_mid)), 1.0 / c_mid
+
+
+@_njit_vector
+def _nodes_fast(th, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_half_step, s0, sin_t0, ln_const,
+                inv_cmid, p):
+    """:func:`_node` at θ = th[0:m] into o[:, 0:m] for the LSA law with ``segment`` plates (where
+    :func:`_fast_constants` admits it): the same formulas with polynomial sin, cos, ln and expm1 and no branch
+    per node, so that the loop is vectorised.  ``front``: the interval [θM, θ0] (else [θr, θM])."""
+    k = P_LAWPAR
+    k_c, k_cr, k_z, k_zr, k_b, k_el, h, a0 = p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], p[k + 5], p[k + 6], \
+        p[k + 7]
+    inv_width, inv_kel = 1.0 / p[P_WIDTH], 1.0 / k_el
+    inv_kx, inv_ky, c_soil, tan_phi = 1.0 / p[P_KX], 1.0 / p[P_KY], p[P_C], p[P_TANPHI]
+    span = tm - tr
+    rear_q = (t0 - tm) / (span if span > 0.0 else 1.0)
+    two_r = 2.0 * radius
+    capped = cap >= 0.0
+    for j in range(m):
+        theta = th[j]
+        sin_th, cos_th = poly_sin(theta), poly_cos(theta)
+        if front:
+            half = sin_th * sin_th / (2.0 * (1.0 + cos_th))
+        else:
+            sh = poly_sin(0.5 * (t0 - (theta - tr) * rear_q))
+            half = sh * sh
+        z = max(two_r * (s0 - half), 0.0)
+        b = two_r * cos_th * sin_half_step  # segment_plate: B < L = width (checked)
+        ratio = b * inv_width
+        bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * b
+        y = b / (h - z)  # 1/depth ratio
+        a1, a2 = poly_atan_large(y * (1.0 / _HALF_PI)), poly_atan_large(y * a0)
+        r2 = ratio * ratio  # rigid_plate_factor's series, ln(2/r) = ln(L/(R sin(Δ/2) c)) − ln(cos θ/c)
+        factor = 1.0 + (ln_const - poly_log(cos_th * inv_cmid)) + r2 * (1.0 / 12.0 - r2 * (3.0 / 160.0 - r2 * (
+            5.0 / 672.0)))
+        ez = z * inv_kel
+        sigma = _HALF_PI * ez * bi / (a1 * ez + a2 * (factor * b) * bi)
+        jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
+        jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
+        ux, uy = jx * inv_kx, jy * inv_ky
+        u = math.sqrt(ux * ux + uy * uy)
+        tau = (c_soil + sigma * tan_phi) * -poly_expm1_neg(u)
+        limit = cap * sigma
+        sw_cap = tau - limit if capped else 1.0
+        tau = min(tau, limit) if capped else tau
+        per_u = tau / u if u > 0.0 else 0.0
+        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j], o[5, j], o[6, j] = sigma, per_u * ux, per_u * uy, jx, sw_cap, \
+            sin_th, cos_th
+
+
+@_njit
+def _eval_nodes(th, o, m, fast, front, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+    """:func:`_node` at th[0:m] into the node buffer ``o`` (NODE_COLS rows): the vector pass where ``fast``
+    = (admitted, ln constant, 1/c) of :func:`_fast_constants` admits it (th padded to a multiple of LANES with its
+    last value), else the scalar node."""
+    if fast[0]:
+        m_pad = (m + LANES - 1) // LANES * LANES
+        for j in range(m, m_pad):
+            th[j] = th[m - 1]
+        _nodes_fast(th, o, m_pad, front, radius, t0, tm, tr, slip, tan_a, cap, step[0], step[1], sin_t0, fast[1],
+                    fast[2], p)
+        return
+    for j in range(m):
+        r = _node(th[j], radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        for q in range(NODE_COLS):
+            o[q, j] = r[q]
+
+
+@_njit
+def node_capacity(n_rule, n_panel):
+    """Entries of the node buffer: a rule and its two end samples, or the pieces of one split panel (at most
+    KINK_MAX kinks in it), padded to LANES."""
+    m = max(n_rule + 2, (KINK_MAX + 1) * n_panel)
+    return (m + LANES - 1) // LANES * LANES
+
+
+@_njit
+def node_buffers(scratch, n_rule, n_panel):
+    """Views of the scratch array (:func:`scratch_for`) after its first SCRATCH_ROWS + n_rule rows: the node
+    angles θ, weights and the NODE_COLS × capacity outputs."""
+    cap_n = node_capacity(n_rule, n_panel)
+    flat = scratch[SCRATCH_ROWS + n_rule:].reshape(-1)
+    return flat[:cap_n], flat[cap_n:2 * cap_n], flat[2 * cap_n:(2 + NODE_COLS) * cap_n].reshape(NODE_COLS, cap_n)
+
+
+@_njit
+def scratch_rows(n_rule, n_panel):
+    """Rows (of 5) of the scratch array for a rule of n_rule nodes, panels of at most n_panel nodes."""
+    return SCRATCH_ROWS + n_rule + -(-(2 + NODE_COLS) * node_capacity(n_rule, n_panel) // 5)
+
+
 @_njit
 def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
-              work, contrib):
+              work, contrib, nodes):
     """Integrals over [lo, hi] into ``sums`` (``kernel._interval``): graded rule, and the Gauss panels that
     contain a kink replaced by Gauss rules of the same order on their pieces.  ``work`` (2·KINK_MAX+1, 5) and
-    ``contrib`` (>= panels, 5) are scratch: the scan's sum per panel, so that a split panel's is taken off."""
+    ``contrib`` (>= panels, 5) are scratch: the scan's sum per panel, so that a split panel's is taken off;
+    ``nodes`` = (θ, weights, outputs) of :func:`node_buffers`.  The rule's nodes and the interval's ends (the
+    switches are sampled there too, except at θ0, the hi end of the front interval, where both vanish:
+    kernel._kinks) are evaluated in one pass of :func:`_eval_nodes`."""
+    th, wt, o = nodes
     length = hi - lo
     n = x.shape[0]
     n_pan = panels.shape[0]
     found = work[:2 * KINK_MAX]
+    z = 2.0 * radius * step[1]  # the circle's sinkage, R(1 − cos θ0)
+    fast = _fast_constants(lo, hi, radius, t0, z, step[0], p)
+    for kk in range(n):
+        th[kk] = lo + length * x[kk] if toward_hi else hi - length * x[kk]
+    th[n], th[n + 1] = lo, hi
+    _eval_nodes(th, o, n + (1 if toward_hi else 2), fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step,
+                sin_t0, p)
     for q in range(n_pan):
         for k in range(5):
             contrib[q, k] = 0.0
     s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
     n_k = 0
-    # the switches at the interval's ends are sampled too, except at θ0 (the hi end of the front interval,
-    # toward_hi), where both vanish (kernel._kinks)
-    prev_jx, prev_cap = _node(lo, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3:5]
-    prev_theta = lo
+    prev_jx, prev_cap, prev_theta = o[3, n], o[4, n], lo
     q = 0 if toward_hi else n_pan - 1
-    for j in range(n + (0 if toward_hi else 1)):  # θ ascending in both orientations; then θ = hi
-        if j == n:
-            jx, sw_cap = _node(hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3:5]
-            n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, hi, found, n_k)
-            break
+    for j in range(n):  # θ ascending in both orientations
         kk = j if toward_hi else n - 1 - j
         if toward_hi:
             while kk >= int(panels[q, 2]) + int(panels[q, 3]):
@@ -339,11 +517,8 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         else:
             while kk < int(panels[q, 2]):
                 q -= 1
-        theta = lo + length * x[kk] if toward_hi else hi - length * x[kk]
-        wk = length * w[kk]
-        sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step,
-                                                          sin_t0, p)
-        r0, r1, r2, r3, r4 = _integrands(wk, sigma, tx, ty, sin_th, cos_th)
+        theta = th[kk]
+        r0, r1, r2, r3, r4 = _integrands(length * w[kk], o[0, kk], o[1, kk], o[2, kk], o[5, kk], o[6, kk])
         s_0 += r0
         s_1 += r1
         s_2 += r2
@@ -354,8 +529,11 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         contrib[q, 2] += r2
         contrib[q, 3] += r3
         contrib[q, 4] += r4
+        jx, sw_cap = o[3, kk], o[4, kk]
         n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k)
         prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
+    if not toward_hi:
+        n_k = _scan_kinks(o[3, n + 1], o[4, n + 1], prev_jx, prev_cap, prev_theta, hi, found, n_k)
     sums[0], sums[1], sums[2], sums[3], sums[4] = s_0, s_1, s_2, s_3, s_4
     if n_k == 0:
         return
@@ -391,7 +569,7 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
     n_max = (panels.shape[1] - 5) // 2
     end = hi if toward_hi else lo  # the graded end (s = 0)
     j = 0
-    while j < n_k:  # one group of kinks per panel
+    while j < n_k:  # one group of kinks per panel: its pieces' nodes in one pass of _eval_nodes
         q = int(found[j, 1])
         j_end = j
         while j_end + 1 < n_k and int(found[j_end + 1, 1]) == q:
@@ -403,6 +581,7 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         p_hi = lo + length * x_hi if toward_hi else hi - length * x_lo
         scale = panels[q, 4 + 2 * n_max]  # > 0: a sinh panel (kernel._sinh_nodes)
         left = p_lo
+        m_nodes = 0
         for m in range(j, j_end + 2):
             right = found[m, 0] if m <= j_end else p_hi
             piece = right - left
@@ -413,20 +592,21 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
                 if scale > 0.0:
                     e_u = math.exp(u_b + (u_a - u_b) * panels[q, 4 + i])  # sinh and cosh from one exp
                     s_node = scale * 0.5 * (e_u - 1.0 / e_u)
-                    theta = end - length * s_node if toward_hi else end + length * s_node
-                    wk = length * scale * 0.5 * (e_u + 1.0 / e_u) * abs(u_a - u_b) * panels[q, 4 + n_max + i]
+                    th[m_nodes] = end - length * s_node if toward_hi else end + length * s_node
+                    wt[m_nodes] = length * scale * 0.5 * (e_u + 1.0 / e_u) * abs(u_a - u_b) * panels[q, 4 + n_max + i]
                 else:
-                    theta = left + piece * panels[q, 4 + i]
-                    wk = piece * panels[q, 4 + n_max + i]
-                sigma, tx, ty, _, _, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step,
-                                                            sin_t0, p)
-                r0, r1, r2, r3, r4 = _integrands(wk, sigma, tx, ty, sin_th, cos_th)
-                sums[0] += r0
-                sums[1] += r1
-                sums[2] += r2
-                sums[3] += r3
-                sums[4] += r4
+                    th[m_nodes] = left + piece * panels[q, 4 + i]
+                    wt[m_nodes] = piece * panels[q, 4 + n_max + i]
+                m_nodes += 1
             left = right
+        _eval_nodes(th, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        for i in range(m_nodes):
+            r0, r1, r2, r3, r4 = _integrands(wt[i], o[0, i], o[1, i], o[2, i], o[5, i], o[6, i])
+            sums[0] += r0
+            sums[1] += r1
+            sums[2] += r2
+            sums[3] += r3
+            sums[4] += r4
         j = j_end + 1
 
 
@@ -462,10 +642,11 @@ def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch):
     sums = scratch[2 * KINK_MAX + 1]
     work = scratch[:2 * KINK_MAX + 1]
     contrib = scratch[SCRATCH_ROWS:]
+    nodes = node_buffers(scratch, x.shape[0], (panels.shape[1] - 5) // 2)
     for zone in range(2):
         lo, hi = (tr, tm) if zone == 0 else (tm, t0)
         _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
-                  work, contrib)
+                  work, contrib, nodes)
         for k in range(5):
             acc[k] += sums[k]
     rb = radius * p[P_WIDTH]
@@ -703,7 +884,7 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
     sinkage search of a point with the previous point's load and slip angle starts from the neighbours' sinkage,
     extrapolated linearly in (slip, ln z) from the two previous points, with the previous search's slope."""
     acc = np.zeros(5)
-    scratch = np.zeros((SCRATCH_ROWS + x.shape[0], 5))
+    scratch = np.zeros((scratch_rows(x.shape[0], (panels.shape[1] - 5) // 2), 5))
     prev_load, prev_z = -1.0, -1.0
     run = 0  # consecutive points of the same load and slip angle before this one
     dyn_slope = -1.0
@@ -743,7 +924,7 @@ O_ZDYN, O_ZS, O_RADIUS, O_BULL, O_FZS = (O["dynamic_sinkage"], O["static_sinkage
 # ----------------------------------------------------------------------------------------------- Python side
 def scratch_for(rule: Any) -> np.ndarray:
     """The work array :func:`surface` and the functions above it need for a quadrature rule."""
-    return np.zeros((SCRATCH_ROWS + rule.size, 5))
+    return np.zeros((scratch_rows(rule.size, (rule.panels.shape[1] - 5) // 2), 5))
 
 
 def part_parameters(part: Any, radius: float) -> tuple[float, ...]:

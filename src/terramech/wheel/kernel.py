@@ -764,6 +764,45 @@ def _backend(name: str) -> str:
 
 
 def _points(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tuple[np.ndarray, ...]:
+    """(shape, W [N], i [-], α [rad]): validated, broadcast, flat float copies of the operating points.
+
+    A few whole-array checks accept valid input (the per-call cost of a batch); anything they refuse goes through
+    :func:`terramech.wheel.solver.operating_points` and the load check, which raise the error that names it.
+    """
+    try:
+        w, i, alpha = (np.asarray(v, dtype=float) for v in (load, slip, slip_angle))
+        (w_lo, w_hi), (i_lo, i_hi), (a_lo, a_hi) = (_extremes(v) for v in (w, i, alpha))
+        shapes = {v.shape for v in (w, i, alpha) if v.ndim}
+        shape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(w.shape, i.shape, alpha.shape)
+    except (TypeError, ValueError):
+        return _points_checked(load, slip, slip_angle, options)
+    r_lo, r_hi = sorted((options.a0 + options.a1 * i_lo, options.a0 + options.a1 * i_hi))
+    # (NaN fails every comparison)
+    if 0.0 < w_lo and w_hi < math.inf and -1.0 <= i_lo and i_hi < 1.0 and -0.5 * math.pi < a_lo and \
+            a_hi < 0.5 * math.pi and 0.0 <= r_lo and r_hi <= 1.0:
+        return shape, *(_flat(v, shape) for v in (w, i, alpha))
+    return _points_checked(load, slip, slip_angle, options)
+
+
+def _extremes(a: np.ndarray) -> tuple[float, float]:
+    if a.ndim == 0:
+        return float(a), float(a)
+    if a.size == 0:
+        raise ValueError("no operating points")
+    return float(a.min()), float(a.max())
+
+
+def _flat(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """A flat float copy of ``a`` broadcast to ``shape``."""
+    if a.shape == shape:
+        return np.array(a, dtype=float).ravel()
+    if a.ndim == 0:
+        return np.full(math.prod(shape), float(a))
+    return np.array(np.broadcast_to(a, shape), dtype=float).ravel()
+
+
+def _points_checked(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tuple[np.ndarray, ...]:
+    """:func:`_points` by the solver's checks (raise the error for invalid input)."""
     i, alpha = _solver.operating_points(slip, slip_angle, options)
     w = np.asarray(load, dtype=float)
     if not np.all(np.isfinite(w)) or np.any(w <= 0.0):
@@ -838,10 +877,12 @@ def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, a
             "invalid)", VoidsNotFilledWarning, stacklevel=3)
 
     def shaped(x: np.ndarray) -> np.ndarray:
-        return np.asarray(x, dtype=float).reshape(shape)
+        x = np.asarray(x, dtype=float)
+        return x if x.shape == shape else x.reshape(shape)
 
     lat_soil = a["lateral_force_soil"]
-    defl = pb.deflection(w)
+    defl = pb.deflection(w) if pb.is_tyre else None
+    same_load = w.size > 0 and w.min() == w.max()
     return WheelResult(
         slip=shaped(i), slip_angle=shaped(alpha),
         drawbar_pull=shaped(a["thrust"] - a["compaction_resistance"]), thrust=shaped(a["thrust"]),
@@ -853,8 +894,8 @@ def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, a
         max_stress_angle=shaped(a["max_stress_angle"]), voids_filled=voids_filled.reshape(shape),
         static_sinkage=shaped(a["static_sinkage"]), static_vertical_force=shaped(a["static_vertical_force"]),
         substitute_radius=shaped(a["substitute_radius"]),
-        load=float(w[0]) if np.all(w == w[0]) else shaped(w),
-        tyre_deflection=float(defl[0]) if np.all(defl == defl[0]) else shaped(defl),
+        load=float(w[0]) if same_load else shaped(w),
+        tyre_deflection=0.0 if defl is None else float(defl[0]) if same_load else shaped(defl),
         options=pb.options, wheel=pb.wheel, soil=pb.soil)
 
 
