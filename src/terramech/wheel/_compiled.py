@@ -238,6 +238,7 @@ def static_force(z, radius, p, x, w):
 
 
 KINK_RTOL = 1e-7  # as kernel.KINK_RTOL
+KINK_FLOOR = 1e-15  # as kernel.KINK_FLOOR
 KINK_ITER = 60  # as kernel.KINK_ITER
 KINK_MAX = 4  # as kernel.KINK_MAX
 SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(), + one per rule node
@@ -466,31 +467,112 @@ def node_capacity(n_rule, n_panel):
     return (m + LANES - 1) // LANES * LANES
 
 
+#: Kink tracking: per surface (2), interval (2) and switch kind (2), the first kink's position (fraction of its
+#: interval) at the last two operating points that had one there: [count, x, slip, x before, slip before].
+TRACK_FIELDS = 5
+TRACK_SIZE = 2 * 2 * 2 * TRACK_FIELDS
+
+
 @_njit
 def node_buffers(scratch, n_rule, n_panel):
     """Views of the scratch array (:func:`scratch_for`) after its first SCRATCH_ROWS + n_rule rows: the node
-    angles θ, weights and the NODE_COLS × capacity outputs."""
+    angles θ, weights, the NODE_COLS × capacity outputs, and the kink track (TRACK_SIZE)."""
     cap_n = node_capacity(n_rule, n_panel)
     flat = scratch[SCRATCH_ROWS + n_rule:].reshape(-1)
-    return flat[:cap_n], flat[cap_n:2 * cap_n], flat[2 * cap_n:(2 + NODE_COLS) * cap_n].reshape(NODE_COLS, cap_n)
+    end = (2 + NODE_COLS) * cap_n
+    return flat[:cap_n], flat[cap_n:2 * cap_n], flat[2 * cap_n:end].reshape(NODE_COLS, cap_n), \
+        flat[end:end + TRACK_SIZE]
 
 
 @_njit
 def scratch_rows(n_rule, n_panel):
     """Rows (of 5) of the scratch array for a rule of n_rule nodes, panels of at most n_panel nodes."""
-    return SCRATCH_ROWS + n_rule + -(-(2 + NODE_COLS) * node_capacity(n_rule, n_panel) // 5)
+    return SCRATCH_ROWS + n_rule + -(-((2 + NODE_COLS) * node_capacity(n_rule, n_panel) + TRACK_SIZE) // 5)
+
+
+KINK_HINT_SLIP = 1e-3  # slip difference of the last two tracked points below which the hint is not extrapolated
+
+
+@_inline
+def _kink_hint(track, base, slip):
+    """Predicted position (fraction of the interval) of the first kink of a kind: the tracked positions
+    extrapolated linearly in slip, or the last one; −1 without a tracked kink."""
+    count = track[base]
+    if count < 1.0:
+        return -1.0
+    x1, i1 = track[base + 1], track[base + 2]
+    if count < 2.0 or abs(i1 - track[base + 4]) < KINK_HINT_SLIP:
+        return x1
+    return x1 + (x1 - track[base + 3]) * (slip - i1) / (i1 - track[base + 4])
+
+
+KINK_HINT_STEP = 1e-4  # second probe of a hinted kink search: this fraction of its distance from the graded end
+KINK_HINT_ITER = 8
+
+
+@_inline
+def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+    """Kink (sign change of switch ``kind``) in [a, b] from a predicted position c: secant iterations from c and
+    a probe KINK_HINT_STEP·|c − end| beyond it, kept inside the shrinking bracket (a regula falsi step where the
+    secant leaves it); converged when a step is below KINK_RTOL·|θ − end| (superlinear: the error is then far
+    below it).  Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
+    b_given = b
+    x0 = c
+    f0 = _switch(kind, x0, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+    if f0 == 0.0:
+        return x0, True
+    if _sign(f0) == _sign(fa):
+        a, fa = x0, f0
+    else:
+        b, fb = x0, f0
+    h = KINK_HINT_STEP * abs(x0 - end)
+    x1 = x0 + h if b > x0 else x0 - h  # toward the side that holds the sign change
+    x1 = min(max(x1, a), b)
+    for _ in range(KINK_HINT_ITER):
+        f1 = _switch(kind, x1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        if f1 == 0.0:
+            return x1, True
+        if _sign(f1) == _sign(fa):
+            a, fa = x1, f1
+        else:
+            b, fb = x1, f1
+        x2 = x1 - f1 * (x1 - x0) / (f1 - f0) if f1 != f0 else 0.5 * (a + b)
+        if not a < x2 < b:
+            x2 = b - fb * (b - a) / (fb - fa)
+        if abs(x2 - x1) <= max(KINK_RTOL * abs(x2 - end), tol_floor):
+            return x2, True
+        x0, f0, x1 = x1, f1, x2
+    return b_given, False
+
+
+@_inline
+def _track(track, base, x, slip):
+    """Record the first kink of a kind at this operating point (x < 0: none)."""
+    if x < 0.0:
+        track[base] = 0.0
+        return
+    if track[base] >= 1.0 and track[base + 2] != slip:
+        track[base + 3], track[base + 4] = track[base + 1], track[base + 2]
+        track[base] = 2.0
+    else:
+        track[base] = 1.0
+    track[base + 1], track[base + 2] = x, slip
 
 
 @_njit
 def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
-              work, contrib, nodes):
+              work, contrib, nodes, slot):
     """Integrals over [lo, hi] into ``sums`` (``kernel._interval``): graded rule, and the Gauss panels that
     contain a kink replaced by Gauss rules of the same order on their pieces.  ``work`` (2·KINK_MAX+1, 5) and
     ``contrib`` (>= panels, 5) are scratch: the scan's sum per panel, so that a split panel's is taken off;
     ``nodes`` = (θ, weights, outputs) of :func:`node_buffers`.  The rule's nodes and the interval's ends (the
     switches are sampled there too, except at θ0, the hi end of the front interval, where both vanish:
-    kernel._kinks) are evaluated in one pass of :func:`_eval_nodes`."""
-    th, wt, o = nodes
+    kernel._kinks) are evaluated in one pass of :func:`_eval_nodes`.
+
+    A kink is located by Illinois iterations from the scan's bracket; the first of each kind starts from its
+    position predicted by the track (``nodes[3]`` at ``slot``: the previous operating points'), probed together
+    with the point KINK_RTOL beyond it: where the prediction holds, two switch evaluations locate it."""
+    th, wt, o, track = nodes
     length = hi - lo
     n = x.shape[0]
     n_pan = panels.shape[0]
@@ -535,13 +617,26 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
     if not toward_hi:
         n_k = _scan_kinks(o[3, n + 1], o[4, n + 1], prev_jx, prev_cap, prev_theta, hi, found, n_k)
     sums[0], sums[1], sums[2], sums[3], sums[4] = s_0, s_1, s_2, s_3, s_4
-    if n_k == 0:
-        return
-    tol = KINK_RTOL * (hi - lo)
+    hinted_0 = hinted_1 = False  # the first kink of each kind takes the track's hint
+    x_first_0 = x_first_1 = -1.0
+    end = hi if toward_hi else lo  # the graded end (s = 0)
+    tol_floor = KINK_FLOOR * length
     for j in range(n_k):  # Illinois on the switch function (kernel._kinks), from the scan's values
         a, b, kind = found[j, 0], found[j, 1], int(found[j, 2])
         fa, fb = found[j, 3], found[j, 4]
-        for _ in range(KINK_ITER):
+        located = False
+        first = not (hinted_1 if kind == 1 else hinted_0)
+        if first:
+            if kind == 1:
+                hinted_1 = True
+            else:
+                hinted_0 = True
+            hint = _kink_hint(track, slot + kind * TRACK_FIELDS, slip)
+            c = lo + length * hint
+            if hint >= 0.0 and a < c < b:
+                b, located = _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a,
+                                          cap, step, sin_t0, p)
+        for _ in range(0 if located else KINK_ITER):  # (a hinted search that did not converge: from its bracket)
             c = b - fb * (b - a) / (fb - fa)
             fc = _switch(kind, c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
             if _sign(fc) == _sign(fb):
@@ -549,9 +644,18 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             else:
                 a, fa = b, fb
             b, fb = c, fc
-            if abs(b - a) <= tol or fc == 0.0:
+            if abs(b - a) <= max(KINK_RTOL * abs(b - end), tol_floor) or fc == 0.0:
                 break
         found[j, 0] = b
+        if first:
+            if kind == 1:
+                x_first_1 = (b - lo) / length
+            else:
+                x_first_0 = (b - lo) / length
+    _track(track, slot, x_first_0, slip)
+    _track(track, slot + TRACK_FIELDS, x_first_1, slip)
+    if n_k == 0:
+        return
     for j in range(1, n_k):  # sort the kinks in θ and keep the first KINK_MAX (as the NumPy back-end)
         v = found[j, 0]
         m = j - 1
@@ -567,7 +671,6 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             q += 1
         found[j, 1] = q
     n_max = (panels.shape[1] - 5) // 2
-    end = hi if toward_hi else lo  # the graded end (s = 0)
     j = 0
     while j < n_k:  # one group of kinks per panel: its pieces' nodes in one pass of _eval_nodes
         q = int(found[j, 1])
@@ -626,7 +729,7 @@ def outer_angles(radius, z_outer, slip, p):
 
 
 @_njit
-def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch):
+def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch, part=0):
     """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
 
     ``scratch``: (:data:`SCRATCH_ROWS` + nodes, 5) work array (:func:`scratch_for`).  Returns (θ0, θM, θr).
@@ -646,7 +749,7 @@ def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch):
     for zone in range(2):
         lo, hi = (tr, tm) if zone == 0 else (tm, t0)
         _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
-                  work, contrib, nodes)
+                  work, contrib, nodes, (2 * part + zone) * 2 * TRACK_FIELDS)
         for k in range(5):
             acc[k] += sums[k]
     rb = radius * p[P_WIDTH]
@@ -681,7 +784,7 @@ def wheel_forces(radius, z_outer, slip, alpha, p, x, w, panels, acc, scratch):
         q = P_PARTS + PART_SIZE * part
         weight, r_off, z_off, cap, fill, unfilled = p[q], p[q + 1], p[q + 2], p[q + 3], p[q + 4], p[q + 5]
         z, cap = surface_contact(z_outer, z_off, cap, fill, unfilled)
-        a, b, c = surface(radius - r_off, z, slip, alpha, cap, p, x, w, panels, tmp, scratch)
+        a, b, c = surface(radius - r_off, z, slip, alpha, cap, p, x, w, panels, tmp, scratch, part)
         if part == 0:
             t0, tm, tr = a, b, c
         for k in range(5):

@@ -215,10 +215,15 @@ def static_force_numpy(z: np.ndarray, radius: np.ndarray, width: float, law: st.
     return 2.0 * radius * width * theta_s * (f @ rule.w)
 
 
-#: A kink is located by Illinois (regula falsi) iterations to this fraction of its interval (at most KINK_ITER).
-#: The integrand's slope jumps there, so a position error δ costs ~|jump|·δ²: 1e-7 of the interval is ~1e-14 of
-#: the integral (1e-12 took a few more switch evaluations, ~5 % of a curve point, for nothing).
+#: A kink is located by Illinois (regula falsi) iterations to this fraction of its distance from the interval's
+#: graded end (where the local sinkage vanishes), at least KINK_FLOOR of the interval (at most KINK_ITER
+#: iterations).  The integrand's slope jumps there, so a position error δ costs ~|jump|·δ² (~1e-14 of the
+#: integral in the bulk); near the graded end, where a rubber-friction kink can sit 1e-7 of the interval from
+#: θr, the pieces' quadrature error moves with the kink (~1e-6·δ/s relative), so the tolerance is relative to
+#: that distance s: a location to 1e-7 of s keeps both back-ends, which locate it differently (the compiled loop
+#: starts from the neighbouring slip's kink), within ~1e-13 of each other.
 KINK_RTOL = 1e-7
+KINK_FLOOR = 1e-15
 KINK_ITER = 60
 #: Most kinks looked for in one interval.
 KINK_MAX = 4
@@ -291,7 +296,8 @@ def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray,
     kind, rows, cols = np.nonzero(change)
     a, b = th[rows, cols], th[rows, cols + 1]
     fa, fb = sw[kind, rows, cols], sw[kind, rows, cols + 1]
-    tol = KINK_RTOL * (hi - lo)[rows]
+    end = (lo if sample_hi else hi)[rows]  # the graded end: θr (rear interval, sampled at hi), θ0
+    floor = KINK_FLOOR * (hi - lo)[rows]
     sub = fields.take(rows)
     done = np.zeros(a.shape, dtype=bool)
     for _ in range(KINK_ITER):  # Illinois, vectorised over all the kinks of all the points
@@ -301,7 +307,7 @@ def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray,
         live = ~done
         a, fa = np.where(live & ~same, b, a), np.where(live, np.where(same, 0.5 * fa, fb), fa)
         b, fb = np.where(live, c, b), np.where(live, fc, fb)
-        done |= (np.abs(b - a) <= tol) | (fc == 0.0)
+        done |= (np.abs(b - a) <= np.maximum(KINK_RTOL * np.abs(b - end), floor)) | (fc == 0.0)
         if done.all():
             break
     order = np.lexsort((b, rows))
