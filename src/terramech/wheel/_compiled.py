@@ -328,7 +328,7 @@ EXP_CLAMP = 40.0  # e^(−40) = 4e-18: expm1(−u) = −1 to rounding above
 LOG_Y_MAX = 0.35  # |y| of the ln-series (truncation |y|³²/33 < 1e-16)
 VECTOR_ATAN = 10.0  # smallest depth ratio of the vector pass' atan series (truncation y¹⁷/17 < 1e-18)
 LANES = 4  # the node buffer is padded to a multiple of this (the vector width LLVM compiles the loop to)
-NODE_COLS = 7  # σ, τx, τy, jx, τ_soil − μσ, sin θ, cos θ (as _node)
+NODE_COLS = 7  # the five weighted force integrands, jx, τ_soil − μσ
 
 
 @_inline
@@ -395,11 +395,11 @@ def _fast_constants(lo, hi, radius, t0, z, sin_half_step, p):
 
 
 @_njit_vector
-def _nodes_fast(th, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_half_step, s0, sin_t0, ln_const,
+def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_half_step, s0, sin_t0, ln_const,
                 inv_cmid, p):
-    """:func:`_node` at θ = th[0:m] into o[:, 0:m] for the LSA law with ``segment`` plates (where
-    :func:`_fast_constants` admits it): the same formulas with polynomial sin, cos, ln and expm1 and no branch
-    per node, so that the loop is vectorised.  ``front``: the interval [θM, θ0] (else [θr, θM])."""
+    """:func:`_eval_nodes` for the LSA law with ``segment`` plates (where :func:`_fast_constants` admits it):
+    :func:`_node`'s formulas with polynomial sin, cos, ln and expm1 and no branch per node, so that the loop is
+    vectorised.  ``front``: the interval [θM, θ0] (else [θr, θM])."""
     k = P_LAWPAR
     k_c, k_cr, k_z, k_zr, k_b, k_el, h, a0 = p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], p[k + 5], p[k + 6], \
         p[k + 7]
@@ -437,26 +437,29 @@ def _nodes_fast(th, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_half_
         sw_cap = tau - limit if capped else 1.0
         tau = min(tau, limit) if capped else tau
         per_u = tau / u if u > 0.0 else 0.0
-        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j], o[5, j], o[6, j] = sigma, per_u * ux, per_u * uy, jx, sw_cap, \
-            sin_th, cos_th
+        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = _integrands(wt[j], sigma, per_u * ux, per_u * uy, sin_th,
+                                                                  cos_th)
+        o[5, j], o[6, j] = jx, sw_cap
 
 
 @_njit
-def _eval_nodes(th, o, m, fast, front, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
-    """:func:`_node` at th[0:m] into the node buffer ``o`` (NODE_COLS rows): the vector pass where ``fast``
-    = (admitted, ln constant, 1/c) of :func:`_fast_constants` admits it (th padded to a multiple of LANES with its
-    last value), else the scalar node."""
+def _eval_nodes(th, wt, o, m, fast, front, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+    """The nodes θ = th[0:m] with weights wt[0:m] into the node buffer ``o``: rows 0–4 the weighted force
+    integrands (:func:`_integrands` of :func:`_node`), 5 and 6 the kink switches jx and τ_soil − μσ.  The vector
+    pass where ``fast`` = (admitted, ln constant, 1/c) of :func:`_fast_constants` admits it (th, wt padded to a
+    multiple of LANES), else the scalar node."""
     if fast[0]:
         m_pad = (m + LANES - 1) // LANES * LANES
         for j in range(m, m_pad):
-            th[j] = th[m - 1]
-        _nodes_fast(th, o, m_pad, front, radius, t0, tm, tr, slip, tan_a, cap, step[0], step[1], sin_t0, fast[1],
-                    fast[2], p)
+            th[j], wt[j] = th[m - 1], 0.0
+        _nodes_fast(th, wt, o, m_pad, front, radius, t0, tm, tr, slip, tan_a, cap, step[0], step[1], sin_t0,
+                    fast[1], fast[2], p)
         return
     for j in range(m):
-        r = _node(th[j], radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
-        for q in range(NODE_COLS):
-            o[q, j] = r[q]
+        sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(th[j], radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0,
+                                                          p)
+        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = _integrands(wt[j], sigma, tx, ty, sin_th, cos_th)
+        o[5, j], o[6, j] = jx, sw_cap
 
 
 @_njit
@@ -575,48 +578,31 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
     th, wt, o, track = nodes
     length = hi - lo
     n = x.shape[0]
-    n_pan = panels.shape[0]
     found = work[:2 * KINK_MAX]
     z = 2.0 * radius * step[1]  # the circle's sinkage, R(1 − cos θ0)
     fast = _fast_constants(lo, hi, radius, t0, z, step[0], p)
     for kk in range(n):
         th[kk] = lo + length * x[kk] if toward_hi else hi - length * x[kk]
-    th[n], th[n + 1] = lo, hi
-    _eval_nodes(th, o, n + (1 if toward_hi else 2), fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step,
+        wt[kk] = length * w[kk]
+    th[n], th[n + 1], wt[n], wt[n + 1] = lo, hi, 0.0, 0.0
+    _eval_nodes(th, wt, o, n + (1 if toward_hi else 2), fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step,
                 sin_t0, p)
-    for q in range(n_pan):
-        for k in range(5):
-            contrib[q, k] = 0.0
     s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
-    n_k = 0
-    prev_jx, prev_cap, prev_theta = o[3, n], o[4, n], lo
-    q = 0 if toward_hi else n_pan - 1
-    for j in range(n):  # θ ascending in both orientations
-        kk = j if toward_hi else n - 1 - j
-        if toward_hi:
-            while kk >= int(panels[q, 2]) + int(panels[q, 3]):
-                q += 1
-        else:
-            while kk < int(panels[q, 2]):
-                q -= 1
-        theta = th[kk]
-        r0, r1, r2, r3, r4 = _integrands(length * w[kk], o[0, kk], o[1, kk], o[2, kk], o[5, kk], o[6, kk])
-        s_0 += r0
-        s_1 += r1
-        s_2 += r2
-        s_3 += r3
-        s_4 += r4
-        contrib[q, 0] += r0
-        contrib[q, 1] += r1
-        contrib[q, 2] += r2
-        contrib[q, 3] += r3
-        contrib[q, 4] += r4
-        jx, sw_cap = o[3, kk], o[4, kk]
-        n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k)
-        prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
-    if not toward_hi:
-        n_k = _scan_kinks(o[3, n + 1], o[4, n + 1], prev_jx, prev_cap, prev_theta, hi, found, n_k)
+    for kk in range(n):
+        s_0 += o[0, kk]
+        s_1 += o[1, kk]
+        s_2 += o[2, kk]
+        s_3 += o[3, kk]
+        s_4 += o[4, kk]
     sums[0], sums[1], sums[2], sums[3], sums[4] = s_0, s_1, s_2, s_3, s_4
+    n_k = 0
+    prev_jx, prev_cap, prev_theta = o[5, n], o[6, n], lo
+    for j in range(n + (0 if toward_hi else 1)):  # θ ascending in both orientations; then θ = hi (rear)
+        kk = (j if toward_hi else n - 1 - j) if j < n else n + 1
+        jx, sw_cap = o[5, kk], o[6, kk]
+        if (jx > 0.0) != (prev_jx > 0.0) or (sw_cap > 0.0) != (prev_cap > 0.0):
+            n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, th[kk], found, n_k)
+        prev_jx, prev_cap, prev_theta = jx, sw_cap, th[kk]
     hinted_0 = hinted_1 = False  # the first kink of each kind takes the track's hint
     x_first_0 = x_first_1 = -1.0
     end = hi if toward_hi else lo  # the graded end (s = 0)
@@ -670,6 +656,13 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         while q + 1 < panels.shape[0] and panels[q + 1, 0] <= xk:
             q += 1
         found[j, 1] = q
+        if j == 0 or int(found[j - 1, 1]) != q:  # the panel's scan sum, before the pieces overwrite the buffer
+            first, size = int(panels[q, 2]), int(panels[q, 3])
+            for k in range(5):
+                total = 0.0
+                for kk in range(first, first + size):
+                    total += o[k, kk]
+                contrib[q, k] = total
     n_max = (panels.shape[1] - 5) // 2
     j = 0
     while j < n_k:  # one group of kinks per panel: its pieces' nodes in one pass of _eval_nodes
@@ -702,14 +695,12 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
                     wt[m_nodes] = piece * panels[q, 4 + n_max + i]
                 m_nodes += 1
             left = right
-        _eval_nodes(th, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
-        for i in range(m_nodes):
-            r0, r1, r2, r3, r4 = _integrands(wt[i], o[0, i], o[1, i], o[2, i], o[5, i], o[6, i])
-            sums[0] += r0
-            sums[1] += r1
-            sums[2] += r2
-            sums[3] += r3
-            sums[4] += r4
+        _eval_nodes(th, wt, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        for k in range(5):
+            total = 0.0
+            for i in range(m_nodes):
+                total += o[k, i]
+            sums[k] += total
         j = j_end + 1
 
 
