@@ -310,3 +310,22 @@ def test_enforced_balance_curve_warm_started_from_neighbours_equals_points_solve
         one = K.solve(WHEEL, soil, 3500.0, slips[k], 0.1, vertical_balance="enforce", backend=backend)
         for name in ("dynamic_sinkage", "torque", "thrust", "compaction_resistance", "lateral_force"):
             assert rel(np.asarray(getattr(curve, name))[k], getattr(one, name)) < 1e-11, (name, k)
+
+
+@pytest.mark.parametrize("soil_name", ["Sand 1", "Loam"])
+def test_kink_followed_along_a_curve_gives_the_points_solved_alone(soil_name):
+    """The compiled loop starts each slip's kink search (rubber friction cap, shear reversal) from the kink of
+    the neighbouring slips; the kinks are located to 1e-7 of their distance from the graded end either way, so
+    the curve equals every point solved on its own (no neighbour) to ~1e-13 (asserted 1e-11), and equals the
+    NumPy back-end (Illinois from the scan's bracket) to 1e-12."""
+    pytest.importorskip("numba")
+    pb = K.problem(WHEEL, get_soil(soil_name))
+    slips = np.linspace(-0.5, 0.9, 57)
+    curve = K.evaluate(pb, 4000.0, slips, backend="numba")
+    other = K.evaluate(pb, 4000.0, slips, backend="numpy")
+    for k in range(0, slips.size, 4):
+        one = K.evaluate(pb, 4000.0, slips[k], backend="numba")
+        for name in ("thrust", "compaction_resistance", "torque", "vertical_force"):
+            value = float(np.asarray(getattr(curve, name))[k])
+            assert rel(value, getattr(one, name)) < 1e-11, (name, k)
+            assert rel(value, np.asarray(getattr(other, name))[k]) < 1e-12, (name, k)

@@ -175,3 +175,56 @@ def test_compiled_surface_forces_equal_the_numpy_kernel_with_kinks():
                       pb.rule.panels, acc, scratch)
             for k, name in enumerate(C.OUT[:5]):
                 assert close(acc[k], float(ref[name][0]), 1e-11), (name, slip, alpha, cap)
+
+
+def test_vector_pass_polynomials_equal_the_library_functions_on_their_ranges():
+    """The polynomial sin, cos, ln, expm1 and atan of the vector node pass (no libm call, so that LLVM vectorises
+    the loop) to rounding on the ranges _fast_constants admits: |θ| <= π/2; u >= 0 (both branches of expm1 and
+    the clamp); ln on |x − 1|/(x + 1) <= LOG_Y_MAX; atan(1/y) for y <= 1/VECTOR_ATAN."""
+    for x in np.concatenate((RNG.uniform(-np.pi / 2, np.pi / 2, N), [0.0, np.pi / 2, -np.pi / 2])):
+        assert abs(C.poly_sin(x) - math.sin(x)) <= 2.3e-16 and abs(C.poly_cos(x) - math.cos(x)) <= 2.3e-16
+    for u in np.concatenate((10 ** RNG.uniform(-12, 1.8, N), [0.0, 0.5 - 1e-15, 0.5, C.EXP_CLAMP, 100.0])):
+        assert close(C.poly_expm1_neg(u), math.expm1(-u), 2e-14)
+    y_max = C.LOG_Y_MAX
+    for x in np.concatenate((RNG.uniform((1 - y_max) / (1 + y_max), (1 + y_max) / (1 - y_max), N), [1.0])):
+        assert abs(C.poly_log(x) - math.log(x)) <= 2e-16 * max(1.0, abs(math.log(x))) + 1e-300
+    for y in np.concatenate((10 ** RNG.uniform(-8, -1, N), [1.0 / C.VECTOR_ATAN])):
+        assert close(C.poly_atan_large(y), math.atan(1.0 / y), 1e-15)
+
+
+@pytest.mark.parametrize("soil_name", ["Sand 1", "Loam", "Wet Clay 1"])
+def test_vector_node_pass_equals_the_scalar_node(soil_name):
+    """_eval_nodes through the vector pass (LSA, segment plates) and through the scalar _node give the same
+    weighted integrands (rtol 1e-13 of each row's largest value) and switches (1e-11: unweighted, so the node
+    nearest θ0, where the local sinkage is ~1e-6 m and carries the rounding of a difference of equal squares,
+    counts fully; only their signs and zeros are used) at the rule's nodes and weights, in both intervals, with and without the friction cap, at slips and slip angles across the range; at
+    the interval's ends (sampled for the switches only; the local sinkage there is rounding noise of a
+    difference of equal squares, ~1e-17 m) the switches have the same signs."""
+    pb = K.problem(RigidWheel(0.4364, 0.215), get_soil(soil_name))
+    p = C.parameters(pb)
+    cap_n = C.node_capacity(pb.rule.size, 8)
+    th, wt, o_fast, o_slow = np.zeros(cap_n), np.zeros(cap_n), np.zeros((C.NODE_COLS, cap_n)), \
+        np.zeros((C.NODE_COLS, cap_n))
+    radius, admitted = pb.wheel.radius, 0
+    for slip, alpha, z in ((-0.5, 0.0, 0.02), (-0.05, 0.1, 0.05), (0.3, 0.0, 0.08), (0.9, -0.3, 0.04)):
+        t0, tm, tr = C.contact_angles(z, radius, slip, p)
+        step = (math.sin(0.5 * (t0 - tr) / p[C.P_SEGMENTS]), math.sin(0.5 * t0) ** 2,
+                radius * (math.sin(t0) - math.sin(tr)))
+        for lo, hi, front in ((tr, tm, False), (tm, t0, True)):
+            fast = C._fast_constants(lo, hi, radius, t0, z, step[0], p)
+            admitted += fast[0]
+            m = pb.rule.size + 2
+            for cap in (-1.0, get_soil(soil_name).tyre_friction):
+                th[:m - 2] = lo + (hi - lo) * pb.rule.x if front else hi - (hi - lo) * pb.rule.x
+                th[m - 2:m], wt[:m - 2], wt[m - 2:m] = (lo, hi), (hi - lo) * pb.rule.w, 0.0
+                args = (radius, t0, tm, tr, slip, math.tan(alpha), cap, step, math.sin(t0), p)
+                C._eval_nodes(th, wt, o_fast, m, fast, front, *args)
+                C._eval_nodes(th, wt, o_slow, m, (False, 0.0, 0.0), front, *args)
+                for row in range(C.NODE_COLS):
+                    scale = np.max(np.abs(o_slow[row, :m - 2])) + 1e-300
+                    rtol = 1e-13 if row < 5 else 1e-11
+                    assert np.max(np.abs(o_fast[row, :m - 2] - o_slow[row, :m - 2])) <= rtol * scale, \
+                        (row, slip, front)
+                ends = m - 1 if front else m  # θ0 is not sampled (both switches vanish there)
+                assert np.array_equal(np.sign(o_fast[5:, m - 2:ends]), np.sign(o_slow[5:, m - 2:ends]))
+    assert admitted >= 6  # the thesis wheel and soils take the vector pass (one high-slip case may not)
