@@ -464,9 +464,9 @@ def _eval_nodes(th, wt, o, m, fast, front, radius, t0, tm, tr, slip, tan_a, cap,
 
 @_njit
 def node_capacity(n_rule, n_panel):
-    """Entries of the node buffer: a rule and its two end samples, or the pieces of one split panel (at most
+    """Entries of the node buffer: a rule and its lo end sample, or the pieces of one split panel (at most
     KINK_MAX kinks in it), padded to LANES."""
-    m = max(n_rule + 2, (KINK_MAX + 1) * n_panel)
+    m = max(n_rule + 1, (KINK_MAX + 1) * n_panel)
     return (m + LANES - 1) // LANES * LANES
 
 
@@ -564,7 +564,7 @@ def _track(track, base, x, slip):
 
 @_njit
 def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
-              work, contrib, nodes, slot):
+              work, contrib, nodes, slot, hi_jx, hi_cap):
     """Integrals over [lo, hi] into ``sums`` (``kernel._interval``): graded rule, and the Gauss panels that
     contain a kink replaced by Gauss rules of the same order on their pieces.  ``work`` (2·KINK_MAX+1, 5) and
     ``contrib`` (>= panels, 5) are scratch: the scan's sum per panel, so that a split panel's is taken off;
@@ -584,9 +584,8 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
     for kk in range(n):
         th[kk] = lo + length * x[kk] if toward_hi else hi - length * x[kk]
         wt[kk] = length * w[kk]
-    th[n], th[n + 1], wt[n], wt[n + 1] = lo, hi, 0.0, 0.0
-    _eval_nodes(th, wt, o, n + (1 if toward_hi else 2), fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step,
-                sin_t0, p)
+    th[n], wt[n] = lo, 0.0
+    _eval_nodes(th, wt, o, n + 1, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
     s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
     for kk in range(n):
         s_0 += o[0, kk]
@@ -596,13 +595,17 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         s_4 += o[4, kk]
     sums[0], sums[1], sums[2], sums[3], sums[4] = s_0, s_1, s_2, s_3, s_4
     n_k = 0
-    prev_jx, prev_cap, prev_theta = o[5, n], o[6, n], lo
+    lo_jx, lo_cap = o[5, n], o[6, n]
+    prev_jx, prev_cap, prev_theta = lo_jx, lo_cap, lo
     for j in range(n + (0 if toward_hi else 1)):  # θ ascending in both orientations; then θ = hi (rear)
-        kk = (j if toward_hi else n - 1 - j) if j < n else n + 1
-        jx, sw_cap = o[5, kk], o[6, kk]
+        if j < n:
+            kk = j if toward_hi else n - 1 - j
+            jx, sw_cap, theta = o[5, kk], o[6, kk], th[kk]
+        else:
+            jx, sw_cap, theta = hi_jx, hi_cap, hi
         if (jx > 0.0) != (prev_jx > 0.0) or (sw_cap > 0.0) != (prev_cap > 0.0):
-            n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, th[kk], found, n_k)
-        prev_jx, prev_cap, prev_theta = jx, sw_cap, th[kk]
+            n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k)
+        prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
     hinted_0 = hinted_1 = False  # the first kink of each kind takes the track's hint
     x_first_0 = x_first_1 = -1.0
     end = hi if toward_hi else lo  # the graded end (s = 0)
@@ -641,7 +644,7 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
     _track(track, slot, x_first_0, slip)
     _track(track, slot + TRACK_FIELDS, x_first_1, slip)
     if n_k == 0:
-        return
+        return lo_jx, lo_cap
     for j in range(1, n_k):  # sort the kinks in θ and keep the first KINK_MAX (as the NumPy back-end)
         v = found[j, 0]
         m = j - 1
@@ -702,6 +705,7 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
                 total += o[k, i]
             sums[k] += total
         j = j_end + 1
+    return lo_jx, lo_cap
 
 
 @_njit
@@ -737,10 +741,11 @@ def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch, part=0):
     work = scratch[:2 * KINK_MAX + 1]
     contrib = scratch[SCRATCH_ROWS:]
     nodes = node_buffers(scratch, x.shape[0], (panels.shape[1] - 5) // 2)
-    for zone in range(2):
+    m_jx = m_cap = 0.0  # the switches at θM: sampled by the front interval (its lo end), used by the rear one
+    for zone in range(1, -1, -1):
         lo, hi = (tr, tm) if zone == 0 else (tm, t0)
-        _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
-                  work, contrib, nodes, (2 * part + zone) * 2 * TRACK_FIELDS)
+        m_jx, m_cap = _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w,
+                                panels, sums, work, contrib, nodes, (2 * part + zone) * 2 * TRACK_FIELDS, m_jx, m_cap)
         for k in range(5):
             acc[k] += sums[k]
     rb = radius * p[P_WIDTH]
