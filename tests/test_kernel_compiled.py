@@ -197,9 +197,10 @@ def test_vector_node_pass_equals_the_scalar_node(soil_name):
     """_eval_nodes through the vector pass (LSA, segment plates) and through the scalar _node give the same
     weighted integrands (rtol 1e-13 of each row's largest value) and switches (1e-11: unweighted, so the node
     nearest θ0, where the local sinkage is ~1e-6 m and carries the rounding of a difference of equal squares,
-    counts fully; only their signs and zeros are used) at the rule's nodes and weights, in both intervals, with and without the friction cap, at slips and slip angles across the range; at
-    the interval's ends (sampled for the switches only; the local sinkage there is rounding noise of a
-    difference of equal squares, ~1e-17 m) the switches have the same signs."""
+    counts fully; only their signs and zeros are used) at the rule's nodes and weights, in both intervals, with
+    and without the friction cap, at slips and slip angles across the range; at the interval's ends (sampled
+    for the switches only; the local sinkage there is rounding noise, ~1e-17 m) the switches have the same
+    signs."""
     pb = K.problem(RigidWheel(0.4364, 0.215), get_soil(soil_name))
     p = C.parameters(pb)
     cap_n = C.node_capacity(pb.rule.size, 8)
