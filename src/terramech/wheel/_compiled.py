@@ -7,6 +7,11 @@ names the original it compiles, and ``tests/test_kernel_compiled.py`` checks eve
 random inputs (to rounding), so that :mod:`~terramech.wheel.stress` stays the one place of the model.
 
 Without numba, :data:`AVAILABLE` is False and the kernel uses its NumPy back-end (same numbers).
+
+Speed (docs/kernel.md): for the LSA law with ``segment`` plates (the thesis setting) the nodes of an interval are
+evaluated in one loop without libm calls (:func:`_nodes_fast`: polynomial sin, cos, ln, expm1, atan, equal to
+the library functions to rounding on the ranges :func:`_fast_constants` admits), which LLVM vectorises; and
+along a batch the kinks are followed from one operating point to the next (:func:`_kink_hint`).
 """
 
 from __future__ import annotations
@@ -241,7 +246,8 @@ KINK_RTOL = 1e-7  # as kernel.KINK_RTOL
 KINK_FLOOR = 1e-15  # as kernel.KINK_FLOOR
 KINK_ITER = 60  # as kernel.KINK_ITER
 KINK_MAX = 4  # as kernel.KINK_MAX
-SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(), + one per rule node
+SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(); then one per rule node
+# (the per-panel sums of a split panel) and the node buffers and kink track of node_buffers()
 
 
 @_inline
@@ -582,9 +588,12 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
     switches are sampled there too, except at θ0, the hi end of the front interval, where both vanish:
     kernel._kinks) are evaluated in one pass of :func:`_eval_nodes`.
 
-    A kink is located by Illinois iterations from the scan's bracket; the first of each kind starts from its
-    position predicted by the track (``nodes[3]`` at ``slot``: the previous operating points'), probed together
-    with the point KINK_RTOL beyond it: where the prediction holds, two switch evaluations locate it."""
+    A kink is located by Illinois iterations from the scan's bracket, to KINK_RTOL of its distance from the
+    graded end (as ``kernel._kinks``); the first of each kind starts instead from its position predicted by the
+    track (``nodes[3]`` at ``slot``: the previous operating points', :func:`_kink_hint`), by
+    :func:`_hinted_kink` (about three switch evaluations instead of seven to nine).  The rear interval's switches
+    at θM come from the front interval's end sample (``hi_jx``, ``hi_cap``: the front interval runs first);
+    returns the switches at ``lo``."""
     th, wt, o, track = nodes
     length = hi - lo
     n = x.shape[0]
@@ -744,9 +753,9 @@ def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch, part=0):
         acc[k] = 0.0
     if z <= 0.0:
         return t0, tm, tr
-    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2,
-            radius * (math.sin(t0) - math.sin(tr)))
     sin_t0, tan_a = math.sin(t0), math.tan(alpha)
+    patch = 0.0 if p[P_PLATE] == 0.0 else radius * (sin_t0 - math.sin(tr))  # (segment plates need no patch)
+    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2, patch)
     sums = scratch[2 * KINK_MAX + 1]
     work = scratch[:2 * KINK_MAX + 1]
     contrib = scratch[SCRATCH_ROWS:]
@@ -960,7 +969,7 @@ def point(load, slip, alpha, z_static_known, guess, guess_load, dyn_guess, dyn_s
         out[k] = acc[k]
     out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
     out[O_ZDYN] = z_dyn
-    out[O_BULL] = bulldozing(z_dyn, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
+    out[O_BULL] = 0.0 if alpha == 0.0 else bulldozing(z_dyn, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
     if z_static_known <= 0.0:
         out[O_FZS] = fz_static
     elif z_static_known != out[O_ZS] or out[O_RADIUS] != radius:
