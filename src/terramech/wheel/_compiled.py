@@ -1010,13 +1010,13 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
         same = k > 0 and load[k] == load[k - 1] and alpha[k] == alpha[k - 1]
         run = run + 1 if same else 0
         dyn_guess = -1.0
-        if run >= 1:
+        if run >= 1 and p[P_BALANCE] != 0.0:  # (the start of the enforce search only)
             dyn_guess = out[k - 1, O_ZDYN]
             if run >= 2 and slip[k - 1] != slip[k - 2]:
                 z1, z0 = out[k - 1, O_ZDYN], out[k - 2, O_ZDYN]
                 dyn_guess = z1 * math.exp((math.log(z1) - math.log(z0)) * (slip[k] - slip[k - 1])
                                           / (slip[k - 1] - slip[k - 2]))
-        else:
+        elif run == 0:
             dyn_slope = -1.0
         known = prev_z if load[k] == prev_load else -1.0
         if known > 0.0:  # same static state as the previous row: point() keeps its static force
