@@ -7,6 +7,11 @@ names the original it compiles, and ``tests/test_kernel_compiled.py`` checks eve
 random inputs (to rounding), so that :mod:`~terramech.wheel.stress` stays the one place of the model.
 
 Without numba, :data:`AVAILABLE` is False and the kernel uses its NumPy back-end (same numbers).
+
+Speed (docs/kernel.md): for the LSA law with ``segment`` plates (the thesis setting) the nodes of an interval are
+evaluated in one loop without libm calls (:func:`_nodes_fast`: polynomial sin, cos, ln, expm1, atan, equal to
+the library functions to rounding on the ranges :func:`_fast_constants` admits), which LLVM vectorises; and
+along a batch the kinks are followed from one operating point to the next (:func:`_kink_hint`).
 """
 
 from __future__ import annotations
@@ -59,6 +64,11 @@ def _inline(fn):
     """:func:`_njit`, inlined into its callers at the Numba IR level (the per-node helpers: a call costs as much
     as their arithmetic, and LLVM does not inline across numba functions)."""
     return numba.njit(cache=True, error_model="numpy", inline="always")(fn) if AVAILABLE else fn
+
+
+def _njit_vector(fn):
+    """:func:`_njit` with fused multiply-adds allowed (the vector node pass, :func:`_nodes_fast`)."""
+    return numba.njit(cache=True, error_model="numpy", fastmath={"contract"})(fn) if AVAILABLE else fn
 
 
 # ---------------------------------------------------------------------------- compiled copies of stress.py
@@ -233,9 +243,11 @@ def static_force(z, radius, p, x, w):
 
 
 KINK_RTOL = 1e-7  # as kernel.KINK_RTOL
+KINK_FLOOR = 1e-15  # as kernel.KINK_FLOOR
 KINK_ITER = 60  # as kernel.KINK_ITER
 KINK_MAX = 4  # as kernel.KINK_MAX
-SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(), + one per rule node
+SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(); then one per rule node
+# (the per-panel sums of a split panel) and the node buffers and kink track of node_buffers()
 
 
 @_inline
@@ -307,63 +319,332 @@ def _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k):
     return n_k
 
 
+# ------------------------------------------------------------------ vector node pass (LSA, segment plates)
+# Polynomials instead of libm calls, so that LLVM vectorises the node loop (numba's SVML vector maths is not
+# available): Taylor series, truncated where the next term is below 1e-17 on the ranges the fast path admits
+# (:func:`_fast_constants` checks them per interval; elsewhere the scalar :func:`_node` runs).
+_SIN = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(12))  # x, x³, …, x²³: |x| <= π/2
+_COS = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(13))  # 1, x², …, x²⁴
+_EXP = tuple((-1.0) ** k / math.factorial(k) for k in range(17))  # e^(−v), 0 <= v <= 40/64
+_EXPM1 = tuple((-1.0) ** (k + 1) / math.factorial(k + 1) for k in range(15))  # expm1(−u), 0 <= u < 0.5
+_LOG = tuple(2.0 / (2 * k + 1) for k in range(16))  # ln x = 2 atanh(y), y = (x − 1)/(x + 1), |y| <= 0.35
+_ATAN = tuple((-1.0) ** k / (2 * k + 1) for k in range(8))  # atan x = π/2 − atan(y), y = 1/x <= 1/VECTOR_ATAN
+EXP_SQUARINGS = 6  # e^(−u) = (e^(−u/64))^64
+EXP_CLAMP = 40.0  # e^(−40) = 4e-18: expm1(−u) = −1 to rounding above
+LOG_Y_MAX = 0.35  # |y| of the ln-series (truncation |y|³²/33 < 1e-16)
+VECTOR_ATAN = 10.0  # smallest depth ratio of the vector pass' atan series (truncation y¹⁷/17 < 1e-18)
+LANES = 4  # the node buffer is padded to a multiple of this (the vector width LLVM compiles the loop to)
+NODE_COLS = 7  # the five weighted force integrands, jx, τ_soil − μσ
+
+
+@_inline
+def poly_sin(x):
+    """sin x for |x| <= π/2 (Taylor to x²³: error < 2e-18)."""
+    x2 = x * x
+    return x * (_SIN[0] + x2 * (_SIN[1] + x2 * (_SIN[2] + x2 * (_SIN[3] + x2 * (_SIN[4] + x2 * (_SIN[5] + x2 * (
+        _SIN[6] + x2 * (_SIN[7] + x2 * (_SIN[8] + x2 * (_SIN[9] + x2 * (_SIN[10] + x2 * (_SIN[11]))))))))))))
+
+
+@_inline
+def poly_cos(x):
+    """cos x for |x| <= π/2 (Taylor to x²⁴: error < 1e-19)."""
+    x2 = x * x
+    return _COS[0] + x2 * (_COS[1] + x2 * (_COS[2] + x2 * (_COS[3] + x2 * (_COS[4] + x2 * (_COS[5] + x2 * (
+        _COS[6] + x2 * (_COS[7] + x2 * (_COS[8] + x2 * (_COS[9] + x2 * (_COS[10] + x2 * (_COS[11] + x2 * (
+        _COS[12]))))))))))))
+
+
+@_inline
+def poly_expm1_neg(u):
+    """expm1(−u) for u >= 0: a Taylor series below 0.5, else (e^(−u/64))^64 − 1 (relative error ~1e-14)."""
+    v = min(u, EXP_CLAMP) * (1.0 / 64.0)
+    e = _EXP[0] + v * (_EXP[1] + v * (_EXP[2] + v * (_EXP[3] + v * (_EXP[4] + v * (_EXP[5] + v * (
+        _EXP[6] + v * (_EXP[7] + v * (_EXP[8] + v * (_EXP[9] + v * (_EXP[10] + v * (_EXP[11] + v * (
+        _EXP[12] + v * (_EXP[13] + v * (_EXP[14] + v * (_EXP[15] + v * (_EXP[16]))))))))))))))))
+    for _ in range(EXP_SQUARINGS):
+        e = e * e
+    return u * (_EXPM1[0] + u * (_EXPM1[1] + u * (_EXPM1[2] + u * (_EXPM1[3] + u * (_EXPM1[4] + u * (
+        _EXPM1[5] + u * (_EXPM1[6] + u * (_EXPM1[7] + u * (_EXPM1[8] + u * (_EXPM1[9] + u * (_EXPM1[10] + u * (
+        _EXPM1[11] + u * (_EXPM1[12] + u * (_EXPM1[13] + u * (_EXPM1[14]))))))))))))))) if u < 0.5 else e - 1.0
+
+
+@_inline
+def poly_log(x):
+    """ln x for |x − 1|/(x + 1) <= LOG_Y_MAX (atanh series to y²³)."""
+    y = (x - 1.0) / (x + 1.0)
+    y2 = y * y
+    return y * (_LOG[0] + y2 * (_LOG[1] + y2 * (_LOG[2] + y2 * (_LOG[3] + y2 * (_LOG[4] + y2 * (_LOG[5] + y2 * (
+        _LOG[6] + y2 * (_LOG[7] + y2 * (_LOG[8] + y2 * (_LOG[9] + y2 * (_LOG[10] + y2 * (_LOG[11] + y2 * (
+        _LOG[12] + y2 * (_LOG[13] + y2 * (_LOG[14] + y2 * (_LOG[15]))))))))))))))))
+
+
+@_inline
+def poly_atan_large(y):
+    """atan(1/y) for 0 < y <= 1/VECTOR_ATAN: π/2 − (y − y³/3 + … − y¹⁵/15) (atan_large to rounding)."""
+    y2 = y * y
+    return _HALF_PI - y * (_ATAN[0] + y2 * (_ATAN[1] + y2 * (_ATAN[2] + y2 * (_ATAN[3] + y2 * (_ATAN[4] + y2 * (
+        _ATAN[5] + y2 * (_ATAN[6] + y2 * (_ATAN[7]))))))))
+
+
+@_njit
+def _fast_constants(lo, hi, radius, t0, z, sin_half_step, p):
+    """Whether the vector pass may run on [lo, hi] (θ [rad]), and its constants (ln(L/(R·sin(Δ/2)·c)), 1/c).
+
+    It reproduces :func:`_node` for the LSA law with ``segment`` plates where, on the whole interval, the plate
+    ratio B/L is below SMALL_RATIO (the series branch of :func:`rigid_plate_factor`), the depth ratios are above
+    VECTOR_ATAN (:func:`poly_atan_large`), and cos θ/c stays within the ln-series' range, c = √(cos_min·cos_max).
+    """
+    if p[P_LAW] != 0.0 or p[P_PLATE] != 0.0 or not hi > lo:
+        return False, 0.0, 0.0
+    c_max = 1.0 if lo <= 0.0 <= hi else math.cos(min(abs(lo), abs(hi)))
+    c_min = math.cos(max(abs(lo), abs(hi)))
+    if not c_min > 0.0:
+        return False, 0.0, 0.0
+    c_mid = math.sqrt(c_min * c_max)
+    y = (c_max - c_mid) / (c_max + c_mid)
+    b_max = 2.0 * radius * c_max * sin_half_step
+    k = P_LAWPAR
+    depth = (p[k + 6] - z) / b_max  # local sinkage <= z
+    ok = (y <= LOG_Y_MAX and b_max < SMALL_RATIO * p[P_WIDTH] and b_max > 0.0
+          and min(_HALF_PI, 1.0 / p[k + 7]) * depth > VECTOR_ATAN)
+    return ok, math.log(p[P_WIDTH] / (radius * sin_half_step * c_mid)), 1.0 / c_mid
+
+
+@_njit_vector
+def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_half_step, s0, sin_t0, ln_const,
+                inv_cmid, p):
+    """:func:`_eval_nodes` for the LSA law with ``segment`` plates (where :func:`_fast_constants` admits it):
+    :func:`_node`'s formulas with polynomial sin, cos, ln and expm1 and no branch per node, so that the loop is
+    vectorised.  ``front``: the interval [θM, θ0] (else [θr, θM])."""
+    k = P_LAWPAR
+    k_c, k_cr, k_z, k_zr, k_b, k_el, h, a0 = p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], p[k + 5], p[k + 6], \
+        p[k + 7]
+    inv_width, inv_kel = 1.0 / p[P_WIDTH], 1.0 / k_el
+    inv_kx, inv_ky, c_soil, tan_phi = 1.0 / p[P_KX], 1.0 / p[P_KY], p[P_C], p[P_TANPHI]
+    span = tm - tr
+    rear_q = (t0 - tm) / (span if span > 0.0 else 1.0)
+    two_r = 2.0 * radius
+    capped = cap >= 0.0
+    for j in range(m):
+        theta = th[j]
+        sin_th, cos_th = poly_sin(theta), poly_cos(theta)
+        if front:
+            half = sin_th * sin_th / (2.0 * (1.0 + cos_th))
+        else:
+            sh = poly_sin(0.5 * (t0 - (theta - tr) * rear_q))
+            half = sh * sh
+        z = max(two_r * (s0 - half), 0.0)
+        b = two_r * cos_th * sin_half_step  # segment_plate: B < L = width (checked)
+        ratio = b * inv_width
+        bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * b
+        y = b / (h - z)  # 1/depth ratio
+        a1, a2 = poly_atan_large(y * (1.0 / _HALF_PI)), poly_atan_large(y * a0)
+        r2 = ratio * ratio  # rigid_plate_factor's series, ln(2/r) = ln(L/(R sin(Δ/2) c)) − ln(cos θ/c)
+        factor = 1.0 + (ln_const - poly_log(cos_th * inv_cmid)) + r2 * (1.0 / 12.0 - r2 * (3.0 / 160.0 - r2 * (
+            5.0 / 672.0)))
+        ez = z * inv_kel
+        sigma = _HALF_PI * ez * bi / (a1 * ez + a2 * (factor * b) * bi)
+        jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
+        jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
+        ux, uy = jx * inv_kx, jy * inv_ky
+        u = math.sqrt(ux * ux + uy * uy)
+        tau = (c_soil + sigma * tan_phi) * -poly_expm1_neg(u)
+        limit = cap * sigma
+        sw_cap = tau - limit if capped else 1.0
+        tau = min(tau, limit) if capped else tau
+        per_u = tau / u if u > 0.0 else 0.0
+        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = _integrands(wt[j], sigma, per_u * ux, per_u * uy, sin_th,
+                                                                  cos_th)
+        o[5, j], o[6, j] = jx, sw_cap
+
+
+@_njit
+def _eval_nodes(th, wt, o, m, fast, front, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+    """The nodes θ = th[0:m] with weights wt[0:m] into the node buffer ``o``: rows 0–4 the weighted force
+    integrands (:func:`_integrands` of :func:`_node`), 5 and 6 the kink switches jx and τ_soil − μσ.  The vector
+    pass where ``fast`` = (admitted, ln constant, 1/c) of :func:`_fast_constants` admits it (th, wt padded to a
+    multiple of LANES), else the scalar node."""
+    if fast[0]:
+        m_pad = (m + LANES - 1) // LANES * LANES
+        for j in range(m, m_pad):
+            th[j], wt[j] = th[m - 1], 0.0
+        _nodes_fast(th, wt, o, m_pad, front, radius, t0, tm, tr, slip, tan_a, cap, step[0], step[1], sin_t0,
+                    fast[1], fast[2], p)
+        return
+    for j in range(m):
+        sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(th[j], radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0,
+                                                          p)
+        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = _integrands(wt[j], sigma, tx, ty, sin_th, cos_th)
+        o[5, j], o[6, j] = jx, sw_cap
+
+
+@_njit
+def node_capacity(n_rule, n_panel):
+    """Entries of the node buffer: a rule and its lo end sample, or the pieces of one split panel (at most
+    KINK_MAX kinks in it), padded to LANES."""
+    m = max(n_rule + 1, (KINK_MAX + 1) * n_panel)
+    return (m + LANES - 1) // LANES * LANES
+
+
+#: Kink tracking: per surface (2), interval (2) and switch kind (2), the first kink's position (fraction of its
+#: interval) at the last two operating points that had one there: [count, x, slip, x before, slip before].
+TRACK_FIELDS = 5
+TRACK_SIZE = 2 * 2 * 2 * TRACK_FIELDS
+
+
+@_njit
+def node_buffers(scratch, n_rule, n_panel):
+    """Views of the scratch array (:func:`scratch_for`) after its first SCRATCH_ROWS + n_rule rows: the node
+    angles θ, weights, the NODE_COLS × capacity outputs, and the kink track (TRACK_SIZE)."""
+    cap_n = node_capacity(n_rule, n_panel)
+    flat = scratch[SCRATCH_ROWS + n_rule:].reshape(-1)
+    end = (2 + NODE_COLS) * cap_n
+    return flat[:cap_n], flat[cap_n:2 * cap_n], flat[2 * cap_n:end].reshape(NODE_COLS, cap_n), \
+        flat[end:end + TRACK_SIZE]
+
+
+@_njit
+def scratch_rows(n_rule, n_panel):
+    """Rows (of 5) of the scratch array for a rule of n_rule nodes, panels of at most n_panel nodes."""
+    return SCRATCH_ROWS + n_rule + -(-((2 + NODE_COLS) * node_capacity(n_rule, n_panel) + TRACK_SIZE) // 5)
+
+
+KINK_HINT_SLIP = 1e-3  # slip difference of the last two tracked points below which the hint is not extrapolated
+
+
+@_inline
+def _kink_hint(track, base, slip):
+    """Predicted position (fraction of the interval) of the first kink of a kind: the tracked positions
+    extrapolated linearly in slip, or the last one; −1 without a tracked kink."""
+    count = track[base]
+    if count < 1.0:
+        return -1.0
+    x1, i1 = track[base + 1], track[base + 2]
+    if count < 2.0 or abs(i1 - track[base + 4]) < KINK_HINT_SLIP:
+        return x1
+    return x1 + (x1 - track[base + 3]) * (slip - i1) / (i1 - track[base + 4])
+
+
+KINK_HINT_STEP = 1e-4  # second probe of a hinted kink search: this fraction of its distance from the graded end
+KINK_HINT_ITER = 8
+
+
+@_inline
+def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+    """Kink (sign change of switch ``kind``) in [a, b] from a predicted position c: secant iterations from c and
+    a probe KINK_HINT_STEP·|c − end| beyond it, kept inside the shrinking bracket (a regula falsi step where the
+    secant leaves it); converged when a step is below KINK_RTOL·|θ − end| (superlinear: the error is then far
+    below it).  Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
+    b_given = b
+    x0 = c
+    f0 = _switch(kind, x0, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+    if f0 == 0.0:
+        return x0, True
+    if _sign(f0) == _sign(fa):
+        a, fa = x0, f0
+    else:
+        b, fb = x0, f0
+    h = KINK_HINT_STEP * abs(x0 - end)
+    x1 = x0 + h if b > x0 else x0 - h  # toward the side that holds the sign change
+    x1 = min(max(x1, a), b)
+    for _ in range(KINK_HINT_ITER):
+        f1 = _switch(kind, x1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        if f1 == 0.0:
+            return x1, True
+        if _sign(f1) == _sign(fa):
+            a, fa = x1, f1
+        else:
+            b, fb = x1, f1
+        x2 = x1 - f1 * (x1 - x0) / (f1 - f0) if f1 != f0 else 0.5 * (a + b)
+        if not a < x2 < b:
+            x2 = b - fb * (b - a) / (fb - fa)
+        if abs(x2 - x1) <= max(KINK_RTOL * abs(x2 - end), tol_floor):
+            return x2, True
+        x0, f0, x1 = x1, f1, x2
+    return b_given, False
+
+
+@_inline
+def _track(track, base, x, slip):
+    """Record the first kink of a kind at this operating point (x < 0: none)."""
+    if x < 0.0:
+        track[base] = 0.0
+        return
+    if track[base] >= 1.0 and track[base + 2] != slip:
+        track[base + 3], track[base + 4] = track[base + 1], track[base + 2]
+        track[base] = 2.0
+    else:
+        track[base] = 1.0
+    track[base + 1], track[base + 2] = x, slip
+
+
 @_njit
 def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
-              work, contrib):
+              work, contrib, nodes, slot, hi_jx, hi_cap):
     """Integrals over [lo, hi] into ``sums`` (``kernel._interval``): graded rule, and the Gauss panels that
     contain a kink replaced by Gauss rules of the same order on their pieces.  ``work`` (2·KINK_MAX+1, 5) and
-    ``contrib`` (>= panels, 5) are scratch: the scan's sum per panel, so that a split panel's is taken off."""
+    ``contrib`` (>= panels, 5) are scratch: the scan's sum per panel, so that a split panel's is taken off;
+    ``nodes`` = (θ, weights, outputs) of :func:`node_buffers`.  The rule's nodes and the interval's ends (the
+    switches are sampled there too, except at θ0, the hi end of the front interval, where both vanish:
+    kernel._kinks) are evaluated in one pass of :func:`_eval_nodes`.
+
+    A kink is located by Illinois iterations from the scan's bracket, to KINK_RTOL of its distance from the
+    graded end (as ``kernel._kinks``); the first of each kind starts instead from its position predicted by the
+    track (``nodes[3]`` at ``slot``: the previous operating points', :func:`_kink_hint`), by
+    :func:`_hinted_kink` (about three switch evaluations instead of seven to nine).  The rear interval's switches
+    at θM come from the front interval's end sample (``hi_jx``, ``hi_cap``: the front interval runs first);
+    returns the switches at ``lo``."""
+    th, wt, o, track = nodes
     length = hi - lo
     n = x.shape[0]
-    n_pan = panels.shape[0]
     found = work[:2 * KINK_MAX]
-    for q in range(n_pan):
-        for k in range(5):
-            contrib[q, k] = 0.0
+    z = 2.0 * radius * step[1]  # the circle's sinkage, R(1 − cos θ0)
+    fast = _fast_constants(lo, hi, radius, t0, z, step[0], p)
+    for kk in range(n):
+        th[kk] = lo + length * x[kk] if toward_hi else hi - length * x[kk]
+        wt[kk] = length * w[kk]
+    th[n], wt[n] = lo, 0.0
+    _eval_nodes(th, wt, o, n + 1, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
     s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
-    n_k = 0
-    # the switches at the interval's ends are sampled too, except at θ0 (the hi end of the front interval,
-    # toward_hi), where both vanish (kernel._kinks)
-    prev_jx, prev_cap = _node(lo, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3:5]
-    prev_theta = lo
-    q = 0 if toward_hi else n_pan - 1
-    for j in range(n + (0 if toward_hi else 1)):  # θ ascending in both orientations; then θ = hi
-        if j == n:
-            jx, sw_cap = _node(hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[3:5]
-            n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, hi, found, n_k)
-            break
-        kk = j if toward_hi else n - 1 - j
-        if toward_hi:
-            while kk >= int(panels[q, 2]) + int(panels[q, 3]):
-                q += 1
-        else:
-            while kk < int(panels[q, 2]):
-                q -= 1
-        theta = lo + length * x[kk] if toward_hi else hi - length * x[kk]
-        wk = length * w[kk]
-        sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step,
-                                                          sin_t0, p)
-        r0, r1, r2, r3, r4 = _integrands(wk, sigma, tx, ty, sin_th, cos_th)
-        s_0 += r0
-        s_1 += r1
-        s_2 += r2
-        s_3 += r3
-        s_4 += r4
-        contrib[q, 0] += r0
-        contrib[q, 1] += r1
-        contrib[q, 2] += r2
-        contrib[q, 3] += r3
-        contrib[q, 4] += r4
-        n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k)
-        prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
+    for kk in range(n):
+        s_0 += o[0, kk]
+        s_1 += o[1, kk]
+        s_2 += o[2, kk]
+        s_3 += o[3, kk]
+        s_4 += o[4, kk]
     sums[0], sums[1], sums[2], sums[3], sums[4] = s_0, s_1, s_2, s_3, s_4
-    if n_k == 0:
-        return
-    tol = KINK_RTOL * (hi - lo)
+    n_k = 0
+    lo_jx, lo_cap = o[5, n], o[6, n]
+    prev_jx, prev_cap, prev_theta = lo_jx, lo_cap, lo
+    for j in range(n + (0 if toward_hi else 1)):  # θ ascending in both orientations; then θ = hi (rear)
+        if j < n:
+            kk = j if toward_hi else n - 1 - j
+            jx, sw_cap, theta = o[5, kk], o[6, kk], th[kk]
+        else:
+            jx, sw_cap, theta = hi_jx, hi_cap, hi
+        if (jx > 0.0) != (prev_jx > 0.0) or (sw_cap > 0.0) != (prev_cap > 0.0):
+            n_k = _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k)
+        prev_jx, prev_cap, prev_theta = jx, sw_cap, theta
+    hinted_0 = hinted_1 = False  # the first kink of each kind takes the track's hint
+    x_first_0 = x_first_1 = -1.0
+    end = hi if toward_hi else lo  # the graded end (s = 0)
+    tol_floor = KINK_FLOOR * length
     for j in range(n_k):  # Illinois on the switch function (kernel._kinks), from the scan's values
         a, b, kind = found[j, 0], found[j, 1], int(found[j, 2])
         fa, fb = found[j, 3], found[j, 4]
-        for _ in range(KINK_ITER):
+        located = False
+        first = not (hinted_1 if kind == 1 else hinted_0)
+        if first:
+            if kind == 1:
+                hinted_1 = True
+            else:
+                hinted_0 = True
+            hint = _kink_hint(track, slot + kind * TRACK_FIELDS, slip)
+            c = lo + length * hint
+            if hint >= 0.0 and a < c < b:
+                b, located = _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a,
+                                          cap, step, sin_t0, p)
+        for _ in range(0 if located else KINK_ITER):  # (a hinted search that did not converge: from its bracket)
             c = b - fb * (b - a) / (fb - fa)
             fc = _switch(kind, c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
             if _sign(fc) == _sign(fb):
@@ -371,9 +652,18 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             else:
                 a, fa = b, fb
             b, fb = c, fc
-            if abs(b - a) <= tol or fc == 0.0:
+            if abs(b - a) <= max(KINK_RTOL * abs(b - end), tol_floor) or fc == 0.0:
                 break
         found[j, 0] = b
+        if first:
+            if kind == 1:
+                x_first_1 = (b - lo) / length
+            else:
+                x_first_0 = (b - lo) / length
+    _track(track, slot, x_first_0, slip)
+    _track(track, slot + TRACK_FIELDS, x_first_1, slip)
+    if n_k == 0:
+        return lo_jx, lo_cap
     for j in range(1, n_k):  # sort the kinks in θ and keep the first KINK_MAX (as the NumPy back-end)
         v = found[j, 0]
         m = j - 1
@@ -388,10 +678,16 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         while q + 1 < panels.shape[0] and panels[q + 1, 0] <= xk:
             q += 1
         found[j, 1] = q
+        if j == 0 or int(found[j - 1, 1]) != q:  # the panel's scan sum, before the pieces overwrite the buffer
+            first, size = int(panels[q, 2]), int(panels[q, 3])
+            for k in range(5):
+                total = 0.0
+                for kk in range(first, first + size):
+                    total += o[k, kk]
+                contrib[q, k] = total
     n_max = (panels.shape[1] - 5) // 2
-    end = hi if toward_hi else lo  # the graded end (s = 0)
     j = 0
-    while j < n_k:  # one group of kinks per panel
+    while j < n_k:  # one group of kinks per panel: its pieces' nodes in one pass of _eval_nodes
         q = int(found[j, 1])
         j_end = j
         while j_end + 1 < n_k and int(found[j_end + 1, 1]) == q:
@@ -403,6 +699,7 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         p_hi = lo + length * x_hi if toward_hi else hi - length * x_lo
         scale = panels[q, 4 + 2 * n_max]  # > 0: a sinh panel (kernel._sinh_nodes)
         left = p_lo
+        m_nodes = 0
         for m in range(j, j_end + 2):
             right = found[m, 0] if m <= j_end else p_hi
             piece = right - left
@@ -413,21 +710,21 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
                 if scale > 0.0:
                     e_u = math.exp(u_b + (u_a - u_b) * panels[q, 4 + i])  # sinh and cosh from one exp
                     s_node = scale * 0.5 * (e_u - 1.0 / e_u)
-                    theta = end - length * s_node if toward_hi else end + length * s_node
-                    wk = length * scale * 0.5 * (e_u + 1.0 / e_u) * abs(u_a - u_b) * panels[q, 4 + n_max + i]
+                    th[m_nodes] = end - length * s_node if toward_hi else end + length * s_node
+                    wt[m_nodes] = length * scale * 0.5 * (e_u + 1.0 / e_u) * abs(u_a - u_b) * panels[q, 4 + n_max + i]
                 else:
-                    theta = left + piece * panels[q, 4 + i]
-                    wk = piece * panels[q, 4 + n_max + i]
-                sigma, tx, ty, _, _, sin_th, cos_th = _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step,
-                                                            sin_t0, p)
-                r0, r1, r2, r3, r4 = _integrands(wk, sigma, tx, ty, sin_th, cos_th)
-                sums[0] += r0
-                sums[1] += r1
-                sums[2] += r2
-                sums[3] += r3
-                sums[4] += r4
+                    th[m_nodes] = left + piece * panels[q, 4 + i]
+                    wt[m_nodes] = piece * panels[q, 4 + n_max + i]
+                m_nodes += 1
             left = right
+        _eval_nodes(th, wt, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        for k in range(5):
+            total = 0.0
+            for i in range(m_nodes):
+                total += o[k, i]
+            sums[k] += total
         j = j_end + 1
+    return lo_jx, lo_cap
 
 
 @_njit
@@ -446,7 +743,7 @@ def outer_angles(radius, z_outer, slip, p):
 
 
 @_njit
-def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch):
+def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch, part=0):
     """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
 
     ``scratch``: (:data:`SCRATCH_ROWS` + nodes, 5) work array (:func:`scratch_for`).  Returns (θ0, θM, θr).
@@ -456,16 +753,18 @@ def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch):
         acc[k] = 0.0
     if z <= 0.0:
         return t0, tm, tr
-    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2,
-            radius * (math.sin(t0) - math.sin(tr)))
     sin_t0, tan_a = math.sin(t0), math.tan(alpha)
+    patch = 0.0 if p[P_PLATE] == 0.0 else radius * (sin_t0 - math.sin(tr))  # (segment plates need no patch)
+    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2, patch)
     sums = scratch[2 * KINK_MAX + 1]
     work = scratch[:2 * KINK_MAX + 1]
     contrib = scratch[SCRATCH_ROWS:]
-    for zone in range(2):
+    nodes = node_buffers(scratch, x.shape[0], (panels.shape[1] - 5) // 2)
+    m_jx = m_cap = 0.0  # the switches at θM: sampled by the front interval (its lo end), used by the rear one
+    for zone in range(1, -1, -1):
         lo, hi = (tr, tm) if zone == 0 else (tm, t0)
-        _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
-                  work, contrib)
+        m_jx, m_cap = _interval(lo, hi, zone == 1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w,
+                                panels, sums, work, contrib, nodes, (2 * part + zone) * 2 * TRACK_FIELDS, m_jx, m_cap)
         for k in range(5):
             acc[k] += sums[k]
     rb = radius * p[P_WIDTH]
@@ -500,7 +799,7 @@ def wheel_forces(radius, z_outer, slip, alpha, p, x, w, panels, acc, scratch):
         q = P_PARTS + PART_SIZE * part
         weight, r_off, z_off, cap, fill, unfilled = p[q], p[q + 1], p[q + 2], p[q + 3], p[q + 4], p[q + 5]
         z, cap = surface_contact(z_outer, z_off, cap, fill, unfilled)
-        a, b, c = surface(radius - r_off, z, slip, alpha, cap, p, x, w, panels, tmp, scratch)
+        a, b, c = surface(radius - r_off, z, slip, alpha, cap, p, x, w, panels, tmp, scratch, part)
         if part == 0:
             t0, tm, tr = a, b, c
         for k in range(5):
@@ -670,7 +969,7 @@ def point(load, slip, alpha, z_static_known, guess, guess_load, dyn_guess, dyn_s
         out[k] = acc[k]
     out[O_T0], out[O_TM], out[O_TR] = t0, tm, tr
     out[O_ZDYN] = z_dyn
-    out[O_BULL] = bulldozing(z_dyn, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
+    out[O_BULL] = 0.0 if alpha == 0.0 else bulldozing(z_dyn, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
     if z_static_known <= 0.0:
         out[O_FZS] = fz_static
     elif z_static_known != out[O_ZS] or out[O_RADIUS] != radius:
@@ -703,7 +1002,7 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
     sinkage search of a point with the previous point's load and slip angle starts from the neighbours' sinkage,
     extrapolated linearly in (slip, ln z) from the two previous points, with the previous search's slope."""
     acc = np.zeros(5)
-    scratch = np.zeros((SCRATCH_ROWS + x.shape[0], 5))
+    scratch = np.zeros((scratch_rows(x.shape[0], (panels.shape[1] - 5) // 2), 5))
     prev_load, prev_z = -1.0, -1.0
     run = 0  # consecutive points of the same load and slip angle before this one
     dyn_slope = -1.0
@@ -711,13 +1010,13 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
         same = k > 0 and load[k] == load[k - 1] and alpha[k] == alpha[k - 1]
         run = run + 1 if same else 0
         dyn_guess = -1.0
-        if run >= 1:
+        if run >= 1 and p[P_BALANCE] != 0.0:  # (the start of the enforce search only)
             dyn_guess = out[k - 1, O_ZDYN]
             if run >= 2 and slip[k - 1] != slip[k - 2]:
                 z1, z0 = out[k - 1, O_ZDYN], out[k - 2, O_ZDYN]
                 dyn_guess = z1 * math.exp((math.log(z1) - math.log(z0)) * (slip[k] - slip[k - 1])
                                           / (slip[k - 1] - slip[k - 2]))
-        else:
+        elif run == 0:
             dyn_slope = -1.0
         known = prev_z if load[k] == prev_load else -1.0
         if known > 0.0:  # same static state as the previous row: point() keeps its static force
@@ -743,7 +1042,7 @@ O_ZDYN, O_ZS, O_RADIUS, O_BULL, O_FZS = (O["dynamic_sinkage"], O["static_sinkage
 # ----------------------------------------------------------------------------------------------- Python side
 def scratch_for(rule: Any) -> np.ndarray:
     """The work array :func:`surface` and the functions above it need for a quadrature rule."""
-    return np.zeros((SCRATCH_ROWS + rule.size, 5))
+    return np.zeros((scratch_rows(rule.size, (rule.panels.shape[1] - 5) // 2), 5))
 
 
 def part_parameters(part: Any, radius: float) -> tuple[float, ...]:

@@ -215,10 +215,15 @@ def static_force_numpy(z: np.ndarray, radius: np.ndarray, width: float, law: st.
     return 2.0 * radius * width * theta_s * (f @ rule.w)
 
 
-#: A kink is located by Illinois (regula falsi) iterations to this fraction of its interval (at most KINK_ITER).
-#: The integrand's slope jumps there, so a position error δ costs ~|jump|·δ²: 1e-7 of the interval is ~1e-14 of
-#: the integral (1e-12 took a few more switch evaluations, ~5 % of a curve point, for nothing).
+#: A kink is located by Illinois (regula falsi) iterations to this fraction of its distance from the interval's
+#: graded end (where the local sinkage vanishes), at least KINK_FLOOR of the interval (at most KINK_ITER
+#: iterations).  The integrand's slope jumps there, so a position error δ costs ~|jump|·δ² (~1e-14 of the
+#: integral in the bulk); near the graded end, where a rubber-friction kink can sit 1e-7 of the interval from
+#: θr, the pieces' quadrature error moves with the kink (~1e-6·δ/s relative), so the tolerance is relative to
+#: that distance s: a location to 1e-7 of s keeps both back-ends, which locate it differently (the compiled loop
+#: starts from the neighbouring slip's kink), within ~1e-13 of each other.
 KINK_RTOL = 1e-7
+KINK_FLOOR = 1e-15
 KINK_ITER = 60
 #: Most kinks looked for in one interval.
 KINK_MAX = 4
@@ -291,7 +296,8 @@ def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray,
     kind, rows, cols = np.nonzero(change)
     a, b = th[rows, cols], th[rows, cols + 1]
     fa, fb = sw[kind, rows, cols], sw[kind, rows, cols + 1]
-    tol = KINK_RTOL * (hi - lo)[rows]
+    end = (lo if sample_hi else hi)[rows]  # the graded end: θr (rear interval, sampled at hi), θ0
+    floor = KINK_FLOOR * (hi - lo)[rows]
     sub = fields.take(rows)
     done = np.zeros(a.shape, dtype=bool)
     for _ in range(KINK_ITER):  # Illinois, vectorised over all the kinks of all the points
@@ -301,7 +307,7 @@ def _kinks(fields: _Stresses, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray,
         live = ~done
         a, fa = np.where(live & ~same, b, a), np.where(live, np.where(same, 0.5 * fa, fb), fa)
         b, fb = np.where(live, c, b), np.where(live, fc, fb)
-        done |= (np.abs(b - a) <= tol) | (fc == 0.0)
+        done |= (np.abs(b - a) <= np.maximum(KINK_RTOL * np.abs(b - end), floor)) | (fc == 0.0)
         if done.all():
             break
     order = np.lexsort((b, rows))
@@ -764,6 +770,45 @@ def _backend(name: str) -> str:
 
 
 def _points(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tuple[np.ndarray, ...]:
+    """(shape, W [N], i [-], α [rad]): validated, broadcast, flat float copies of the operating points.
+
+    A few whole-array checks accept valid input (the per-call cost of a batch); anything they refuse goes through
+    :func:`terramech.wheel.solver.operating_points` and the load check, which raise the error that names it.
+    """
+    try:
+        w, i, alpha = (np.asarray(v, dtype=float) for v in (load, slip, slip_angle))
+        (w_lo, w_hi), (i_lo, i_hi), (a_lo, a_hi) = (_extremes(v) for v in (w, i, alpha))
+        shapes = {v.shape for v in (w, i, alpha) if v.ndim}
+        shape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(w.shape, i.shape, alpha.shape)
+    except (TypeError, ValueError):
+        return _points_checked(load, slip, slip_angle, options)
+    r_lo, r_hi = sorted((options.a0 + options.a1 * i_lo, options.a0 + options.a1 * i_hi))
+    # (NaN fails every comparison)
+    if 0.0 < w_lo and w_hi < math.inf and -1.0 <= i_lo and i_hi < 1.0 and -0.5 * math.pi < a_lo and \
+            a_hi < 0.5 * math.pi and 0.0 <= r_lo and r_hi <= 1.0:
+        return shape, *(_flat(v, shape) for v in (w, i, alpha))
+    return _points_checked(load, slip, slip_angle, options)
+
+
+def _extremes(a: np.ndarray) -> tuple[float, float]:
+    if a.ndim == 0:
+        return float(a), float(a)
+    if a.size == 0:
+        raise ValueError("no operating points")
+    return float(a.min()), float(a.max())
+
+
+def _flat(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """A flat float copy of ``a`` broadcast to ``shape``."""
+    if a.shape == shape:
+        return np.array(a, dtype=float).ravel()
+    if a.ndim == 0:
+        return np.full(math.prod(shape), float(a))
+    return np.array(np.broadcast_to(a, shape), dtype=float).ravel()
+
+
+def _points_checked(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tuple[np.ndarray, ...]:
+    """:func:`_points` by the solver's checks (raise the error for invalid input)."""
     i, alpha = _solver.operating_points(slip, slip_angle, options)
     w = np.asarray(load, dtype=float)
     if not np.all(np.isfinite(w)) or np.any(w <= 0.0):
@@ -838,10 +883,12 @@ def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, a
             "invalid)", VoidsNotFilledWarning, stacklevel=3)
 
     def shaped(x: np.ndarray) -> np.ndarray:
-        return np.asarray(x, dtype=float).reshape(shape)
+        x = np.asarray(x, dtype=float)
+        return x if x.shape == shape else x.reshape(shape)
 
     lat_soil = a["lateral_force_soil"]
-    defl = pb.deflection(w)
+    defl = pb.deflection(w) if pb.is_tyre else None
+    same_load = w.size > 0 and w.min() == w.max()
     return WheelResult(
         slip=shaped(i), slip_angle=shaped(alpha),
         drawbar_pull=shaped(a["thrust"] - a["compaction_resistance"]), thrust=shaped(a["thrust"]),
@@ -853,8 +900,8 @@ def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, a
         max_stress_angle=shaped(a["max_stress_angle"]), voids_filled=voids_filled.reshape(shape),
         static_sinkage=shaped(a["static_sinkage"]), static_vertical_force=shaped(a["static_vertical_force"]),
         substitute_radius=shaped(a["substitute_radius"]),
-        load=float(w[0]) if np.all(w == w[0]) else shaped(w),
-        tyre_deflection=float(defl[0]) if np.all(defl == defl[0]) else shaped(defl),
+        load=float(w[0]) if same_load else shaped(w),
+        tyre_deflection=0.0 if defl is None else float(defl[0]) if same_load else shaped(defl),
         options=pb.options, wheel=pb.wheel, soil=pb.soil)
 
 
