@@ -6,6 +6,7 @@ Usage (one heavy run at a time; nice and single-threaded on the shared machine):
     nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 1.0 --smoothing block
     nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 0.95 --smoothing block --stiff 1e8
     nice -n 5 python scripts/fe_roll_diagnostics.py indent --cells 12
+    nice -n 5 python scripts/fe_roll_diagnostics.py roll --cells 12 --psi 10 [--smoothing nodal]
 
 Prints the plateau (punch) or Q/(ρgbd²) at s/d = 0.01 … 0.1 and its ratio to the felupe curve (indentation), with
 particle counts, steps and CPU time.
@@ -14,11 +15,13 @@ particle counts, steps and CPU time.
 from __future__ import annotations
 
 import argparse
+import math
 import time
 
 import numpy as np
 
-from terramech.fe.roll.cases import IndentationCase, PunchCase, run_indentation, run_punch, thesis_soil
+from terramech.fe.roll.cases import (IndentationCase, PunchCase, RollingCase, rolling_controls, run_indentation,
+                                     run_punch, run_rolling, thesis_soil)
 from terramech.fe.roll.material import MpmSoil
 from terramech.fe.roll.mpm import Controls
 
@@ -28,17 +31,30 @@ FELUPE_COHESIVE = np.array([1.20, 1.87, 2.26, 2.62, 2.93, 3.13, 3.39, 3.45, 3.57
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("case", choices=["punch", "indent"])
+    ap.add_argument("case", choices=["punch", "indent", "roll"])
     ap.add_argument("--cells", type=int, default=10, help="cells per half-footing (punch) or per diameter")
     ap.add_argument("--flip", type=float, default=1.0)
-    ap.add_argument("--smoothing", default="block")
+    ap.add_argument("--smoothing", default=None, help="default: the case's default controls")
     ap.add_argument("--damping", type=float, default=0.05)
     ap.add_argument("--per-cell", type=int, default=2)
     ap.add_argument("--speed", type=float, default=0.05, help="m/s")
     ap.add_argument("--stiff", type=float, default=None, help="punch: Young's modulus [Pa] (settle to s/B 0.01)")
+    ap.add_argument("--psi", type=float, default=0.0, help="roll: dilation angle [deg] (φ = 45°, c/(ρgd) = 0.25)")
+    ap.add_argument("--load-ratio", type=float, default=1.9, help="roll: Q/(ρgbd²)")
     a = ap.parse_args()
-    ctrl = Controls(damping=a.damping, flip=a.flip, smoothing=a.smoothing, per_cell=a.per_cell)
     t0 = time.process_time()
+    if a.case == "roll":
+        rc = {} if a.smoothing is None else {"controls": rolling_controls(smoothing=a.smoothing)}
+        r = run_rolling(RollingCase(cells_per_diameter=a.cells, load_ratio=a.load_ratio, frames=0,
+                                    soil=thesis_soil(0.25, math.radians(45.0), math.radians(a.psi)), **rc))
+        st = r.steady
+        print(f"psi {a.psi:g} deg, smoothing {r.case.controls.smoothing}: steady {st.reached} (change "
+              f"{100 * st.relative_change:.1f} %), s/d {st.sinkage_ratio:.4f}, peak {r.peak_sinkage / 0.53:.4f}, "
+              f"F/Q {st.force_ratio:.3f}, slip {st.slip:.2f}, heap {r.heap_front:.3f} m, inertia ratio "
+              f"{r.inertia_ratio:.1e}; particles {r.n_particles}, steps {r.n_steps}, "
+              f"CPU {time.process_time() - t0:.1f} s, wall {r.wall_time:.1f} s")
+        return
+    ctrl = Controls(damping=a.damping, flip=a.flip, smoothing=a.smoothing or "block", per_cell=a.per_cell)
     if a.case == "punch":
         kw = {}
         if a.stiff is not None:

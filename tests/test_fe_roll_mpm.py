@@ -38,7 +38,9 @@ def _wheel_model(backend: str, model: str, smoothing: str = "block") -> MpmModel
 
 @pytest.mark.parametrize("model, smoothing", [("drucker-prager", "block"), ("mohr-coulomb", "block"),
                                               ("drucker-prager", "nodal"), ("drucker-prager", "cell"),
-                                              ("drucker-prager", "coarse"), ("drucker-prager", "none")])
+                                              ("drucker-prager", "coarse"), ("drucker-prager", "none"),
+                                              ("drucker-prager", "block-elastic"),
+                                              ("mohr-coulomb", "block-elastic")])
 def test_numba_and_numpy_backends_give_the_same_run(model, smoothing):
     """The compiled kernels and the NumPy fallback run the same operations: states agree to round-off
     (1e-9 relative after 40 steps of a loaded, rolling, yielding model; only summation round-off may differ),
@@ -94,8 +96,8 @@ def test_gravity_column_reaches_the_k0_stress_state():
     """Elastic column loaded by gravity from zero stress settles to σyy = −ρgz and σxx/σyy = ν/(1−ν).
 
     σyy is compared per cell (mean of its particle rows), K0 per 2 × 2-cell smoothing block (the default
-    ``smoothing="block"`` holds one volumetric strain per block, so σxx varies linearly inside a block about the
-    right block mean — the B-bar/P0 discretisation error), both away from the free surface and the base (the
+    ``smoothing="block-elastic"`` holds one elastic volumetric strain per block, so σxx varies linearly inside a
+    block about the right block mean — the B-bar/P0 discretisation error), both away from the free surface and the base (the
     quadratic B-splines see the boundary there): 1.5 % on σyy, 3.5 % on K0 (measured 2.1 % low in the interior,
     3.2 % in the second block below the surface).
     The residual kinetic energy shows the column is at rest.
@@ -207,12 +209,12 @@ def test_less_load_gives_less_sinkage():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured with the block smoothing: at ψ = 10° the soil heaves without bound, the wheel "
-                          "ends 0.095 d above the original surface with a 0.22 m heap and an inertia ratio of 0.06 "
-                          "(docs/fe_roll.md); the previous nodal smoothing gave a steady 0.0045 d", strict=False)
 def test_larger_dilation_gives_less_sinkage():
-    """Thesis Fig 3.15 (φ = 45°, c/(ρgd) = 0.25, Q/(ρgbd²) = 1.9): ψ = 0 → 10° lowers the sinkage — and the
-    dilatant run stays a quasi-static rolling run (positive steady sinkage, inertia ratio below 1 %)."""
+    """Thesis Fig 3.15 (φ = 45°, c/(ρgd) = 0.25, Q/(ρgbd²) = 1.9), with the default rolling controls: ψ = 0 → 10°
+    lowers the steady and the peak sinkage — and the dilatant run stays a quasi-static rolling run (positive
+    steady sinkage, inertia ratio below 1 %).  Measured (block-elastic smoothing, 12 cells/d): steady s/d
+    0.0100 → 0.0018, peak 0.0176 → 0.0121, inertia ratio 3e-4 (thesis: about −60 % for +10°).  The total-strain
+    block smoothing failed this test (the ψ = 10° soil heaved to −0.095 d, inertia ratio 0.06)."""
     psi0 = _thesis_run("psi0", cells_per_diameter=12, soil=_frictional(0.0))
     psi10 = _thesis_run("psi10", cells_per_diameter=12, soil=_frictional(10.0))
     assert psi10.inertia_ratio < 0.01

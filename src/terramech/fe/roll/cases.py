@@ -46,10 +46,11 @@ def thesis_soil(cohesion_ratio: float = 1.25, friction_angle: float = 0.0, dilat
                    model=model)
 
 
-def rolling_controls(mass_scaling: float = 10.0, smoothing: str = "block") -> Controls:
+def rolling_controls(mass_scaling: float = 10.0, smoothing: str = "block-elastic") -> Controls:
     """Numerical controls of the rolling runs: local damping 0.05, ``mass_scaling`` (default 10), FLIP 0.95 and
-    the volumetric ``smoothing`` (default ``"block"``; use ``"nodal"`` for dilatant soils: with the block, a
-    φ = 45°, ψ = 10° soil heaved without bound, see docs/fe_roll.md).
+    the volumetric ``smoothing`` (default ``"block-elastic"``, the validation default; the total-strain
+    ``"block"`` made a φ = 45°, ψ = 10° soil heave without bound, see :class:`~terramech.fe.roll.mpm.Controls`
+    and docs/fe_roll.md).
 
     Pure FLIP (the validation default, no numerical viscosity) is unstable over the ~10⁴-step rolling runs:
     the particle velocity noise grows (8 cells per diameter: the kinetic energy rose from 1 to 100 J/m and the

@@ -36,13 +36,18 @@ class ContactLaw:
         Coulomb friction coefficient μ [-] (thesis §3.4: 0.5).
     penalty : float
         Normal penalty factor [-]: k = penalty·M/h (see module docstring).
+    samples : int
+        Points sampling each particle's face towards the body (1: a point contact at the disc; more: the face
+        is a segment of length 2a that the body covers gradually, see :func:`kernels._contact_one`).
     """
 
     friction: float = 0.5
     penalty: float = 1.0
+    samples: int = 1
 
     def __post_init__(self) -> None:
         check_range("friction", self.friction, 0.0, None, unit="-", context="ContactLaw")
+        check_range("samples", self.samples, 1, 32, high_inclusive=True, context="ContactLaw")
         check_range("penalty", self.penalty, 0.0, 10.0, low_inclusive=False, high_inclusive=True,
                     context="ContactLaw")
 
@@ -53,4 +58,5 @@ def contact_forces(backend, x, v, vol, ut, fpart, body, law: ContactLaw, modulus
     body (Fx [N/m], Fy [N/m], torque [N·m/m] about its centre, number of particles in contact)."""
     kpen = law.penalty * modulus / cell
     func = kernels.contact_numba if backend == "numba" else kernels.contact_numpy
-    func(x, v, vol, ut, fpart, body.shape, body.shape_params, body.state_vector(), kpen, law.friction, dt, out)
+    func(x, v, vol, ut, fpart, body.shape, body.shape_params, body.state_vector(), kpen, law.friction, dt, out,
+         int(law.samples))

@@ -51,8 +51,10 @@ SMOOTH_NODAL = 1
 SMOOTH_CELL = 2
 SMOOTH_BLOCK = 3
 SMOOTH_COARSE = 4
+SMOOTH_BLOCK_ELASTIC = 5
 SMOOTHING_CODES = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK,
-                   "coarse": SMOOTH_COARSE}
+                   "coarse": SMOOTH_COARSE, "block-elastic": SMOOTH_BLOCK_ELASTIC}
+
 
 SHAPE_CIRCLE = 0  # params: (R, n_lugs, lug_height, lug_width)
 SHAPE_BOX = 1  # params: (half_width, half_height)
@@ -68,6 +70,16 @@ def _jitable(func):
 
         return register_jitable(func)
     return func
+
+
+@_jitable
+def block_size(smooth):
+    """Cells per side of the averaging block of a cell/block smoothing code (0: not a block code)."""
+    if smooth == SMOOTH_CELL:
+        return 1
+    if smooth == SMOOTH_BLOCK or smooth == SMOOTH_BLOCK_ELASTIC:
+        return 2
+    return 0
 
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -186,21 +198,41 @@ def body_sdf(shape, sp, cx, cy, theta, px, py):
 
 
 @_jitable
-def _contact_one(shape, sp, body, kpen, mu, dt, xp, yp, vxp, vyp, volp, ut_old):
-    """Penalty force on one particle from the rigid body; returns (fx, fy, new tangential spring)."""
+def _contact_one(shape, sp, body, kpen, mu, dt, xp, yp, vxp, vyp, volp, ut_old, samples):
+    """Penalty force on one particle from the rigid body; returns (fx, fy, new tangential spring).
+
+    The particle is a disc of radius a = ½√V whose face towards the body is a segment of length 2a normal to the
+    body normal at its centre, sampled at ``samples`` midpoints (1: the centre only, a point contact); each
+    sample with gap g = d − a < 0 carries k·(2a/samples)·(−g) along its own normal, so a particle at the edge of
+    the contact takes load gradually as the body covers its face.
+    """
     radius_p = 0.5 * math.sqrt(volp)
     dist, nx, ny = body_sdf(shape, sp, body[0], body[1], body[2], xp, yp)
-    gap = dist - radius_p
-    if gap >= 0.0:
+    if dist - radius_p >= (radius_p if samples > 1 else 0.0):
+        return 0.0, 0.0, 0.0  # no sample within reach (the signed distance is 1-Lipschitz)
+    tx = -ny
+    ty = nx
+    seg = 2.0 * radius_p / samples
+    fx = 0.0
+    fy = 0.0
+    fn = 0.0
+    covered = 0.0
+    for k in range(samples):
+        off = ((k + 0.5) / samples - 0.5) * 2.0 * radius_p
+        dk, nkx, nky = body_sdf(shape, sp, body[0], body[1], body[2], xp + off * tx, yp + off * ty)
+        gap = dk - radius_p
+        if gap < 0.0:
+            f = -kpen * seg * gap
+            fx += f * nkx
+            fy += f * nky
+            fn += f
+            covered += seg
+    if fn == 0.0:
         return 0.0, 0.0, 0.0
-    lp = 2.0 * radius_p
-    stiff = kpen * lp
-    fn = -stiff * gap
+    stiff = kpen * covered
     # rigid-body velocity at the particle
     vbx = body[3] - body[5] * (yp - body[1])
     vby = body[4] + body[5] * (xp - body[0])
-    tx = -ny
-    ty = nx
     vt = (vxp - vbx) * tx + (vyp - vby) * ty
     ut = ut_old + vt * dt
     ft = -stiff * ut
@@ -208,13 +240,13 @@ def _contact_one(shape, sp, body, kpen, mu, dt, xp, yp, vxp, vyp, volp, ut_old):
     if abs(ft) > limit:
         ft = -limit if ut > 0.0 else limit
         ut = -ft / stiff
-    return fn * nx + ft * tx, fn * ny + ft * ty, ut
+    return fx + ft * tx, fy + ft * ty, ut
 
 
 # ----------------------------------------------------------------------------------------------------------------
 # numba back-end
 # ----------------------------------------------------------------------------------------------------------------
-def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
+def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out, samples=1):
     """Contact forces on all particles (``fpart``, in place) and the resultant on the body.
 
     ``body`` = (cx, cy, θ, Vx, Vy, ω).  ``out`` receives (Fx, Fy, torque about the centre, contact count)
@@ -226,7 +258,7 @@ def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
     count = 0.0
     for p in range(x.shape[0]):
         fx, fy, ut_new = _contact_one(shape, sp, body, kpen, mu, dt, x[p, 0], x[p, 1], v[p, 0], v[p, 1],
-                                      vol[p], ut[p])
+                                      vol[p], ut[p], samples)
         ut[p] = ut_new
         fpart[p, 0] = fx
         fpart[p, 1] = fy
@@ -241,8 +273,8 @@ def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
     out[3] = count
 
 
-def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind, mp,
-               gm, gp, gf, gv, ga):
+def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind,
+               mp, gm, gp, gf, gv, ga):
     """One MUSL step on all particles, in place (see the module docstring).
 
     Returns 1 (and changes nothing) when a particle is outside the grid's interior or not finite, else 0.
@@ -354,6 +386,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
     for n in range(n_nodes):
         gf[n, 0] = 0.0
         gf[n, 1] = 0.0
+    bsize = block_size(smooth)
     if smooth == SMOOTH_NODAL:
         for p in range(n_p):
             bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
@@ -375,10 +408,13 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
             gf[c2, 1] += w2 * vol[p]
             gf[c3, 0] += w3 * tr
             gf[c3, 1] += w3 * vol[p]
-    elif smooth > SMOOTH_NODAL:
+    elif bsize > 0:
         for p in range(n_p):
-            n = _block(x, p, origin, inv_h, nny, smooth - 1)
-            gf[n, 0] += vol[p] * (lp[p, 0] + lp[p, 3])
+            n = _block(x, p, origin, inv_h, nny, bsize)
+            tr = lp[p, 0] + lp[p, 3]
+            if smooth == SMOOTH_BLOCK_ELASTIC:
+                tr -= evp[p]
+            gf[n, 0] += vol[p] * tr
             gf[n, 1] += vol[p]
     deps = np.zeros(4)
     for p in range(n_p):
@@ -411,9 +447,11 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
                 ev += w2 * gf[c2, 0] / gf[c2, 1]
             if gf[c3, 1] > 0.0:
                 ev += w3 * gf[c3, 0] / gf[c3, 1]
-        elif smooth > SMOOTH_NODAL:
-            n = _block(x, p, origin, inv_h, nny, smooth - 1)
+        elif bsize > 0:
+            n = _block(x, p, origin, inv_h, nny, bsize)
             ev = gf[n, 0] / gf[n, 1]
+            if smooth == SMOOTH_BLOCK_ELASTIC:
+                ev += evp[p]
         corr = 0.5 * (ev - (l00 + l11))
         x[p, 0] += dt * vx
         x[p, 1] += dt * vy
@@ -428,7 +466,9 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         deps[1] = (l11 + corr) * dt
         deps[2] = 0.0
         deps[3] = 0.5 * (l01 + l10) * dt
+        tr_old = sig[p, 0] + sig[p, 1] + sig[p, 2]
         dgam[p] += stress_update(kind, mp, deps, sig[p])
+        evp[p] = ev - (sig[p, 0] + sig[p, 1] + sig[p, 2] - tr_old) / (3.0 * mp[0] * dt)
         vol[p] *= 1.0 + ev * dt
     return 0
 
@@ -440,9 +480,9 @@ step_numba = _jit(_step_loop)
 # ----------------------------------------------------------------------------------------------------------------
 # NumPy back-end (same operations, same order)
 # ----------------------------------------------------------------------------------------------------------------
-def contact_numpy(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
+def contact_numpy(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out, samples=1):
     """NumPy back-end of :func:`contact_numba` (same arguments; a Python loop over the particles)."""
-    _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out)
+    _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out, samples)
 
 
 def _weights_np(x, origin, h, nny):
@@ -480,8 +520,8 @@ def _coarse_np(x, origin, h, nny):
     return nodes, w
 
 
-def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind, mp,
-               gm, gp, gf, gv, ga):
+def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind,
+               mp, gm, gp, gf, gv, ga):
     """NumPy back-end of :func:`step_numba` (same arguments, results and return value)."""
     nnx = gm.shape[0] // nny
     xi = (x[:, 0] - origin[0]) / h
@@ -548,9 +588,12 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         cflat = cn.ravel()
         np.add.at(gf[:, 0], cflat, (cw * tr[:, None]).ravel())
         np.add.at(gf[:, 1], cflat, (cw * vol[:, None]).ravel())
-    elif smooth > SMOOTH_NODAL:
-        blk = _block_np(x, origin, h, nny, smooth - 1)
-        np.add.at(gf[:, 0], blk, vol * (l00 + l11))
+    elif block_size(smooth) > 0:
+        blk = _block_np(x, origin, h, nny, block_size(smooth))
+        tr = l00 + l11
+        if smooth == SMOOTH_BLOCK_ELASTIC:
+            tr = tr - evp
+        np.add.at(gf[:, 0], blk, vol * tr)
         np.add.at(gf[:, 1], blk, vol)
     node_ev = np.where(gf[:, 1] > 0.0, gf[:, 0] / np.where(gf[:, 1] > 0.0, gf[:, 1], 1.0), 0.0)
     vx = np.zeros(n_p)
@@ -568,8 +611,10 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         ev = np.zeros(n_p)
         for k in range(4):
             ev += np.where(gf[cn[:, k], 1] > 0.0, cw[:, k] * node_ev[cn[:, k]], 0.0)
-    elif smooth > SMOOTH_NODAL:
+    elif block_size(smooth) > 0:
         ev = node_ev[blk]
+        if smooth == SMOOTH_BLOCK_ELASTIC:
+            ev = ev + evp
     corr = 0.5 * (ev - (l00 + l11))
     x[:, 0] += dt * vx
     x[:, 1] += dt * vy
@@ -586,6 +631,8 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         deps[1] = (l11[p] + corr[p]) * dt
         deps[2] = 0.0
         deps[3] = 0.5 * (l01[p] + l10[p]) * dt
+        tr_old = sig[p, 0] + sig[p, 1] + sig[p, 2]
         dgam[p] += stress_update(kind, mp, deps, sig[p])
+        evp[p] = ev[p] - (sig[p, 0] + sig[p, 1] + sig[p, 2] - tr_old) / (3.0 * mp[0] * dt)
     vol *= 1.0 + ev * dt
     return 0

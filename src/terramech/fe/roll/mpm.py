@@ -51,10 +51,14 @@ class Controls:
         Prandtl plateau at 10 cells and +0.5·c on a 10× stiffer soil; FLIP 0.99 still +0.15·c; docs/fe_roll.md).
     smoothing : str
         Volumetric strain smoothing against the locking of isochoric plastic flow (see
-        :mod:`terramech.fe.roll.kernels`): ``"block"`` (default; the volumetric strain rate averaged over
-        2 × 2-cell blocks, a B-bar with one dilatation per four velocity nodes), ``"cell"`` (one per cell),
-        ``"nodal"`` (projected on the velocity nodes) or ``"none"``.  Only ``"block"`` removes the locking:
-        Prandtl plateau at 10 cells 5.34 / 5.62 / 5.60 / 5.87 for block / cell / nodal / none.
+        :mod:`terramech.fe.roll.kernels`): ``"block-elastic"`` (default; the *elastic* volumetric strain rate
+        averaged over 2 × 2-cell blocks, each particle keeping its own plastic dilation: one pressure rate per
+        block, the P0 pressure of a mixed element), ``"block"`` (the total volumetric strain rate averaged over
+        the block, a B-bar; identical for ψ = 0 flow, but it spreads a particle's plastic dilation over the
+        elastic particles of its block, which lose their confinement, yield and dilate in turn: a φ = 45°,
+        ψ = 10° rolling run heaved without bound, docs/fe_roll.md), ``"cell"`` (one per cell), ``"nodal"``
+        (projected on the velocity nodes) or ``"none"``.  Only the blocks remove the locking: Prandtl plateau at
+        10 cells 5.34 / 5.62 / 5.60 / 5.87 for block / cell / nodal / none.
     backend : str
         ``"numba"`` (compiled) or ``"numpy"``; ``"auto"`` picks numba when installed.
     """
@@ -64,7 +68,7 @@ class Controls:
     mass_scaling: float = 1.0
     damping: float = 0.1
     flip: float = 1.0
-    smoothing: str = "block"
+    smoothing: str = "block-elastic"
     backend: str = "auto"
 
     def __post_init__(self) -> None:
@@ -124,6 +128,7 @@ class MpmModel:
         self.m_inertia = controls.mass_scaling * self.m_weight
         self.sig = np.zeros((n, 4))
         self.plastic = np.zeros(n)  # accumulated plastic multiplier [-] (output only)
+        self.plastic_dilation_rate = np.zeros(n)  # plastic volumetric strain rate of the last step [1/s]
         self.ut = np.zeros(n)
         self.fpart = np.zeros((n, 2))
         self.kind, self.mp = soil.material_vector()
@@ -171,7 +176,8 @@ class MpmModel:
             self.fpart[:] = 0.0
         step = kernels.step_numba if self.backend == "numba" else kernels.step_numpy
         smooth = kernels.SMOOTHING_CODES[self.controls.smoothing]
-        outside = step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic, self.fpart,
+        outside = step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic,
+                       self.plastic_dilation_rate, self.fpart,
                        self.origin, self.grid.cell, self.nny, self.fix, -GRAVITY * self.gravity_factor, dt,
                        self.controls.damping, self.controls.flip, smooth, self.kind, self.mp, self.gm, self.gp,
                        self.gf, self.gv, self.ga)
