@@ -22,6 +22,7 @@ import numpy as np
 
 from terramech.fe.roll.cases import (IndentationCase, PunchCase, RollingCase, rolling_controls, run_indentation,
                                      run_punch, run_rolling, thesis_soil)
+from terramech.fe.roll.contact import ContactLaw
 from terramech.fe.roll.material import MpmSoil
 from terramech.fe.roll.mpm import Controls
 
@@ -39,8 +40,15 @@ def main() -> None:
     ap.add_argument("--per-cell", type=int, default=2)
     ap.add_argument("--speed", type=float, default=0.05, help="m/s")
     ap.add_argument("--stiff", type=float, default=None, help="punch: Young's modulus [Pa] (settle to s/B 0.01)")
+    ap.add_argument("--offset", type=float, default=0.25, help="indent: wheel centre off the middle node [cells]")
+    ap.add_argument("--samples", type=int, default=1, help="indent: contact samples per particle face")
+    ap.add_argument("--contact", default="particle", choices=["particle", "grid"], help="indent: contact method")
+    ap.add_argument("--reach", type=float, default=0.0, help="indent, grid contact: reach [cells]")
+    ap.add_argument("--friction", type=float, default=0.5, help="indent: wheel friction")
     ap.add_argument("--psi", type=float, default=0.0, help="roll: dilation angle [deg] (φ = 45°, c/(ρgd) = 0.25)")
     ap.add_argument("--load-ratio", type=float, default=1.9, help="roll: Q/(ρgbd²)")
+    ap.add_argument("--symmetric", action="store_true", help="indent: half model (symmetry plane x = 0)")
+    ap.add_argument("--raw", default=None, help="indent: write the whole curve to this text file")
     a = ap.parse_args()
     t0 = time.process_time()
     if a.case == "roll":
@@ -66,13 +74,18 @@ def main() -> None:
         return
     d = 0.53
     r = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), length=4 * d, depth=d,
-                                        cells_per_diameter=a.cells, records=100, speed=a.speed, controls=ctrl))
+                                        cells_per_diameter=a.cells, records=200, speed=a.speed, controls=ctrl,
+                                        grid_offset=a.offset, symmetric=a.symmetric,
+                                        contact=ContactLaw(a.friction, samples=a.samples, method=a.contact,
+                                                           reach=a.reach)))
     q = np.interp(np.arange(1, 11) * 0.01, r.sinkage_ratio, r.load_ratio)
     print(f"particles {r.n_particles}, steps {r.n_steps}, CPU {time.process_time() - t0:.1f} s, "
           f"wall {r.wall_time:.1f} s")
     print("s/d        ", " ".join(f"{s:5.2f}" for s in np.arange(1, 11) * 0.01))
     print("MPM        ", " ".join(f"{v:5.2f}" for v in q))
     print("MPM/felupe ", " ".join(f"{v:5.2f}" for v in q / FELUPE_COHESIVE))
+    if a.raw:
+        np.savetxt(a.raw, np.c_[r.sinkage_ratio, r.load_ratio], header="s/d Q/(rho g b d^2)")
 
 
 if __name__ == "__main__":

@@ -27,27 +27,29 @@ from terramech.fe.roll.wheel import RigidBody  # noqa: E402
 PRANDTL = 2.0 + math.pi
 
 
-def _wheel_model(backend: str, model: str, smoothing: str = "block") -> MpmModel:
+def _wheel_model(backend: str, model: str, smoothing: str = "block", contact: str = "particle") -> MpmModel:
     grid = Grid(length=0.8, depth=0.3, cell=0.05, clearance=0.4)
     soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
                    friction_angle=math.radians(30.0), dilation_angle=math.radians(5.0), model=model)
     body = RigidBody(SHAPE_CIRCLE, np.array([0.2, 0.0, 0.0, 0.0]), np.array([0.4, 0.3 + 0.2 - 0.002]), mass=50.0,
                      inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
-    return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing), body=body, contact=ContactLaw(0.5))
+    return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing), body=body,
+                    contact=ContactLaw(0.5, method=contact, reach=0.5))
 
 
-@pytest.mark.parametrize("model, smoothing", [("drucker-prager", "block"), ("mohr-coulomb", "block"),
-                                              ("drucker-prager", "nodal"), ("drucker-prager", "cell"),
-                                              ("drucker-prager", "coarse"), ("drucker-prager", "none"),
-                                              ("drucker-prager", "block-elastic"),
-                                              ("mohr-coulomb", "block-elastic")])
-def test_numba_and_numpy_backends_give_the_same_run(model, smoothing):
+@pytest.mark.parametrize("model, smoothing, contact", [
+    ("drucker-prager", "block", "particle"), ("mohr-coulomb", "block", "particle"),
+    ("drucker-prager", "nodal", "particle"), ("drucker-prager", "cell", "particle"),
+    ("drucker-prager", "coarse", "particle"), ("drucker-prager", "none", "particle"),
+    ("drucker-prager", "block-elastic", "particle"), ("mohr-coulomb", "block-elastic", "particle"),
+    ("drucker-prager", "block-elastic", "grid")])
+def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact):
     """The compiled kernels and the NumPy fallback run the same operations: states agree to round-off
     (1e-9 relative after 40 steps of a loaded, rolling, yielding model; only summation round-off may differ),
-    for each volumetric smoothing."""
+    for each volumetric smoothing and both contact methods."""
     runs = []
     for backend in ("numba", "numpy"):
-        m = _wheel_model(backend, model, smoothing)
+        m = _wheel_model(backend, model, smoothing, contact)
         touching = 0.0
         for _ in range(40):
             m.step()

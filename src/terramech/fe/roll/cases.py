@@ -285,7 +285,14 @@ class IndentationCase:
     """A rigid wheel pressed vertically (no rotation) into the soil to ``max_sinkage_ratio`` (design note case 5).
 
     ``cells_per_diameter`` sets the grid: h = d / cells_per_diameter.  The soil block is ``length`` × ``depth``
-    [m] with the wheel at mid-length.
+    [m] with the wheel near mid-length: its centre is ``grid_offset`` cells to the right of the middle node.
+    The offset matters because the MPM load carries a grid-alignment oscillation of period h in the contact
+    half-width a (the contact edges cross the B-spline cells): with the centre on a node the two edges are in
+    phase and the oscillations add; a quarter cell off, they are in antiphase and the first harmonic of the
+    total load cancels (docs/fe_roll.md).  ``contact`` is the wheel–soil contact law (friction, penalty,
+    face samples); ``None`` gives ``ContactLaw(friction)``.  ``symmetric``: model only the half x >= 0 of the
+    block with the wheel centre on the symmetry plane x = 0 (a roller, as in the Prandtl punch and the felupe
+    half model); the load is then twice the half model's and ``grid_offset`` is not used.
     """
 
     wheel: WheelGeometry = WheelGeometry()
@@ -298,6 +305,12 @@ class IndentationCase:
     friction: float = 0.5
     controls: Controls = Controls(damping=0.05)
     records: int = 60
+    grid_offset: float = 0.25
+    contact: ContactLaw | None = None
+    symmetric: bool = False
+
+    def __post_init__(self) -> None:
+        check_range("grid_offset", self.grid_offset, 0.0, 1.0, context="IndentationCase")
 
 
 @dataclass(frozen=True)
@@ -331,13 +344,19 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
     """Press the wheel into the soil at constant speed and record Q'(s) (design note validation step 3)."""
     t0 = _time.perf_counter()
     d = case.wheel.diameter
-    grid = _wheel_grid(case.length, case.depth, d, case.cells_per_diameter)
+    grid = _wheel_grid(0.5 * case.length if case.symmetric else case.length, case.depth, d,
+                       case.cells_per_diameter)
     soil = case.soil
-    centre0 = np.array([0.5 * grid.length, grid.depth + case.wheel.radius])
+    if case.symmetric:
+        centre_x = 0.0
+    else:
+        centre_x = (round(0.5 * grid.length / grid.cell) + case.grid_offset) * grid.cell
+    centre0 = np.array([centre_x, grid.depth + case.wheel.radius])
+    halves = 2.0 if case.symmetric else 1.0
     body = RigidBody(SHAPE_CIRCLE, case.wheel.shape_params(), centre0, mass=1.0, inertia=1.0,
                      vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
-    model = MpmModel(grid, soil, case.controls, body=body, contact=ContactLaw(case.friction),
-                     initial_stress="geostatic")
+    law = case.contact if case.contact is not None else ContactLaw(case.friction)
+    model = MpmModel(grid, soil, case.controls, body=body, contact=law, initial_stress="geostatic")
     n_steps = int(math.ceil(case.max_sinkage_ratio * d / case.speed / model.dt))
     every = max(1, n_steps // case.records)
     s_hist, f_hist = [], []
@@ -348,7 +367,7 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
         acc[1] += 1
         if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
             s_hist.append(centre0[1] - body.centre[1])
-            f_hist.append(acc[0] / acc[1])
+            f_hist.append(halves * acc[0] / acc[1])
             acc[0], acc[1] = 0.0, 0
             if progress is not None:
                 progress((k + 1) / n_steps)

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...errors import check_range
+from ...errors import ParameterError, check_range
 from . import kernels
 
 
@@ -39,13 +39,25 @@ class ContactLaw:
     samples : int
         Points sampling each particle's face towards the body (1: a point contact at the disc; more: the face
         is a segment of length 2a that the body covers gradually, see :func:`kernels._contact_one`).
+    method : str
+        ``"particle"`` (the penalty on the particles above) or ``"grid"`` (node-based: the soil's nodal velocity
+        is projected at the grid nodes within ``reach`` of the body surface, normal from the body geometry,
+        Coulomb friction; :func:`kernels.grid_contact`).  ``penalty`` and ``samples`` are not used by ``"grid"``.
+    reach : float
+        Grid contact: a node is a contact candidate when its distance to the body surface is below
+        ``reach``·h (0: nodes on or inside the surface).
     """
 
     friction: float = 0.5
     penalty: float = 1.0
     samples: int = 1
+    method: str = "particle"
+    reach: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.method not in ("particle", "grid"):
+            raise ParameterError("method", self.method, "'particle' or 'grid'", "ContactLaw")
+        check_range("reach", self.reach, -1.5, 1.5, context="ContactLaw")
         check_range("friction", self.friction, 0.0, None, unit="-", context="ContactLaw")
         check_range("samples", self.samples, 1, 32, high_inclusive=True, context="ContactLaw")
         check_range("penalty", self.penalty, 0.0, 10.0, low_inclusive=False, high_inclusive=True,

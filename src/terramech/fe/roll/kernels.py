@@ -243,6 +243,56 @@ def _contact_one(shape, sp, body, kpen, mu, dt, xp, yp, vxp, vyp, volp, ut_old, 
     return fx + ft * tx, fy + ft * ty, ut
 
 
+@_jitable
+def grid_contact(gm, q, momentum, origin, h, nny, fix, shape, sp, body, mu, reach, dt, out):
+    """Node-based rigid-body contact (Bardenhagen et al. 2001 with a rigid second field), in place on ``q``.
+
+    ``q`` holds the nodal momenta (``momentum`` True: the trial momenta of the grid update; the corrections are
+    the contact impulses, and their reaction on the body is added to ``out`` = (Fx, Fy, torque, contact node
+    count)) or the nodal velocities (False: the MUSL re-mapped velocities, corrected without recording).  A node
+    with soil mass is in contact when its distance to the body surface (normal n from the body geometry,
+    :func:`body_sdf`) is below ``reach`` [m] and the soil there approaches the body, (v − v_body)·n < 0; the
+    normal relative velocity is removed and the tangential one reduced by at most μ times that change
+    (Coulomb; stick when it vanishes).  Fixed velocity components stay fixed.
+    """
+    for n in range(gm.shape[0]):
+        if gm[n] <= 0.0:
+            continue
+        xn = origin[0] + (n // nny) * h
+        yn = origin[1] + (n % nny) * h
+        dist, nx, ny = body_sdf(shape, sp, body[0], body[1], body[2], xn, yn)
+        if dist >= reach:
+            continue
+        m = gm[n] if momentum else 1.0
+        rx = q[n, 0] / m - (body[3] - body[5] * (yn - body[1]))
+        ry = q[n, 1] / m - (body[4] + body[5] * (xn - body[0]))
+        vn = rx * nx + ry * ny
+        if vn >= 0.0:
+            continue
+        cx = -vn * nx
+        cy = -vn * ny
+        tx = rx + cx
+        ty = ry + cy
+        vt = math.sqrt(tx * tx + ty * ty)
+        if vt > 0.0:
+            r = min(vt, -mu * vn) / vt
+            cx -= r * tx
+            cy -= r * ty
+        if fix[n, 0]:
+            cx = 0.0
+        if fix[n, 1]:
+            cy = 0.0
+        q[n, 0] += m * cx
+        q[n, 1] += m * cy
+        if momentum:
+            fx = m * cx / dt
+            fy = m * cy / dt
+            out[0] -= fx
+            out[1] -= fy
+            out[2] -= (xn - body[0]) * fy - (yn - body[1]) * fx
+            out[3] += 1.0
+
+
 # ----------------------------------------------------------------------------------------------------------------
 # numba back-end
 # ----------------------------------------------------------------------------------------------------------------
@@ -274,7 +324,7 @@ def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out, samp
 
 
 def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind,
-               mp, gm, gp, gf, gv, ga):
+               mp, gm, gp, gf, gv, ga, gcon, shape, sp, body, mu, reach, cres):
     """One MUSL step on all particles, in place (see the module docstring).
 
     Returns 1 (and changes nothing) when a particle is outside the grid's interior or not finite, else 0.
@@ -322,11 +372,18 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
                 pnew = gp[n, c] + dt * f
                 if fix[n, c]:
                     pnew = 0.0
-                ga[n, c] = (pnew - gp[n, c]) / (dt * gm[n])
-                gv[n, c] = pnew / gm[n]
+                gv[n, c] = pnew  # trial momentum, turned into the velocity below
         else:
             gv[n, 0] = 0.0
             gv[n, 1] = 0.0
+    if gcon:
+        grid_contact(gm, gv, True, origin, h, nny, fix, shape, sp, body, mu, reach, dt, cres)
+    for n in range(n_nodes):
+        if gm[n] > 0.0:
+            for c in range(2):
+                ga[n, c] = (gv[n, c] - gp[n, c]) / (dt * gm[n])
+                gv[n, c] = gv[n, c] / gm[n]
+        else:
             ga[n, 0] = 0.0
             ga[n, 1] = 0.0
     # 3. grid -> particle velocity, and MUSL re-map of momentum
@@ -361,6 +418,8 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
                 gp[n, c] = gp[n, c] / gm[n]
             else:
                 gp[n, c] = 0.0
+    if gcon:
+        grid_contact(gm, gp, False, origin, h, nny, fix, shape, sp, body, mu, reach, dt, cres)
     # 4. velocity gradient from the re-mapped nodal velocity (gp), smoothed volumetric part, stress, volume,
     #    position
     lp = np.empty((n_p, 4))
@@ -521,7 +580,7 @@ def _coarse_np(x, origin, h, nny):
 
 
 def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind,
-               mp, gm, gp, gf, gv, ga):
+               mp, gm, gp, gf, gv, ga, gcon, shape, sp, body, mu, reach, cres):
     """NumPy back-end of :func:`step_numba` (same arguments, results and return value)."""
     nnx = gm.shape[0] // nny
     xi = (x[:, 0] - origin[0]) / h
@@ -547,6 +606,9 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
     vold = gp / safe_m
     f = gf - damp * np.abs(gf) * np.sign(vold)
     pnew = np.where(fix, 0.0, gp + dt * f)
+    pnew[~has] = 0.0
+    if gcon:
+        grid_contact(gm, pnew, True, origin, h, nny, fix, shape, sp, body, mu, reach, dt, cres)
     ga[:] = np.where(has[:, None], (pnew - gp) / (dt * safe_m), 0.0)
     gv[:] = np.where(has[:, None], pnew / safe_m, 0.0)
     # grid -> particle
@@ -566,6 +628,8 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
     np.add.at(gp[:, 0], flat, (wm * v[:, 0:1]).ravel())
     np.add.at(gp[:, 1], flat, (wm * v[:, 1:2]).ravel())
     gp[:] = np.where(has[:, None] & ~fix, gp / safe_m, 0.0)
+    if gcon:
+        grid_contact(gm, gp, False, origin, h, nny, fix, shape, sp, body, mu, reach, dt, cres)
     n_p = x.shape[0]
     l00 = np.zeros(n_p)
     l01 = np.zeros(n_p)

@@ -148,6 +148,7 @@ class MpmModel:
         self.n_steps = 0
         self.gravity_factor = 1.0
         self.contact_resultant = np.zeros(4)
+        self._no_body = np.zeros(6)
         if initial_stress == "geostatic":
             self.sig[:] = geostatic_stress(self.x[:, 1], grid.depth, soil)
         else:
@@ -169,18 +170,25 @@ class MpmModel:
     def step(self) -> None:
         """Advance the model by one time step :attr:`dt` [s]."""
         dt = self.dt
-        if self.body is not None:
+        gcon = self.body is not None and self.contact.method == "grid"
+        if self.body is not None and not gcon:
             contact_forces(self.backend, self.x, self.v, self.vol, self.ut, self.fpart, self.body, self.contact,
                            self.soil.p_wave_modulus, self.grid.cell, dt, self.contact_resultant)
         else:
             self.fpart[:] = 0.0
+            self.contact_resultant[:] = 0.0
+        if gcon:
+            body, shape, sp = self.body.state_vector(), self.body.shape, self.body.shape_params
+        else:
+            body, shape, sp = self._no_body, 0, self._no_body
         step = kernels.step_numba if self.backend == "numba" else kernels.step_numpy
         smooth = kernels.SMOOTHING_CODES[self.controls.smoothing]
         outside = step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic,
                        self.plastic_dilation_rate, self.fpart,
                        self.origin, self.grid.cell, self.nny, self.fix, -GRAVITY * self.gravity_factor, dt,
                        self.controls.damping, self.controls.flip, smooth, self.kind, self.mp, self.gm, self.gp,
-                       self.gf, self.gv, self.ga)
+                       self.gf, self.gv, self.ga, gcon, shape, sp, body, self.contact.friction,
+                       self.contact.reach * self.grid.cell, self.contact_resultant)
         if outside:
             self._fail()
         if self.body is not None:
