@@ -27,10 +27,11 @@ from terramech.fe.roll.wheel import RigidBody  # noqa: E402
 PRANDTL = 2.0 + math.pi
 
 
-def _wheel_model(backend: str, model: str, smoothing: str = "block", contact: str = "particle") -> MpmModel:
+def _wheel_model(backend: str, model: str, smoothing: str = "block", contact: str = "particle",
+                 dilation_deg: float = 5.0) -> MpmModel:
     grid = Grid(length=0.8, depth=0.3, cell=0.05, clearance=0.4)
     soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
-                   friction_angle=math.radians(30.0), dilation_angle=math.radians(5.0), model=model)
+                   friction_angle=math.radians(30.0), dilation_angle=math.radians(dilation_deg), model=model)
     body = RigidBody(SHAPE_CIRCLE, np.array([0.2, 0.0, 0.0, 0.0]), np.array([0.4, 0.3 + 0.2 - 0.002]), mass=50.0,
                      inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
     return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing), body=body,
@@ -63,6 +64,28 @@ def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact):
                                    atol=1e-9 * np.max(np.abs(getattr(a, name))), err_msg=name)
     np.testing.assert_allclose(a.body.centre, b.body.centre, rtol=1e-12)
     np.testing.assert_allclose(a.body.angular_velocity, b.body.angular_velocity, rtol=1e-9)
+
+
+@pytest.mark.parametrize("dilation_deg", [0.0, 5.0])
+def test_block_elastic_smoothing_differs_from_the_total_block_only_through_plastic_dilation(dilation_deg):
+    """``"block-elastic"`` averages the elastic part of the volumetric strain rate and leaves each particle its
+    plastic dilation.  Mohr-Coulomb with ψ = 0 has no plastic volume change (away from the apex, which this
+    rolling, yielding model does not reach), so the two runs agree to round-off; with ψ = 5° they differ, and the
+    dilatant run's particles carry a positive plastic dilation rate where they yield."""
+    runs = []
+    for smoothing in ("block", "block-elastic"):
+        m = _wheel_model("numba", "mohr-coulomb", smoothing, dilation_deg=dilation_deg)
+        for _ in range(40):
+            m.step()
+        runs.append(m)
+    a, b = runs
+    assert np.max(a.plastic) > 0.0
+    diff = np.max(np.abs(a.sig - b.sig)) / np.max(np.abs(a.sig))
+    if dilation_deg == 0.0:
+        assert diff < 1e-9
+    else:
+        assert diff > 1e-6
+        assert np.max(b.plastic_dilation_rate) > 0.0
 
 
 @pytest.mark.parametrize("backend", ["numba", "numpy"])
