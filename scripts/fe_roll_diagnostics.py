@@ -47,13 +47,16 @@ def main() -> None:
     ap.add_argument("--friction", type=float, default=0.5, help="indent: wheel friction")
     ap.add_argument("--psi", type=float, default=0.0, help="roll: dilation angle [deg] (φ = 45°, c/(ρgd) = 0.25)")
     ap.add_argument("--load-ratio", type=float, default=1.9, help="roll: Q/(ρgbd²)")
+    ap.add_argument("--length", type=float, default=3.0, help="roll: soil block length [m]")
+    ap.add_argument("--run-time", type=float, default=1180.0, help="roll: run time [T*]")
     ap.add_argument("--symmetric", action="store_true", help="indent: half model (symmetry plane x = 0)")
     ap.add_argument("--raw", default=None, help="indent: write the whole curve to this text file")
     a = ap.parse_args()
     t0 = time.process_time()
     if a.case == "roll":
         rc = {} if a.smoothing is None else {"controls": rolling_controls(smoothing=a.smoothing)}
-        r = run_rolling(RollingCase(cells_per_diameter=a.cells, load_ratio=a.load_ratio, frames=0,
+        r = run_rolling(RollingCase(cells_per_diameter=a.cells, load_ratio=a.load_ratio, frames=0, length=a.length,
+                                    run_time=a.run_time,
                                     soil=thesis_soil(0.25, math.radians(45.0), math.radians(a.psi)), **rc))
         st = r.steady
         print(f"psi {a.psi:g} deg, smoothing {r.case.controls.smoothing}: steady {st.reached} (change "

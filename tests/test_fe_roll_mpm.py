@@ -312,9 +312,10 @@ def test_cli_roll_run_rejects_a_too_long_path():
 def test_frictional_towed_run_reaches_a_mesh_converged_steady_state():
     """φ = 45°, c/(ρgd) = 0.25, ψ = 0 (thesis Fig 3.13 soil): the steady-state criterion (window means of the
     sinkage within 5 %) holds within 1180 T* at 12 cells per diameter, and the 16-cell last-window sinkage agrees
-    with it within 15 % (measured 8 / 12 / 16 cells: s/d 0.0175 / 0.0105 / 0.0094, i.e. −40 % then −11 %; the
-    16-cell window change is 6 %, just above the 5 % criterion).  8 cells (a 2 × 2-cell smoothing block is a
-    quarter of the wheel) is not in the asymptotic range."""
+    with it within 15 % (measured with the block-elastic default: 12 / 16 cells s/d 0.0100 / 0.0102, window
+    changes 4.8 % — close to the 5 % criterion — and 12.3 %; with the total-strain block of the last session
+    8 / 12 / 16 cells gave 0.0175 / 0.0105 / 0.0094).  8 cells (a 2 × 2-cell smoothing block is a quarter of
+    the wheel) is not in the asymptotic range."""
     fine = _thesis_run("psi0", cells_per_diameter=12, soil=_frictional(0.0))
     finer = _thesis_run("psi0_cpd16", cells_per_diameter=16, soil=_frictional(0.0))
     assert fine.steady.reached
@@ -325,7 +326,8 @@ def test_frictional_towed_run_reaches_a_mesh_converged_steady_state():
 @pytest.mark.slow
 def test_less_load_gives_less_steady_sinkage_on_frictional_soil():
     """Thesis Fig 3.11 trend with a steady state reached in both runs (frictional soil, where the criterion
-    holds): Q/(ρgbd²) 1.9 → 1.52 lowers the steady sinkage (measured −18 %)."""
+    holds): Q/(ρgbd²) 1.9 → 1.52 lowers the steady sinkage (measured −18 % with the total-strain block; passes
+    with the block-elastic default)."""
     high = _thesis_run("psi0", cells_per_diameter=12, soil=_frictional(0.0))
     low = _thesis_run("psi0_q1.52", cells_per_diameter=12, soil=_frictional(0.0), load_ratio=1.52)
     assert high.steady.reached and low.steady.reached

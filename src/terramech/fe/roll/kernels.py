@@ -13,8 +13,13 @@ One time step (modified update-stress-last, MUSL; Sulsky, Zhou & Schreyer 1995; 
    gradient ``L_p = Σ v_i ⊗ ∇N_ip`` from it; strain increment ``Δε = sym(L)Δt`` whose in-plane volumetric part
    ``tr L_p`` is replaced, by ``smooth``, with a smoothed ``ε̄v_p`` (a B-bar device against the locking of
    isochoric plastic flow; ``Δεxx``, ``Δεyy`` each get ``(ε̄v − tr L)Δt/2``, ``Δεzz`` stays 0):
-   ``SMOOTH_BLOCK`` the volume-weighted mean of ``tr L`` over the particles in the same 2 × 2-cell block (one
-   dilatation per four velocity nodes, like the Q2–P0/Q1–P0 pressure of mixed elements; the default),
+   ``SMOOTH_BLOCK_ELASTIC`` (the default) the particle's own plastic volumetric strain rate ``evp`` (from its
+   last return mapping: ``ε̄v − Δtr σ/(3KΔt)``, i.e. one step lagged) plus the volume-weighted mean of
+   ``tr L − evp`` over the particles in the same 2 × 2-cell block — one *elastic* dilatation (pressure rate)
+   per four velocity nodes, like the P0 pressure of mixed elements, while plastic dilation stays where the soil
+   yields; ``SMOOTH_BLOCK`` the volume-weighted mean of the total ``tr L`` over the block (the same for ψ = 0
+   flow; with dilation it hands a yielding particle's dilation to the elastic particles of its block, which
+   lose confinement — a ψ = 10° rolling run heaved without bound),
    ``SMOOTH_CELL`` the same per cell, ``SMOOTH_NODAL`` the B-spline projection
    ``ε̄v_p = Σi N_ip (Σq N_iq V_q tr L_q)/(Σq N_iq V_q)`` (Mast et al. 2012; as many dilatations as velocity nodes,
    and it still locks: Prandtl +9 % at 10 cells against +4 % for the block); then the Jaumann rotation
