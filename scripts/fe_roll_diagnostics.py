@@ -40,7 +40,7 @@ def main() -> None:
     ap.add_argument("--per-cell", type=int, default=2)
     ap.add_argument("--speed", type=float, default=0.05, help="m/s")
     ap.add_argument("--stiff", type=float, default=None, help="punch: Young's modulus [Pa] (settle to s/B 0.01)")
-    ap.add_argument("--offset", type=float, default=0.25, help="indent: wheel centre off the middle node [cells]")
+    ap.add_argument("--offset", type=float, default=0.0, help="indent: wheel centre off the middle node [cells]")
     ap.add_argument("--samples", type=int, default=1, help="indent: contact samples per particle face")
     ap.add_argument("--contact", default="particle", choices=["particle", "grid"], help="indent: contact method")
     ap.add_argument("--reach", type=float, default=0.0, help="indent, grid contact: reach [cells]")

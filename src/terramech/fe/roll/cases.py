@@ -285,11 +285,10 @@ class IndentationCase:
     """A rigid wheel pressed vertically (no rotation) into the soil to ``max_sinkage_ratio`` (design note case 5).
 
     ``cells_per_diameter`` sets the grid: h = d / cells_per_diameter.  The soil block is ``length`` × ``depth``
-    [m] with the wheel near mid-length: its centre is ``grid_offset`` cells to the right of the middle node.
-    The offset matters because the MPM load carries a grid-alignment oscillation of period h in the contact
-    half-width a (the contact edges cross the B-spline cells): with the centre on a node the two edges are in
-    phase and the oscillations add; a quarter cell off, they are in antiphase and the first harmonic of the
-    total load cancels (docs/fe_roll.md).  ``contact`` is the wheel–soil contact law (friction, penalty,
+    [m] with the wheel near mid-length: its centre is ``grid_offset`` cells to the right of mid-length
+    (default 0; mid-length is a grid node when the block is an even number of cells long).  The MPM load–sinkage curve is a staircase whose jumps depend on this alignment
+    (a quarter cell moves them to other sinkages but does not remove them, docs/fe_roll.md), so the offset is a
+    diagnostic of grid-alignment error.  ``contact`` is the wheel–soil contact law (friction, penalty,
     face samples); ``None`` gives ``ContactLaw(friction)``.  ``symmetric``: model only the half x >= 0 of the
     block with the wheel centre on the symmetry plane x = 0 (a roller, as in the Prandtl punch and the felupe
     half model); the load is then twice the half model's and ``grid_offset`` is not used.
@@ -305,7 +304,7 @@ class IndentationCase:
     friction: float = 0.5
     controls: Controls = Controls(damping=0.05)
     records: int = 60
-    grid_offset: float = 0.25
+    grid_offset: float = 0.0
     contact: ContactLaw | None = None
     symmetric: bool = False
 
@@ -350,7 +349,7 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
     if case.symmetric:
         centre_x = 0.0
     else:
-        centre_x = (round(0.5 * grid.length / grid.cell) + case.grid_offset) * grid.cell
+        centre_x = 0.5 * grid.length + case.grid_offset * grid.cell
     centre0 = np.array([centre_x, grid.depth + case.wheel.radius])
     halves = 2.0 if case.symmetric else 1.0
     body = RigidBody(SHAPE_CIRCLE, case.wheel.shape_params(), centre0, mass=1.0, inertia=1.0,
