@@ -6,6 +6,7 @@ Usage (one heavy run at a time; nice and single-threaded on the shared machine):
     nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 1.0 --smoothing block
     nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 0.95 --smoothing block --stiff 1e8
     nice -n 5 python scripts/fe_roll_diagnostics.py indent --cells 12
+    nice -n 5 python scripts/fe_roll_diagnostics.py roll --cells 12 --psi 10 [--smoothing nodal]
 
 Prints the plateau (punch) or Q/(ρgbd²) at s/d = 0.01 … 0.1 and its ratio to the felupe curve (indentation), with
 particle counts, steps and CPU time.
@@ -14,11 +15,14 @@ particle counts, steps and CPU time.
 from __future__ import annotations
 
 import argparse
+import math
 import time
 
 import numpy as np
 
-from terramech.fe.roll.cases import IndentationCase, PunchCase, run_indentation, run_punch, thesis_soil
+from terramech.fe.roll.cases import (IndentationCase, PunchCase, RollingCase, rolling_controls, run_indentation,
+                                     run_punch, run_rolling, thesis_soil)
+from terramech.fe.roll.contact import ContactLaw
 from terramech.fe.roll.material import MpmSoil
 from terramech.fe.roll.mpm import Controls
 
@@ -28,17 +32,40 @@ FELUPE_COHESIVE = np.array([1.20, 1.87, 2.26, 2.62, 2.93, 3.13, 3.39, 3.45, 3.57
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("case", choices=["punch", "indent"])
+    ap.add_argument("case", choices=["punch", "indent", "roll"])
     ap.add_argument("--cells", type=int, default=10, help="cells per half-footing (punch) or per diameter")
     ap.add_argument("--flip", type=float, default=1.0)
-    ap.add_argument("--smoothing", default="block")
+    ap.add_argument("--smoothing", default=None, help="default: the case's default controls")
     ap.add_argument("--damping", type=float, default=0.05)
     ap.add_argument("--per-cell", type=int, default=2)
     ap.add_argument("--speed", type=float, default=0.05, help="m/s")
     ap.add_argument("--stiff", type=float, default=None, help="punch: Young's modulus [Pa] (settle to s/B 0.01)")
+    ap.add_argument("--offset", type=float, default=0.0, help="indent: wheel centre off the middle node [cells]")
+    ap.add_argument("--samples", type=int, default=1, help="indent: contact samples per particle face")
+    ap.add_argument("--contact", default="particle", choices=["particle", "grid"], help="indent: contact method")
+    ap.add_argument("--reach", type=float, default=0.0, help="indent, grid contact: reach [cells]")
+    ap.add_argument("--friction", type=float, default=0.5, help="indent: wheel friction")
+    ap.add_argument("--psi", type=float, default=0.0, help="roll: dilation angle [deg] (φ = 45°, c/(ρgd) = 0.25)")
+    ap.add_argument("--load-ratio", type=float, default=1.9, help="roll: Q/(ρgbd²)")
+    ap.add_argument("--length", type=float, default=3.0, help="roll: soil block length [m]")
+    ap.add_argument("--run-time", type=float, default=1180.0, help="roll: run time [T*]")
+    ap.add_argument("--symmetric", action="store_true", help="indent: half model (symmetry plane x = 0)")
+    ap.add_argument("--raw", default=None, help="indent: write the whole curve to this text file")
     a = ap.parse_args()
-    ctrl = Controls(damping=a.damping, flip=a.flip, smoothing=a.smoothing, per_cell=a.per_cell)
     t0 = time.process_time()
+    if a.case == "roll":
+        rc = {} if a.smoothing is None else {"controls": rolling_controls(smoothing=a.smoothing)}
+        r = run_rolling(RollingCase(cells_per_diameter=a.cells, load_ratio=a.load_ratio, frames=0, length=a.length,
+                                    run_time=a.run_time,
+                                    soil=thesis_soil(0.25, math.radians(45.0), math.radians(a.psi)), **rc))
+        st = r.steady
+        print(f"psi {a.psi:g} deg, smoothing {r.case.controls.smoothing}: steady {st.reached} (change "
+              f"{100 * st.relative_change:.1f} %), s/d {st.sinkage_ratio:.4f}, peak {r.peak_sinkage / 0.53:.4f}, "
+              f"F/Q {st.force_ratio:.3f}, slip {st.slip:.2f}, heap {r.heap_front:.3f} m, inertia ratio "
+              f"{r.inertia_ratio:.1e}; particles {r.n_particles}, steps {r.n_steps}, "
+              f"CPU {time.process_time() - t0:.1f} s, wall {r.wall_time:.1f} s")
+        return
+    ctrl = Controls(damping=a.damping, flip=a.flip, smoothing=a.smoothing or "block", per_cell=a.per_cell)
     if a.case == "punch":
         kw = {}
         if a.stiff is not None:
@@ -50,13 +77,18 @@ def main() -> None:
         return
     d = 0.53
     r = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), length=4 * d, depth=d,
-                                        cells_per_diameter=a.cells, records=100, speed=a.speed, controls=ctrl))
+                                        cells_per_diameter=a.cells, records=200, speed=a.speed, controls=ctrl,
+                                        grid_offset=a.offset, symmetric=a.symmetric,
+                                        contact=ContactLaw(a.friction, samples=a.samples, method=a.contact,
+                                                           reach=a.reach)))
     q = np.interp(np.arange(1, 11) * 0.01, r.sinkage_ratio, r.load_ratio)
     print(f"particles {r.n_particles}, steps {r.n_steps}, CPU {time.process_time() - t0:.1f} s, "
           f"wall {r.wall_time:.1f} s")
     print("s/d        ", " ".join(f"{s:5.2f}" for s in np.arange(1, 11) * 0.01))
     print("MPM        ", " ".join(f"{v:5.2f}" for v in q))
     print("MPM/felupe ", " ".join(f"{v:5.2f}" for v in q / FELUPE_COHESIVE))
+    if a.raw:
+        np.savetxt(a.raw, np.c_[r.sinkage_ratio, r.load_ratio], header="s/d Q/(rho g b d^2)")
 
 
 if __name__ == "__main__":

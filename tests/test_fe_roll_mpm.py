@@ -27,25 +27,30 @@ from terramech.fe.roll.wheel import RigidBody  # noqa: E402
 PRANDTL = 2.0 + math.pi
 
 
-def _wheel_model(backend: str, model: str, smoothing: str = "block") -> MpmModel:
+def _wheel_model(backend: str, model: str, smoothing: str = "block", contact: str = "particle",
+                 dilation_deg: float = 5.0) -> MpmModel:
     grid = Grid(length=0.8, depth=0.3, cell=0.05, clearance=0.4)
     soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
-                   friction_angle=math.radians(30.0), dilation_angle=math.radians(5.0), model=model)
+                   friction_angle=math.radians(30.0), dilation_angle=math.radians(dilation_deg), model=model)
     body = RigidBody(SHAPE_CIRCLE, np.array([0.2, 0.0, 0.0, 0.0]), np.array([0.4, 0.3 + 0.2 - 0.002]), mass=50.0,
                      inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
-    return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing), body=body, contact=ContactLaw(0.5))
+    return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing), body=body,
+                    contact=ContactLaw(0.5, method=contact, reach=0.5))
 
 
-@pytest.mark.parametrize("model, smoothing", [("drucker-prager", "block"), ("mohr-coulomb", "block"),
-                                              ("drucker-prager", "nodal"), ("drucker-prager", "cell"),
-                                              ("drucker-prager", "coarse"), ("drucker-prager", "none")])
-def test_numba_and_numpy_backends_give_the_same_run(model, smoothing):
+@pytest.mark.parametrize("model, smoothing, contact", [
+    ("drucker-prager", "block", "particle"), ("mohr-coulomb", "block", "particle"),
+    ("drucker-prager", "nodal", "particle"), ("drucker-prager", "cell", "particle"),
+    ("drucker-prager", "coarse", "particle"), ("drucker-prager", "none", "particle"),
+    ("drucker-prager", "block-elastic", "particle"), ("mohr-coulomb", "block-elastic", "particle"),
+    ("drucker-prager", "block-elastic", "grid")])
+def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact):
     """The compiled kernels and the NumPy fallback run the same operations: states agree to round-off
     (1e-9 relative after 40 steps of a loaded, rolling, yielding model; only summation round-off may differ),
-    for each volumetric smoothing."""
+    for each volumetric smoothing and both contact methods."""
     runs = []
     for backend in ("numba", "numpy"):
-        m = _wheel_model(backend, model, smoothing)
+        m = _wheel_model(backend, model, smoothing, contact)
         touching = 0.0
         for _ in range(40):
             m.step()
@@ -59,6 +64,28 @@ def test_numba_and_numpy_backends_give_the_same_run(model, smoothing):
                                    atol=1e-9 * np.max(np.abs(getattr(a, name))), err_msg=name)
     np.testing.assert_allclose(a.body.centre, b.body.centre, rtol=1e-12)
     np.testing.assert_allclose(a.body.angular_velocity, b.body.angular_velocity, rtol=1e-9)
+
+
+@pytest.mark.parametrize("dilation_deg", [0.0, 5.0])
+def test_block_elastic_smoothing_differs_from_the_total_block_only_through_plastic_dilation(dilation_deg):
+    """``"block-elastic"`` averages the elastic part of the volumetric strain rate and leaves each particle its
+    plastic dilation.  Mohr-Coulomb with ψ = 0 has no plastic volume change (away from the apex, which this
+    rolling, yielding model does not reach), so the two runs agree to round-off; with ψ = 5° they differ, and the
+    dilatant run's particles carry a positive plastic dilation rate where they yield."""
+    runs = []
+    for smoothing in ("block", "block-elastic"):
+        m = _wheel_model("numba", "mohr-coulomb", smoothing, dilation_deg=dilation_deg)
+        for _ in range(40):
+            m.step()
+        runs.append(m)
+    a, b = runs
+    assert np.max(a.plastic) > 0.0
+    diff = np.max(np.abs(a.sig - b.sig)) / np.max(np.abs(a.sig))
+    if dilation_deg == 0.0:
+        assert diff < 1e-9
+    else:
+        assert diff > 1e-6
+        assert np.max(b.plastic_dilation_rate) > 0.0
 
 
 @pytest.mark.parametrize("backend", ["numba", "numpy"])
@@ -94,8 +121,8 @@ def test_gravity_column_reaches_the_k0_stress_state():
     """Elastic column loaded by gravity from zero stress settles to σyy = −ρgz and σxx/σyy = ν/(1−ν).
 
     σyy is compared per cell (mean of its particle rows), K0 per 2 × 2-cell smoothing block (the default
-    ``smoothing="block"`` holds one volumetric strain per block, so σxx varies linearly inside a block about the
-    right block mean — the B-bar/P0 discretisation error), both away from the free surface and the base (the
+    ``smoothing="block-elastic"`` holds one elastic volumetric strain per block, so σxx varies linearly inside a
+    block about the right block mean — the B-bar/P0 discretisation error), both away from the free surface and the base (the
     quadratic B-splines see the boundary there): 1.5 % on σyy, 3.5 % on K0 (measured 2.1 % low in the interior,
     3.2 % in the second block below the surface).
     The residual kinetic energy shows the column is at rest.
@@ -207,12 +234,12 @@ def test_less_load_gives_less_sinkage():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured with the block smoothing: at ψ = 10° the soil heaves without bound, the wheel "
-                          "ends 0.095 d above the original surface with a 0.22 m heap and an inertia ratio of 0.06 "
-                          "(docs/fe_roll.md); the previous nodal smoothing gave a steady 0.0045 d", strict=False)
 def test_larger_dilation_gives_less_sinkage():
-    """Thesis Fig 3.15 (φ = 45°, c/(ρgd) = 0.25, Q/(ρgbd²) = 1.9): ψ = 0 → 10° lowers the sinkage — and the
-    dilatant run stays a quasi-static rolling run (positive steady sinkage, inertia ratio below 1 %)."""
+    """Thesis Fig 3.15 (φ = 45°, c/(ρgd) = 0.25, Q/(ρgbd²) = 1.9), with the default rolling controls: ψ = 0 → 10°
+    lowers the steady and the peak sinkage — and the dilatant run stays a quasi-static rolling run (positive
+    steady sinkage, inertia ratio below 1 %).  Measured (block-elastic smoothing, 12 cells/d): steady s/d
+    0.0100 → 0.0018, peak 0.0176 → 0.0121, inertia ratio 3e-4 (thesis: about −60 % for +10°).  The total-strain
+    block smoothing failed this test (the ψ = 10° soil heaved to −0.095 d, inertia ratio 0.06)."""
     psi0 = _thesis_run("psi0", cells_per_diameter=12, soil=_frictional(0.0))
     psi10 = _thesis_run("psi10", cells_per_diameter=12, soil=_frictional(10.0))
     assert psi10.inertia_ratio < 0.01
@@ -285,9 +312,10 @@ def test_cli_roll_run_rejects_a_too_long_path():
 def test_frictional_towed_run_reaches_a_mesh_converged_steady_state():
     """φ = 45°, c/(ρgd) = 0.25, ψ = 0 (thesis Fig 3.13 soil): the steady-state criterion (window means of the
     sinkage within 5 %) holds within 1180 T* at 12 cells per diameter, and the 16-cell last-window sinkage agrees
-    with it within 15 % (measured 8 / 12 / 16 cells: s/d 0.0175 / 0.0105 / 0.0094, i.e. −40 % then −11 %; the
-    16-cell window change is 6 %, just above the 5 % criterion).  8 cells (a 2 × 2-cell smoothing block is a
-    quarter of the wheel) is not in the asymptotic range."""
+    with it within 15 % (measured with the block-elastic default: 12 / 16 cells s/d 0.0100 / 0.0102, window
+    changes 4.8 % — close to the 5 % criterion — and 12.3 %; with the total-strain block of the last session
+    8 / 12 / 16 cells gave 0.0175 / 0.0105 / 0.0094).  8 cells (a 2 × 2-cell smoothing block is a quarter of
+    the wheel) is not in the asymptotic range."""
     fine = _thesis_run("psi0", cells_per_diameter=12, soil=_frictional(0.0))
     finer = _thesis_run("psi0_cpd16", cells_per_diameter=16, soil=_frictional(0.0))
     assert fine.steady.reached
@@ -298,7 +326,8 @@ def test_frictional_towed_run_reaches_a_mesh_converged_steady_state():
 @pytest.mark.slow
 def test_less_load_gives_less_steady_sinkage_on_frictional_soil():
     """Thesis Fig 3.11 trend with a steady state reached in both runs (frictional soil, where the criterion
-    holds): Q/(ρgbd²) 1.9 → 1.52 lowers the steady sinkage (measured −18 %)."""
+    holds): Q/(ρgbd²) 1.9 → 1.52 lowers the steady sinkage (measured −18 % with the total-strain block; passes
+    with the block-elastic default)."""
     high = _thesis_run("psi0", cells_per_diameter=12, soil=_frictional(0.0))
     low = _thesis_run("psi0_q1.52", cells_per_diameter=12, soil=_frictional(0.0), load_ratio=1.52)
     assert high.steady.reached and low.steady.reached

@@ -46,10 +46,11 @@ def thesis_soil(cohesion_ratio: float = 1.25, friction_angle: float = 0.0, dilat
                    model=model)
 
 
-def rolling_controls(mass_scaling: float = 10.0, smoothing: str = "block") -> Controls:
+def rolling_controls(mass_scaling: float = 10.0, smoothing: str = "block-elastic") -> Controls:
     """Numerical controls of the rolling runs: local damping 0.05, ``mass_scaling`` (default 10), FLIP 0.95 and
-    the volumetric ``smoothing`` (default ``"block"``; use ``"nodal"`` for dilatant soils: with the block, a
-    φ = 45°, ψ = 10° soil heaved without bound, see docs/fe_roll.md).
+    the volumetric ``smoothing`` (default ``"block-elastic"``, the validation default; the total-strain
+    ``"block"`` made a φ = 45°, ψ = 10° soil heave without bound, see :class:`~terramech.fe.roll.mpm.Controls`
+    and docs/fe_roll.md).
 
     Pure FLIP (the validation default, no numerical viscosity) is unstable over the ~10⁴-step rolling runs:
     the particle velocity noise grows (8 cells per diameter: the kinetic energy rose from 1 to 100 J/m and the
@@ -284,7 +285,13 @@ class IndentationCase:
     """A rigid wheel pressed vertically (no rotation) into the soil to ``max_sinkage_ratio`` (design note case 5).
 
     ``cells_per_diameter`` sets the grid: h = d / cells_per_diameter.  The soil block is ``length`` × ``depth``
-    [m] with the wheel at mid-length.
+    [m] with the wheel near mid-length: its centre is ``grid_offset`` cells to the right of mid-length
+    (default 0; mid-length is a grid node when the block is an even number of cells long).  The MPM load–sinkage curve is a staircase whose jumps depend on this alignment
+    (a quarter cell moves them to other sinkages but does not remove them, docs/fe_roll.md), so the offset is a
+    diagnostic of grid-alignment error.  ``contact`` is the wheel–soil contact law (friction, penalty,
+    face samples); ``None`` gives ``ContactLaw(friction)``.  ``symmetric``: model only the half x >= 0 of the
+    block with the wheel centre on the symmetry plane x = 0 (a roller, as in the Prandtl punch and the felupe
+    half model); the load is then twice the half model's and ``grid_offset`` is not used.
     """
 
     wheel: WheelGeometry = WheelGeometry()
@@ -297,6 +304,12 @@ class IndentationCase:
     friction: float = 0.5
     controls: Controls = Controls(damping=0.05)
     records: int = 60
+    grid_offset: float = 0.0
+    contact: ContactLaw | None = None
+    symmetric: bool = False
+
+    def __post_init__(self) -> None:
+        check_range("grid_offset", self.grid_offset, 0.0, 1.0, context="IndentationCase")
 
 
 @dataclass(frozen=True)
@@ -330,13 +343,19 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
     """Press the wheel into the soil at constant speed and record Q'(s) (design note validation step 3)."""
     t0 = _time.perf_counter()
     d = case.wheel.diameter
-    grid = _wheel_grid(case.length, case.depth, d, case.cells_per_diameter)
+    grid = _wheel_grid(0.5 * case.length if case.symmetric else case.length, case.depth, d,
+                       case.cells_per_diameter)
     soil = case.soil
-    centre0 = np.array([0.5 * grid.length, grid.depth + case.wheel.radius])
+    if case.symmetric:
+        centre_x = 0.0
+    else:
+        centre_x = 0.5 * grid.length + case.grid_offset * grid.cell
+    centre0 = np.array([centre_x, grid.depth + case.wheel.radius])
+    halves = 2.0 if case.symmetric else 1.0
     body = RigidBody(SHAPE_CIRCLE, case.wheel.shape_params(), centre0, mass=1.0, inertia=1.0,
                      vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
-    model = MpmModel(grid, soil, case.controls, body=body, contact=ContactLaw(case.friction),
-                     initial_stress="geostatic")
+    law = case.contact if case.contact is not None else ContactLaw(case.friction)
+    model = MpmModel(grid, soil, case.controls, body=body, contact=law, initial_stress="geostatic")
     n_steps = int(math.ceil(case.max_sinkage_ratio * d / case.speed / model.dt))
     every = max(1, n_steps // case.records)
     s_hist, f_hist = [], []
@@ -347,7 +366,7 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
         acc[1] += 1
         if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
             s_hist.append(centre0[1] - body.centre[1])
-            f_hist.append(acc[0] / acc[1])
+            f_hist.append(halves * acc[0] / acc[1])
             acc[0], acc[1] = 0.0, 0
             if progress is not None:
                 progress((k + 1) / n_steps)

@@ -13,8 +13,13 @@ One time step (modified update-stress-last, MUSL; Sulsky, Zhou & Schreyer 1995; 
    gradient ``L_p = Σ v_i ⊗ ∇N_ip`` from it; strain increment ``Δε = sym(L)Δt`` whose in-plane volumetric part
    ``tr L_p`` is replaced, by ``smooth``, with a smoothed ``ε̄v_p`` (a B-bar device against the locking of
    isochoric plastic flow; ``Δεxx``, ``Δεyy`` each get ``(ε̄v − tr L)Δt/2``, ``Δεzz`` stays 0):
-   ``SMOOTH_BLOCK`` the volume-weighted mean of ``tr L`` over the particles in the same 2 × 2-cell block (one
-   dilatation per four velocity nodes, like the Q2–P0/Q1–P0 pressure of mixed elements; the default),
+   ``SMOOTH_BLOCK_ELASTIC`` (the default) the particle's own plastic volumetric strain rate ``evp`` (from its
+   last return mapping: ``ε̄v − Δtr σ/(3KΔt)``, i.e. one step lagged) plus the volume-weighted mean of
+   ``tr L − evp`` over the particles in the same 2 × 2-cell block — one *elastic* dilatation (pressure rate)
+   per four velocity nodes, like the P0 pressure of mixed elements, while plastic dilation stays where the soil
+   yields; ``SMOOTH_BLOCK`` the volume-weighted mean of the total ``tr L`` over the block (the same for ψ = 0
+   flow; with dilation it hands a yielding particle's dilation to the elastic particles of its block, which
+   lose confinement — a ψ = 10° rolling run heaved without bound),
    ``SMOOTH_CELL`` the same per cell, ``SMOOTH_NODAL`` the B-spline projection
    ``ε̄v_p = Σi N_ip (Σq N_iq V_q tr L_q)/(Σq N_iq V_q)`` (Mast et al. 2012; as many dilatations as velocity nodes,
    and it still locks: Prandtl +9 % at 10 cells against +4 % for the block); then the Jaumann rotation
@@ -51,8 +56,10 @@ SMOOTH_NODAL = 1
 SMOOTH_CELL = 2
 SMOOTH_BLOCK = 3
 SMOOTH_COARSE = 4
+SMOOTH_BLOCK_ELASTIC = 5
 SMOOTHING_CODES = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK,
-                   "coarse": SMOOTH_COARSE}
+                   "coarse": SMOOTH_COARSE, "block-elastic": SMOOTH_BLOCK_ELASTIC}
+
 
 SHAPE_CIRCLE = 0  # params: (R, n_lugs, lug_height, lug_width)
 SHAPE_BOX = 1  # params: (half_width, half_height)
@@ -68,6 +75,16 @@ def _jitable(func):
 
         return register_jitable(func)
     return func
+
+
+@_jitable
+def block_size(smooth):
+    """Cells per side of the averaging block of a cell/block smoothing code (0: not a block code)."""
+    if smooth == SMOOTH_CELL:
+        return 1
+    if smooth == SMOOTH_BLOCK or smooth == SMOOTH_BLOCK_ELASTIC:
+        return 2
+    return 0
 
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -186,21 +203,41 @@ def body_sdf(shape, sp, cx, cy, theta, px, py):
 
 
 @_jitable
-def _contact_one(shape, sp, body, kpen, mu, dt, xp, yp, vxp, vyp, volp, ut_old):
-    """Penalty force on one particle from the rigid body; returns (fx, fy, new tangential spring)."""
+def _contact_one(shape, sp, body, kpen, mu, dt, xp, yp, vxp, vyp, volp, ut_old, samples):
+    """Penalty force on one particle from the rigid body; returns (fx, fy, new tangential spring).
+
+    The particle is a disc of radius a = ½√V whose face towards the body is a segment of length 2a normal to the
+    body normal at its centre, sampled at ``samples`` midpoints (1: the centre only, a point contact); each
+    sample with gap g = d − a < 0 carries k·(2a/samples)·(−g) along its own normal, so a particle at the edge of
+    the contact takes load gradually as the body covers its face.
+    """
     radius_p = 0.5 * math.sqrt(volp)
     dist, nx, ny = body_sdf(shape, sp, body[0], body[1], body[2], xp, yp)
-    gap = dist - radius_p
-    if gap >= 0.0:
+    if dist - radius_p >= (radius_p if samples > 1 else 0.0):
+        return 0.0, 0.0, 0.0  # no sample within reach (the signed distance is 1-Lipschitz)
+    tx = -ny
+    ty = nx
+    seg = 2.0 * radius_p / samples
+    fx = 0.0
+    fy = 0.0
+    fn = 0.0
+    covered = 0.0
+    for k in range(samples):
+        off = ((k + 0.5) / samples - 0.5) * 2.0 * radius_p
+        dk, nkx, nky = body_sdf(shape, sp, body[0], body[1], body[2], xp + off * tx, yp + off * ty)
+        gap = dk - radius_p
+        if gap < 0.0:
+            f = -kpen * seg * gap
+            fx += f * nkx
+            fy += f * nky
+            fn += f
+            covered += seg
+    if fn == 0.0:
         return 0.0, 0.0, 0.0
-    lp = 2.0 * radius_p
-    stiff = kpen * lp
-    fn = -stiff * gap
+    stiff = kpen * covered
     # rigid-body velocity at the particle
     vbx = body[3] - body[5] * (yp - body[1])
     vby = body[4] + body[5] * (xp - body[0])
-    tx = -ny
-    ty = nx
     vt = (vxp - vbx) * tx + (vyp - vby) * ty
     ut = ut_old + vt * dt
     ft = -stiff * ut
@@ -208,13 +245,63 @@ def _contact_one(shape, sp, body, kpen, mu, dt, xp, yp, vxp, vyp, volp, ut_old):
     if abs(ft) > limit:
         ft = -limit if ut > 0.0 else limit
         ut = -ft / stiff
-    return fn * nx + ft * tx, fn * ny + ft * ty, ut
+    return fx + ft * tx, fy + ft * ty, ut
+
+
+@_jitable
+def grid_contact(gm, q, momentum, origin, h, nny, fix, shape, sp, body, mu, reach, dt, out):
+    """Node-based rigid-body contact (Bardenhagen et al. 2001 with a rigid second field), in place on ``q``.
+
+    ``q`` holds the nodal momenta (``momentum`` True: the trial momenta of the grid update; the corrections are
+    the contact impulses, and their reaction on the body is added to ``out`` = (Fx, Fy, torque, contact node
+    count)) or the nodal velocities (False: the MUSL re-mapped velocities, corrected without recording).  A node
+    with soil mass is in contact when its distance to the body surface (normal n from the body geometry,
+    :func:`body_sdf`) is below ``reach`` [m] and the soil there approaches the body, (v − v_body)·n < 0; the
+    normal relative velocity is removed and the tangential one reduced by at most μ times that change
+    (Coulomb; stick when it vanishes).  Fixed velocity components stay fixed.
+    """
+    for n in range(gm.shape[0]):
+        if gm[n] <= 0.0:
+            continue
+        xn = origin[0] + (n // nny) * h
+        yn = origin[1] + (n % nny) * h
+        dist, nx, ny = body_sdf(shape, sp, body[0], body[1], body[2], xn, yn)
+        if dist >= reach:
+            continue
+        m = gm[n] if momentum else 1.0
+        rx = q[n, 0] / m - (body[3] - body[5] * (yn - body[1]))
+        ry = q[n, 1] / m - (body[4] + body[5] * (xn - body[0]))
+        vn = rx * nx + ry * ny
+        if vn >= 0.0:
+            continue
+        cx = -vn * nx
+        cy = -vn * ny
+        tx = rx + cx
+        ty = ry + cy
+        vt = math.sqrt(tx * tx + ty * ty)
+        if vt > 0.0:
+            r = min(vt, -mu * vn) / vt
+            cx -= r * tx
+            cy -= r * ty
+        if fix[n, 0]:
+            cx = 0.0
+        if fix[n, 1]:
+            cy = 0.0
+        q[n, 0] += m * cx
+        q[n, 1] += m * cy
+        if momentum:
+            fx = m * cx / dt
+            fy = m * cy / dt
+            out[0] -= fx
+            out[1] -= fy
+            out[2] -= (xn - body[0]) * fy - (yn - body[1]) * fx
+            out[3] += 1.0
 
 
 # ----------------------------------------------------------------------------------------------------------------
 # numba back-end
 # ----------------------------------------------------------------------------------------------------------------
-def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
+def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out, samples=1):
     """Contact forces on all particles (``fpart``, in place) and the resultant on the body.
 
     ``body`` = (cx, cy, θ, Vx, Vy, ω).  ``out`` receives (Fx, Fy, torque about the centre, contact count)
@@ -226,7 +313,7 @@ def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
     count = 0.0
     for p in range(x.shape[0]):
         fx, fy, ut_new = _contact_one(shape, sp, body, kpen, mu, dt, x[p, 0], x[p, 1], v[p, 0], v[p, 1],
-                                      vol[p], ut[p])
+                                      vol[p], ut[p], samples)
         ut[p] = ut_new
         fpart[p, 0] = fx
         fpart[p, 1] = fy
@@ -241,8 +328,8 @@ def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
     out[3] = count
 
 
-def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind, mp,
-               gm, gp, gf, gv, ga):
+def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind,
+               mp, gm, gp, gf, gv, ga, gcon, shape, sp, body, mu, reach, cres):
     """One MUSL step on all particles, in place (see the module docstring).
 
     Returns 1 (and changes nothing) when a particle is outside the grid's interior or not finite, else 0.
@@ -290,11 +377,18 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
                 pnew = gp[n, c] + dt * f
                 if fix[n, c]:
                     pnew = 0.0
-                ga[n, c] = (pnew - gp[n, c]) / (dt * gm[n])
-                gv[n, c] = pnew / gm[n]
+                gv[n, c] = pnew  # trial momentum, turned into the velocity below
         else:
             gv[n, 0] = 0.0
             gv[n, 1] = 0.0
+    if gcon:
+        grid_contact(gm, gv, True, origin, h, nny, fix, shape, sp, body, mu, reach, dt, cres)
+    for n in range(n_nodes):
+        if gm[n] > 0.0:
+            for c in range(2):
+                ga[n, c] = (gv[n, c] - gp[n, c]) / (dt * gm[n])
+                gv[n, c] = gv[n, c] / gm[n]
+        else:
             ga[n, 0] = 0.0
             ga[n, 1] = 0.0
     # 3. grid -> particle velocity, and MUSL re-map of momentum
@@ -329,6 +423,8 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
                 gp[n, c] = gp[n, c] / gm[n]
             else:
                 gp[n, c] = 0.0
+    if gcon:
+        grid_contact(gm, gp, False, origin, h, nny, fix, shape, sp, body, mu, reach, dt, cres)
     # 4. velocity gradient from the re-mapped nodal velocity (gp), smoothed volumetric part, stress, volume,
     #    position
     lp = np.empty((n_p, 4))
@@ -354,6 +450,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
     for n in range(n_nodes):
         gf[n, 0] = 0.0
         gf[n, 1] = 0.0
+    bsize = block_size(smooth)
     if smooth == SMOOTH_NODAL:
         for p in range(n_p):
             bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
@@ -375,10 +472,13 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
             gf[c2, 1] += w2 * vol[p]
             gf[c3, 0] += w3 * tr
             gf[c3, 1] += w3 * vol[p]
-    elif smooth > SMOOTH_NODAL:
+    elif bsize > 0:
         for p in range(n_p):
-            n = _block(x, p, origin, inv_h, nny, smooth - 1)
-            gf[n, 0] += vol[p] * (lp[p, 0] + lp[p, 3])
+            n = _block(x, p, origin, inv_h, nny, bsize)
+            tr = lp[p, 0] + lp[p, 3]
+            if smooth == SMOOTH_BLOCK_ELASTIC:
+                tr -= evp[p]
+            gf[n, 0] += vol[p] * tr
             gf[n, 1] += vol[p]
     deps = np.zeros(4)
     for p in range(n_p):
@@ -411,9 +511,11 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
                 ev += w2 * gf[c2, 0] / gf[c2, 1]
             if gf[c3, 1] > 0.0:
                 ev += w3 * gf[c3, 0] / gf[c3, 1]
-        elif smooth > SMOOTH_NODAL:
-            n = _block(x, p, origin, inv_h, nny, smooth - 1)
+        elif bsize > 0:
+            n = _block(x, p, origin, inv_h, nny, bsize)
             ev = gf[n, 0] / gf[n, 1]
+            if smooth == SMOOTH_BLOCK_ELASTIC:
+                ev += evp[p]
         corr = 0.5 * (ev - (l00 + l11))
         x[p, 0] += dt * vx
         x[p, 1] += dt * vy
@@ -428,7 +530,9 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         deps[1] = (l11 + corr) * dt
         deps[2] = 0.0
         deps[3] = 0.5 * (l01 + l10) * dt
+        tr_old = sig[p, 0] + sig[p, 1] + sig[p, 2]
         dgam[p] += stress_update(kind, mp, deps, sig[p])
+        evp[p] = ev - (sig[p, 0] + sig[p, 1] + sig[p, 2] - tr_old) / (3.0 * mp[0] * dt)
         vol[p] *= 1.0 + ev * dt
     return 0
 
@@ -440,9 +544,9 @@ step_numba = _jit(_step_loop)
 # ----------------------------------------------------------------------------------------------------------------
 # NumPy back-end (same operations, same order)
 # ----------------------------------------------------------------------------------------------------------------
-def contact_numpy(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out):
+def contact_numpy(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out, samples=1):
     """NumPy back-end of :func:`contact_numba` (same arguments; a Python loop over the particles)."""
-    _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out)
+    _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out, samples)
 
 
 def _weights_np(x, origin, h, nny):
@@ -480,8 +584,8 @@ def _coarse_np(x, origin, h, nny):
     return nodes, w
 
 
-def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind, mp,
-               gm, gp, gf, gv, ga):
+def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind,
+               mp, gm, gp, gf, gv, ga, gcon, shape, sp, body, mu, reach, cres):
     """NumPy back-end of :func:`step_numba` (same arguments, results and return value)."""
     nnx = gm.shape[0] // nny
     xi = (x[:, 0] - origin[0]) / h
@@ -507,6 +611,9 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
     vold = gp / safe_m
     f = gf - damp * np.abs(gf) * np.sign(vold)
     pnew = np.where(fix, 0.0, gp + dt * f)
+    pnew[~has] = 0.0
+    if gcon:
+        grid_contact(gm, pnew, True, origin, h, nny, fix, shape, sp, body, mu, reach, dt, cres)
     ga[:] = np.where(has[:, None], (pnew - gp) / (dt * safe_m), 0.0)
     gv[:] = np.where(has[:, None], pnew / safe_m, 0.0)
     # grid -> particle
@@ -526,6 +633,8 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
     np.add.at(gp[:, 0], flat, (wm * v[:, 0:1]).ravel())
     np.add.at(gp[:, 1], flat, (wm * v[:, 1:2]).ravel())
     gp[:] = np.where(has[:, None] & ~fix, gp / safe_m, 0.0)
+    if gcon:
+        grid_contact(gm, gp, False, origin, h, nny, fix, shape, sp, body, mu, reach, dt, cres)
     n_p = x.shape[0]
     l00 = np.zeros(n_p)
     l01 = np.zeros(n_p)
@@ -548,9 +657,12 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         cflat = cn.ravel()
         np.add.at(gf[:, 0], cflat, (cw * tr[:, None]).ravel())
         np.add.at(gf[:, 1], cflat, (cw * vol[:, None]).ravel())
-    elif smooth > SMOOTH_NODAL:
-        blk = _block_np(x, origin, h, nny, smooth - 1)
-        np.add.at(gf[:, 0], blk, vol * (l00 + l11))
+    elif block_size(smooth) > 0:
+        blk = _block_np(x, origin, h, nny, block_size(smooth))
+        tr = l00 + l11
+        if smooth == SMOOTH_BLOCK_ELASTIC:
+            tr = tr - evp
+        np.add.at(gf[:, 0], blk, vol * tr)
         np.add.at(gf[:, 1], blk, vol)
     node_ev = np.where(gf[:, 1] > 0.0, gf[:, 0] / np.where(gf[:, 1] > 0.0, gf[:, 1], 1.0), 0.0)
     vx = np.zeros(n_p)
@@ -568,8 +680,10 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         ev = np.zeros(n_p)
         for k in range(4):
             ev += np.where(gf[cn[:, k], 1] > 0.0, cw[:, k] * node_ev[cn[:, k]], 0.0)
-    elif smooth > SMOOTH_NODAL:
+    elif block_size(smooth) > 0:
         ev = node_ev[blk]
+        if smooth == SMOOTH_BLOCK_ELASTIC:
+            ev = ev + evp
     corr = 0.5 * (ev - (l00 + l11))
     x[:, 0] += dt * vx
     x[:, 1] += dt * vy
@@ -586,6 +700,8 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, fix, gy, 
         deps[1] = (l11[p] + corr[p]) * dt
         deps[2] = 0.0
         deps[3] = 0.5 * (l01[p] + l10[p]) * dt
+        tr_old = sig[p, 0] + sig[p, 1] + sig[p, 2]
         dgam[p] += stress_update(kind, mp, deps, sig[p])
+        evp[p] = ev[p] - (sig[p, 0] + sig[p, 1] + sig[p, 2] - tr_old) / (3.0 * mp[0] * dt)
     vol *= 1.0 + ev * dt
     return 0
