@@ -21,7 +21,11 @@ import numpy as np
 from ...constants import GRAVITY
 from ...errors import ParameterError, check_range
 from . import _model
-from .material import SoilModel, felupe_material
+from .explicit import ExplicitHistory, ExplicitSettings, ExplicitSolid, explicit_push
+from .material import SoilModel, felupe_material, geostatic_stress, quadrature_points
+
+#: Solvers of :func:`run_indentation`: Newton on the consistent tangent, or explicit dynamic relaxation.
+SOLVERS = ("implicit", "explicit")
 
 THESIS_SOILS = ("cohesive", "frictional")
 
@@ -74,6 +78,15 @@ class IndentationInput:
     contact_multiplier : float
         Penalty scale of the contact (felupe ``multiplier``): times the mean elastic stiffness of the soil at the
         contact nodes, evaluated once at the start (``multiplier_update="once"``).
+    stall_tol, viscous_ratio : float
+        Implicit solver only: stalled-solve acceptance of :func:`._model.newton` and the Duvaut-Lions ratio Δt/η
+        (0: inviscid); see docs/fe-soil.md.
+    solver : str
+        ``"implicit"`` (default: Newton with the consistent tangent, :func:`._model.run_increments`) or
+        ``"explicit"`` (quasi-static dynamic relaxation, :mod:`.explicit`; plane strain only), the solver that
+        reaches s/d = 0.1 on the frictional soil.
+    explicit : ExplicitSettings
+        Settings of the explicit solver (loading rate, damping, mass scaling, equilibrium tolerance).
     """
 
     soil: SoilModel
@@ -88,8 +101,15 @@ class IndentationInput:
     contact_multiplier: float = 10.0
     stall_tol: float = 1e-5
     viscous_ratio: float = 0.0
+    solver: str = "implicit"
+    explicit: ExplicitSettings = ExplicitSettings()
 
     def __post_init__(self) -> None:
+        if self.solver not in SOLVERS:
+            raise ParameterError("solver", self.solver, " or ".join(map(repr, SOLVERS)), "IndentationInput")
+        if self.solver == "explicit" and self.viscous_ratio > 0:
+            raise ParameterError("viscous_ratio", self.viscous_ratio, "0 with solver='explicit' (the explicit "
+                                 "solver uses the inviscid return)", "IndentationInput")
         check_range("diameter", self.diameter, 0.0, None, low_inclusive=False, unit="m")
         check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m")
         check_range("max_sinkage_ratio", self.max_sinkage_ratio, 0.0, 0.3, low_inclusive=False, high_inclusive=True)
@@ -121,6 +141,8 @@ class IndentationResult(_model.RunStats):
         Vertical force Q on the wheel [N] (plane-strain force per metre × b).
     sinkage_ratio, load_ratio : ndarray
         s/d and Q/(ρ·g·b·d²) [-].
+    explicit : ExplicitHistory or None
+        Explicit solver only: out-of-balance ratio, kinetic-energy fraction and held steps per increment, steps.
     elements, nodes, dofs, wall_time, cutbacks, fnorms
         Mesh size and solver statistics (:class:`_model.RunStats`).
     """
@@ -129,6 +151,7 @@ class IndentationResult(_model.RunStats):
     force: np.ndarray
     sinkage_ratio: np.ndarray
     load_ratio: np.ndarray
+    explicit: ExplicitHistory | None = None
 
 
 def indentation_mesh(inp: IndentationInput):
@@ -146,7 +169,8 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
     Raises
     ------
     ConvergenceError
-        If an increment does not converge after the cutbacks (the message names it and what to try).
+        If an increment does not converge after the cutbacks (implicit) or does not reach equilibrium (explicit;
+        the message names it and what to try).
     """
     import felupe as fem
 
@@ -169,16 +193,60 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
         centre_mask = np.zeros(mesh.npoints, dtype=bool)
         centre_mask[centre] = True
         boundaries = _model.half_model_boundaries(u, mesh.points, centre_mask, "centre")
-        # the reaction at the prescribed centre is the force the wheel needs; symmetric half × 2, × b
-        hist, force = _model.push_down(
-            fieldc, items, boundaries, "centre_y", inp.diameter * inp.max_sinkage_ratio, inp.increments,
-            np.array([centre]), 1, 2.0 * inp.width, label="wheel indentation",
-            what_to_try="more increments, a lower contact_multiplier (e.g. 3), or another mesh level",
-            progress=progress, max_cutbacks=8, stall_tol=inp.stall_tol)
-    sink = np.asarray(hist.values)
+        what = "more increments, a lower contact_multiplier (e.g. 3), or another mesh level"
+        targets = inp.diameter * inp.max_sinkage_ratio * np.arange(1, inp.increments + 1) / inp.increments
+        if inp.solver == "explicit":
+            # symmetric half × 2, × b
+            ehist = _explicit_indentation(inp, region, fieldc, items, boundaries, centre * 2 + 1, targets,
+                                          what + "; for the explicit solver more steps_per_increment or "
+                                          "max_relax_steps (ExplicitSettings)", progress)
+            hist, force = None, 2.0 * inp.width * np.asarray(ehist.forces)
+        else:
+            # the reaction at the prescribed centre is the force the wheel needs; symmetric half × 2, × b
+            hist, force = _model.push_down(
+                fieldc, items, boundaries, "centre_y", targets[-1], inp.increments,
+                np.array([centre]), 1, 2.0 * inp.width, label="wheel indentation", what_to_try=what,
+                progress=progress, max_cutbacks=8, stall_tol=inp.stall_tol)
+    return _result(inp, mesh, 2, timer, hist, force, None if hist is not None else ehist)
+
+
+def _result(inp: IndentationInput, mesh, dim: int, timer, hist, force, ehist) -> IndentationResult:
+    """The :class:`IndentationResult` of an implicit (``hist``) or explicit (``ehist``) run."""
+    soil = inp.soil
+    if ehist is not None:
+        sink = np.asarray(ehist.values)
+        stats = dict(elements=mesh.ncells, nodes=mesh.npoints, dofs=dim * mesh.npoints, wall_time=timer.seconds,
+                     cpu_time=timer.cpu_seconds)
+    else:
+        sink = np.asarray(hist.values)
+        stats = _model.run_stats(mesh, dim, timer, hist)
     scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
-    return IndentationResult(sink, force, sink / inp.diameter, force / scale,
-                             **_model.run_stats(mesh, 2, timer, hist))
+    return IndentationResult(sink, force, sink / inp.diameter, force / scale, ehist, **stats)
+
+
+def _explicit_indentation(inp: IndentationInput, region, fieldc, items, boundaries, driven: int, targets,
+                          what_to_try: str, progress) -> ExplicitHistory:
+    """Solve the indentation model built by :func:`run_indentation` with :func:`.explicit.explicit_push`.
+
+    The soil body is an :class:`.explicit.ExplicitSolid` with the model's geostatic initial stress; the body
+    force and the contact are the model's felupe items (``items[1]`` and ``items[-1]``), so that the penalty
+    multipliers and the friction law are those of the implicit model.
+    """
+    import felupe as fem
+
+    soil = inp.soil
+    vertical = fieldc[0].dim - 1
+    depth = np.maximum(-quadrature_points(fieldc[0])[vertical], 0.0)
+    solid = ExplicitSolid(region, soil, geostatic_stress(soil, depth, vertical))
+    size = fieldc[0].values.size
+    external = np.zeros(size)
+    if soil.density > 0:  # the body-force item's vector is its part of the residual f_int - f_ext
+        external = -_model._assemble_vector([items[1]], size)
+    dof0, _ = fem.dof.partition(fieldc, boundaries)
+    prescribed = np.zeros(size, dtype=bool)
+    prescribed[dof0] = True
+    return explicit_push(solid, fieldc[0].values, external, items[-1], prescribed, driven, targets, inp.explicit,
+                         label="wheel indentation (explicit)", what_to_try=what_to_try, progress=progress)
 
 
 # ------------------------------------------------------------------------------------------ 3D quarter model

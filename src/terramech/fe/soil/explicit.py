@@ -1,0 +1,438 @@
+"""Quasi-static explicit solution of the soil cases: dynamic relaxation with local damping (no tangent, no Newton).
+
+Why: with non-associated flow (ψ < φ) and a nearly cohesionless soil the implicit Newton solve of the
+frictional indentation cycles (quadrature points toggle between the elastic and the plastic branch of the return
+mapping; docs/fe-soil.md).  The thesis ran its indentation models with Abaqus/Explicit (thesis §3.2); here the
+same soil, mesh, return mappings (:mod:`.plasticity`) and penalty contact (``felupe.ContactRigidCylinder``) as
+the implicit model are driven by an explicit pseudo-dynamic scheme that needs no tangent:
+
+- **Central differences** with the pseudo-time step Δt = 1 and a **fictitious diagonal mass** from Gershgorin's
+  bound of the elastic stiffness, m_i = f·(1 + α)/4·Σ_j |K_ij| (Underwood 1983, dynamic relaxation; f =
+  ``mass_safety`` > 1; the factor 1 + α because local damping amplifies a force that opposes the velocity), which makes Δt = 1 stable for every element size (what Abaqus calls mass scaling, carried to the limit:
+  only the static solution is wanted).  The contact penalty stiffness is added to the nodes it acts on.
+- **Local (non-viscous) damping** F_d = -α |F| sign(v) per degree of freedom (Cundall 1987, the scheme of FLAC;
+  α = ``damping``): it damps accelerations, not steady motion, so a plastic mechanism is not resisted.
+- Each step is one material increment: the strain increment of the step goes through the elastic–perfectly-
+  plastic return mapping from the accepted stress (path following in pseudo time), and the contact's stick
+  reference is accepted after each step.
+- The load parameter (the wheel's sinkage) is ramped linearly over ``steps_per_increment`` steps per increment,
+  then held while the model relaxes until the out-of-balance force ratio ‖F_free‖ / ‖R_prescribed‖ falls below
+  ``relax_tol`` (or ``max_relax_steps`` pass); the force is recorded there, with the ratio reached and the
+  kinetic energy as a fraction of the external work (both stored, the quasi-static checks).
+
+The internal force is our own vectorised evaluation on felupe's region (shape-function gradients and
+integration weights), checked against felupe's ``SolidBody`` assembly by a test.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...errors import ConvergenceError, check_range
+from . import plasticity
+from .plasticity import _dp_core, _jitable, _mc_core, _mc_principal
+
+
+@dataclass(frozen=True)
+class ExplicitSettings:
+    """Settings of the explicit quasi-static solver (:func:`explicit_push`).
+
+    Parameters
+    ----------
+    steps_per_increment : int
+        Pseudo-time steps over which the load parameter is ramped from one target to the next (the loading rate:
+        twice as many steps is half the rate; the quasi-static check runs both).
+    damping : float
+        Local damping coefficient α, ``0 < α < 1`` (FLAC's default 0.8).
+    mass_safety : float
+        Factor f ``> 1`` on Gershgorin's stable fictitious mass (1 + α)/4·Σ_j |K_ij| (the mass-scaling factor).
+    relax_tol : float
+        Out-of-balance ratio ‖F_free‖ / ‖R_prescribed‖ at which a held increment counts as in equilibrium.
+    max_relax_steps : int
+        Largest number of held steps per increment; not reaching ``relax_tol`` in them raises
+        :class:`ConvergenceError` when ``strict``.
+    strict : bool
+        Raise when an increment does not reach ``relax_tol`` (else record it with the ratio reached).
+    """
+
+    steps_per_increment: int = 2000
+    damping: float = 0.8
+    mass_safety: float = 1.25
+    relax_tol: float = 1e-3
+    max_relax_steps: int = 20000
+    strict: bool = True
+
+    def __post_init__(self) -> None:
+        check_range("steps_per_increment", self.steps_per_increment, 1, 10**7, high_inclusive=True)
+        check_range("damping", self.damping, 0.0, 1.0, low_inclusive=False, high_inclusive=False)
+        check_range("mass_safety", self.mass_safety, 1.0, 100.0, low_inclusive=False, high_inclusive=True)
+        check_range("relax_tol", self.relax_tol, 0.0, 1.0, low_inclusive=False, high_inclusive=True)
+        check_range("max_relax_steps", self.max_relax_steps, 0, 10**8, high_inclusive=True)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# compiled internal force (numba when installed; the NumPy path of ExplicitSolid.force otherwise)
+# ----------------------------------------------------------------------------------------------------------------
+@_jitable
+def _mc_return_plane(trial, bulk, shear, sin_phi, cohesion, sin_psi):
+    """Mohr-Coulomb return of a plane-strain stress (σxz = σyz = 0): the in-plane principal stresses in closed
+    form instead of a 3×3 eigen solve, then the principal-space return of :mod:`.plasticity`.
+
+    Returns ``(stress, dgamma)`` as :func:`.plasticity.mc_return`."""
+    sxx, syy, sxy, szz = trial[0, 0], trial[1, 1], 0.5 * (trial[0, 1] + trial[1, 0]), trial[2, 2]
+    mean = 0.5 * (sxx + syy)
+    rad = math.sqrt(0.25 * (sxx - syy) ** 2 + sxy * sxy)
+    theta = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
+    cs, sn = math.cos(theta), math.sin(theta)
+    vals = np.array([mean + rad, mean - rad, szz])
+    vecs = np.zeros((3, 3))  # columns: eigenvectors of vals
+    vecs[0, 0], vecs[1, 0] = cs, sn
+    vecs[0, 1], vecs[1, 1] = -sn, cs
+    vecs[2, 2] = 1.0
+    order = np.argsort(-vals)
+    sig_tr = vals[order]
+    sig, dgamma, region, mmat = _mc_principal(sig_tr, bulk, shear, sin_phi, cohesion, sin_psi)
+    if region == plasticity.REGION_ELASTIC:
+        return trial.copy(), 0.0
+    stress = np.zeros((3, 3))
+    for k in range(3):
+        col = order[k]
+        for i in range(3):
+            for j in range(3):
+                stress[i, j] += sig[k] * vecs[i, col] * vecs[j, col]
+    return stress, dgamma
+
+
+@_jitable
+def _elastic(kind, dim, trial, a, b, c):
+    """Whether the trial stress is inside the yield surface, with the tolerances of the return mappings
+    (Drucker-Prager: a, b = tanβ, d; Mohr-Coulomb: a, b = sinφ, c).  Plane-strain Mohr-Coulomb uses the
+    closed-form in-plane principal stresses; 3D Mohr-Coulomb is left to the return mapping (False)."""
+    if kind == 0:
+        p = (trial[0, 0] + trial[1, 1] + trial[2, 2]) / 3.0
+        ss = 0.0
+        for i in range(3):
+            for j in range(3):
+                sij = trial[i, j] - (p if i == j else 0.0)
+                ss += sij * sij
+        q = math.sqrt(1.5 * ss)
+        return q + a * p - b <= 1e-12 * (abs(b) + q + abs(p) + 1.0)
+    if dim != 2:
+        return False
+    sxx, syy, sxy, szz = trial[0, 0], trial[1, 1], 0.5 * (trial[0, 1] + trial[1, 0]), trial[2, 2]
+    mean = 0.5 * (sxx + syy)
+    rad = math.sqrt(0.25 * (sxx - syy) ** 2 + sxy * sxy)
+    s1 = max(mean + rad, szz)
+    s3 = min(mean - rad, szz)
+    cos_phi = math.sqrt(max(1.0 - a * a, 0.0))
+    f = s1 - s3 + (s1 + s3) * a - 2.0 * b * cos_phi
+    return f <= 1e-12 * (abs(b) + abs(s1) + abs(s3) + 1.0)
+
+
+@_jitable
+def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a, b, c, stress_out, force):
+    """Trial stress (into ``stress_out``) and internal nodal force (into ``force``, flat) of the displacement
+    ``u`` from the accepted state (``u_acc``, ``stress_acc``); returns the number of plastic points.
+
+    ``kind`` 0: Drucker-Prager (a, b, c = tanβ, d, tanψ); 1: Mohr-Coulomb (sinφ, c, sinψ), in plane strain with
+    the closed-form in-plane principal stresses."""
+    nc, nb = cells.shape
+    dim = dhdX.shape[1]
+    nq = dhdX.shape[2]
+    lam = bulk - 2.0 * shear / 3.0
+    force[:] = 0.0
+    plastic = 0
+    grad = np.zeros((3, 3))
+    trial = np.zeros((3, 3))
+    for e in range(nc):
+        for q in range(nq):
+            grad[:, :] = 0.0
+            for n in range(nb):
+                node = cells[e, n]
+                for i in range(dim):
+                    du = u[node, i] - u_acc[node, i]
+                    for j in range(dim):
+                        grad[i, j] += du * dhdX[n, j, q, e]
+            tr = grad[0, 0] + grad[1, 1] + grad[2, 2]
+            for i in range(3):
+                for j in range(3):
+                    trial[i, j] = stress_acc[i, j, q, e] + shear * (grad[i, j] + grad[j, i])
+                trial[i, i] += lam * tr
+            # allocation-free elastic check first (most points), the return mappings only for the others
+            if _elastic(kind, dim, trial, a, b, c):
+                stress = trial
+            else:
+                if kind == 0:
+                    stress, dgamma, region, tangent = _dp_core(trial, bulk, shear, a, b, c, False)
+                elif dim == 2:
+                    stress, dgamma = _mc_return_plane(trial, bulk, shear, a, b, c)
+                else:
+                    stress, dgamma, region, tangent = _mc_core(trial, bulk, shear, a, b, c, False)
+                if dgamma != 0.0:
+                    plastic += 1
+            for i in range(3):
+                for j in range(3):
+                    stress_out[i, j, q, e] = stress[i, j]
+            w = dV[q, e]
+            for n in range(nb):
+                node = cells[e, n]
+                for i in range(dim):
+                    acc = 0.0
+                    for j in range(dim):
+                        acc += stress[i, j] * dhdX[n, j, q, e]
+                    force[node * dim + i] += acc * w
+    return plastic
+
+
+_compiled_force: list = []
+
+
+def _force_kernel():
+    """:func:`_internal_force` compiled with numba (cached on disk), or None without numba."""
+    if not _compiled_force:
+        numba = plasticity._numba
+        _compiled_force.append(numba.njit(cache=True)(_internal_force) if numba is not None else None)
+    return _compiled_force[0]
+
+
+class ExplicitSolid:
+    """Internal force of an elastic–perfectly-plastic soil body on a felupe region, for explicit stepping.
+
+    Holds the accepted displacement and stress at the quadrature points; :meth:`force` evaluates the trial state
+    of a displacement (strain increment from the accepted one, return mapping), :meth:`accept` makes it the
+    accepted state.  Small strain, as ``felupe.MaterialStrain`` in the implicit model.
+
+    Parameters
+    ----------
+    region : felupe region
+        ``dhdX`` (shape-function gradients, (nbasis, dim, nq, ncells)), ``dV`` (integration weights [m²] per
+        unit thickness in plane strain, or [m³]) and the mesh cells are used.
+    soil : SoilModel
+        Elastic constants and strength (:meth:`SoilModel.strength`).
+    stress : ndarray, shape (3, 3, nq, ncells)
+        Initial stress [Pa] (e.g. :func:`.material.geostatic_stress` at the quadrature points), tension positive.
+    """
+
+    def __init__(self, region, soil, stress: np.ndarray) -> None:
+        self.dhdX = np.ascontiguousarray(region.dhdX)
+        self.dV = np.ascontiguousarray(region.dV)
+        self.cells = np.asarray(region.mesh.cells)
+        self.dim = self.dhdX.shape[1]
+        self.npoints = region.mesh.npoints
+        self.bulk, self.shear = soil.bulk_modulus, soil.shear_modulus
+        self.strength = soil.strength()
+        self.stress = np.array(stress, dtype=float)
+        self.trial_stress = self.stress.copy()
+        self.u = np.zeros((self.npoints, self.dim))
+        self.u_trial = self.u.copy()
+        self.plastic_points = 0
+        self.cells = np.ascontiguousarray(self.cells, dtype=np.int64)
+        self._force = np.zeros(self.npoints * self.dim)
+        # scatter indices of the element force components into the global vector
+        self._index = (self.cells[:, :, None] * self.dim + np.arange(self.dim)).ravel()
+
+    def strain_increment(self, du: np.ndarray) -> np.ndarray:
+        """Small-strain increment (3, 3, nq, ncells) of the displacement increment ``du`` (npoints, dim) [m]."""
+        grad = np.einsum("cai,ajqc->ijqc", du[self.cells], self.dhdX)
+        eps = np.zeros((3, 3) + grad.shape[2:])
+        eps[: self.dim, : self.dim] = 0.5 * (grad + grad.transpose(1, 0, 2, 3))
+        return eps
+
+    def force(self, u: np.ndarray, compiled: bool = True) -> np.ndarray:
+        """Internal nodal force ∫ σ : ∇N dV [N] (flat, npoints·dim) of the trial displacement ``u`` [m].
+
+        ``compiled``: the numba kernel :func:`_internal_force` when numba is installed (about 20× the NumPy
+        path, which is used otherwise; both give the same force, checked by a test)."""
+        self.u_trial = u
+        kernel = _force_kernel() if compiled else None
+        if kernel is not None:
+            kind, a, b, c = self.strength
+            self.trial_stress = np.empty_like(self.stress)
+            self.plastic_points = kernel(kind, u, self.u, self.cells, self.dhdX, self.dV, self.stress, self.bulk,
+                                         self.shear, float(a), float(b), float(c), self.trial_stress, self._force)
+            return self._force.copy()
+        de = self.strain_increment(u - self.u)
+        tr = de[0, 0] + de[1, 1] + de[2, 2]
+        trial = self.stress + 2.0 * self.shear * de
+        for i in range(3):
+            trial[i, i] += (self.bulk - 2.0 * self.shear / 3.0) * tr
+        kind, a, b, c = self.strength
+        pts = np.moveaxis(trial, (0, 1), (-2, -1))
+        stress, dgamma, _ = plasticity._many(kind, pts, self.bulk, self.shear, a, b, c, False)
+        self.plastic_points = int(np.count_nonzero(dgamma))
+        self.trial_stress = np.moveaxis(stress, (-2, -1), (0, 1))
+        d = self.dim
+        fe = np.einsum("ijqc,ajqc,qc->cai", self.trial_stress[:d, :d], self.dhdX, self.dV)
+        return np.bincount(self._index, weights=fe.ravel(), minlength=self.npoints * d)
+
+    def accept(self) -> None:
+        """Make the last trial state the accepted one."""
+        self.u = self.u_trial.copy()
+        self.stress = self.trial_stress
+
+    def gershgorin_mass(self) -> np.ndarray:
+        """Row sums Σ_j |K_ij| [N/m] (flat) of the assembled elastic stiffness, an upper bound of its spectrum."""
+        from scipy.sparse import coo_matrix
+
+        d = self.dim
+        lam, mu = self.bulk - 2.0 * self.shear / 3.0, self.shear
+        # element stiffness K_aibj = ∫ (λ ∂a_i ∂b_j + μ ∂a_j ∂b_i + μ δij ∂a·∂b) dV
+        g = self.dhdX
+        ke = (lam * np.einsum("aiqc,bjqc,qc->caibj", g, g, self.dV)
+              + mu * np.einsum("ajqc,biqc,qc->caibj", g, g, self.dV)
+              + mu * np.einsum("akqc,bkqc,qc->cab", g, g, self.dV)[:, :, None, :, None] * np.eye(d)[None, None, :,
+                                                                                                    None, :])
+        nc, nb = self.cells.shape
+        idx = (self.cells[:, :, None] * d + np.arange(d)).reshape(nc, nb * d)
+        rows = np.broadcast_to(idx[:, :, None], (nc, nb * d, nb * d)).ravel()
+        cols = np.broadcast_to(idx[:, None, :], (nc, nb * d, nb * d)).ravel()
+        size = self.npoints * d
+        k = coo_matrix((ke.reshape(nc, nb * d, nb * d).ravel(), (rows, cols)), shape=(size, size)).tocsr()
+        return np.asarray(abs(k).sum(axis=1)).ravel()
+
+
+@dataclass
+class ExplicitHistory:
+    """What :func:`explicit_push` saw at each target: load parameter, recorded force, equilibrium measures.
+
+    Attributes
+    ----------
+    values : list of float
+        Load parameter (e.g. sinkage [m]) at each target.
+    forces : list of float
+        Recorded force [N] at each target (after the hold).
+    ratios : list of float
+        Out-of-balance ratio ‖F_free‖ / ‖R_prescribed‖ reached at each target.
+    kinetic_ratios : list of float
+        Kinetic energy ½ Σ m v² (fictitious masses, Δt = 1) as a fraction of the external work done so far, at
+        the end of the ramp of each increment (the quasi-static check: small means inertia played no part).
+    relax_steps : list of int
+        Held steps used per increment.
+    steps : int
+        All pseudo-time steps.
+    plastic_points : int
+        Quadrature points on the yield surface in the last step.
+    """
+
+    values: list = field(default_factory=list)
+    forces: list = field(default_factory=list)
+    ratios: list = field(default_factory=list)
+    kinetic_ratios: list = field(default_factory=list)
+    relax_steps: list = field(default_factory=list)
+    steps: int = 0
+    plastic_points: int = 0
+
+
+def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, contact, prescribed: np.ndarray,
+                  driven: int, targets, settings: ExplicitSettings, *, label: str, what_to_try: str,
+                  progress=None, sign: float = -1.0) -> ExplicitHistory:
+    """Drive the degree of freedom ``driven`` to ``sign`` × each target by dynamic relaxation; record its force.
+
+    Parameters
+    ----------
+    solid : ExplicitSolid
+        The soil body.
+    u : ndarray, shape (npoints, dim)
+        The displacement array [m] the contact item reads (a felupe field's ``values``), updated in place.
+    external : ndarray
+        Flat external nodal force [N] (body force), constant.
+    contact : felupe ContactRigidCylinder or None
+        Penalty contact between the soil nodes and the rigid body whose reference point carries ``driven``; its
+        ``assemble.vector()`` is the contact part of the residual, its state is accepted after each step.
+    prescribed : ndarray of bool
+        Flat mask of the prescribed degrees of freedom (supports and ``driven``); those other than ``driven``
+        stay 0.
+    driven : int
+        Flat index of the driven degree of freedom.
+    targets : sequence of float
+        Increasing load parameter values [m] at which the force is recorded.
+    settings : ExplicitSettings
+    label, what_to_try : str
+        For the :class:`ConvergenceError` when an increment does not reach ``relax_tol`` (``strict``).
+    progress : callable, optional
+        ``progress(k)`` after each target k = 1 … len(targets).
+    sign : float
+        Direction of the driven displacement (-1: downwards).
+
+    Returns
+    -------
+    ExplicitHistory
+        The recorded force is ``-R`` at ``driven`` (the force the soil applies to the driven body, positive for a
+        body pushed down with ``sign = -1``), as :func:`._model.reaction`.
+    """
+    flat = u.reshape(-1)
+    free = ~prescribed
+    size = flat.size
+    mass = solid.gershgorin_mass()
+    if contact is not None:
+        _ = contact.assemble.vector()  # evaluates the stiffness-based penalty multipliers
+        lam = contact.multipliers
+        dof = (np.asarray(contact.points)[:, None] * solid.dim + np.arange(solid.dim)).ravel()
+        mass[dof] += lam.normal + lam.tangential
+    # local damping scales the force by up to (1 + α) where it opposes the velocity: stable for Δt = 1 when
+    # m_i >= (1 + α)/4 Σ_j |K_ij|
+    mass = settings.mass_safety * 0.25 * (1.0 + settings.damping) * mass
+    mass = np.where(mass > 0, mass, 1.0)[free]
+    alpha = settings.damping
+    v = np.zeros(int(free.sum()))
+    hist = ExplicitHistory()
+    work = 0.0
+    current = 0.0
+
+    def residual() -> np.ndarray:
+        r = solid.force(u) - external
+        if contact is not None:
+            fc = contact.assemble.vector()
+            fc = fc.toarray().ravel() if hasattr(fc, "toarray") else np.asarray(fc).ravel()
+            r[: fc.size] += fc
+        return r
+
+    def accept() -> None:
+        solid.accept()
+        if contact is not None:
+            contact.results.update_statevars()
+
+    r = residual()
+    accept()
+    for k, target in enumerate(targets):
+        n = settings.steps_per_increment
+        ke_max = 0.0
+        start = current
+        for step in range(1, n + 2 + settings.max_relax_steps):
+            ramp = step <= n
+            if ramp:
+                current = start + (target - start) * step / n
+            previous = flat[driven]
+            force_f = -r[free]
+            v += (force_f - alpha * np.abs(force_f) * np.sign(v)) / mass
+            flat[free] += v
+            flat[driven] = sign * current
+            reaction_before = r[driven]
+            r = residual()
+            accept()
+            hist.steps += 1
+            work += 0.5 * (reaction_before + r[driven]) * (flat[driven] - previous)
+            if ramp:
+                if step == n and work > 0:  # kinetic energy / external work at the end of the ramp
+                    ke_max = 0.5 * float(np.dot(mass * v, v)) / work
+                continue
+            ratio = float(np.linalg.norm(r[free]) / (np.linalg.norm(r[prescribed]) + 1e-30))
+            if ratio < settings.relax_tol:
+                break
+        hist.relax_steps.append(max(step - n, 0))
+        if ratio >= settings.relax_tol and settings.strict:
+            raise ConvergenceError(
+                f"{label}: the explicit solution did not reach equilibrium at target {k + 1} of {len(targets)} "
+                f"(load parameter {current:.6g}): out-of-balance ratio {ratio:.3g} > relax_tol "
+                f"{settings.relax_tol:g} after {settings.max_relax_steps} held steps. Try: {what_to_try}")
+        hist.values.append(current)
+        hist.forces.append(float(-r[driven]))
+        hist.ratios.append(ratio)
+        hist.kinetic_ratios.append(ke_max)
+        hist.plastic_points = solid.plastic_points
+        if progress is not None:
+            progress(k + 1)
+    return hist
