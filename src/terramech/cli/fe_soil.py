@@ -192,19 +192,36 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
               help="Plane-strain half model, or the 3D quarter model of the wheel of width b (slow: minutes).")
 @click.option("--contact-multiplier", type=float, default=10.0, show_default=True,
               help="Contact penalty scale (times the mean soil stiffness); 3 converges faster in 3D.")
+@click.option("--solver", type=click.Choice(["implicit", "explicit"]), default="implicit", show_default=True,
+              help="Newton with the consistent tangent, or quasi-static explicit dynamic relaxation (plane strain; "
+                   "the one that reaches s/d = 0.1 on the frictional soil).")
+@click.option("--explicit-steps", type=click.IntRange(1, 10**7), default=None,
+              help="Explicit solver: pseudo-time steps per increment (the loading rate) "
+                   "[default: ExplicitSettings].")
+@click.option("--relax-tol", type=click.FloatRange(0.0, 1.0, min_open=True), default=None,
+              help="Explicit solver: out-of-balance force ratio at which a held increment is in equilibrium "
+                   "[default: ExplicitSettings].")
 @_INCS
 @_REFINE
 @output_options
-def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geometry, contact_multiplier,
-           increments, refinement, csv_path, plot_path, as_json):
+def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geometry, contact_multiplier, solver,
+           explicit_steps, relax_tol, increments, refinement, csv_path, plot_path, as_json):
     """Rigid wheel indentation (plane strain or 3D): Q/(ρ g b d²) against s/d."""
     try:
+        from dataclasses import replace
+
+        from ..fe.soil.explicit import ExplicitSettings
         from ..fe.soil.indentation import IndentationInput, run_indentation, run_indentation_3d, thesis_soil
 
         soil = thesis_soil(kind, diameter=diameter, law=_law_name(law), match=match)
+        settings = ExplicitSettings()
+        if explicit_steps is not None:
+            settings = replace(settings, steps_per_increment=explicit_steps)
+        if relax_tol is not None:
+            settings = replace(settings, relax_tol=relax_tol)
         inp = IndentationInput(soil, diameter=diameter, width=width, max_sinkage_ratio=max_sinkage_ratio,
                                increments=increments, friction=friction, refinement=refinement,
-                               contact_multiplier=contact_multiplier)
+                               contact_multiplier=contact_multiplier, solver=solver, explicit=settings)
         run = run_indentation_3d if geometry == "3d" else run_indentation
         res = run(inp, progress=stderr_progress(increments, "indentation increments"))
     except TerramechError as exc:
@@ -213,7 +230,11 @@ def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geome
             "force_N": res.force}
     meta = {"soil": soil.name, "law": _law_name(law), "geometry": geometry, "elements": res.elements,
             "nodes": res.nodes, "dofs": res.dofs, "wall_time_s": res.wall_time, "cpu_time_s": res.cpu_time,
-            "cutbacks": res.cutbacks, "stalled_solves": res.stalled_solves}
+            "cutbacks": res.cutbacks, "stalled_solves": res.stalled_solves, "solver": solver}
+    if res.explicit is not None:
+        e = res.explicit
+        meta.update(explicit_steps=e.steps, steps_per_increment=settings.steps_per_increment,
+                    max_out_of_balance_ratio=max(e.ratios), max_kinetic_energy_ratio=max(e.kinetic_ratios))
     emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta)
     if plot_path:
         _plot(plot_path, res.sinkage_ratio, res.load_ratio, "s/d", "Q/(ρ g b d²)",

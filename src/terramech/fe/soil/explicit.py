@@ -56,6 +56,9 @@ class ExplicitSettings:
         :class:`ConvergenceError` when ``strict``.
     strict : bool
         Raise when an increment does not reach ``relax_tol`` (else record it with the ratio reached).
+    trace_every : int
+        Record (step, load parameter, force, out-of-balance ratio, kinetic energy) every so many steps into
+        :attr:`ExplicitHistory.trace` (0: not at all).
     """
 
     steps_per_increment: int = 2000
@@ -64,6 +67,7 @@ class ExplicitSettings:
     relax_tol: float = 1e-3
     max_relax_steps: int = 20000
     strict: bool = True
+    trace_every: int = 0
 
     def __post_init__(self) -> None:
         check_range("steps_per_increment", self.steps_per_increment, 1, 10**7, high_inclusive=True)
@@ -315,6 +319,9 @@ class ExplicitHistory:
         All pseudo-time steps.
     plastic_points : int
         Quadrature points on the yield surface in the last step.
+    trace : list of tuple
+        ``(step, load parameter, force [N], out-of-balance ratio, kinetic energy [J])`` every
+        ``ExplicitSettings.trace_every`` steps.
     """
 
     values: list = field(default_factory=list)
@@ -324,6 +331,7 @@ class ExplicitHistory:
     relax_steps: list = field(default_factory=list)
     steps: int = 0
     plastic_points: int = 0
+    trace: list = field(default_factory=list)
 
 
 def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, contact, prescribed: np.ndarray,
@@ -415,6 +423,10 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
             accept()
             hist.steps += 1
             work += 0.5 * (reaction_before + r[driven]) * (flat[driven] - previous)
+            if settings.trace_every and hist.steps % settings.trace_every == 0:
+                hist.trace.append((hist.steps, current, float(-r[driven]),
+                                   float(np.linalg.norm(r[free]) / (np.linalg.norm(r[prescribed]) + 1e-30)),
+                                   0.5 * float(np.dot(mass * v, v))))
             if ramp:
                 if step == n and work > 0:  # kinetic energy / external work at the end of the ramp
                     ke_max = 0.5 * float(np.dot(mass * v, v)) / work

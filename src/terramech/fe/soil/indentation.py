@@ -87,6 +87,9 @@ class IndentationInput:
         reaches s/d = 0.1 on the frictional soil.
     explicit : ExplicitSettings
         Settings of the explicit solver (loading rate, damping, mass scaling, equilibrium tolerance).
+    integration : str
+        ``"reduced"`` (2×2 / 2×2×2 Gauss points, default) or ``"full"`` (3×3 / 3×3×3), see
+        :func:`._model.solid_field`.
     """
 
     soil: SoilModel
@@ -103,6 +106,7 @@ class IndentationInput:
     viscous_ratio: float = 0.0
     solver: str = "implicit"
     explicit: ExplicitSettings = ExplicitSettings()
+    integration: str = "reduced"
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
@@ -119,6 +123,9 @@ class IndentationInput:
         check_range("stall_tol", self.stall_tol, 0.0, 0.1, low_inclusive=False, high_inclusive=True)
         check_range("viscous_ratio", self.viscous_ratio, 0.0, None)
         _model.check_refinement(self.refinement)
+        if self.integration not in _model.INTEGRATIONS:
+            raise ParameterError("integration", self.integration, " or ".join(map(repr, _model.INTEGRATIONS)),
+                                 "IndentationInput")
 
     @property
     def length(self) -> float:
@@ -181,7 +188,7 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
         top = np.flatnonzero((np.abs(y) < 1e-9 * inp.diameter) & (x <= 0.45 * inp.diameter))
         mesh.update(points=np.vstack([mesh.points, [0.0, radius]]))
         centre = mesh.npoints - 1
-        region, fieldc = _model.solid_field(mesh, "plane-strain")
+        region, fieldc = _model.solid_field(mesh, "plane-strain", inp.integration)
         u = fieldc[0]
         soil = inp.soil
         items = _model.soil_items(fieldc, soil, felupe_material(soil, viscous_ratio=inp.viscous_ratio), 1)
@@ -195,19 +202,20 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
         boundaries = _model.half_model_boundaries(u, mesh.points, centre_mask, "centre")
         what = "more increments, a lower contact_multiplier (e.g. 3), or another mesh level"
         targets = inp.diameter * inp.max_sinkage_ratio * np.arange(1, inp.increments + 1) / inp.increments
+        hist = ehist = None
         if inp.solver == "explicit":
             # symmetric half × 2, × b
             ehist = _explicit_indentation(inp, region, fieldc, items, boundaries, centre * 2 + 1, targets,
                                           what + "; for the explicit solver more steps_per_increment or "
                                           "max_relax_steps (ExplicitSettings)", progress)
-            hist, force = None, 2.0 * inp.width * np.asarray(ehist.forces)
+            force = 2.0 * inp.width * np.asarray(ehist.forces)
         else:
             # the reaction at the prescribed centre is the force the wheel needs; symmetric half × 2, × b
             hist, force = _model.push_down(
                 fieldc, items, boundaries, "centre_y", targets[-1], inp.increments,
                 np.array([centre]), 1, 2.0 * inp.width, label="wheel indentation", what_to_try=what,
                 progress=progress, max_cutbacks=8, stall_tol=inp.stall_tol)
-    return _result(inp, mesh, 2, timer, hist, force, None if hist is not None else ehist)
+    return _result(inp, mesh, 2, timer, hist, force, ehist)
 
 
 def _result(inp: IndentationInput, mesh, dim: int, timer, hist, force, ehist) -> IndentationResult:
@@ -339,7 +347,7 @@ def run_indentation_3d(inp: IndentationInput, progress=None, *,
         top = np.flatnonzero((np.abs(z) < tol) & (x <= 0.45 * inp.diameter) & (y <= inp.width / 2 + tol))
         mesh.update(points=np.vstack([mesh.points, [0.0, 0.0, radius]]))
         centre = mesh.npoints - 1
-        region, fieldc = _model.solid_field(mesh, "3d")
+        region, fieldc = _model.solid_field(mesh, "3d", inp.integration)
         soil = inp.soil
         items = _model.soil_items(fieldc, soil, felupe_material(soil), 2)
         solid = items[0]
@@ -347,12 +355,17 @@ def run_indentation_3d(inp: IndentationInput, progress=None, *,
                                               axis=[0.0, 1.0, 0.0], friction=inp.friction,
                                               multiplier=inp.contact_multiplier, items=[solid]))
         boundaries = _quarter_model_boundaries(fieldc[0], mesh.points, centre)
-        hist, force = _model.push_down(
-            fieldc, items, boundaries, "centre_z", inp.diameter * inp.max_sinkage_ratio, inp.increments,
-            np.array([centre]), 2, 4.0, label="wheel indentation (3D quarter model)",
-            what_to_try="more increments, a lower contact_multiplier (e.g. 3), or another mesh level",
-            progress=progress, max_cutbacks=8)
-    sink = np.asarray(hist.values)
-    scale = soil.unit_weight * inp.width * inp.diameter**2 if soil.density > 0 else math.nan
-    return IndentationResult(sink, force, sink / inp.diameter, force / scale,
-                             **_model.run_stats(mesh, 3, timer, hist))
+        what = "more increments, a lower contact_multiplier (e.g. 3), or another mesh level"
+        targets = inp.diameter * inp.max_sinkage_ratio * np.arange(1, inp.increments + 1) / inp.increments
+        hist = ehist = None
+        if inp.solver == "explicit":
+            ehist = _explicit_indentation(inp, region, fieldc, items, boundaries, centre * 3 + 2, targets,
+                                          what + "; for the explicit solver more steps_per_increment or "
+                                          "max_relax_steps (ExplicitSettings)", progress)
+            force = 4.0 * np.asarray(ehist.forces)
+        else:
+            hist, force = _model.push_down(
+                fieldc, items, boundaries, "centre_z", targets[-1], inp.increments,
+                np.array([centre]), 2, 4.0, label="wheel indentation (3D quarter model)", what_to_try=what,
+                progress=progress, max_cutbacks=8)
+    return _result(inp, mesh, 3, timer, hist, force, ehist)
