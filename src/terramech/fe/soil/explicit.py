@@ -8,8 +8,9 @@ the implicit model are driven by an explicit pseudo-dynamic scheme that needs no
 
 - **Central differences** with the pseudo-time step Δt = 1 and a **fictitious diagonal mass** from Gershgorin's
   bound of the elastic stiffness, m_i = f·(1 + α)/4·Σ_j |K_ij| (Underwood 1983, dynamic relaxation; f =
-  ``mass_safety`` > 1; the factor 1 + α because local damping amplifies a force that opposes the velocity), which makes Δt = 1 stable for every element size (what Abaqus calls mass scaling, carried to the limit:
-  only the static solution is wanted).  The contact penalty stiffness is added to the nodes it acts on.
+  ``mass_safety`` > 1; the factor 1 + α because local damping amplifies a force that opposes the velocity),
+  which makes Δt = 1 stable for every element size (what Abaqus calls mass scaling, carried to the limit: only
+  the static solution is wanted).  The contact penalty stiffness is added to the nodes it acts on.
 - **Local (non-viscous) damping** F_d = -α |F| sign(v) per degree of freedom (Cundall 1987, the scheme of FLAC;
   α = ``damping``): it damps accelerations, not steady motion, so a plastic mechanism is not resisted.
 - Each step is one material increment: the strain increment of the step goes through the elastic–perfectly-
@@ -46,13 +47,18 @@ class ExplicitSettings:
         Pseudo-time steps over which the load parameter is ramped from one target to the next (the loading rate:
         twice as many steps is half the rate; the quasi-static check runs both).
     damping : float
-        Local damping coefficient α, ``0 < α < 1`` (FLAC's default 0.8).
+        Local damping coefficient α, ``0 < α < 1`` (FLAC's default is 0.8; 0.5 relaxed the indentation model in
+        fewer steps, measured in docs/fe-soil.md).
     mass_safety : float
         Factor f ``> 1`` on Gershgorin's stable fictitious mass (1 + α)/4·Σ_j |K_ij| (the mass-scaling factor).
     relax_tol : float
         Out-of-balance ratio ‖F_free‖ / ‖R_prescribed‖ at which a held increment counts as in equilibrium.
+    force_tol, force_window : float, int
+        A held increment is in equilibrium when, besides ``relax_tol``, the driven force changed by less than
+        ``force_tol`` (relative) over the last ``force_window`` steps: a mechanism that keeps flowing at a fixed
+        load parameter (measured: the non-associated Mohr-Coulomb frictional soil) is not an equilibrium.
     max_relax_steps : int
-        Largest number of held steps per increment; not reaching ``relax_tol`` in them raises
+        Largest number of held steps per increment; not reaching ``relax_tol`` and ``force_tol`` in them raises
         :class:`ConvergenceError` when ``strict``.
     strict : bool
         Raise when an increment does not reach ``relax_tol`` (else record it with the ratio reached).
@@ -62,9 +68,11 @@ class ExplicitSettings:
     """
 
     steps_per_increment: int = 2000
-    damping: float = 0.8
+    damping: float = 0.5
     mass_safety: float = 1.25
     relax_tol: float = 1e-3
+    force_tol: float = 1e-3
+    force_window: int = 100
     max_relax_steps: int = 20000
     strict: bool = True
     trace_every: int = 0
@@ -75,6 +83,8 @@ class ExplicitSettings:
         check_range("mass_safety", self.mass_safety, 1.0, 100.0, low_inclusive=False, high_inclusive=True)
         check_range("relax_tol", self.relax_tol, 0.0, 1.0, low_inclusive=False, high_inclusive=True)
         check_range("max_relax_steps", self.max_relax_steps, 0, 10**8, high_inclusive=True)
+        check_range("force_tol", self.force_tol, 0.0, 1.0, low_inclusive=False, high_inclusive=True)
+        check_range("force_window", self.force_window, 1, 10**6, high_inclusive=True)
 
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -408,6 +418,7 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
     for k, target in enumerate(targets):
         n = settings.steps_per_increment
         ke_max = 0.0
+        window: list = []  # driven force every force_window held steps
         start = current
         for step in range(1, n + 2 + settings.max_relax_steps):
             ramp = step <= n
@@ -432,14 +443,23 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
                     ke_max = 0.5 * float(np.dot(mass * v, v)) / work
                 continue
             ratio = float(np.linalg.norm(r[free]) / (np.linalg.norm(r[prescribed]) + 1e-30))
-            if ratio < settings.relax_tol:
+            held = step - n
+            if held % settings.force_window == 0:
+                window.append(-r[driven])
+            # in equilibrium: small out-of-balance force, and the driven force steady over the last window
+            # (a mechanism that keeps flowing at a fixed load parameter can have a small out-of-balance force)
+            if (ratio < settings.relax_tol and len(window) >= 2
+                    and abs(window[-1] - window[-2]) <= settings.force_tol * abs(window[-1])):
                 break
+        steady = len(window) >= 2 and abs(window[-1] - window[-2]) <= settings.force_tol * abs(window[-1])
         hist.relax_steps.append(max(step - n, 0))
-        if ratio >= settings.relax_tol and settings.strict:
+        if (ratio >= settings.relax_tol or not steady) and settings.strict:
+            drift = abs(window[-1] - window[-2]) / max(abs(window[-1]), 1e-30) if len(window) >= 2 else np.nan
             raise ConvergenceError(
                 f"{label}: the explicit solution did not reach equilibrium at target {k + 1} of {len(targets)} "
-                f"(load parameter {current:.6g}): out-of-balance ratio {ratio:.3g} > relax_tol "
-                f"{settings.relax_tol:g} after {settings.max_relax_steps} held steps. Try: {what_to_try}")
+                f"(load parameter {current:.6g}) in {settings.max_relax_steps} held steps: out-of-balance ratio "
+                f"{ratio:.3g} (relax_tol {settings.relax_tol:g}), force change {drift:.3g} over the last "
+                f"{settings.force_window} steps (force_tol {settings.force_tol:g}). Try: {what_to_try}")
         hist.values.append(current)
         hist.forces.append(float(-r[driven]))
         hist.ratios.append(ratio)

@@ -1,0 +1,52 @@
+"""One plane-strain indentation curve with the explicit quasi-static solver (thesis soils, b/d = 0.3, to s/d = 0.1);
+prints a JSON line: Q/(ρ·g·b·d²) at each increment, the out-of-balance ratio and kinetic-energy fraction reached,
+steps, element count, wall and CPU time and the load average (docs/fe-soil.md, explicit solver).
+
+Usage: ``PYTHONPATH=src python benchmarks/fe_soil_explicit.py KIND LAW [STEPS_PER_INCREMENT] [INCREMENTS] [LEVEL]
+[SOLVER]``, e.g. ``frictional drucker-prager 2000 20 0``; SOLVER ``implicit`` runs Newton on the same input.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+
+from terramech.errors import ConvergenceError
+from terramech.fe.soil.explicit import ExplicitSettings
+from terramech.fe.soil.indentation import IndentationInput, run_indentation, thesis_soil
+
+
+def main(argv: list[str]) -> dict:
+    kind, law = argv[0], argv[1]
+    steps = int(argv[2]) if len(argv) > 2 else 2000
+    increments = int(argv[3]) if len(argv) > 3 else 20
+    level = int(argv[4]) if len(argv) > 4 else 0
+    solver = argv[5] if len(argv) > 5 else "explicit"
+    wall, cpu = time.perf_counter(), time.process_time()
+    inp = IndentationInput(thesis_soil(kind, law=law), max_sinkage_ratio=0.1, increments=increments,
+                           refinement=level, solver=solver,
+                           explicit=ExplicitSettings(steps_per_increment=steps, strict=False))
+    out: dict = dict(kind=kind, law=law, solver=solver, steps_per_increment=steps, increments=increments,
+                     level=level, load_before=os.getloadavg()[0])
+    try:
+        res = run_indentation(inp)
+        out.update(ok=True, sinkage_ratio=res.sinkage_ratio.round(4).tolist(),
+                   load_ratio=res.load_ratio.round(4).tolist(), elements=res.elements, dofs=res.dofs)
+        if res.explicit is not None:
+            e = res.explicit
+            out.update(out_of_balance=[float(f"{r:.2e}") for r in e.ratios],
+                       kinetic_ratio=[float(f"{r:.2e}") for r in e.kinetic_ratios], relax_steps=e.relax_steps,
+                       steps=e.steps)
+        else:
+            out.update(cutbacks=res.cutbacks)
+    except ConvergenceError as exc:
+        out.update(ok=False, error=str(exc))
+    out.update(wall_s=round(time.perf_counter() - wall, 1), cpu_s=round(time.process_time() - cpu, 1),
+               load_after=os.getloadavg()[0])
+    return out
+
+
+if __name__ == "__main__":
+    print(json.dumps(main(sys.argv[1:])), flush=True)
