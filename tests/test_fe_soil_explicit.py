@@ -120,3 +120,22 @@ def test_explicit_cohesive_start_matches_implicit():
     assert explicit.load_ratio[-1] == pytest.approx(implicit.load_ratio[-1], rel=0.03)
     assert max(explicit.explicit.ratios) < 1e-3
     assert max(explicit.explicit.kinetic_ratios) < 1e-3
+
+
+def test_cli_indent_explicit_reports_the_equilibrium_measures():
+    """``terramech fe indent --solver explicit``: one short increment (s/d = 0.002) of the cohesive soil; the JSON
+    carries the curve and the explicit solver's equilibrium measures, and the wheel load is positive."""
+    import json
+
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    res = CliRunner().invoke(main, ["fe", "indent", "--soil", "cohesive", "--solver", "explicit",
+                                    "--max-sinkage-ratio", "0.002", "--increments", "1", "--explicit-steps",
+                                    "1000", "--json"])
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.stdout)
+    assert out["meta"]["solver"] == "explicit"
+    assert out["meta"]["max_out_of_balance_ratio"] < 1e-3
+    assert out["load_ratio"][0] > 0
