@@ -139,3 +139,40 @@ def test_cli_indent_explicit_reports_the_equilibrium_measures():
     assert out["meta"]["solver"] == "explicit"
     assert out["meta"]["max_out_of_balance_ratio"] < 1e-3
     assert out["load_ratio"][0] > 0
+
+
+@pytest.mark.parametrize("friction", [0.0, 0.5])
+def test_contact_force_equals_felupe_over_accepted_states(friction):
+    """CylinderContactForce against felupe's ContactRigidCylinder vector over 6 accepted states: the wheel goes
+    down 1 mm per state and sideways ±30 mm, so that points come into contact (interpolated first contact),
+    stick and slide (Coulomb limit); same force to 1e-9 relative in every state."""
+    import felupe as fem
+
+    from terramech.fe.soil.explicit import CylinderContactForce
+
+    soil = thesis_soil("cohesive")
+    mesh = indentation_mesh(IndentationInput(soil, refinement=0))
+    x, y = mesh.points.T.copy()
+    top = np.flatnonzero((np.abs(y) < 1e-9) & (x <= 0.24))
+    mesh.update(points=np.vstack([mesh.points, [0.0, 0.265]]))
+    region, fieldc = _model.solid_field(mesh, "plane-strain")
+    items = _model.soil_items(fieldc, soil, felupe_material(soil), 1)
+    contact = fem.ContactRigidCylinder(fieldc, points=top, centerpoint=mesh.npoints - 1, radius=0.265,
+                                       friction=friction, multiplier=10.0, items=[items[0]],
+                                       multiplier_update="once")
+    ours = CylinderContactForce(contact)
+    u = fieldc[0].values
+    rng = np.random.default_rng(7)
+    slid = 0
+    for k in range(1, 7):
+        u[:-1] += 2e-4 * rng.standard_normal(u[:-1].shape)
+        u[-1] = [3e-2 * (-1) ** k, -1e-3 * k]
+        reference = contact.assemble.vector().toarray().ravel()
+        force = ours.force(u)
+        assert np.abs(force - reference).max() <= 1e-9 * np.abs(reference).max()
+        slid += int(contact.results.slip.sum())
+        contact.results.update_statevars()
+        ours.accept()
+    assert contact.results.statevars["active"].sum() >= 3
+    if friction:
+        assert slid > 0  # the Coulomb limit was reached somewhere

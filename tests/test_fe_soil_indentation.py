@@ -143,3 +143,20 @@ def test_mc_and_dp_are_close_at_small_sinkage(kind):
     dp = _run(kind, "drucker-prager", ratio=0.005, increments=5)
     # thesis match: within the 2/√3 strength ratio of the two criteria in plane strain (see above)
     assert 0.9 < dp.load_ratio[0] / mc.load_ratio[0] < 2 / np.sqrt(3) + 0.01
+
+
+@pytest.mark.slow
+def test_frictional_mohr_coulomb_explicit_reaches_full_sinkage_quasi_linear_start():
+    """Mohr-Coulomb on the frictional soil, explicit solver (level 0): every increment to s/d = 0.1 reaches the
+    equilibrium criteria; quasi-linear to s/d = 0.045 (R² > 0.9 of a line through the origin; measured 0.971),
+    beyond which the recorded loads scatter by about ±30 % (docs/fe-soil.md: the non-associated MC soil keeps
+    flowing at a falling load while the wheel is held), around a rising trend: the mean of the second half of
+    the curve is above 1.3 × that of the first (measured 6.81 / 3.70 = 1.84)."""
+    res = _explicit("frictional", "mohr-coulomb")
+    assert res.sinkage_ratio[-1] == pytest.approx(0.1)
+    start = res.sinkage_ratio <= 0.0451
+    s, q = res.sinkage_ratio[start], res.load_ratio[start]
+    k = s @ q / (s @ s)
+    assert 1 - ((q - k * s) ** 2).sum() / ((q - q.mean()) ** 2).sum() > 0.9
+    half = len(res.load_ratio) // 2
+    assert res.load_ratio[half:].mean() > 1.3 * res.load_ratio[:half].mean()

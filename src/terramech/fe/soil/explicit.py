@@ -308,6 +308,91 @@ class ExplicitSolid:
         return np.asarray(abs(k).sum(axis=1)).ravel()
 
 
+class CylinderContactForce:
+    """Contact force of a ``felupe.ContactRigidCylinder`` without its stiffness, for explicit stepping.
+
+    The same penalty normal force λn·g·n and Coulomb friction (tangential penalty λt on the elastic slip from
+    the accepted stick reference, returned to μ·|fn| when sliding; a point that comes into contact within a
+    step starts from its interpolated point of first contact) as felupe's ``ContactRigidBase`` (felupe 11.3),
+    whose multipliers and initial state it takes over; felupe's evaluation assembles a stiffness and sparse
+    vectors, about half of the time of an explicit step, which this one skips.  Equal to felupe's force
+    vector over a sequence of accepted states (test).
+
+    Parameters
+    ----------
+    contact : felupe.ContactRigidCylinder
+        The contact item of the model (its multipliers are evaluated here if they are not yet).
+    """
+
+    def __init__(self, contact) -> None:
+        if contact.multipliers is None:
+            _ = contact.assemble.vector()
+        self.points = np.asarray(contact.points)
+        self.centre = int(contact.centerpoint)
+        self.dX = np.asarray(contact.dX, dtype=float)
+        self.radius, self.sign, self.friction = contact.radius, contact.sign, contact.friction
+        self.projection = np.asarray(contact.projection_axial)
+        self.normal_multiplier = float(contact.multipliers.normal)
+        self.tangential_multiplier = float(contact.multipliers.tangential)
+        sv = contact.results.statevars
+        self.dx, self.dx_ref, self.active = sv["dx"].copy(), sv["dx_ref"].copy(), sv["active"].copy()
+        self._trial = (self.dx, self.dx_ref, self.active)
+
+    def _gap(self, dx):
+        r = dx @ self.projection
+        d = np.maximum(np.linalg.norm(r, axis=1), np.sqrt(np.finfo(float).eps) * self.radius)
+        return self.sign * (d - self.radius), self.sign * r / d[:, None]
+
+    def force(self, u: np.ndarray) -> np.ndarray:
+        """Residual contribution [N] (flat, as felupe's ``assemble.vector()``) of the displacement ``u`` (npoints,
+        dim) [m]: the forces on the contact points and their negative sum on the centre point."""
+        dim = u.shape[1]
+        dx = self.dX + (u[self.points] - u[self.centre])
+        gap, normal = self._gap(dx)
+        active = gap < 0.0
+        c = np.flatnonzero(active)
+        dx_ref = dx.copy()
+        f = np.zeros_like(dx)
+        if c.size:
+            g, n = gap[c], normal[c]
+            ln = self.normal_multiplier
+            fc = ln * g[:, None] * n
+            if self.friction > 0.0:
+                pt = np.eye(dim) - n[:, :, None] * n[:, None, :]
+                e = np.einsum("aij,aj->ai", pt, dx[c] - self.dx_ref[c])
+                new = ~self.active[c]
+                if np.any(new):
+                    dx_n = self.dx[c][new]
+                    g_n = self._gap(dx_n)[0]
+                    delta = np.einsum("aij,aj->ai", pt[new], dx[c][new] - dx_n)
+                    share = np.ones_like(g_n)
+                    first = g_n > 0.0
+                    share[first] = -g[new][first] / (g_n[first] - g[new][first])
+                    e[new] = share[:, None] * delta
+                limit = self.friction * (-ln * g)
+                ft = self.tangential_multiplier * e
+                norm = np.linalg.norm(ft, axis=1)
+                tol = np.sqrt(np.finfo(float).eps) * np.maximum(limit, 1.0)
+                slide = (norm > limit + tol) & (norm > 0.0)
+                if np.any(slide):
+                    scale = limit[slide] / norm[slide]
+                    ft[slide] *= scale[:, None]
+                    e[slide] *= scale[:, None]
+                fc += ft
+                dx_ref[c] = dx[c] - e
+            f[c] = fc
+        self._trial = (dx, dx_ref, active)
+        out = np.zeros(u.size)
+        idx = (self.points[:, None] * dim + np.arange(dim)).ravel()
+        np.add.at(out, idx, f.ravel())
+        out[self.centre * dim: self.centre * dim + dim] -= f.sum(axis=0)
+        return out
+
+    def accept(self) -> None:
+        """Make the last evaluated state the accepted one (felupe's ``update_statevars``)."""
+        self.dx, self.dx_ref, self.active = self._trial
+
+
 @dataclass
 class ExplicitHistory:
     """What :func:`explicit_push` saw at each target: load parameter, recorded force, equilibrium measures.
@@ -358,8 +443,8 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
     external : ndarray
         Flat external nodal force [N] (body force), constant.
     contact : felupe ContactRigidCylinder or None
-        Penalty contact between the soil nodes and the rigid body whose reference point carries ``driven``; its
-        ``assemble.vector()`` is the contact part of the residual, its state is accepted after each step.
+        Penalty contact between the soil nodes and the rigid body whose reference point carries ``driven``;
+        evaluated by :class:`CylinderContactForce` (the same force, its state accepted after each step).
     prescribed : ndarray of bool
         Flat mask of the prescribed degrees of freedom (supports and ``driven``); those other than ``driven``
         stay 0.
@@ -400,18 +485,18 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
     work = 0.0
     current = 0.0
 
+    fast = CylinderContactForce(contact) if contact is not None else None
+
     def residual() -> np.ndarray:
         r = solid.force(u) - external
-        if contact is not None:
-            fc = contact.assemble.vector()
-            fc = fc.toarray().ravel() if hasattr(fc, "toarray") else np.asarray(fc).ravel()
-            r[: fc.size] += fc
+        if fast is not None:
+            r += fast.force(u)
         return r
 
     def accept() -> None:
         solid.accept()
-        if contact is not None:
-            contact.results.update_statevars()
+        if fast is not None:
+            fast.accept()
 
     r = residual()
     accept()
