@@ -69,3 +69,17 @@ def test_3d_cohesive_curve_rises_monotonically_with_falling_slope():
     assert np.all(np.diff(res.load_ratio) > 0)
     slopes = np.diff(np.concatenate([[0.0], res.load_ratio])) / np.diff(np.concatenate([[0.0], res.sinkage_ratio]))
     assert slopes[-3:].mean() < 0.5 * slopes[0]
+
+
+@pytest.mark.slow
+def test_explicit_3d_start_matches_implicit():
+    """3D quarter model, Drucker-Prager cohesive soil (level 0, 528 hex20), s/d = 0.004 in two increments: the
+    explicit solver's wheel load equals Newton's within 4 % (the plane-strain check, extended to the 3D driver)."""
+    from terramech.fe.soil.explicit import ExplicitSettings
+
+    soil = thesis_soil("cohesive", law="drucker-prager")
+    common = dict(max_sinkage_ratio=0.004, increments=2, refinement=0, contact_multiplier=3.0)
+    implicit = run_indentation_3d(IndentationInput(soil, **common))
+    explicit = run_indentation_3d(IndentationInput(soil, solver="explicit",
+                                                   explicit=ExplicitSettings(steps_per_increment=2000), **common))
+    np.testing.assert_allclose(explicit.load_ratio, implicit.load_ratio, rtol=0.04)

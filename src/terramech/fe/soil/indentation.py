@@ -9,6 +9,10 @@ The thesis's soils (b/d = 0.3, b = 0.16 m, d = 0.53 m, E/(ρ·g·d) = 10³): coh
 c/(ρ·g·d) = 1.25; frictional φ = 45°, ψ = 0, c/(ρ·g·d) = 1.25·10⁻²; wheel–soil friction 0.5
 (:func:`thesis_soil`).  The thesis's trends: cohesive — force rises monotonically with decreasing slope;
 frictional — quasi-linear; Mohr-Coulomb and Drucker-Prager close at small sinkage.
+
+Two solvers (``IndentationInput.solver``): Newton on the consistent tangent (``"implicit"``, the default) and
+quasi-static explicit dynamic relaxation (``"explicit"``, :mod:`.explicit`), which reaches s/d = 0.1 on the
+frictional soil where Newton cycles (docs/fe-soil.md).
 """
 
 from __future__ import annotations
