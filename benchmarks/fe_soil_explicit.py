@@ -3,7 +3,8 @@ prints a JSON line: Q/(ρ·g·b·d²) at each increment, the out-of-balance rati
 steps, element count, wall and CPU time and the load average (docs/fe-soil.md, explicit solver).
 
 Usage: ``PYTHONPATH=src python benchmarks/fe_soil_explicit.py KIND LAW [STEPS_PER_INCREMENT] [INCREMENTS] [LEVEL]
-[SOLVER]``, e.g. ``frictional drucker-prager 2000 20 0``; SOLVER ``implicit`` runs Newton on the same input.
+[SOLVER] [GEOMETRY]``, e.g. ``frictional drucker-prager 2000 20 0``; SOLVER ``implicit`` runs Newton on the same
+input; GEOMETRY ``3d`` runs the 3D quarter model (contact multiplier 3, as its other runs).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import time
 
 from terramech.errors import ConvergenceError
 from terramech.fe.soil.explicit import ExplicitSettings
-from terramech.fe.soil.indentation import IndentationInput, run_indentation, thesis_soil
+from terramech.fe.soil.indentation import IndentationInput, run_indentation, run_indentation_3d, thesis_soil
 
 
 def main(argv: list[str]) -> dict:
@@ -24,14 +25,15 @@ def main(argv: list[str]) -> dict:
     increments = int(argv[3]) if len(argv) > 3 else 20
     level = int(argv[4]) if len(argv) > 4 else 0
     solver = argv[5] if len(argv) > 5 else "explicit"
+    geometry = argv[6] if len(argv) > 6 else "plane-strain"
     wall, cpu = time.perf_counter(), time.process_time()
     inp = IndentationInput(thesis_soil(kind, law=law), max_sinkage_ratio=0.1, increments=increments,
-                           refinement=level, solver=solver,
+                           refinement=level, solver=solver, contact_multiplier=3.0 if geometry == "3d" else 10.0,
                            explicit=ExplicitSettings(steps_per_increment=steps, strict=False))
     out: dict = dict(kind=kind, law=law, solver=solver, steps_per_increment=steps, increments=increments,
-                     level=level, load_before=os.getloadavg()[0])
+                     level=level, geometry=geometry, load_before=os.getloadavg()[0])
     try:
-        res = run_indentation(inp)
+        res = (run_indentation_3d if geometry == "3d" else run_indentation)(inp)
         out.update(ok=True, sinkage_ratio=res.sinkage_ratio.round(4).tolist(),
                    load_ratio=res.load_ratio.round(4).tolist(), elements=res.elements, dofs=res.dofs)
         if res.explicit is not None:

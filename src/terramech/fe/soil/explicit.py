@@ -468,13 +468,11 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
     """
     flat = u.reshape(-1)
     free = ~prescribed
-    size = flat.size
+    fast = CylinderContactForce(contact) if contact is not None else None
     mass = solid.gershgorin_mass()
-    if contact is not None:
-        _ = contact.assemble.vector()  # evaluates the stiffness-based penalty multipliers
-        lam = contact.multipliers
-        dof = (np.asarray(contact.points)[:, None] * solid.dim + np.arange(solid.dim)).ravel()
-        mass[dof] += lam.normal + lam.tangential
+    if fast is not None:  # the contact penalty adds at most λn + λt to the row sums of its points
+        dof = (fast.points[:, None] * solid.dim + np.arange(solid.dim)).ravel()
+        mass[dof] += fast.normal_multiplier + fast.tangential_multiplier
     # local damping scales the force by up to (1 + α) where it opposes the velocity: stable for Δt = 1 when
     # m_i >= (1 + α)/4 Σ_j |K_ij|
     mass = settings.mass_safety * 0.25 * (1.0 + settings.damping) * mass
@@ -484,8 +482,6 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
     hist = ExplicitHistory()
     work = 0.0
     current = 0.0
-
-    fast = CylinderContactForce(contact) if contact is not None else None
 
     def residual() -> np.ndarray:
         r = solid.force(u) - external
@@ -502,7 +498,7 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
     accept()
     for k, target in enumerate(targets):
         n = settings.steps_per_increment
-        ke_max = 0.0
+        ke_end = 0.0
         window: list = []  # driven force every force_window held steps
         start = current
         for step in range(1, n + 2 + settings.max_relax_steps):
@@ -525,7 +521,7 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
                                    0.5 * float(np.dot(mass * v, v))))
             if ramp:
                 if step == n and work > 0:  # kinetic energy / external work at the end of the ramp
-                    ke_max = 0.5 * float(np.dot(mass * v, v)) / work
+                    ke_end = 0.5 * float(np.dot(mass * v, v)) / work
                 continue
             ratio = float(np.linalg.norm(r[free]) / (np.linalg.norm(r[prescribed]) + 1e-30))
             held = step - n
@@ -548,7 +544,7 @@ def explicit_push(solid: ExplicitSolid, u: np.ndarray, external: np.ndarray, con
         hist.values.append(current)
         hist.forces.append(float(-r[driven]))
         hist.ratios.append(ratio)
-        hist.kinetic_ratios.append(ke_max)
+        hist.kinetic_ratios.append(ke_end)
         hist.plastic_points = solid.plastic_points
         if progress is not None:
             progress(k + 1)
