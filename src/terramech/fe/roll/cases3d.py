@@ -1,0 +1,397 @@
+"""The 3D MPM cases (half model): frozen inputs → result objects, each a pure function.
+
+Validation order (design note "Large deformation", soil case 6 in 3D): :func:`run_column_3d` (elastic column under
+gravity, σyy and K0 in both lateral directions), :func:`run_indentation_3d` (rigid wheel of width b pressed
+into the soil, the 3D counterpart of the felupe quarter model
+:func:`terramech.fe.soil.indentation.run_indentation_3d`), then :func:`run_rolling_3d` (thesis §3.4 in 3D: the
+width trend of thesis Figs 3.12–3.13).
+
+Geometry: x along the travel, y up (surface at y = depth), z along the axle; z = 0 is the wheel's mid-plane (the
+thesis's half model).  The wheel is a cylinder of diameter d and width b with edge fillets of radius r_f
+(:class:`WheelGeometry3D`; the thesis (§3.4) says a fillet was mandatory but not its size).  All forces and
+torques in the results are for the **whole** wheel (twice the half model's), and the thesis's groups are formed
+with the full width: ``Q/(ρ·g·b·d²)``.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from ...constants import GRAVITY
+from ...errors import ParameterError, check_range
+from .cases import (ColumnCase, ColumnResult, Progress, RollingCase, RollingResult, WheelGeometry, steady_state,
+                    thesis_soil)
+from .contact import ContactLaw
+from .grid3d import Grid3D
+from .kernels import SHAPE_CIRCLE
+from .material import MpmSoil
+from .mpm import Controls
+from .mpm3d import MpmModel3D
+from .wheel import RigidBody, ramp, step_on
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# 1. elastic column under gravity
+# ----------------------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ColumnResult3D(ColumnResult):
+    """:class:`~terramech.fe.roll.cases.ColumnResult` of the 3D column plus ``sigma_zz`` [Pa] (row means)."""
+
+    sigma_zz: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+
+def run_column_3d(case: ColumnCase, progress: Progress | None = None) -> ColumnResult3D:
+    """Load a 3D elastic column (``case.width`` × ``case.depth`` × ``case.width``, rollers on all four sides, base
+    fixed) by gravity ramped from zero and return its stress profile (validation step 1 in 3D).
+
+    Uniaxial strain: σyy = −ρ·g·z and σxx = σzz = K0·σyy with K0 = ν/(1 − ν).  Energy and counts as in 2D.
+    """
+    t0 = _time.perf_counter()
+    grid = Grid3D(length=case.width, depth=case.depth, half_width=case.width, cell=case.cell,
+                  clearance=2 * case.cell)
+    model = MpmModel3D(grid, case.soil, case.controls, initial_stress="zero")
+    period = 4.0 * case.depth / model.wave_speed
+    n_steps = int(math.ceil(case.periods * period / model.dt))
+    grav = ramp(1.0, 0.0, case.ramp_periods * period)
+    for k in range(n_steps):
+        model.gravity_factor = grav(model.time)
+        model.step()
+        if progress is not None and (k + 1) % 200 == 0:
+            progress((k + 1) / n_steps)
+    rows = np.unique(np.round(model.x0[:, 1], 10))
+    z = case.depth - rows
+    means = np.array([model.sig[np.abs(model.x0[:, 1] - r) < 1e-9, :3].mean(axis=0) for r in rows])
+    order = np.argsort(z)
+    return ColumnResult3D(z[order], means[order, 1], means[order, 0], -case.soil.density * GRAVITY * z[order],
+                          case.soil.k0, model.kinetic_energy, model.n_particles, n_steps,
+                          _time.perf_counter() - t0, sigma_zz=means[order, 2])
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# wheel and grid
+# ----------------------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class WheelGeometry3D:
+    """A treadless rigid wheel of finite width.
+
+    Parameters
+    ----------
+    diameter : float
+        Wheel diameter d [m] (thesis: 0.53).
+    width : float
+        Wheel width b [m] (thesis: 0.16, b/d = 0.3).
+    fillet_ratio : float
+        Edge-fillet radius as a fraction of d [-] (thesis §3.4: a fillet "was mandatory", size not given;
+        default 0.05, i.e. 26.5 mm at d = 0.53 m, about half a coarse cell).
+    """
+
+    diameter: float = 0.53
+    width: float = 0.16
+    fillet_ratio: float = 0.05
+
+    def __post_init__(self) -> None:
+        ctx = "WheelGeometry3D"
+        check_range("diameter", self.diameter, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+        check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+        limit = min(0.5, 0.5 * self.width / self.diameter)
+        check_range("fillet_ratio", self.fillet_ratio, 0.0, limit, high_inclusive=True, unit="-", context=ctx)
+
+    @property
+    def radius(self) -> float:
+        """R = d/2 [m]."""
+        return 0.5 * self.diameter
+
+    @property
+    def aspect_ratio(self) -> float:
+        """b/d [-]."""
+        return self.width / self.diameter
+
+    def shape_params(self) -> np.ndarray:
+        """``(R, b/2, r_f)`` [m] for :func:`terramech.fe.roll.kernels3d.wheel_sdf`."""
+        return np.array([self.radius, 0.5 * self.width, self.fillet_ratio * self.diameter])
+
+
+def _grid3d(length: float, depth: float, half_width: float, diameter: float, cells_per_diameter: int,
+            lateral_refinement: int, side: str = "roller") -> Grid3D:
+    h = diameter / cells_per_diameter
+    hz = h / lateral_refinement
+    return Grid3D(length=round(length / h) * h, depth=round(depth / h) * h, half_width=round(half_width / hz) * hz,
+                  cell=h, clearance=0.75 * diameter, side=side, cell_z=hz)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# 2. indentation (quarter model)
+# ----------------------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class IndentationCase3D:
+    """A rigid wheel of width b pressed vertically (no rotation) into the soil to ``max_sinkage_ratio``.
+
+    Quarter model, as felupe's :func:`terramech.fe.soil.indentation.run_indentation_3d`: the axle plane x = 0 is
+    the roller end wall of the grid (a symmetry plane of the vertical push) and z = 0 the mid-plane; the soil is
+    ``half_length`` × ``depth`` × ``half_width`` [m] (felupe defaults 2d × d × d).  ``cells_per_diameter`` sets
+    h = d/N along x and y, ``lateral_refinement`` the z spacing h/k.  ``dp_match`` as
+    :func:`terramech.fe.roll.material3d.material_vector_3d` (``"thesis"`` = felupe's Drucker-Prager soil).
+    """
+
+    wheel: WheelGeometry3D = WheelGeometry3D()
+    soil: MpmSoil = field(default_factory=lambda: thesis_soil(density=1700.0))
+    dp_match: str = "thesis"
+    cells_per_diameter: int = 8
+    lateral_refinement: int = 2
+    half_length: float = 1.06
+    depth: float = 0.53
+    half_width: float = 0.53
+    max_sinkage_ratio: float = 0.1
+    speed: float = 0.05
+    friction: float = 0.5
+    controls: Controls = Controls(damping=0.05)
+    records: int = 40
+
+
+@dataclass(frozen=True)
+class IndentationResult3D:
+    """Load–sinkage curve of the indenting 3D wheel.
+
+    Attributes: ``sinkage_ratio`` s/d [-], ``load`` Q [N] of the whole wheel (mean over each record interval),
+    ``load_ratio`` Q/(ρ·g·b·d²) [-], ``n_particles``, ``n_steps``, ``wall_time``, ``cpu_time`` [s], ``cell``
+    (hx, hz) [m].
+    """
+
+    sinkage_ratio: np.ndarray
+    load: np.ndarray
+    load_ratio: np.ndarray
+    n_particles: int
+    n_steps: int
+    wall_time: float
+    cpu_time: float
+    cell: tuple[float, float]
+
+
+def run_indentation_3d(case: IndentationCase3D, progress: Progress | None = None) -> IndentationResult3D:
+    """Press the 3D wheel into the soil at constant speed and record Q(s) (validation step 3 in 3D)."""
+    t0, c0 = _time.perf_counter(), _time.process_time()
+    wheel = case.wheel
+    d = wheel.diameter
+    grid = _grid3d(case.half_length, case.depth, case.half_width, d, case.cells_per_diameter,
+                   case.lateral_refinement)
+    centre0 = np.array([0.0, grid.depth + wheel.radius])
+    body = RigidBody(SHAPE_CIRCLE, np.array([wheel.radius, 0.0, 0.0, 0.0]), centre0, mass=1.0, inertia=1.0,
+                     vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
+    model = MpmModel3D(grid, case.soil, case.controls, body=body, wheel=wheel.shape_params(),
+                       contact=ContactLaw(case.friction), initial_stress="geostatic", dp_match=case.dp_match)
+    n_steps = int(math.ceil(case.max_sinkage_ratio * d / case.speed / model.dt))
+    every = max(1, n_steps // case.records)
+    s_hist, f_hist = [], []
+    acc = [0.0, 0]
+    for k in range(n_steps):
+        model.step()
+        acc[0] += model.contact_resultant[1]
+        acc[1] += 1
+        if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
+            s_hist.append(centre0[1] - body.centre[1])
+            f_hist.append(4.0 * acc[0] / acc[1])  # quarter model -> whole wheel
+            acc[0], acc[1] = 0.0, 0
+            if progress is not None:
+                progress((k + 1) / n_steps)
+    s = np.array(s_hist)
+    q = np.array(f_hist)
+    scale = case.soil.density * GRAVITY * wheel.width * d * d
+    return IndentationResult3D(s / d, q, q / scale, model.n_particles, n_steps, _time.perf_counter() - t0,
+                               _time.process_time() - c0, (grid.cell, grid.hz))
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# 3. rolling (half model)
+# ----------------------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RollingCase3D:
+    """A rigid wheel of width b rolling under a constant vertical load, 3D half model (thesis §3.4).
+
+    Parameters
+    ----------
+    protocol : RollingCase
+        The 2D case supplies the protocol and its checks: load ratio Q/(ρ·g·b·d²), mode (towed / driven), slip,
+        velocity, soil block length and depth, start, load ramp and run time [T*], grid ``cells_per_diameter``
+        (h along x and y), friction, rotary inertia and vertical damping ratios, numerical controls, steady-state
+        window and tolerance, records, frames, side walls, gravity time; its ``wheel.diameter`` is d and its
+        ``soil`` the soil.
+    width : float
+        Wheel width b [m].
+    fillet_ratio : float
+        Edge-fillet radius r_f/d [-] (see :class:`WheelGeometry3D`).
+    soil_half_width : float
+        Half width of the soil block [m] (thesis: 1.0 m wide → 0.5).
+    lateral_refinement : int
+        z spacing h/k [-] (a finer lateral grid resolves the wheel's half width b/2).
+    dp_match : str
+        Drucker-Prager match (:func:`terramech.fe.roll.material3d.material_vector_3d`).
+    """
+
+    protocol: RollingCase = field(default_factory=lambda: RollingCase(cells_per_diameter=8))
+    width: float = 0.16
+    fillet_ratio: float = 0.05
+    soil_half_width: float = 0.5
+    lateral_refinement: int = 2
+    dp_match: str = "plane_strain"
+
+    def __post_init__(self) -> None:
+        ctx = "RollingCase3D"
+        check_range("lateral_refinement", self.lateral_refinement, 1, 4, high_inclusive=True, context=ctx)
+        self.geometry  # validates width and fillet
+        if self.soil_half_width < 0.5 * self.width + 0.5 * self.protocol.wheel.diameter:
+            raise ParameterError("soil_half_width", self.soil_half_width,
+                                 f">= b/2 + d/2 = {0.5 * (self.width + self.protocol.wheel.diameter):.3g} m "
+                                 "(room for the soil displaced sideways)", ctx)
+        if self.protocol.wheel.lugs:
+            raise ParameterError("protocol.wheel.lugs", self.protocol.wheel.lugs, "0 (no treads in 3D yet)", ctx)
+
+    @property
+    def geometry(self) -> WheelGeometry3D:
+        """The 3D wheel."""
+        return WheelGeometry3D(self.protocol.wheel.diameter, self.width, self.fillet_ratio)
+
+    @property
+    def wheel(self) -> WheelGeometry:
+        """The wheel's cross-section (for :class:`RollingResult`: its ``diameter``)."""
+        return self.protocol.wheel
+
+    @property
+    def soil(self) -> MpmSoil:
+        """The soil."""
+        return self.protocol.soil
+
+    @property
+    def time_unit(self) -> float:
+        """T* = d·√(ρ/E) [s]."""
+        return self.protocol.time_unit
+
+    @property
+    def load(self) -> float:
+        """Vertical load of the whole wheel Q = load_ratio·ρ·g·b·d² [N]."""
+        return self.protocol.load * self.width
+
+
+@dataclass(frozen=True)
+class RollingResult3D(RollingResult):
+    """:class:`~terramech.fe.roll.cases.RollingResult` of a 3D run: forces [N] and torques [N·m] of the whole
+    wheel (not per width), kinetic energy [J] of the half model; ``case`` is the :class:`RollingCase3D` and
+    ``cpu_time`` [s] the process time of the run.  Frames hold ``z`` [m] as well."""
+
+    cpu_time: float = 0.0
+
+    def histories(self) -> dict[str, np.ndarray]:
+        """The histories as named columns with units (for CSV/JSON)."""
+        return {"time [s]": self.time, "x [m]": self.x, "sinkage [m]": self.sinkage,
+                "s/d [-]": self.sinkage / self.case.wheel.diameter, "horizontal_force [N]": self.horizontal_force,
+                "vertical_force [N]": self.vertical_force, "torque [N m]": self.torque,
+                "omega [rad/s]": self.angular_velocity, "slip [-]": self.slip,
+                "kinetic_energy [J]": self.kinetic_energy}
+
+    def summary(self) -> dict:
+        """Steady state, counts and timings as a JSON-able dict."""
+        out = super().summary()
+        out.update(width_m=self.case.width, aspect_ratio=self.case.geometry.aspect_ratio, cpu_time_s=self.cpu_time)
+        return out
+
+
+def run_rolling_3d(case: RollingCase3D, progress: Progress | None = None) -> RollingResult3D:
+    """Roll the 3D wheel (thesis §3.4, half model) and return histories, steady state and the deformed surface.
+
+    The protocol is that of :func:`terramech.fe.roll.cases.run_rolling` (velocity from the start, load ramp,
+    geostatic start or gravity ramp, the same steady-state criterion :func:`~terramech.fe.roll.cases.steady_state`)
+    on the half model: the wheel carries Q/2, mass (Q/2)/g × mass scaling, rotary inertia ``inertia_ratio``·M·R²,
+    vertical damping ``wheel_damping`` of critical on the stiffness E·b/2.
+    """
+    t0, c0 = _time.perf_counter(), _time.process_time()
+    pc = case.protocol
+    soil, geo = pc.soil, case.geometry
+    d, r = geo.diameter, geo.radius
+    grid = _grid3d(pc.length, pc.depth, case.soil_half_width, d, pc.cells_per_diameter, case.lateral_refinement,
+                   pc.side)
+    ctrl = pc.controls
+    tu = pc.time_unit
+    t_grav = pc.gravity_time * tu
+    t_load = t_grav + pc.load_ramp * tu
+    t_total = t_grav + pc.run_time * tu
+    q_half = 0.5 * case.load
+    mass = ctrl.mass_scaling * q_half / GRAVITY
+    damp = pc.wheel_damping * 2.0 * math.sqrt(soil.youngs_modulus * 0.5 * geo.width * mass)
+    omega = None
+    if pc.mode == "driven":
+        omega = step_on(-pc.velocity / (r * (1.0 - pc.slip)), t_grav)
+    body = RigidBody(SHAPE_CIRCLE, np.array([r, 0.0, 0.0, 0.0]), np.array([pc.start, grid.depth + r]), mass=mass,
+                     inertia=pc.inertia_ratio * mass * r * r, vx=step_on(pc.velocity, t_grav), vy=None, omega=omega,
+                     fy=ramp(-q_half, t_grav, t_load - t_grav), damping_y=damp)
+    model = MpmModel3D(grid, soil, ctrl, body=body, wheel=geo.shape_params(), contact=ContactLaw(pc.friction),
+                       initial_stress="zero" if t_grav > 0.0 else "geostatic", dp_match=case.dp_match)
+    gravity = ramp(1.0, 0.0, t_grav)
+    n_steps = int(math.ceil(t_total / model.dt))
+    every = max(1, n_steps // pc.records)
+    frame_at = set(np.linspace(0, n_steps, pc.frames).astype(int).tolist()) if pc.frames else set()
+    rec = {k: [] for k in ("t", "x", "s", "fx", "fy", "tq", "w", "ke")}
+    acc = np.zeros(3)
+    n_acc = 0
+    frames = []
+    y_surface = grid.depth + r
+
+    def snapshot() -> None:
+        frames.append({"time": model.time, "x": model.x[:, 0].copy(), "y": model.x[:, 1].copy(),
+                       "z": model.x[:, 2].copy(), "plastic": model.plastic.copy(), "wheel": body.centre.copy()})
+
+    if 0 in frame_at:
+        snapshot()
+    for k in range(n_steps):
+        if t_grav > 0.0:
+            model.gravity_factor = gravity(model.time)
+        model.step()
+        acc += (body.drive[0], model.contact_resultant[1], body.drive[2])
+        n_acc += 1
+        if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
+            rec["t"].append(model.time)
+            rec["x"].append(body.centre[0])
+            rec["s"].append(y_surface - body.centre[1])
+            for key, value in zip(("fx", "fy", "tq"), 2.0 * acc / n_acc):
+                rec[key].append(value)
+            rec["w"].append(body.angular_velocity)
+            rec["ke"].append(model.kinetic_energy)
+            acc[:] = 0.0
+            n_acc = 0
+            if progress is not None:
+                progress((k + 1) / n_steps)
+        if (k + 1) in frame_at:
+            snapshot()
+    t = np.array(rec["t"])
+    sink = np.array(rec["s"])
+    fx = np.array(rec["fx"])
+    tq = np.array(rec["tq"]) if pc.mode == "driven" else np.zeros_like(t)
+    w = np.array(rec["w"])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slip = np.where(np.abs(w) > 0.0, 1.0 - pc.velocity / (np.abs(w) * r), np.nan)
+    q = case.load
+    steady = steady_state(t, sink, fx, tq, slip, t_load, pc.steady_window * d / pc.velocity, pc.steady_tolerance,
+                          d, q)
+    sx, sdy = model.surface_profile(z_max=0.5 * geo.width)
+    ahead = (sx > body.centre[0]) & (sx < body.centre[0] + d)
+    heap = float(np.nanmax(sdy[ahead])) if np.any(ahead & np.isfinite(sdy)) else math.nan
+    ke = 2.0 * np.array(rec["ke"])  # whole model
+    after = t >= t_load
+    work = q * max(float(sink[-1]), 1e-12) + abs(float(np.mean(fx[after]))) * (body.centre[0] - pc.start)
+    inertia_ratio = float(np.max(ke[after]) / work) if np.any(after) else math.nan
+    return RollingResult3D(t, np.array(rec["x"]), sink, fx, np.array(rec["fy"]), tq, w, slip, ke, steady, sx, sdy,
+                           heap, frames, tu, model.n_particles, n_steps, _time.perf_counter() - t0, grid.cell,
+                           inertia_ratio, float(np.max(sink)), float(np.mean(sink[after])),
+                           float(np.mean(fx[after])), case, cpu_time=_time.process_time() - c0)
+
+
+def summary_json(result: RollingResult3D) -> dict:
+    """The summary plus the case's main inputs, JSON-able (for ``terramech fe roll run3d --json``)."""
+    out = result.summary()
+    pc = result.case.protocol
+    out.update(load_ratio=pc.load_ratio, mode=pc.mode, cells_per_diameter=pc.cells_per_diameter,
+               lateral_refinement=result.case.lateral_refinement, run_time_T=pc.run_time, length_m=pc.length,
+               soil=asdict(pc.soil))
+    return out

@@ -1,0 +1,462 @@
+"""The 3D explicit MPM time step (MUSL) and the particle–wheel contact, compiled with numba or in NumPy.
+
+The 3D generalisation of :mod:`terramech.fe.roll.kernels` (read its docstring for the algorithm; the steps and
+their order are the same):
+
+1. particle → grid: mass, momentum, force ``f_i = Σp [−V_p σ_p·∇N_ip + N_ip (W_p g + f_p^c)]``;
+2. grid update: local non-viscous damping (Cundall), ``p_i += Δt f_i``, fixed velocity components zeroed;
+3. grid → particle: FLIP/PIC velocity blend, MUSL re-map of the particle momentum to the grid;
+4. velocity gradient ``L_p = Σ v_i ⊗ ∇N_ip`` from the re-mapped velocity, the volumetric part ``tr L`` replaced
+   by a smoothed ``ε̄v`` (each normal strain gets ``(ε̄v − tr L)Δt/3``), Jaumann rotation ``σ += (Wσ − σW)Δt``,
+   the material update (:func:`terramech.fe.roll.material3d.stress_update_3d`), ``V_p *= 1 + ε̄v Δt`` and the
+   position update ``x_p += Δt Σ N v_i`` with the grid velocity of step 2.
+
+Shape functions: tensor products of the uniform quadratic B-splines of the 2D code
+(:func:`terramech.fe.roll.kernels._bspline`, 27 nodes per particle) on a rectilinear grid of spacings
+``h = (hx, hy, hz)``; node ``(i, j, k)`` sits at ``origin + (i·hx, j·hy, k·hz)``, flat index ``(i·nny + j)·nnz + k``.
+
+Volumetric smoothing (``smooth``): ``SMOOTH_NONE``; ``SMOOTH_CELL`` / ``SMOOTH_BLOCK`` the volume-weighted mean
+of ``tr L`` over the particles of the same grid cell / 2 × 2 × 2-cell block (the 2D default generalised: one
+dilatation per eight cells' velocity nodes, like a Q2–P0 mixed element).  The 2D ``nodal`` and ``coarse``
+projections are not implemented in 3D.
+
+Contact: the particle-penalty Coulomb contact of :mod:`terramech.fe.roll.contact` in 3D.  A particle is a sphere
+of radius ``a_p = ½ V_p^(1/3)`` with contact area ``(2 a_p)²``; the body is a cylinder of radius R, half width
+b/2 about the symmetry plane z = 0 and an edge fillet of radius r_f (:func:`wheel_sdf`, the thesis's fillet
+"mandatory to avoid numerical instabilities caused by sharp edges", §3.4), axis along z through (cx, cy),
+rotating about that axis.  The tangential spring is a vector kept in the current tangent plane.
+
+Both back-ends run the same operations in the same order (``np.add.at`` accumulates in index order, like the
+loops); the tests check that they agree.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .kernels import HAVE_NUMBA, SMOOTH_BLOCK, SMOOTH_CELL, SMOOTH_NONE, _bspline, _jit, _jitable, bspline_np
+from .material3d import stress_update_3d
+
+#: Volumetric smoothing codes the 3D kernels implement (a subset of :data:`kernels.SMOOTHING_CODES`).
+SMOOTHING_CODES_3D = {"none": SMOOTH_NONE, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK}
+
+__all__ = ["HAVE_NUMBA", "SMOOTHING_CODES_3D", "wheel_sdf", "contact_numba", "contact_numpy", "step_numba",
+           "step_numpy"]
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# geometry
+# ----------------------------------------------------------------------------------------------------------------
+@_jitable
+def wheel_sdf(wp, cx, cy, px, py, pz):
+    """Signed distance [m] from the surface of the filleted cylinder to (px, py, pz) and the outward normal.
+
+    ``wp = (R, b/2, r_f)``: radius, half width and edge-fillet radius [m]; axis along z through (cx, cy, 0).  In
+    the (r, |z|) half plane the wheel is the rectangle [0, R] × [0, b/2] with its outer corner rounded by r_f.
+    Returns ``(dist, nx, ny, nz)`` (positive outside).
+    """
+    rad = wp[0]
+    hb = wp[1]
+    rf = wp[2]
+    rx = px - cx
+    ry = py - cy
+    r = math.sqrt(rx * rx + ry * ry)
+    if r > 0.0:
+        ux = rx / r
+        uy = ry / r
+    else:
+        ux = 0.0
+        uy = -1.0
+    sz = 1.0 if pz >= 0.0 else -1.0
+    qr = r - (rad - rf)
+    qa = abs(pz) - (hb - rf)
+    if qr > 0.0 and qa > 0.0:
+        ln = math.sqrt(qr * qr + qa * qa)
+        return ln - rf, ux * qr / ln, uy * qr / ln, sz * qa / ln
+    if qr >= qa:
+        return qr - rf, ux, uy, 0.0
+    return qa - rf, 0.0, 0.0, sz
+
+
+@_jitable
+def _contact_one(wp, body, kpen, mu, dt, xp, yp, zp, vxp, vyp, vzp, volp, ut):
+    """Penalty force (fx, fy, fz) on one particle; updates its tangential spring ``ut`` (3,) in place."""
+    radius_p = 0.5 * volp ** (1.0 / 3.0)
+    dist, nx, ny, nz = wheel_sdf(wp, body[0], body[1], xp, yp, zp)
+    gap = dist - radius_p
+    if gap >= 0.0:
+        ut[0] = 0.0
+        ut[1] = 0.0
+        ut[2] = 0.0
+        return 0.0, 0.0, 0.0
+    stiff = kpen * 4.0 * radius_p * radius_p
+    fn = -stiff * gap
+    rvx = vxp - (body[3] - body[5] * (yp - body[1]))
+    rvy = vyp - (body[4] + body[5] * (xp - body[0]))
+    rvz = vzp
+    vn = rvx * nx + rvy * ny + rvz * nz
+    un = ut[0] * nx + ut[1] * ny + ut[2] * nz
+    tx = ut[0] - un * nx + (rvx - vn * nx) * dt
+    ty = ut[1] - un * ny + (rvy - vn * ny) * dt
+    tz = ut[2] - un * nz + (rvz - vn * nz) * dt
+    fx = -stiff * tx
+    fy = -stiff * ty
+    fz = -stiff * tz
+    ft = math.sqrt(fx * fx + fy * fy + fz * fz)
+    limit = mu * fn
+    if ft > limit:
+        s = limit / ft
+        fx *= s
+        fy *= s
+        fz *= s
+        tx *= s
+        ty *= s
+        tz *= s
+    ut[0] = tx
+    ut[1] = ty
+    ut[2] = tz
+    return fn * nx + fx, fn * ny + fy, fn * nz + fz
+
+
+def _contact_loop(x, v, vol, ut, fpart, wp, body, kpen, mu, dt, out):
+    """Contact forces on all particles (``fpart`` (n, 3), in place) and the resultant on the body.
+
+    ``body`` = (cx, cy, θ, Vx, Vy, ω) (the layout of :meth:`RigidBody.state_vector`).  ``out`` receives
+    (Fx, Fy, torque about the axle, contact count, Fz) acting on the body [N, N, N·m, -, N].
+    """
+    fx_b = 0.0
+    fy_b = 0.0
+    fz_b = 0.0
+    tq = 0.0
+    count = 0.0
+    for p in range(x.shape[0]):
+        fx, fy, fz = _contact_one(wp, body, kpen, mu, dt, x[p, 0], x[p, 1], x[p, 2], v[p, 0], v[p, 1], v[p, 2],
+                                  vol[p], ut[p])
+        fpart[p, 0] = fx
+        fpart[p, 1] = fy
+        fpart[p, 2] = fz
+        if fx != 0.0 or fy != 0.0 or fz != 0.0:
+            fx_b -= fx
+            fy_b -= fy
+            fz_b -= fz
+            tq -= (x[p, 0] - body[0]) * fy - (x[p, 1] - body[1]) * fx
+            count += 1.0
+    out[0] = fx_b
+    out[1] = fy_b
+    out[2] = tq
+    out[3] = count
+    out[4] = fz_b
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# numba back-end of the step
+# ----------------------------------------------------------------------------------------------------------------
+@_jitable
+def _stencil3(x, p, origin, inv_h):
+    bx, wx0, wx1, wx2, dx0, dx1, dx2 = _bspline((x[p, 0] - origin[0]) * inv_h[0])
+    by, wy0, wy1, wy2, dy0, dy1, dy2 = _bspline((x[p, 1] - origin[1]) * inv_h[1])
+    bz, wz0, wz1, wz2, dz0, dz1, dz2 = _bspline((x[p, 2] - origin[2]) * inv_h[2])
+    return (bx, by, bz, (wx0, wx1, wx2), (wy0, wy1, wy2), (wz0, wz1, wz2), (dx0, dx1, dx2), (dy0, dy1, dy2),
+            (dz0, dz1, dz2))
+
+
+@_jitable
+def _block3(x, p, origin, inv_h, nny, nnz, size):
+    """Flat index of the ``size``³-cell block holding particle ``p`` (below the node count)."""
+    cx = int(math.floor((x[p, 0] - origin[0]) * inv_h[0])) // size
+    cy = int(math.floor((x[p, 1] - origin[1]) * inv_h[1])) // size
+    cz = int(math.floor((x[p, 2] - origin[2]) * inv_h[2])) // size
+    return (cx * ((nny - 2) // size + 1) + cy) * ((nnz - 2) // size + 1) + cz
+
+
+@_jitable
+def _jaumann(sig, l, dt):
+    """σ += (Wσ − σW)Δt with W = skew(L), ``l`` the 9 components of L row by row; ``sig`` in place."""
+    w01 = 0.5 * (l[1] - l[3]) * dt
+    w02 = 0.5 * (l[2] - l[6]) * dt
+    w12 = 0.5 * (l[5] - l[7]) * dt
+    a = sig[0]
+    b = sig[1]
+    c = sig[2]
+    d = sig[3]
+    e = sig[4]
+    f = sig[5]
+    sig[0] = a + 2.0 * (w01 * d + w02 * f)
+    sig[1] = b + 2.0 * (-w01 * d + w12 * e)
+    sig[2] = c + 2.0 * (-w02 * f - w12 * e)
+    sig[3] = d + (w01 * b + w02 * e) + (-w01 * a + w12 * f)
+    sig[4] = e + (-w01 * f + w12 * c) + (-w02 * d - w12 * b)
+    sig[5] = f + (w01 * e + w02 * c) + (-w02 * a - w12 * d)
+
+
+@_jitable
+def _grid_update(gm, gp, gf, gv, ga, fix, dt, damp):
+    """Step 2 on every node: damping, momentum update, boundary conditions; ``gv``, ``ga`` out."""
+    for n in range(gm.shape[0]):
+        if gm[n] > 0.0:
+            for c in range(gp.shape[1]):
+                f = gf[n, c]
+                vold = gp[n, c] / gm[n]
+                if vold > 0.0:
+                    f -= damp * abs(f)
+                elif vold < 0.0:
+                    f += damp * abs(f)
+                pnew = gp[n, c] + dt * f
+                if fix[n, c]:
+                    pnew = 0.0
+                ga[n, c] = (pnew - gp[n, c]) / (dt * gm[n])
+                gv[n, c] = pnew / gm[n]
+        else:
+            for c in range(gp.shape[1]):
+                gv[n, c] = 0.0
+                ga[n, c] = 0.0
+
+
+def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix, gy, dt, damp, flip, smooth,
+               kind, mp, gm, gp, gf, gv, ga):
+    """One 3D MUSL step on all particles, in place (module docstring).  Returns 1 (changing nothing) when a
+    particle is outside the grid's interior or not finite, else 0."""
+    n_nodes = gm.shape[0]
+    n_p = x.shape[0]
+    inv_h = np.empty(3)
+    for c in range(3):
+        inv_h[c] = 1.0 / h[c]
+    nnx = n_nodes // (nny * nnz)
+    for p in range(n_p):
+        xi = (x[p, 0] - origin[0]) * inv_h[0]
+        yi = (x[p, 1] - origin[1]) * inv_h[1]
+        zi = (x[p, 2] - origin[2]) * inv_h[2]
+        if not (1.0 <= xi <= nnx - 2.0 and 1.0 <= yi <= nny - 2.0 and 1.0 <= zi <= nnz - 2.0):
+            return 1
+    for n in range(n_nodes):
+        gm[n] = 0.0
+        for c in range(3):
+            gp[n, c] = 0.0
+            gf[n, c] = 0.0
+    # 1. particle -> grid
+    for p in range(n_p):
+        bx, by, bz, wx, wy, wz, dx, dy, dz = _stencil3(x, p, origin, inv_h)
+        for a in range(3):
+            for b in range(3):
+                for cc in range(3):
+                    n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
+                    w = wx[a] * wy[b] * wz[cc]
+                    g0 = dx[a] * wy[b] * wz[cc] * inv_h[0]
+                    g1 = wx[a] * dy[b] * wz[cc] * inv_h[1]
+                    g2 = wx[a] * wy[b] * dz[cc] * inv_h[2]
+                    wm = w * m_in[p]
+                    gm[n] += wm
+                    gp[n, 0] += wm * v[p, 0]
+                    gp[n, 1] += wm * v[p, 1]
+                    gp[n, 2] += wm * v[p, 2]
+                    gf[n, 0] += -vol[p] * (sig[p, 0] * g0 + sig[p, 3] * g1 + sig[p, 5] * g2) + w * fpart[p, 0]
+                    gf[n, 1] += (-vol[p] * (sig[p, 3] * g0 + sig[p, 1] * g1 + sig[p, 4] * g2)
+                                 + w * (fpart[p, 1] + m_w[p] * gy))
+                    gf[n, 2] += -vol[p] * (sig[p, 5] * g0 + sig[p, 4] * g1 + sig[p, 2] * g2) + w * fpart[p, 2]
+    # 2. grid update
+    _grid_update(gm, gp, gf, gv, ga, fix, dt, damp)
+    # 3. grid -> particle velocity, MUSL re-map
+    for n in range(n_nodes):
+        for c in range(3):
+            gp[n, c] = 0.0
+    for p in range(n_p):
+        bx, by, bz, wx, wy, wz, dx, dy, dz = _stencil3(x, p, origin, inv_h)
+        acc0 = 0.0
+        acc1 = 0.0
+        acc2 = 0.0
+        vel0 = 0.0
+        vel1 = 0.0
+        vel2 = 0.0
+        for a in range(3):
+            for b in range(3):
+                for cc in range(3):
+                    n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
+                    w = wx[a] * wy[b] * wz[cc]
+                    acc0 += w * ga[n, 0]
+                    acc1 += w * ga[n, 1]
+                    acc2 += w * ga[n, 2]
+                    vel0 += w * gv[n, 0]
+                    vel1 += w * gv[n, 1]
+                    vel2 += w * gv[n, 2]
+        v[p, 0] = flip * (v[p, 0] + dt * acc0) + (1.0 - flip) * vel0
+        v[p, 1] = flip * (v[p, 1] + dt * acc1) + (1.0 - flip) * vel1
+        v[p, 2] = flip * (v[p, 2] + dt * acc2) + (1.0 - flip) * vel2
+        for a in range(3):
+            for b in range(3):
+                for cc in range(3):
+                    n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
+                    wm = wx[a] * wy[b] * wz[cc] * m_in[p]
+                    gp[n, 0] += wm * v[p, 0]
+                    gp[n, 1] += wm * v[p, 1]
+                    gp[n, 2] += wm * v[p, 2]
+    for n in range(n_nodes):
+        for c in range(3):
+            if gm[n] > 0.0 and not fix[n, c]:
+                gp[n, c] = gp[n, c] / gm[n]
+            else:
+                gp[n, c] = 0.0
+    # 4. velocity gradient, smoothing, stress, volume, position
+    lp = np.zeros((n_p, 9))
+    for p in range(n_p):
+        bx, by, bz, wx, wy, wz, dx, dy, dz = _stencil3(x, p, origin, inv_h)
+        for a in range(3):
+            for b in range(3):
+                for cc in range(3):
+                    n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
+                    g0 = dx[a] * wy[b] * wz[cc] * inv_h[0]
+                    g1 = wx[a] * dy[b] * wz[cc] * inv_h[1]
+                    g2 = wx[a] * wy[b] * dz[cc] * inv_h[2]
+                    for r in range(3):
+                        lp[p, 3 * r] += gp[n, r] * g0
+                        lp[p, 3 * r + 1] += gp[n, r] * g1
+                        lp[p, 3 * r + 2] += gp[n, r] * g2
+    for n in range(n_nodes):
+        gf[n, 0] = 0.0
+        gf[n, 1] = 0.0
+    if smooth != SMOOTH_NONE:
+        for p in range(n_p):
+            n = _block3(x, p, origin, inv_h, nny, nnz, smooth - 1)
+            gf[n, 0] += vol[p] * (lp[p, 0] + lp[p, 4] + lp[p, 8])
+            gf[n, 1] += vol[p]
+    deps = np.zeros(6)
+    for p in range(n_p):
+        bx, by, bz, wx, wy, wz, dx, dy, dz = _stencil3(x, p, origin, inv_h)
+        vel0 = 0.0
+        vel1 = 0.0
+        vel2 = 0.0
+        for a in range(3):
+            for b in range(3):
+                for cc in range(3):
+                    n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
+                    w = wx[a] * wy[b] * wz[cc]
+                    vel0 += w * gv[n, 0]
+                    vel1 += w * gv[n, 1]
+                    vel2 += w * gv[n, 2]
+        trl = lp[p, 0] + lp[p, 4] + lp[p, 8]
+        if smooth == SMOOTH_NONE:
+            ev = trl
+        else:
+            n = _block3(x, p, origin, inv_h, nny, nnz, smooth - 1)
+            ev = gf[n, 0] / gf[n, 1]
+        corr = (ev - trl) / 3.0
+        x[p, 0] += dt * vel0
+        x[p, 1] += dt * vel1
+        x[p, 2] += dt * vel2
+        _jaumann(sig[p], lp[p], dt)
+        deps[0] = (lp[p, 0] + corr) * dt
+        deps[1] = (lp[p, 4] + corr) * dt
+        deps[2] = (lp[p, 8] + corr) * dt
+        deps[3] = 0.5 * (lp[p, 1] + lp[p, 3]) * dt
+        deps[4] = 0.5 * (lp[p, 5] + lp[p, 7]) * dt
+        deps[5] = 0.5 * (lp[p, 2] + lp[p, 6]) * dt
+        dgam[p] += stress_update_3d(kind, mp, deps, sig[p])
+        vol[p] *= 1.0 + ev * dt
+    return 0
+
+
+contact_numba = _jit(_contact_loop)
+step_numba = _jit(_step_loop)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# NumPy back-end (same operations, same order)
+# ----------------------------------------------------------------------------------------------------------------
+def contact_numpy(x, v, vol, ut, fpart, wp, body, kpen, mu, dt, out):
+    """NumPy back-end of :func:`contact_numba` (same arguments; the same loop, not compiled)."""
+    _contact_loop(x, v, vol, ut, fpart, wp, body, kpen, mu, dt, out)
+
+
+def _weights_np(x, origin, h, nny, nnz):
+    """Nodes (n, 27), weights (n, 27) and gradients (3, n, 27) in the loops' (a, b, c) order."""
+    inv_h = 1.0 / h
+    bx, wx, dx = bspline_np((x[:, 0] - origin[0]) * inv_h[0])
+    by, wy, dy = bspline_np((x[:, 1] - origin[1]) * inv_h[1])
+    bz, wz, dz = bspline_np((x[:, 2] - origin[2]) * inv_h[2])
+    a, b, c = (i.ravel() for i in np.meshgrid(np.arange(3), np.arange(3), np.arange(3), indexing="ij"))
+    nodes = ((bx[:, None] + a) * nny + (by[:, None] + b)) * nnz + (bz[:, None] + c)
+    w = wx[:, a] * wy[:, b] * wz[:, c]
+    grads = np.stack([dx[:, a] * wy[:, b] * wz[:, c] * inv_h[0], wx[:, a] * dy[:, b] * wz[:, c] * inv_h[1],
+                      wx[:, a] * wy[:, b] * dz[:, c] * inv_h[2]])
+    return nodes, w, grads
+
+
+def _block3_np(x, origin, h, nny, nnz, size):
+    """Vectorised :func:`_block3`."""
+    cx, cy, cz = (np.floor((x[:, i] - origin[i]) * (1.0 / h[i])).astype(np.int64) // size for i in range(3))
+    return (cx * ((nny - 2) // size + 1) + cy) * ((nnz - 2) // size + 1) + cz
+
+
+def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix, gy, dt, damp, flip, smooth,
+               kind, mp, gm, gp, gf, gv, ga):
+    """NumPy back-end of :func:`step_numba` (same arguments, results and return value)."""
+    nnx = gm.shape[0] // (nny * nnz)
+    rel = (x - origin) * (1.0 / h)
+    upper = np.array([nnx, nny, nnz]) - 2.0
+    if not np.all((rel >= 1.0) & (rel <= upper)):
+        return 1
+    nodes, w, grads = _weights_np(x, origin, h, nny, nnz)
+    flat = nodes.ravel()
+    gm[:] = 0.0
+    gp[:] = 0.0
+    gf[:] = 0.0
+    wm = w * m_in[:, None]
+    np.add.at(gm, flat, wm.ravel())
+    for c in range(3):
+        np.add.at(gp[:, c], flat, (wm * v[:, c:c + 1]).ravel())
+    g0, g1, g2 = grads
+    vc = -vol[:, None]
+    s = sig
+    forces = (vc * (s[:, 0:1] * g0 + s[:, 3:4] * g1 + s[:, 5:6] * g2) + w * fpart[:, 0:1],
+              vc * (s[:, 3:4] * g0 + s[:, 1:2] * g1 + s[:, 4:5] * g2) + w * (fpart[:, 1:2] + (m_w * gy)[:, None]),
+              vc * (s[:, 5:6] * g0 + s[:, 4:5] * g1 + s[:, 2:3] * g2) + w * fpart[:, 2:3])
+    for c in range(3):
+        np.add.at(gf[:, c], flat, forces[c].ravel())
+    has = gm > 0.0
+    safe_m = np.where(has, gm, 1.0)[:, None]
+    f = gf - damp * np.abs(gf) * np.sign(gp / safe_m)
+    pnew = np.where(fix, 0.0, gp + dt * f)
+    ga[:] = np.where(has[:, None], (pnew - gp) / (dt * safe_m), 0.0)
+    gv[:] = np.where(has[:, None], pnew / safe_m, 0.0)
+    n_p = x.shape[0]
+    acc = np.zeros((n_p, 3))
+    vel = np.zeros((n_p, 3))
+    for k in range(27):
+        nk = nodes[:, k]
+        acc += w[:, k:k + 1] * ga[nk]
+        vel += w[:, k:k + 1] * gv[nk]
+    v[:] = flip * (v + dt * acc) + (1.0 - flip) * vel
+    gp[:] = 0.0
+    for c in range(3):
+        np.add.at(gp[:, c], flat, (wm * v[:, c:c + 1]).ravel())
+    gp[:] = np.where(has[:, None] & ~fix, gp / safe_m, 0.0)
+    lp = np.zeros((n_p, 9))
+    for k in range(27):
+        nk = nodes[:, k]
+        for r in range(3):
+            for c in range(3):
+                lp[:, 3 * r + c] += gp[nk, r] * grads[c, :, k]
+    trl = lp[:, 0] + lp[:, 4] + lp[:, 8]
+    if smooth == SMOOTH_NONE:
+        ev = trl
+    else:
+        blk = _block3_np(x, origin, h, nny, nnz, smooth - 1)
+        gf[:, :2] = 0.0
+        np.add.at(gf[:, 0], blk, vol * trl)
+        np.add.at(gf[:, 1], blk, vol)
+        ev = gf[blk, 0] / gf[blk, 1]
+    corr = (ev - trl) / 3.0
+    x += dt * vel
+    deps = np.zeros(6)
+    for p in range(n_p):
+        _jaumann(sig[p], lp[p], dt)
+        deps[0] = (lp[p, 0] + corr[p]) * dt
+        deps[1] = (lp[p, 4] + corr[p]) * dt
+        deps[2] = (lp[p, 8] + corr[p]) * dt
+        deps[3] = 0.5 * (lp[p, 1] + lp[p, 3]) * dt
+        deps[4] = 0.5 * (lp[p, 5] + lp[p, 7]) * dt
+        deps[5] = 0.5 * (lp[p, 2] + lp[p, 6]) * dt
+        dgam[p] += stress_update_3d(kind, mp, deps, sig[p])
+    vol *= 1.0 + ev * dt
+    return 0
