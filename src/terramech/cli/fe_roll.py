@@ -323,3 +323,54 @@ def indent_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_
     emit_table({"s/d [-]": res.sinkage_ratio, "Q/(rho g b d^2) [-]": res.load_ratio, "Q [N/m]": res.load,
                 "chord estimate [N/m]": res.chord_estimate}, csv_path=csv_path, as_json=as_json,
                meta={"particles": res.n_particles, "steps": res.n_steps, "wall_time_s": res.wall_time})
+
+
+@roll.command("run3d")
+@_soil_options
+@_protocol_options
+@click.option("--load-ratio", type=float, default=1.9, show_default=True, help="Q/(rho g b d^2), b the full width.")
+@click.option("--width", type=Quantity("length", "m"), default="16cm", show_default=True, help="Wheel width b.")
+@click.option("--fillet-ratio", type=float, default=0.05, show_default=True, help="Edge-fillet radius / d.")
+@click.option("--soil-half-width", type=Quantity("length", "m"), default="0.5m", show_default=True,
+              help="Half width of the soil block (half model about the wheel mid-plane).")
+@click.option("--lateral-refinement", type=int, default=1, show_default=True,
+              help="Grid spacing along the axle h/k.")
+@click.option("--dp-match", default="plane_strain", show_default=True,
+              help="Drucker-Prager match to MC (plane_strain as the 2D MPM, or thesis).")
+@click.option("--frames", type=int, default=4, show_default=True, help="Mid-plane snapshots to draw.")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Folder for histories.csv, surface.csv, summary.json and figures.")
+@click.option("--json", "as_json", is_flag=True, help="Print the summary as one JSON object.")
+def run3d_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter, cells_per_diameter,
+              mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp, side, gravity_time,
+              smoothing, load_ratio, width, fillet_ratio, soil_half_width, lateral_refinement, dp_match, frames,
+              out_dir, as_json) -> None:
+    """Roll a rigid wheel of width b in 3D (half model, explicit MPM; thesis Figs 3.12-3.13); towed or driven."""
+    from ..errors import TerramechError
+    from ..fe.roll.cases3d import RollingCase3D, run_rolling_3d, summary_json
+
+    try:
+        protocol = _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
+                                 cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start,
+                                 run_time, load_ramp, side, gravity_time, smoothing, load_ratio, frames=frames)
+        case = RollingCase3D(protocol, width=width, fillet_ratio=fillet_ratio, soil_half_width=soil_half_width,
+                             lateral_refinement=lateral_refinement, dp_match=dp_match)
+        res = run_rolling_3d(case, progress=_progress("roll3d"))
+    except TerramechError as exc:
+        fail(exc)
+    summary = summary_json(res)
+    cols = res.histories()
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        write_csv(out_dir / "histories.csv", cols)
+        write_csv(out_dir / "surface.csv", {"x [m]": res.surface_x, "dy [m]": res.surface_dy})
+        (out_dir / "summary.json").write_text(json.dumps(to_jsonable({"summary": summary}), indent=1))
+        save_figure(history_figure(res), out_dir / "rolling.png")
+        for k, frame in enumerate(res.frames):
+            mid = frame["z"] <= width / 2
+            save_figure(frame_figure(res, {**frame, "x": frame["x"][mid], "y": frame["y"][mid],
+                                           "plastic": frame["plastic"][mid]}), out_dir / f"frame_{k:03d}.png")
+    if as_json:
+        click.echo(json.dumps(to_jsonable(summary)))
+        return
+    emit_table(cols, csv_path=None, meta=summary, max_rows=20)
