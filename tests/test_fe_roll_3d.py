@@ -108,3 +108,22 @@ def test_3d_rolling_case_rejects_a_soil_too_narrow_for_the_wheel_and_unknown_smo
     grid = Grid3D(length=0.4, depth=0.2, half_width=0.2, cell=0.1, clearance=0.1)
     with pytest.raises(ParameterError, match="smoothing"):
         MpmModel3D(grid, thesis_soil(), Controls(smoothing="nodal"))
+
+
+def _tiny_rolling(**kw) -> RollingCase3D:
+    protocol = RollingCase(cells_per_diameter=4, length=1.6, run_time=300.0, load_ramp=100.0, records=100,
+                           frames=0, **kw)
+    return RollingCase3D(protocol, width=0.16, soil_half_width=0.4, lateral_refinement=1)
+
+
+def test_tiny_3d_towed_wheel_carries_its_load_rolls_forward_and_resists():
+    """A coarse 3D half model (4 cells per d, 1 152 particles, 300 T*): after the load ramp the soil carries
+    the whole wheel's load (mean vertical reaction = Q within 10 %: the half model's reaction doubled, with the
+    wheel's inertia and damping still acting), the towed wheel turns forward (ω < 0), sinks, needs a positive
+    towing force, and the soil's kinetic energy stays below 1 % of the work done (quasi-static)."""
+    res = run_rolling_3d(_tiny_rolling())
+    after = res.time >= res.case.protocol.load_ramp * res.time_unit
+    assert np.mean(res.vertical_force[after]) == pytest.approx(res.case.load, rel=0.10)
+    assert np.all(res.angular_velocity[after] < 0.0)
+    assert res.steady.sinkage > 0.0 and res.mean_force > 0.0
+    assert res.inertia_ratio < 0.01

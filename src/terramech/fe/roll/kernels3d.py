@@ -21,7 +21,10 @@ dilatation per eight cells' velocity nodes, like a Q2–P0 mixed element).  The 
 projections are not implemented in 3D.
 
 Contact: the particle-penalty Coulomb contact of :mod:`terramech.fe.roll.contact` in 3D.  A particle is a sphere
-of radius ``a_p = ½ V_p^(1/3)`` with contact area ``(2 a_p)²``; the body is a cylinder of radius R, half width
+of radius ``a_p = a_0 (V_p/V_0)^(1/3)`` with contact area ``V_p/(2 a_p)``, where ``a_0`` is half the initial
+vertical particle spacing and ``V_0`` the initial volume: the spheres of the top layer then touch the original
+surface ``y = depth`` and their areas tile it, also on a grid with a finer lateral spacing (for cubic cells this is
+the 2D rule, ``a_p = ½ V_p^(1/3)``, area ``(2 a_p)²``).  The body is a cylinder of radius R, half width
 b/2 about the symmetry plane z = 0 and an edge fillet of radius r_f (:func:`wheel_sdf`, the thesis's fillet
 "mandatory to avoid numerical instabilities caused by sharp edges", §3.4), axis along z through (cx, cy),
 rotating about that axis.  The tangential spring is a vector kept in the current tangent plane.
@@ -81,9 +84,10 @@ def wheel_sdf(wp, cx, cy, px, py, pz):
 
 
 @_jitable
-def _contact_one(wp, body, kpen, mu, dt, xp, yp, zp, vxp, vyp, vzp, volp, ut):
-    """Penalty force (fx, fy, fz) on one particle; updates its tangential spring ``ut`` (3,) in place."""
-    radius_p = 0.5 * volp ** (1.0 / 3.0)
+def _contact_one(wp, body, kpen, mu, dt, xp, yp, zp, vxp, vyp, vzp, volp, size, ut):
+    """Penalty force (fx, fy, fz) on one particle; updates its tangential spring ``ut`` (3,) in place.
+    ``size = (a_0, V_0)`` (module docstring)."""
+    radius_p = size[0] * (volp / size[1]) ** (1.0 / 3.0)
     dist, nx, ny, nz = wheel_sdf(wp, body[0], body[1], xp, yp, zp)
     gap = dist - radius_p
     if gap >= 0.0:
@@ -91,7 +95,7 @@ def _contact_one(wp, body, kpen, mu, dt, xp, yp, zp, vxp, vyp, vzp, volp, ut):
         ut[1] = 0.0
         ut[2] = 0.0
         return 0.0, 0.0, 0.0
-    stiff = kpen * 4.0 * radius_p * radius_p
+    stiff = kpen * volp / (2.0 * radius_p)
     fn = -stiff * gap
     rvx = vxp - (body[3] - body[5] * (yp - body[1]))
     rvy = vyp - (body[4] + body[5] * (xp - body[0]))
@@ -120,7 +124,7 @@ def _contact_one(wp, body, kpen, mu, dt, xp, yp, zp, vxp, vyp, vzp, volp, ut):
     return fn * nx + fx, fn * ny + fy, fn * nz + fz
 
 
-def _contact_loop(x, v, vol, ut, fpart, wp, body, kpen, mu, dt, out):
+def _contact_loop(x, v, vol, size, ut, fpart, wp, body, kpen, mu, dt, out):
     """Contact forces on all particles (``fpart`` (n, 3), in place) and the resultant on the body.
 
     ``body`` = (cx, cy, θ, Vx, Vy, ω) (the layout of :meth:`RigidBody.state_vector`).  ``out`` receives
@@ -133,7 +137,7 @@ def _contact_loop(x, v, vol, ut, fpart, wp, body, kpen, mu, dt, out):
     count = 0.0
     for p in range(x.shape[0]):
         fx, fy, fz = _contact_one(wp, body, kpen, mu, dt, x[p, 0], x[p, 1], x[p, 2], v[p, 0], v[p, 1], v[p, 2],
-                                  vol[p], ut[p])
+                                  vol[p], size, ut[p])
         fpart[p, 0] = fx
         fpart[p, 1] = fy
         fpart[p, 2] = fz
@@ -363,9 +367,9 @@ step_numba = _jit(_step_loop)
 # ----------------------------------------------------------------------------------------------------------------
 # NumPy back-end (same operations, same order)
 # ----------------------------------------------------------------------------------------------------------------
-def contact_numpy(x, v, vol, ut, fpart, wp, body, kpen, mu, dt, out):
+def contact_numpy(x, v, vol, size, ut, fpart, wp, body, kpen, mu, dt, out):
     """NumPy back-end of :func:`contact_numba` (same arguments; the same loop, not compiled)."""
-    _contact_loop(x, v, vol, ut, fpart, wp, body, kpen, mu, dt, out)
+    _contact_loop(x, v, vol, size, ut, fpart, wp, body, kpen, mu, dt, out)
 
 
 def _weights_np(x, origin, h, nny, nnz):

@@ -80,6 +80,8 @@ class MpmModel3D:
         self.sig = np.zeros((n, 6))
         self.plastic = np.zeros(n)
         self.ut = np.zeros((n, 3))
+        #: (a_0, V_0): contact radius and volume of a particle at the start (kernels3d docstring) [m, m³]
+        self.contact_size = np.array([0.5 * grid.cell / controls.per_cell, float(self.vol[0])])
         self.fpart = np.zeros((n, 3))
         self.kind, self.mp = material_vector_3d(soil, dp_match)
         _, self.nny, self.nnz = grid.shape
@@ -125,7 +127,7 @@ class MpmModel3D:
         if self.body is not None:
             kpen = self.contact.penalty * self.soil.p_wave_modulus / self.grid.cell
             func = kernels3d.contact_numba if numba else kernels3d.contact_numpy
-            func(self.x, self.v, self.vol, self.ut, self.fpart, self.wheel, self.body.state_vector(), kpen,
+            func(self.x, self.v, self.vol, self.contact_size, self.ut, self.fpart, self.wheel, self.body.state_vector(), kpen,
                  self.contact.friction, dt, self.contact_resultant)
         else:
             self.fpart[:] = 0.0
