@@ -127,3 +127,48 @@ def test_tiny_3d_towed_wheel_carries_its_load_rolls_forward_and_resists():
     assert np.all(res.angular_velocity[after] < 0.0)
     assert res.steady.sinkage > 0.0 and res.mean_force > 0.0
     assert res.inertia_ratio < 0.01
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# slow: validation against felupe and the width trend (docs/fe_roll_3d.md has the measured numbers)
+# ----------------------------------------------------------------------------------------------------------------
+@pytest.mark.slow
+def test_3d_indentation_follows_the_felupe_quarter_model():
+    """Same soil (thesis cohesive, Drucker-Prager with the thesis match, ρ = 1700 kg/m³), same wheel (d = 0.53 m,
+    b/d = 0.3, friction 0.5), same quarter model (2d × d × d): the MPM at 8 cells per d (h = 66 mm, 8 192
+    particles) against felupe level 0 (528 hex20).  Both curves are staircases on these coarse grids (each
+    advances the contact one node / particle row at a time), so the check is on the curve as a whole: the mean
+    MPM/felupe ratio over s/d 0.02–0.1 within 10 % of 1 and every point within 35 % (measured: see
+    docs/fe_roll_3d.md)."""
+    pytest.importorskip("felupe")
+    from terramech.fe.soil.indentation import IndentationInput, thesis_soil as fe_thesis_soil
+    from terramech.fe.soil.indentation import run_indentation_3d as felupe_indentation_3d
+
+    fe = felupe_indentation_3d(IndentationInput(fe_thesis_soil("cohesive", law="drucker-prager"),
+                                                max_sinkage_ratio=0.1, increments=20, refinement=0,
+                                                contact_multiplier=3.0))
+    mpm = run_indentation_3d(IndentationCase3D(cells_per_diameter=8, lateral_refinement=1))
+    s = fe.sinkage_ratio
+    sel = s >= 0.02 - 1e-9
+    ratio = np.interp(s[sel], mpm.sinkage_ratio, mpm.load_ratio) / fe.load_ratio[sel]
+    assert np.mean(ratio) == pytest.approx(1.0, abs=0.10)
+    assert np.all(np.abs(ratio - 1.0) < 0.35)
+
+
+def _width_run(aspect_ratio: float):
+    protocol = RollingCase(cells_per_diameter=8, length=2.5, frames=0)
+    return run_rolling_3d(RollingCase3D(protocol, width=aspect_ratio * 0.53, lateral_refinement=1))
+
+
+@pytest.mark.slow
+def test_wider_wheel_gives_less_steady_sinkage_thesis_fig_3_12():
+    """Thesis Fig 3.12: cohesive soil (φ = ψ = 0, c/(ρgd) = 1.25), towed, Q/(ρ·g·b·d²) = 1.9 (the wider wheel carries
+    a proportionally larger load): b/d 0.3 → 0.5 gives less steady sinkage (thesis: more than 70 % less).  3D
+    half model, 8 cells per d, 2.5 m block, thesis protocol (1180 T*); both runs must reach the steady state by
+    the 2D criterion, and the wider wheel must sink at least 10 % less (beyond the ±5 % window tolerance of
+    each run).  About 6 min CPU per run (docs/fe_roll_3d.md)."""
+    narrow, wide = _width_run(0.3), _width_run(0.5)
+    assert narrow.steady.reached and wide.steady.reached
+    assert wide.steady.sinkage_ratio < 0.9 * narrow.steady.sinkage_ratio
+    for res in (narrow, wide):
+        assert res.inertia_ratio < 0.01

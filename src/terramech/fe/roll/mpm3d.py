@@ -127,8 +127,8 @@ class MpmModel3D:
         if self.body is not None:
             kpen = self.contact.penalty * self.soil.p_wave_modulus / self.grid.cell
             func = kernels3d.contact_numba if numba else kernels3d.contact_numpy
-            func(self.x, self.v, self.vol, self.contact_size, self.ut, self.fpart, self.wheel, self.body.state_vector(), kpen,
-                 self.contact.friction, dt, self.contact_resultant)
+            func(self.x, self.v, self.vol, self.contact_size, self.ut, self.fpart, self.wheel,
+                 self.body.state_vector(), kpen, self.contact.friction, dt, self.contact_resultant)
         else:
             self.fpart[:] = 0.0
         step = kernels3d.step_numba if numba else kernels3d.step_numpy
