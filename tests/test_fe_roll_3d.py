@@ -130,10 +130,22 @@ def test_tiny_3d_towed_wheel_carries_its_load_rolls_forward_and_resists():
 
 
 
+def test_tiny_3d_driven_wheel_keeps_its_slip_and_pulls_instead_of_being_towed():
+    """The same tiny case driven at slip 0.2 (prescribed ω = −V/(R(1 − i))): the recorded slip is 0.2, the axle
+    torque drives the wheel forward (same sign as ω), and the net horizontal force turns from a towing force
+    (towed: F/Q = +0.02) into net traction (measured F/Q = −0.46), as a driven wheel with friction 0.5 must."""
+    towed = run_rolling_3d(_tiny_rolling())
+    driven = run_rolling_3d(_tiny_rolling(mode="driven", slip=0.2))
+    assert driven.steady.slip == pytest.approx(0.2, abs=1e-9)
+    assert driven.steady.torque < 0.0
+    assert driven.mean_force < 0.0 < towed.mean_force
+
+
+
 def test_cli_run3d_writes_histories_and_a_summary_with_the_whole_wheels_load(tmp_path):
     """``terramech fe roll run3d --out DIR --json`` on the tiny case: the summary names the wheel width and b/d,
-    its steady sinkage is the mean of histories.csv over the stated window after the load ramp, and a too-narrow soil is a usage
-    error (exit code 2)."""
+    its steady sinkage is the mean of histories.csv over the stated window after the load ramp, and a
+    too-narrow soil is a usage error (exit code 2)."""
     import csv
     import json
 
