@@ -141,7 +141,7 @@ class IndentationCase3D:
     soil: MpmSoil = field(default_factory=lambda: thesis_soil(density=1700.0))
     dp_match: str = "thesis"
     cells_per_diameter: int = 8
-    lateral_refinement: int = 2
+    lateral_refinement: int = 1
     half_length: float = 1.06
     depth: float = 0.53
     half_width: float = 0.53
@@ -235,7 +235,7 @@ class RollingCase3D:
     width: float = 0.16
     fillet_ratio: float = 0.05
     soil_half_width: float = 0.5
-    lateral_refinement: int = 2
+    lateral_refinement: int = 1
     dp_match: str = "plane_strain"
 
     def __post_init__(self) -> None:
