@@ -110,6 +110,22 @@ def test_3d_rolling_case_rejects_a_soil_too_narrow_for_the_wheel_and_unknown_smo
         MpmModel3D(grid, thesis_soil(), Controls(smoothing="nodal"))
 
 
+def test_3d_takes_the_2d_default_block_elastic_smoothing_as_block_only_for_isochoric_flow():
+    """With ψ = 0 the plastic flow changes no volume, so the 2D default "block-elastic" (average only the elastic
+    volumetric strain rate) is the plain block average, which the 3D kernels run; a dilatant soil would need the
+    block-elastic scheme itself, which 3D lacks, so it is refused rather than silently run as "block"."""
+    grid = Grid3D(length=0.4, depth=0.2, half_width=0.2, cell=0.1, clearance=0.1)
+    isochoric = thesis_soil()
+    assert isochoric.dilation_angle == 0.0
+    a = MpmModel3D(grid, isochoric, Controls(smoothing="block-elastic"))
+    b = MpmModel3D(grid, isochoric, Controls(smoothing="block"))
+    assert a.smooth == b.smooth
+    dilatant = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
+                       friction_angle=math.radians(30.0), dilation_angle=math.radians(5.0))
+    with pytest.raises(ParameterError, match="dilatant"):
+        MpmModel3D(grid, dilatant, Controls(smoothing="block-elastic"))
+
+
 def _tiny_rolling(**kw) -> RollingCase3D:
     protocol = RollingCase(cells_per_diameter=4, length=1.6, run_time=300.0, load_ramp=100.0, records=100,
                            frames=0, **kw)

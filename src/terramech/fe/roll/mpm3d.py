@@ -10,7 +10,7 @@ model with a symmetry plane at the wheel's mid-plane).  :meth:`MpmModel3D.step` 
 
 Forces, torques and masses of the model are those of the **half** model (half the wheel and its load); the cases
 (:mod:`terramech.fe.roll.cases3d`) double them for output.  Numerical controls are the 2D
-:class:`~terramech.fe.roll.mpm.Controls` (``smoothing`` one of :data:`kernels3d.SMOOTHING_CODES_3D`).
+:class:`~terramech.fe.roll.mpm.Controls` (``smoothing`` one of :data:`kernels3d.SMOOTHING_CODES_3D`, or the 2D default ``"block-elastic"`` for ψ = 0, where it is ``"block"``).
 """
 
 from __future__ import annotations
@@ -31,6 +31,27 @@ from .mpm import Controls, geostatic_stress
 from .wheel import RigidBody
 
 
+def _smoothing_code_3d(smoothing: str, soil: MpmSoil, ctx: str) -> int:
+    """Kernel code of the volumetric smoothing ``smoothing`` in 3D.
+
+    The 2D default ``"block-elastic"`` averages only the elastic part of the volumetric strain rate over a block;
+    with isochoric plastic flow (ψ = 0) that is exactly ``"block"``, which the 3D kernels implement. For a
+    dilatant soil the 3D kernels have no block-elastic scheme yet, and plain ``"block"`` lets the dilation spread
+    (docs/fe_roll.md, dilatant soil), so that combination is refused.
+    """
+    if smoothing == "block-elastic":
+        if soil.dilation_angle == 0.0:
+            return kernels3d.SMOOTHING_CODES_3D["block"]
+        raise ParameterError("controls.smoothing", smoothing,
+                             "'none' or 'cell' for a dilatant soil (dilation angle > 0) in 3D: the 3D kernels have "
+                             "no block-elastic smoothing yet", ctx)
+    if smoothing not in kernels3d.SMOOTHING_CODES_3D:
+        raise ParameterError("controls.smoothing", smoothing,
+                             "one of 'block-elastic' (ψ = 0 only), " + ", ".join(map(repr, kernels3d.SMOOTHING_CODES_3D))
+                             + " in 3D", ctx)
+    return kernels3d.SMOOTHING_CODES_3D[smoothing]
+
+
 class MpmModel3D:
     """A 3D MPM half model of a soil block, optionally loaded by one rigid wheel (axis along z).
 
@@ -41,7 +62,8 @@ class MpmModel3D:
     soil : MpmSoil
         Soil material.
     controls : Controls
-        Numerical controls (the 2D ones; ``smoothing`` in ``"block"``, ``"cell"``, ``"none"``).
+        Numerical controls (the 2D ones; ``smoothing`` in ``"block-elastic"`` (ψ = 0 only, where it is
+        ``"block"``), ``"block"``, ``"cell"``, ``"none"``).
     body : RigidBody, optional
         The wheel's rigid-body state (x, y, θ and their velocities; per half model).
     wheel : ndarray, optional
@@ -61,9 +83,7 @@ class MpmModel3D:
         ctx = "MpmModel3D"
         if initial_stress not in ("geostatic", "zero"):
             raise ParameterError("initial_stress", initial_stress, "'geostatic' or 'zero'", ctx)
-        if controls.smoothing not in kernels3d.SMOOTHING_CODES_3D:
-            raise ParameterError("controls.smoothing", controls.smoothing,
-                                 "one of " + ", ".join(map(repr, kernels3d.SMOOTHING_CODES_3D)) + " in 3D", ctx)
+        self.smooth = _smoothing_code_3d(controls.smoothing, soil, ctx)
         if body is not None:
             wheel = None if wheel is None else np.asarray(wheel, dtype=float)
             if wheel is None or wheel.shape != (3,) or not (0.0 <= wheel[2] <= min(wheel[0], wheel[1])):
@@ -132,7 +152,7 @@ class MpmModel3D:
         else:
             self.fpart[:] = 0.0
         step = kernels3d.step_numba if numba else kernels3d.step_numpy
-        smooth = kernels3d.SMOOTHING_CODES_3D[self.controls.smoothing]
+        smooth = self.smooth
         outside = step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic, self.fpart,
                        self.origin, self.spacing, self.nny, self.nnz, self.fix, -GRAVITY * self.gravity_factor, dt,
                        self.controls.damping, self.controls.flip, smooth, self.kind, self.mp, self.gm, self.gp,
