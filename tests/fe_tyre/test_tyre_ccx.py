@@ -1,11 +1,14 @@
 """CalculiX runs of the tyre on a coarse mesh (skipped with a message when ccx is absent)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from terramech.fe.tyre.ccx import CcxFailedError, CcxNotFoundError, run_ccx
 from terramech.fe.tyre.deck import ModalJob
-from terramech.fe.tyre.modal import FAMILY_LATERAL, FAMILY_RADIAL, modal_analysis, run_modal_job
+from terramech.fe.tyre.geometry import TyreSection
+from terramech.fe.tyre.modal import FAMILY_LATERAL, FAMILY_RADIAL, FAMILY_TORSIONAL, modal_analysis, run_modal_job
 from terramech.fe.tyre.parse import read_eigenvalues
 
 from .conftest import needs_ccx
@@ -63,3 +66,20 @@ def test_frequency_step_uses_the_static_tangent_with_nodal_inflation(coarse_mode
     check = frequency_tangent_check(coarse_model, 240e3, tmp_path, mode=0, pressure_load="nodal")
     assert check.family == "lateral"
     assert check.ratio == pytest.approx(1.0, abs=0.01)
+
+
+@needs_ccx
+def test_carcass_turnup_stiffens_the_lateral_mode_and_not_the_torsional(coarse_model, tmp_path):
+    # The turn-up's radial cords outside the carcass ply make the lower sidewall a sandwich, stiff in meridional
+    # bending, which the c = 0 lateral mode (crown moving along the axle, the sidewalls bending at the bead)
+    # loads; the torsional mode shears the sidewall in its own plane, where radial cords add no stiffness (only
+    # their small mass).  docs/fe_tyre/RESULTS.md: 48×2 mesh, identified parameters, +4.4 % and −0.2 %.
+    freqs = {}
+    for name, turnup in (("none", None), ("default", TyreSection().turnup_radius)):
+        model = dataclasses.replace(coarse_model, section=TyreSection(turnup_radius=turnup))
+        res = modal_analysis(model, 240e3, tmp_path / name, diameters=(0,), n_modes=6)
+        freqs[name] = (res.find(0, 0, FAMILY_LATERAL).frequency, res.find(0, 0, FAMILY_TORSIONAL).frequency)
+    lateral_gain = freqs["default"][0] / freqs["none"][0] - 1
+    torsional_gain = freqs["default"][1] / freqs["none"][1] - 1
+    assert lateral_gain > 0.02
+    assert abs(torsional_gain) < 0.01

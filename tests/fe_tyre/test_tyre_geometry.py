@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 
 from terramech.errors import ParameterError
-from terramech.fe.tyre.geometry import (MeshSpec, TyreSection, element_areas_rz, section_mesh, sector_mesh)
+from terramech.fe.tyre.geometry import (MeshSpec, TyreSection, element_areas_rz, element_centroids_rz, section_mesh,
+                                        sector_mesh)
 from terramech.fe.tyre.materials import (TyreMaterials, aniso_constants, belt_layer, carcass_layer,
                                          isotropic_tensor)
-from terramech.fe.tyre.model import TyreModel, mass_properties
+from terramech.fe.tyre.model import TyreModel, element_materials, mass_properties
 
 
 def test_rotary_inertia_matches_thesis_1_94_kgm2():
@@ -125,3 +126,52 @@ def test_zone_aligned_stations_keep_belt_width_and_clamp_under_refinement():
     # exact up to the 4001-point arc-length table used to place the stations
     np.testing.assert_allclose(widths, TyreSection().belt_half_width, rtol=1e-6)
     np.testing.assert_allclose(clamped_r, TyreSection().bead_clamp_radius, rtol=1e-6)
+
+
+def test_carcass_turnup_lies_outside_the_carcass_row_from_bead_to_turnup_radius():
+    # thesis §4.2: the carcass "surrounds the bead": a second ply of the carcass cords runs from the bead up to
+    # TyreSection.turnup_radius in the row outside the carcass row; stations are placed at its end, so that the
+    # turn-up height stays fixed under refinement (exact up to the 4001-point arc-length table)
+    section = TyreSection()
+    for n in (24, 48, 96):
+        model = TyreModel(section=section).with_mesh(n_meridional=n, n_tread=2)
+        sm = section_mesh(section, model.mesh)
+        kinds = element_materials(model, sm).kind
+        row = sm.row_kind.index("belt")
+        r_top = np.maximum(sm.line.r[1:], sm.line.r[:-1])[sm.in_turnup]
+        assert r_top.max() == pytest.approx(section.turnup_radius, rel=1e-6)
+        assert np.all(sm.line.r[:-1][sm.in_turnup] >= 0.9 * section.bead_radius)
+        # both beads, neither in the belt
+        assert sm.in_turnup[: n // 2].sum() == sm.in_turnup[n // 2:].sum() > 0
+        assert not np.any(sm.in_turnup & sm.in_belt)
+        np.testing.assert_array_equal(kinds[:, row] == "carcass", sm.in_turnup)
+        assert np.all(kinds[:, sm.row_kind.index("carcass")] == "carcass")
+
+
+def test_turnup_adds_the_carcass_cord_content_and_mass():
+    # the turn-up is the carcass ply folded back: per unit length of meridian it adds the carcass's smeared cord
+    # thickness A/p on top of its host rubber (embedded rebar: the host keeps its volume), so its mass is
+    # 2π ∫ r rho_c A/p ds over both turn-ups
+    model = TyreModel()
+    sm = section_mesh(model.section, model.mesh)
+    em = element_materials(model, sm)
+    mat = model.materials
+    row = sm.row_kind.index("belt")
+    area = element_areas_rz(sm)[:, row]
+    r_el = element_centroids_rz(sm)[:, row, 0]
+    extra = 2 * np.pi * np.sum((r_el * area * (em.density[:, row] - mat.rubber_density))[sm.in_turnup])
+    mid = 0.5 * (sm.nodes_rz[:, row] + sm.nodes_rz[:, row + 1])  # the host row's mid-line
+    seg = np.hypot(*np.diff(mid, axis=0).T)
+    r_mid = 0.5 * (mid[1:, 0] + mid[:-1, 0])
+    expected = 2 * np.pi * np.sum((r_mid * seg)[sm.in_turnup]) * mat.carcass_thickness * mat.carcass_density
+    # the row thickness is the mean of the element's two edges: 1 % for the quads' taper
+    assert extra == pytest.approx(expected, rel=0.01)
+    assert mass_properties(model).mass > mass_properties(TyreModel(section=TyreSection(turnup_radius=None))).mass
+
+
+def test_turnup_needs_a_carcass_that_reaches_the_bead():
+    with pytest.raises(ParameterError, match="turnup_radius"):
+        TyreSection(carcass_end_radius=0.2625)
+    with pytest.raises(ParameterError, match="turnup_radius"):
+        TyreSection(turnup_radius=0.36)
+    assert TyreSection(carcass_end_radius=0.2625, turnup_radius=None).turnup_radius is None

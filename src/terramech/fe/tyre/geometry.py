@@ -55,13 +55,25 @@ class TyreSection:
         Radius [m] where the carcass cords end on the lower sidewall (design note and thesis appendix B1: the
         carcass membrane runs from (0.3635, 0) to (0.2625, ±0.1024) m; below it the section is rubber and the
         bead).  None: cords down to the bead.
+    turnup_radius : float or None
+        Radius [m] where the carcass turn-up ends (None: no turn-up).  Thesis §4.2: the carcass "covers the side
+        walls and surrounds the bead", i.e. the ply wraps round the bead core and runs back up the outside of
+        the lower sidewall (the turn-up), as in every radial tyre; its end height is not given (Fig 4.2
+        missing).  Default 0.29 m, 43 % of the section height (0.381 − 0.2219 m) above the rim seat, a
+        "high turn-up" of light-truck construction (see docs/fe_tyre/RESULTS.md, "Section geometry").  The
+        turn-up's cords (the carcass's area, spacing and material, radial) are hosted by the row outside the
+        carcass row (the belt host row, which carries no belt below the belt edges), so the two plies and the
+        rubber between them make the lower sidewall a sandwich: stiff in meridional bending (the [0,0] lateral
+        mode), no stiffer in in-plane shear (the torsional mode; radial cords add no shear stiffness).
     bead_clamp_radius : float
         Radius below which the bead region is held rigidly [m]: the steel bead core (thesis appendix B1: a bead
         element of steel, E = 210 GPa) and the rim seat and flange (17 in rim, flange 17.5 mm high).
     tread_thickness : float
         Rubber over the carcass line on the centre plane [m] (outer radius − crown radius by default).
     sidewall_thickness : float
-        Total wall thickness in the sidewall [m].
+        Total wall thickness in the sidewall [m] (6 mm: the sidewall gauge of a P-metric radial at its widest
+        point; 7.5 mm before 2026-12-14, which with the turn-up left the torsional [0,0] mode 5-7 % high at the
+        identification's optimum, docs/fe_tyre/RESULTS.md "Section geometry").
     bead_thickness : float
         Total wall thickness at the bead [m].
     inner_thickness : float
@@ -84,8 +96,9 @@ class TyreSection:
     max_width_radius: float = 0.300
     bead_clamp_radius: float = 0.2336
     carcass_end_radius: float | None = None
+    turnup_radius: float | None = 0.29
     tread_thickness: float | None = None
-    sidewall_thickness: float = 0.0075
+    sidewall_thickness: float = 0.006
     bead_thickness: float = 0.016
     inner_thickness: float = 0.0025
     carcass_row_thickness: float = 0.0015
@@ -102,6 +115,15 @@ class TyreSection:
             raise ParameterError("radii", (self.bead_radius, self.max_width_radius, self.belt_edge_radius,
                                            self.crown_radius, self.outer_radius),
                                  "bead < max width < belt edge < crown < outer radius", ctx)
+        if self.turnup_radius is not None:
+            if self.carcass_end_radius is not None:
+                raise ParameterError("turnup_radius", self.turnup_radius,
+                                     "None when carcass_end_radius is set (a carcass ending on the sidewall has "
+                                     "no turn-up round the bead)", ctx)
+            if not self.bead_radius < self.turnup_radius < self.belt_edge_radius:
+                raise ParameterError("turnup_radius", self.turnup_radius,
+                                     f"between the bead radius {self.bead_radius:g} m and the belt-edge radius "
+                                     f"{self.belt_edge_radius:g} m", ctx)
         if self.carcass_row_thickness / 2 >= self.inner_thickness:
             raise ParameterError("carcass_row_thickness", self.carcass_row_thickness,
                                  f"< 2 × inner_thickness = {2 * self.inner_thickness:g} m", ctx)
@@ -159,7 +181,7 @@ def carcass_line(section: TyreSection, n_elements: int, grading: float = 1.0,
     grading : float
         >1 puts stations closer in the crown (the arc-length parameter is warped symmetrically).
     align_zones : bool
-        Put stations exactly at the belt edges and at the bead-clamp radius, with uniform spacing inside each
+        Put stations exactly at the belt edges, the carcass end or turn-up end and the bead-clamp radius, with uniform spacing inside each
         zone (elements shared in proportion to the zones' lengths): refinement then keeps the belt width and the
         clamped length fixed (ignores ``grading``).
     """
@@ -191,8 +213,8 @@ def carcass_line(section: TyreSection, n_elements: int, grading: float = 1.0,
 
 def _zone_stations(section: TyreSection, spline: CubicSpline, fine: np.ndarray, arc: np.ndarray,
                    n_half: int) -> np.ndarray:
-    """Arc lengths from the centre plane of the stations of the +z half: zones centre–belt edge, belt edge–clamp
-    radius, clamp radius–bead, each uniformly divided (at least one element each)."""
+    """Arc lengths from the centre plane of the stations of the +z half: zones centre–belt edge, belt edge–(turn-up
+    end)–(carcass end)–clamp radius, clamp radius–bead, each uniformly divided (at least one element each)."""
     total = arc[-1]
     rz = spline(fine)
     right = fine >= fine[len(fine) // 2]
@@ -203,13 +225,14 @@ def _zone_stations(section: TyreSection, spline: CubicSpline, fine: np.ndarray, 
     lower = s_right > s_belt
     at_radius = lambda r: float(np.interp(r, r_right[lower][::-1], s_right[lower][::-1]))  # noqa: E731
     marks = [s_belt]
-    if section.carcass_end_radius is not None:
-        marks.append(at_radius(section.carcass_end_radius))
+    for radius in (section.turnup_radius, section.carcass_end_radius):
+        if radius is not None:
+            marks.append(at_radius(radius))
     marks.append(at_radius(section.bead_clamp_radius))
-    edges = np.r_[0.0, marks, total / 2]
+    edges = np.r_[0.0, sorted(marks), total / 2]
     lengths = np.diff(edges)
     counts = np.maximum(1, np.round(n_half * lengths / lengths.sum()).astype(int))
-    widest = int(np.argmax(lengths[1:])) + 1  # the sidewall zone takes up the rounding
+    widest = int(np.argmax(lengths[1:])) + 1  # the longest sidewall zone takes up the rounding
     counts[widest] = n_half - (counts.sum() - counts[widest])
     if counts[widest] < 1:
         raise ParameterError("n_meridional", 2 * n_half, "more elements: every zone needs at least one")
@@ -295,6 +318,8 @@ class SectionMesh:
     in_carcass: np.ndarray  #: (n_stations − 1,) bool: element column carries carcass cords
     clamped: np.ndarray  #: (n_stations, n_levels) bool: node held by the rim
     meridian: np.ndarray  #: (n_stations − 1, 2) unit meridional tangent (dr, dz) at element-column centres
+    #: (n_stations − 1,) bool: element column carries the carcass turn-up in its belt host row (None: nowhere)
+    in_turnup: np.ndarray | None = None
 
 
 def section_mesh(section: TyreSection, mesh: MeshSpec = MeshSpec()) -> SectionMesh:
@@ -317,6 +342,9 @@ def section_mesh(section: TyreSection, mesh: MeshSpec = MeshSpec()) -> SectionMe
     in_carcass = np.ones(len(zc), dtype=bool)
     if section.carcass_end_radius is not None:
         in_carcass = (uc < 0.5) | (rc > section.carcass_end_radius)
+    in_turnup = np.zeros(len(zc), dtype=bool)
+    if section.turnup_radius is not None:
+        in_turnup = (uc > 0.5) & (rc < section.turnup_radius) & ~in_belt
     # rim and bead core: the end line at each bead and every bead-region node below the clamp radius
     clamped = np.zeros(nodes.shape[:2], dtype=bool)
     clamped[0, :] = clamped[-1, :] = True
@@ -328,7 +356,7 @@ def section_mesh(section: TyreSection, mesh: MeshSpec = MeshSpec()) -> SectionMe
     mer /= np.hypot(*mer.T)[:, None]
     _check_positive_areas(nodes)
     return SectionMesh(nodes_rz=nodes, row_kind=rows, line=line, in_belt=in_belt, in_carcass=in_carcass,
-                       clamped=clamped, meridian=mer)
+                       clamped=clamped, meridian=mer, in_turnup=in_turnup)
 
 
 def _quad_areas(nodes: np.ndarray) -> np.ndarray:

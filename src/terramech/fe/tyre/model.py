@@ -40,7 +40,11 @@ class ElementMaterials:
 
 
 def element_materials(model: TyreModel, sm: SectionMesh | None = None) -> ElementMaterials:
-    """Assign rubber or a homogenised cord layer to every element of the section (module materials)."""
+    """Assign rubber or a homogenised cord layer to every element of the section (module materials).
+
+    The carcass row carries the carcass cords; the belt host row carries both belts between the belt edges and
+    the carcass turn-up (the carcass cords, radial) where ``sm.in_turnup`` (``TyreSection.turnup_radius``).
+    """
     sm = sm if sm is not None else section_mesh(model.section, model.mesh)
     mat = model.materials
     thick = row_thickness(sm)
@@ -48,15 +52,15 @@ def element_materials(model: TyreModel, sm: SectionMesh | None = None) -> Elemen
     kind = np.full((n_s, n_r), "rubber", dtype=object)
     density = np.full((n_s, n_r), mat.rubber_density)
     layers: dict[tuple[int, int], LayerMaterial] = {}
+    turnup = sm.in_turnup if sm.in_turnup is not None else np.zeros(n_s, dtype=bool)
     for j, row in enumerate(sm.row_kind):
         for i in range(n_s):
-            if row == ROW_CARCASS and sm.in_carcass[i]:
-                layer = carcass_layer(mat, sm.meridian[i], thick[i, j])
+            if (row == ROW_CARCASS and sm.in_carcass[i]) or (row == ROW_BELT and turnup[i]):
+                layer, kind[i, j] = carcass_layer(mat, sm.meridian[i], thick[i, j]), "carcass"
             elif row == ROW_BELT and sm.in_belt[i]:
-                layer = belt_layer(mat, sm.meridian[i], thick[i, j])
+                layer, kind[i, j] = belt_layer(mat, sm.meridian[i], thick[i, j]), "belt"
             else:
                 continue
-            kind[i, j] = "carcass" if row == ROW_CARCASS else "belt"
             density[i, j] = layer.density
             layers[(i, j)] = layer
     return ElementMaterials(kind=kind, density=density, layers=layers)
