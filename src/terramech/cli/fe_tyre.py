@@ -296,11 +296,13 @@ def footprint(belt_area, carcass_area, c10, n_meridional, n_tread, sector_deg, w
                 meta[f"deflection at {w / 1e3:g} kN, {tag} [cm]"] = round(r.deflection_at(w) * 100, 3)
     meta["thesis §5.2.1"] = "2.23 cm at 242 kPa, 5 kN; 2.91 cm at 200 kPa"
     if data_out is not None and plain:
-        mat = model.materials
+        mat, sec = model.materials, model.section
+        turnup = "none" if sec.turnup_radius is None else f"r {sec.turnup_radius:g} m"
         write_stiffness_table(plain, data_out, source=(
             f"terramech fe tyre footprint, CalculiX 2.20; mesh {n_meridional}x{n_tread}, {n_contact}+{n_rest} "
-            f"circumferential, {increments} increments; A_belt {mat.belt_area:.4g} m2, A_carcass "
-            f"{mat.carcass_area:.4g} m2, C10 {mat.c10:.4g} Pa (long-term)"))
+            f"circumferential, {increments} increments; sidewall {sec.sidewall_thickness * 1e3:g} mm, carcass "
+            f"turn-up {turnup}; A_belt {mat.belt_area:.4g} m2, A_carcass {mat.carcass_area:.4g} m2, "
+            f"C10 {mat.c10:.4g} Pa (long-term)"))
         click.echo(f"wrote {data_out}", err=True)
     emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta, max_rows=60)
     if plot_path:
