@@ -42,9 +42,10 @@ def test_larger_belt_angle_gives_more_deflection(tmp_path):
     d = {}
     for angle in (18.0, 22.0):
         m = model.with_materials(belt_angle=float(np.radians(angle)))
-        # 30 increments: with 20, ccx 2.20 cut the ±22° run below its minimum increment (measured 2026-12-14;
-        # 16 and 30 both converge and agree to 0.02 %)
-        r = run_footprint(FootprintJob(m, 242e3, travel=0.03, n_contact=8, n_rest=6, increments=30),
+        # 16 increments: ccx 2.20 cuts some ±22° runs below its minimum increment, depending on the increment
+        # count (measured 2026-12-14: previous section, 20 fails, 16 and 30 converge and agree to 0.02 %; with the
+        # carcass turn-up and 6 mm sidewall, 24 and 30 fail, 16 converges)
+        r = run_footprint(FootprintJob(m, 242e3, travel=0.03, n_contact=8, n_rest=6, increments=16),
                           str(tmp_path / f"a{angle:g}"))
         d[angle] = r.deflection_at(5e3)
     assert d[22.0] > d[18.0]
