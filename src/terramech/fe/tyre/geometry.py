@@ -181,9 +181,9 @@ def carcass_line(section: TyreSection, n_elements: int, grading: float = 1.0,
     grading : float
         >1 puts stations closer in the crown (the arc-length parameter is warped symmetrically).
     align_zones : bool
-        Put stations exactly at the belt edges, the carcass end or turn-up end and the bead-clamp radius, with uniform spacing inside each
-        zone (elements shared in proportion to the zones' lengths): refinement then keeps the belt width and the
-        clamped length fixed (ignores ``grading``).
+        Put stations exactly at the belt edges, the carcass end or turn-up end and the bead-clamp radius, with
+        uniform spacing inside each zone (elements shared in proportion to the zones' lengths): refinement then
+        keeps the belt width, the turn-up height and the clamped length fixed (ignores ``grading``).
     """
     if n_elements < 8 or n_elements % 2:
         raise ParameterError("n_meridional", n_elements, "an even integer >= 8")
