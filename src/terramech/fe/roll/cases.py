@@ -626,7 +626,6 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     tu = case.time_unit
     t_grav = case.gravity_time * tu
     t_load = t_grav + case.load_ramp * tu  # end of the load ramp [s]
-    t_total = t_grav + case.run_time * tu
     q = case.load
     mass = ctrl.mass_scaling * q / GRAVITY
     inertia = case.inertia_ratio * mass * r * r
@@ -639,6 +638,38 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
                      fy=ramp(-q, t_grav, t_load - t_grav), damping_y=damp)
     model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(case.friction),
                      initial_stress="zero" if t_grav > 0.0 else "geostatic")
+    fields = roll(model, body, case, grid.depth + r, t_grav, t_load, q, 1.0, progress)
+    return RollingResult(*fields[:14], tu, model.n_particles, fields[14], _time.perf_counter() - t0, grid.cell,
+                         *fields[15:], case)
+
+
+def roll(model, body: RigidBody, case: RollingCase, y_surface: float, t_grav: float, t_load: float, load: float,
+         scale: float, progress: Progress | None = None, **profile) -> tuple:
+    """Run a rolling protocol on a built model (2D :class:`MpmModel` or 3D half model) and reduce its records.
+
+    Shared by :func:`run_rolling` and the 3D ``run_rolling_3d``: gravity ramp, ``case.records`` records of the
+    step-averaged wheel forces (× ``scale``: 1 in plane strain, 2 for a half model, so that the forces and the
+    kinetic energy are the whole wheel's), frame snapshots, the steady state of :func:`steady_state`, the surface
+    profile (``profile``: keyword arguments of ``model.surface_profile``) and the heap ahead of the wheel.
+
+    Parameters
+    ----------
+    y_surface : float
+        Height [m] of the wheel centre when it touches the undisturbed surface (sinkage = y_surface − y_centre).
+    t_grav, t_load : float
+        End of the gravity ramp and of the load ramp [s].
+    load : float
+        Vertical load Q of the whole wheel [N] (per metre in plane strain).
+
+    Returns
+    -------
+    tuple
+        ``(t, x, sinkage, fx, fy, torque, omega, slip, kinetic_energy, steady, surface_x, surface_dy, heap,
+        frames, n_steps, inertia_ratio, peak_sinkage, mean_sinkage, mean_fx)``, in the order of
+        :class:`RollingResult`'s fields.
+    """
+    d, r = case.wheel.diameter, case.wheel.radius
+    t_total = t_grav + case.run_time * case.time_unit
     gravity = ramp(1.0, 0.0, t_grav)
     n_steps = int(math.ceil(t_total / model.dt))
     every = max(1, n_steps // case.records)
@@ -647,11 +678,13 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     acc = np.zeros(3)
     n_acc = 0
     frames = []
-    y_surface = grid.depth + r
+    dim = model.x.shape[1]
 
     def snapshot() -> None:
-        frames.append({"time": model.time, "x": model.x[:, 0].copy(), "y": model.x[:, 1].copy(),
-                       "plastic": model.plastic.copy(), "wheel": body.centre.copy()})
+        frame = {"time": model.time, "x": model.x[:, 0].copy(), "y": model.x[:, 1].copy()}
+        if dim == 3:
+            frame["z"] = model.x[:, 2].copy()
+        frames.append({**frame, "plastic": model.plastic.copy(), "wheel": body.centre.copy()})
 
     if 0 in frame_at:
         snapshot()
@@ -665,9 +698,8 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
             rec["t"].append(model.time)
             rec["x"].append(body.centre[0])
             rec["s"].append(y_surface - body.centre[1])
-            rec["fx"].append(acc[0] / n_acc)
-            rec["fy"].append(acc[1] / n_acc)
-            rec["tq"].append(acc[2] / n_acc)
+            for key, value in zip(("fx", "fy", "tq"), scale * acc / n_acc):
+                rec[key].append(value)
             rec["w"].append(body.angular_velocity)
             rec["ke"].append(model.kinetic_energy)
             acc[:] = 0.0
@@ -684,15 +716,13 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     with np.errstate(divide="ignore", invalid="ignore"):
         slip = np.where(np.abs(w) > 0.0, 1.0 - case.velocity / (np.abs(w) * r), np.nan)
     window = case.steady_window * d / case.velocity
-    steady = steady_state(t, sink, fx, tq, slip, t_load, window, case.steady_tolerance, d, q)
-    sx, sdy = model.surface_profile()
+    steady = steady_state(t, sink, fx, tq, slip, t_load, window, case.steady_tolerance, d, load)
+    sx, sdy = model.surface_profile(**profile)
     ahead = (sx > body.centre[0]) & (sx < body.centre[0] + d)
-    heap = float(np.nanmax(sdy[ahead])) if np.any(ahead) else math.nan
-    ke = np.array(rec["ke"])
-    work = q * max(float(sink[-1]), 1e-12) + abs(float(np.mean(fx[t >= t_load]))) * (body.centre[0] - case.start)
-    inertia_ratio = float(np.max(ke[t >= t_load]) / work) if np.any(t >= t_load) else math.nan
+    heap = float(np.nanmax(sdy[ahead])) if np.any(ahead & np.isfinite(sdy)) else math.nan
+    ke = scale * np.array(rec["ke"])
     after = t >= t_load
-    return RollingResult(t, np.array(rec["x"]), sink, fx, np.array(rec["fy"]), tq, w, slip, ke, steady, sx, sdy,
-                         heap, frames, tu, model.n_particles, n_steps, _time.perf_counter() - t0, grid.cell,
-                         inertia_ratio, float(np.max(sink)), float(np.mean(sink[after])), float(np.mean(fx[after])),
-                         case)
+    work = load * max(float(sink[-1]), 1e-12) + abs(float(np.mean(fx[after]))) * (body.centre[0] - case.start)
+    inertia_ratio = float(np.max(ke[after]) / work) if np.any(after) else math.nan
+    return (t, np.array(rec["x"]), sink, fx, np.array(rec["fy"]), tq, w, slip, ke, steady, sx, sdy, heap, frames,
+            n_steps, inertia_ratio, float(np.max(sink)), float(np.mean(sink[after])), float(np.mean(fx[after])))

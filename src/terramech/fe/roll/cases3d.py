@@ -23,7 +23,7 @@ import numpy as np
 
 from ...constants import GRAVITY
 from ...errors import ParameterError, check_range
-from .cases import (ColumnCase, ColumnResult, Progress, RollingCase, RollingResult, WheelGeometry, steady_state,
+from .cases import (ColumnCase, ColumnResult, Progress, RollingCase, RollingResult, WheelGeometry, roll,
                     thesis_soil)
 from .contact import ContactLaw
 from .grid3d import Grid3D
@@ -316,7 +316,6 @@ def run_rolling_3d(case: RollingCase3D, progress: Progress | None = None) -> Rol
     tu = pc.time_unit
     t_grav = pc.gravity_time * tu
     t_load = t_grav + pc.load_ramp * tu
-    t_total = t_grav + pc.run_time * tu
     q_half = 0.5 * case.load
     mass = ctrl.mass_scaling * q_half / GRAVITY
     damp = pc.wheel_damping * 2.0 * math.sqrt(soil.youngs_modulus * 0.5 * geo.width * mass)
@@ -328,63 +327,9 @@ def run_rolling_3d(case: RollingCase3D, progress: Progress | None = None) -> Rol
                      fy=ramp(-q_half, t_grav, t_load - t_grav), damping_y=damp)
     model = MpmModel3D(grid, soil, ctrl, body=body, wheel=geo.shape_params(), contact=ContactLaw(pc.friction),
                        initial_stress="zero" if t_grav > 0.0 else "geostatic", dp_match=case.dp_match)
-    gravity = ramp(1.0, 0.0, t_grav)
-    n_steps = int(math.ceil(t_total / model.dt))
-    every = max(1, n_steps // pc.records)
-    frame_at = set(np.linspace(0, n_steps, pc.frames).astype(int).tolist()) if pc.frames else set()
-    rec = {k: [] for k in ("t", "x", "s", "fx", "fy", "tq", "w", "ke")}
-    acc = np.zeros(3)
-    n_acc = 0
-    frames = []
-    y_surface = grid.depth + r
-
-    def snapshot() -> None:
-        frames.append({"time": model.time, "x": model.x[:, 0].copy(), "y": model.x[:, 1].copy(),
-                       "z": model.x[:, 2].copy(), "plastic": model.plastic.copy(), "wheel": body.centre.copy()})
-
-    if 0 in frame_at:
-        snapshot()
-    for k in range(n_steps):
-        if t_grav > 0.0:
-            model.gravity_factor = gravity(model.time)
-        model.step()
-        acc += (body.drive[0], model.contact_resultant[1], body.drive[2])
-        n_acc += 1
-        if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
-            rec["t"].append(model.time)
-            rec["x"].append(body.centre[0])
-            rec["s"].append(y_surface - body.centre[1])
-            for key, value in zip(("fx", "fy", "tq"), 2.0 * acc / n_acc):
-                rec[key].append(value)
-            rec["w"].append(body.angular_velocity)
-            rec["ke"].append(model.kinetic_energy)
-            acc[:] = 0.0
-            n_acc = 0
-            if progress is not None:
-                progress((k + 1) / n_steps)
-        if (k + 1) in frame_at:
-            snapshot()
-    t = np.array(rec["t"])
-    sink = np.array(rec["s"])
-    fx = np.array(rec["fx"])
-    tq = np.array(rec["tq"]) if pc.mode == "driven" else np.zeros_like(t)
-    w = np.array(rec["w"])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        slip = np.where(np.abs(w) > 0.0, 1.0 - pc.velocity / (np.abs(w) * r), np.nan)
-    q = case.load
-    steady = steady_state(t, sink, fx, tq, slip, t_load, pc.steady_window * d / pc.velocity, pc.steady_tolerance,
-                          d, q)
-    sx, sdy = model.surface_profile(z_max=0.5 * geo.width)
-    ahead = (sx > body.centre[0]) & (sx < body.centre[0] + d)
-    heap = float(np.nanmax(sdy[ahead])) if np.any(ahead & np.isfinite(sdy)) else math.nan
-    ke = 2.0 * np.array(rec["ke"])  # whole model
-    after = t >= t_load
-    work = q * max(float(sink[-1]), 1e-12) + abs(float(np.mean(fx[after]))) * (body.centre[0] - pc.start)
-    inertia_ratio = float(np.max(ke[after]) / work) if np.any(after) else math.nan
-    return RollingResult3D(t, np.array(rec["x"]), sink, fx, np.array(rec["fy"]), tq, w, slip, ke, steady, sx, sdy,
-                           heap, frames, tu, model.n_particles, n_steps, _time.perf_counter() - t0, grid.cell,
-                           inertia_ratio, float(np.max(sink)), float(np.mean(sink[after])),
-                           float(np.mean(fx[after])), case, cpu_time=_time.process_time() - c0)
+    fields = roll(model, body, pc, grid.depth + r, t_grav, t_load, case.load, 2.0, progress, z_max=0.5 * geo.width)
+    return RollingResult3D(*fields[:14], tu, model.n_particles, fields[14], _time.perf_counter() - t0, grid.cell,
+                           *fields[15:], case, cpu_time=_time.process_time() - c0)
 
 
 def summary_json(result: RollingResult3D) -> dict:
