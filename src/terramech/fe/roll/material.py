@@ -119,10 +119,19 @@ class MpmSoil:
         return MATERIAL_DP, np.array([k, g, tan_beta, d, tan_psi])
 
 
-@_jitable
-def stress_update(kind, mp, deps, sig):
-    """Advance one particle's stress ``sig`` (4 components, in place) by the strain increment ``deps``.
+#: Tensor indices (i, j) of the kernels' stress components, in their order xx, yy, zz, xy, yz, xz (plane strain
+#: stores the first four, the 3D MPM all six).
+VOIGT_I = np.array([0, 1, 2, 0, 1, 0])
+VOIGT_J = np.array([0, 1, 2, 1, 2, 2])
 
+
+@_jitable
+def stress_update_components(kind, mp, deps, sig, n):
+    """Advance one particle's stress ``sig`` (its first ``n`` components in :data:`VOIGT_I`/:data:`VOIGT_J`
+    order, in place: 4 in plane strain, 6 in 3D) by the strain increment ``deps`` (tensor shears).
+
+    Elastic trial ``σ + λ tr(Δε) I + 2G Δε``, then the return mapping of ``kind`` on the 3×3 trial stress
+    (:func:`~terramech.fe.soil.plasticity.dp_return` / :func:`~terramech.fe.soil.plasticity.mc_return`).
     Returns the plastic multiplier of the return mapping (0 for an elastic step) — a measure of plastic
     straining used for output.
     """
@@ -130,28 +139,26 @@ def stress_update(kind, mp, deps, sig):
     g = mp[1]
     lam = k - 2.0 * g / 3.0
     tr = deps[0] + deps[1] + deps[2]
-    s0 = sig[0] + lam * tr + 2.0 * g * deps[0]
-    s1 = sig[1] + lam * tr + 2.0 * g * deps[1]
-    s2 = sig[2] + lam * tr + 2.0 * g * deps[2]
-    s3 = sig[3] + 2.0 * g * deps[3]
-    if kind == MATERIAL_ELASTIC:
-        sig[0] = s0
-        sig[1] = s1
-        sig[2] = s2
-        sig[3] = s3
-        return 0.0
     trial = np.zeros((3, 3))
-    trial[0, 0] = s0
-    trial[1, 1] = s1
-    trial[2, 2] = s2
-    trial[0, 1] = s3
-    trial[1, 0] = s3
+    for a in range(n):
+        t = sig[a] + lam * tr + 2.0 * g * deps[a] if a < 3 else sig[a] + 2.0 * g * deps[a]
+        if kind == MATERIAL_ELASTIC:
+            sig[a] = t
+        trial[VOIGT_I[a], VOIGT_J[a]] = t
+        trial[VOIGT_J[a], VOIGT_I[a]] = t
+    if kind == MATERIAL_ELASTIC:
+        return 0.0
     if kind == MATERIAL_DP:
         out, dgamma = dp_return(trial, k, g, mp[2], mp[3], mp[4])
     else:
         out, dgamma = mc_return(trial, k, g, mp[2], mp[3], mp[4])
-    sig[0] = out[0, 0]
-    sig[1] = out[1, 1]
-    sig[2] = out[2, 2]
-    sig[3] = 0.5 * (out[0, 1] + out[1, 0])
+    for a in range(n):
+        sig[a] = out[a, a] if a < 3 else 0.5 * (out[VOIGT_I[a], VOIGT_J[a]] + out[VOIGT_J[a], VOIGT_I[a]])
     return dgamma
+
+
+@_jitable
+def stress_update(kind, mp, deps, sig):
+    """Advance one particle's plane-strain stress ``sig`` (4 components, in place) by ``deps``; returns the
+    plastic multiplier (:func:`stress_update_components` with n = 4)."""
+    return stress_update_components(kind, mp, deps, sig, 4)

@@ -20,8 +20,7 @@ import numpy as np
 
 from ...errors import ParameterError
 from ...soil.matching import MATCHES, mc_to_dp
-from ..soil.plasticity import dp_return, mc_return
-from .material import MATERIAL_DP, MATERIAL_ELASTIC, MpmSoil, _jitable
+from .material import MATERIAL_DP, MpmSoil, _jitable, stress_update_components
 
 
 def material_vector_3d(soil: MpmSoil, dp_match: str = "plane_strain") -> tuple[int, np.ndarray]:
@@ -42,47 +41,6 @@ def material_vector_3d(soil: MpmSoil, dp_match: str = "plane_strain") -> tuple[i
 
 @_jitable
 def stress_update_3d(kind, mp, deps, sig):
-    """Advance one particle's stress ``sig`` (6 components, in place) by the strain increment ``deps`` (6).
-
-    Elastic trial ``σ + λ tr(Δε) I + 2G Δε``, then the return mapping of ``kind``.  Returns the plastic
-    multiplier (0 for an elastic step).
-    """
-    k = mp[0]
-    g = mp[1]
-    lam = k - 2.0 * g / 3.0
-    tr = deps[0] + deps[1] + deps[2]
-    t0 = sig[0] + lam * tr + 2.0 * g * deps[0]
-    t1 = sig[1] + lam * tr + 2.0 * g * deps[1]
-    t2 = sig[2] + lam * tr + 2.0 * g * deps[2]
-    t3 = sig[3] + 2.0 * g * deps[3]
-    t4 = sig[4] + 2.0 * g * deps[4]
-    t5 = sig[5] + 2.0 * g * deps[5]
-    if kind == MATERIAL_ELASTIC:
-        sig[0] = t0
-        sig[1] = t1
-        sig[2] = t2
-        sig[3] = t3
-        sig[4] = t4
-        sig[5] = t5
-        return 0.0
-    trial = np.empty((3, 3))
-    trial[0, 0] = t0
-    trial[1, 1] = t1
-    trial[2, 2] = t2
-    trial[0, 1] = t3
-    trial[1, 0] = t3
-    trial[1, 2] = t4
-    trial[2, 1] = t4
-    trial[0, 2] = t5
-    trial[2, 0] = t5
-    if kind == MATERIAL_DP:
-        out, dgamma = dp_return(trial, k, g, mp[2], mp[3], mp[4])
-    else:
-        out, dgamma = mc_return(trial, k, g, mp[2], mp[3], mp[4])
-    sig[0] = out[0, 0]
-    sig[1] = out[1, 1]
-    sig[2] = out[2, 2]
-    sig[3] = 0.5 * (out[0, 1] + out[1, 0])
-    sig[4] = 0.5 * (out[1, 2] + out[2, 1])
-    sig[5] = 0.5 * (out[0, 2] + out[2, 0])
-    return dgamma
+    """Advance one particle's stress ``sig`` (6 components, in place) by the strain increment ``deps`` (6);
+    returns the plastic multiplier (:func:`terramech.fe.roll.material.stress_update_components` with n = 6)."""
+    return stress_update_components(kind, mp, deps, sig, 6)
