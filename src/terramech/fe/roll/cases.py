@@ -356,8 +356,24 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
                      vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
     law = case.contact if case.contact is not None else ContactLaw(case.friction)
     model = MpmModel(grid, soil, case.controls, body=body, contact=law, initial_stress="geostatic")
-    n_steps = int(math.ceil(case.max_sinkage_ratio * d / case.speed / model.dt))
-    every = max(1, n_steps // case.records)
+    s, q, n_steps = press(model, body, case.max_sinkage_ratio * d, case.speed, case.records, halves, progress)
+    rgd2 = soil.density * GRAVITY * d * d
+    chord = 2.0 * np.sqrt(np.clip(s * (d - s), 0.0, None))
+    return IndentationResult(s / d, q, q / rgd2, (2.0 + math.pi) * soil.cohesion * chord, model.n_particles,
+                             n_steps, _time.perf_counter() - t0, grid.cell)
+
+
+def press(model, body: RigidBody, depth: float, speed: float, records: int, scale: float,
+          progress: Progress | None = None) -> tuple[np.ndarray, np.ndarray, int]:
+    """Drive the wheel ``body`` of a built model down by ``depth`` [m] at ``speed`` [m/s] (indentation).
+
+    Shared by :func:`run_indentation` and the 3D ``run_indentation_3d``.  Returns the sinkage [m] and the
+    step-averaged vertical contact force × ``scale`` (whole wheel: 2 for a half model, 4 for a quarter model)
+    [N or N/m] at ``records`` records, and the number of steps.
+    """
+    y0 = float(body.centre[1])
+    n_steps = int(math.ceil(depth / speed / model.dt))
+    every = max(1, n_steps // records)
     s_hist, f_hist = [], []
     acc = [0.0, 0]
     for k in range(n_steps):
@@ -365,17 +381,12 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
         acc[0] += model.contact_resultant[1]
         acc[1] += 1
         if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
-            s_hist.append(centre0[1] - body.centre[1])
-            f_hist.append(halves * acc[0] / acc[1])
+            s_hist.append(y0 - body.centre[1])
+            f_hist.append(scale * acc[0] / acc[1])
             acc[0], acc[1] = 0.0, 0
             if progress is not None:
                 progress((k + 1) / n_steps)
-    s = np.array(s_hist)
-    q = np.array(f_hist)
-    rgd2 = soil.density * GRAVITY * d * d
-    chord = 2.0 * np.sqrt(np.clip(s * (d - s), 0.0, None))
-    return IndentationResult(s / d, q, q / rgd2, (2.0 + math.pi) * soil.cohesion * chord, model.n_particles,
-                             n_steps, _time.perf_counter() - t0, grid.cell)
+    return np.array(s_hist), np.array(f_hist), n_steps
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,7 @@ import numpy as np
 
 from ...constants import GRAVITY
 from ...errors import ParameterError, check_range
-from .cases import (ColumnCase, ColumnResult, Progress, RollingCase, RollingResult, WheelGeometry, roll,
+from .cases import (ColumnCase, ColumnResult, Progress, RollingCase, RollingResult, WheelGeometry, press, roll,
                     thesis_soil)
 from .contact import ContactLaw
 from .grid3d import Grid3D
@@ -183,22 +183,7 @@ def run_indentation_3d(case: IndentationCase3D, progress: Progress | None = None
                      vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
     model = MpmModel3D(grid, case.soil, case.controls, body=body, wheel=wheel.shape_params(),
                        contact=ContactLaw(case.friction), initial_stress="geostatic", dp_match=case.dp_match)
-    n_steps = int(math.ceil(case.max_sinkage_ratio * d / case.speed / model.dt))
-    every = max(1, n_steps // case.records)
-    s_hist, f_hist = [], []
-    acc = [0.0, 0]
-    for k in range(n_steps):
-        model.step()
-        acc[0] += model.contact_resultant[1]
-        acc[1] += 1
-        if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
-            s_hist.append(centre0[1] - body.centre[1])
-            f_hist.append(4.0 * acc[0] / acc[1])  # quarter model -> whole wheel
-            acc[0], acc[1] = 0.0, 0
-            if progress is not None:
-                progress((k + 1) / n_steps)
-    s = np.array(s_hist)
-    q = np.array(f_hist)
+    s, q, n_steps = press(model, body, case.max_sinkage_ratio * d, case.speed, case.records, 4.0, progress)
     scale = case.soil.density * GRAVITY * wheel.width * d * d
     return IndentationResult3D(s / d, q, q / scale, model.n_particles, n_steps, _time.perf_counter() - t0,
                                _time.process_time() - c0, (grid.cell, grid.hz))
