@@ -3,16 +3,21 @@ prints a JSON line: Q/(ρ·g·b·d²) at each increment, the out-of-balance rati
 steps, element count, wall and CPU time and the load average (docs/fe-soil.md, explicit solver).
 
 Usage: ``PYTHONPATH=src python benchmarks/fe_soil_explicit.py KIND LAW [STEPS_PER_INCREMENT] [INCREMENTS] [LEVEL]
-[SOLVER] [GEOMETRY]``, e.g. ``frictional drucker-prager 2000 20 0``; SOLVER ``implicit`` runs Newton on the same
-input; GEOMETRY ``3d`` runs the 3D quarter model (contact multiplier 3, as its other runs).
+[SOLVER] [GEOMETRY] [key=value ...]``, e.g. ``frictional drucker-prager 2000 20 0``; SOLVER ``implicit`` runs Newton
+on the same input; GEOMETRY ``3d`` runs the 3D quarter model (contact multiplier 3, as its other runs).  Options:
+``match=NAME`` (MC → DP match, default thesis), ``dilation=DEG`` (MC dilation angle ψ instead of the thesis's 0),
+``rounding=DEG`` (rounded Mohr-Coulomb with that Lode transition angle θT, :mod:`terramech.fe.soil.rounded`),
+``max_sd=X`` (final s/d, default 0.1), ``contact=X`` (contact multiplier).
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import sys
 import time
+from dataclasses import replace
 
 from terramech.errors import ConvergenceError
 from terramech.fe.soil.explicit import ExplicitSettings
@@ -20,6 +25,8 @@ from terramech.fe.soil.indentation import IndentationInput, run_indentation, run
 
 
 def main(argv: list[str]) -> dict:
+    options = dict(a.split("=", 1) for a in argv if "=" in a)
+    argv = [a for a in argv if "=" not in a]
     kind, law = argv[0], argv[1]
     steps = int(argv[2]) if len(argv) > 2 else 2000
     increments = int(argv[3]) if len(argv) > 3 else 20
@@ -27,11 +34,21 @@ def main(argv: list[str]) -> dict:
     solver = argv[5] if len(argv) > 5 else "explicit"
     geometry = argv[6] if len(argv) > 6 else "plane-strain"
     wall, cpu = time.perf_counter(), time.process_time()
-    inp = IndentationInput(thesis_soil(kind, law=law), max_sinkage_ratio=0.1, increments=increments,
-                           refinement=level, solver=solver, contact_multiplier=3.0 if geometry == "3d" else 10.0,
+    soil = thesis_soil(kind)
+    if "dilation" in options:
+        soil = replace(soil, dilation_angle=math.radians(float(options["dilation"])))
+    if law == "drucker-prager":
+        soil = soil.drucker_prager(options.get("match", "thesis"))
+    elif "rounding" in options:
+        from terramech.fe.soil.rounded import MCRounding
+
+        soil = replace(soil, rounding=MCRounding(math.radians(float(options["rounding"]))))
+    contact = float(options.get("contact", 3.0 if geometry == "3d" else 10.0))
+    inp = IndentationInput(soil, max_sinkage_ratio=float(options.get("max_sd", 0.1)), increments=increments,
+                           refinement=level, solver=solver, contact_multiplier=contact,
                            explicit=ExplicitSettings(steps_per_increment=steps, strict=False))
     out: dict = dict(kind=kind, law=law, solver=solver, steps_per_increment=steps, increments=increments,
-                     level=level, geometry=geometry, load_before=os.getloadavg()[0])
+                     level=level, geometry=geometry, options=options, load_before=os.getloadavg()[0])
     try:
         res = (run_indentation_3d if geometry == "3d" else run_indentation)(inp)
         out.update(ok=True, sinkage_ratio=res.sinkage_ratio.round(4).tolist(),

@@ -35,6 +35,7 @@ import numpy as np
 from ...errors import ConvergenceError, check_range
 from . import plasticity
 from .plasticity import _dp_core, _jitable, _mc_core, _mc_principal
+from .rounded import rounded_return, rounded_return_many, rounded_return_principal
 
 
 @dataclass(frozen=True)
@@ -91,11 +92,9 @@ class ExplicitSettings:
 # compiled internal force (numba when installed; the NumPy path of ExplicitSolid.force otherwise)
 # ----------------------------------------------------------------------------------------------------------------
 @_jitable
-def _mc_return_plane(trial, bulk, shear, sin_phi, cohesion, sin_psi):
-    """Mohr-Coulomb return of a plane-strain stress (σxz = σyz = 0): the in-plane principal stresses in closed
-    form instead of a 3×3 eigen solve, then the principal-space return of :mod:`.plasticity`.
-
-    Returns ``(stress, dgamma)`` as :func:`.plasticity.mc_return`."""
+def _plane_principal(trial):
+    """Principal stresses of a plane-strain stress (σxz = σyz = 0) in closed form: ``(sig_tr, vecs, order)``,
+    ``sig_tr`` descending, ``vecs`` the unsorted eigenvectors as columns and ``order`` the sorting indices."""
     sxx, syy, sxy, szz = trial[0, 0], trial[1, 1], 0.5 * (trial[0, 1] + trial[1, 0]), trial[2, 2]
     mean = 0.5 * (sxx + syy)
     rad = math.sqrt(0.25 * (sxx - syy) ** 2 + sxy * sxy)
@@ -107,17 +106,43 @@ def _mc_return_plane(trial, bulk, shear, sin_phi, cohesion, sin_psi):
     vecs[0, 1], vecs[1, 1] = -sn, cs
     vecs[2, 2] = 1.0
     order = np.argsort(-vals)
-    sig_tr = vals[order]
-    sig, dgamma, region, mmat = _mc_principal(sig_tr, bulk, shear, sin_phi, cohesion, sin_psi)
-    if region == plasticity.REGION_ELASTIC:
-        return trial.copy(), 0.0
+    return vals[order], vecs, order
+
+
+@_jitable
+def _from_principal(sig, vecs, order):
+    """The 3×3 stress Σ_k sig_k e_k⊗e_k of the sorted principal stresses ``sig`` (see :func:`_plane_principal`)."""
     stress = np.zeros((3, 3))
     for k in range(3):
         col = order[k]
         for i in range(3):
             for j in range(3):
                 stress[i, j] += sig[k] * vecs[i, col] * vecs[j, col]
-    return stress, dgamma
+    return stress
+
+
+@_jitable
+def _mc_return_plane(trial, bulk, shear, sin_phi, cohesion, sin_psi):
+    """Mohr-Coulomb return of a plane-strain stress (σxz = σyz = 0): the in-plane principal stresses in closed
+    form instead of a 3×3 eigen solve, then the principal-space return of :mod:`.plasticity`.
+
+    Returns ``(stress, dgamma)`` as :func:`.plasticity.mc_return`."""
+    sig_tr, vecs, order = _plane_principal(trial)
+    sig, dgamma, region, mmat = _mc_principal(sig_tr, bulk, shear, sin_phi, cohesion, sin_psi)
+    if region == plasticity.REGION_ELASTIC:
+        return trial.copy(), 0.0
+    return _from_principal(sig, vecs, order), dgamma
+
+
+@_jitable
+def _rounded_return_plane(trial, bulk, shear, sin_phi, cohesion, sin_psi, theta_t, apex):
+    """Rounded Mohr-Coulomb return (:func:`.rounded.rounded_return`) of a plane-strain stress, with the
+    closed-form in-plane principal stresses.  Returns ``(stress, dlambda)``."""
+    sig_tr, vecs, order = _plane_principal(trial)
+    sig, dlam, it = rounded_return_principal(sig_tr, bulk, shear, sin_phi, cohesion, sin_psi, theta_t, apex)
+    if dlam == 0.0:
+        return trial.copy(), 0.0
+    return _from_principal(sig, vecs, order), dlam
 
 
 @_jitable
@@ -134,7 +159,7 @@ def _elastic(kind, dim, trial, a, b, c):
                 ss += sij * sij
         q = math.sqrt(1.5 * ss)
         return q + a * p - b <= 1e-12 * (abs(b) + q + abs(p) + 1.0)
-    if dim != 2:
+    if dim != 2 or kind == 2:
         return False
     sxx, syy, sxy, szz = trial[0, 0], trial[1, 1], 0.5 * (trial[0, 1] + trial[1, 0]), trial[2, 2]
     mean = 0.5 * (sxx + syy)
@@ -147,12 +172,14 @@ def _elastic(kind, dim, trial, a, b, c):
 
 
 @_jitable
-def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a, b, c, stress_out, force):
+def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a, b, c, theta_t, apex, stress_out,
+                    force):
     """Trial stress (into ``stress_out``) and internal nodal force (into ``force``, flat) of the displacement
     ``u`` from the accepted state (``u_acc``, ``stress_acc``); returns the number of plastic points.
 
     ``kind`` 0: Drucker-Prager (a, b, c = tanβ, d, tanψ); 1: Mohr-Coulomb (sinφ, c, sinψ), in plane strain with
-    the closed-form in-plane principal stresses."""
+    the closed-form in-plane principal stresses; 2: rounded Mohr-Coulomb (:mod:`.rounded`; sinφ, c, sinψ and the
+    Lode transition angle ``theta_t`` [rad] and apex rounding ``apex`` [Pa], unused by kinds 0 and 1)."""
     nc, nb = cells.shape
     dim = dhdX.shape[1]
     nq = dhdX.shape[2]
@@ -181,6 +208,11 @@ def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a,
             else:
                 if kind == 0:
                     stress, dgamma, region, tangent = _dp_core(trial, bulk, shear, a, b, c, False)
+                elif kind == 2:
+                    if dim == 2:
+                        stress, dgamma = _rounded_return_plane(trial, bulk, shear, a, b, c, theta_t, apex)
+                    else:
+                        stress, dgamma = rounded_return(trial, bulk, shear, a, b, c, theta_t, apex)
                 elif dim == 2:
                     stress, dgamma = _mc_return_plane(trial, bulk, shear, a, b, c)
                 else:
@@ -238,6 +270,8 @@ class ExplicitSolid:
         self.npoints = region.mesh.npoints
         self.bulk, self.shear = soil.bulk_modulus, soil.shear_modulus
         self.strength = soil.strength()
+        #: (kind, a, b, c, θT [rad], a_apex [Pa]) of :func:`_internal_force`: kind 2 for the rounded Mohr-Coulomb
+        self.kernel_strength = soil.explicit_strength()
         self.stress = np.array(stress, dtype=float)
         self.trial_stress = self.stress.copy()
         self.u = np.zeros((self.npoints, self.dim))
@@ -263,19 +297,23 @@ class ExplicitSolid:
         self.u_trial = u
         kernel = _force_kernel() if compiled else None
         if kernel is not None:
-            kind, a, b, c = self.strength
+            kind, a, b, c, theta_t, apex = self.kernel_strength
             self.trial_stress = np.empty_like(self.stress)
             self.plastic_points = kernel(kind, u, self.u, self.cells, self.dhdX, self.dV, self.stress, self.bulk,
-                                         self.shear, float(a), float(b), float(c), self.trial_stress, self._force)
+                                         self.shear, float(a), float(b), float(c), float(theta_t), float(apex),
+                                         self.trial_stress, self._force)
             return self._force.copy()
         de = self.strain_increment(u - self.u)
         tr = de[0, 0] + de[1, 1] + de[2, 2]
         trial = self.stress + 2.0 * self.shear * de
         for i in range(3):
             trial[i, i] += (self.bulk - 2.0 * self.shear / 3.0) * tr
-        kind, a, b, c = self.strength
+        kind, a, b, c, theta_t, apex = self.kernel_strength
         pts = np.moveaxis(trial, (0, 1), (-2, -1))
-        stress, dgamma, _ = plasticity._many(kind, pts, self.bulk, self.shear, a, b, c, False)
+        if kind == 2:
+            stress, dgamma = rounded_return_many(pts, self.bulk, self.shear, a, b, c, theta_t, apex)
+        else:
+            stress, dgamma, _ = plasticity._many(kind, pts, self.bulk, self.shear, a, b, c, False)
         self.plastic_points = int(np.count_nonzero(dgamma))
         self.trial_stress = np.moveaxis(stress, (-2, -1), (0, 1))
         d = self.dim

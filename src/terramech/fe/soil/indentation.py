@@ -18,7 +18,7 @@ frictional soil where Newton cycles (docs/fe-soil.md).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -127,6 +127,9 @@ class IndentationInput:
         check_range("stall_tol", self.stall_tol, 0.0, 0.1, low_inclusive=False, high_inclusive=True)
         check_range("viscous_ratio", self.viscous_ratio, 0.0, None)
         _model.check_refinement(self.refinement)
+        if self.soil.rounding is not None and self.solver != "explicit":
+            raise ParameterError("solver", self.solver, "'explicit' for a rounded Mohr-Coulomb soil (SoilModel."
+                                 "rounding: no consistent tangent for Newton)", "IndentationInput")
         if self.integration not in _model.INTEGRATIONS:
             raise ParameterError("integration", self.integration, " or ".join(map(repr, _model.INTEGRATIONS)),
                                  "IndentationInput")
@@ -195,7 +198,8 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
         region, fieldc = _model.solid_field(mesh, "plane-strain", inp.integration)
         u = fieldc[0]
         soil = inp.soil
-        items = _model.soil_items(fieldc, soil, felupe_material(soil, viscous_ratio=inp.viscous_ratio), 1)
+        items = _model.soil_items(fieldc, soil, felupe_material(_implicit_soil(soil),
+                                                                viscous_ratio=inp.viscous_ratio), 1)
         solid = items[0]
         contact = fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
                                            friction=inp.friction, multiplier=inp.contact_multiplier,
@@ -220,6 +224,12 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
                 np.array([centre]), 1, 2.0 * inp.width, label="wheel indentation", what_to_try=what,
                 progress=progress, max_cutbacks=8, stall_tol=inp.stall_tol)
     return _result(inp, mesh, 2, timer, hist, force, ehist)
+
+
+def _implicit_soil(soil: SoilModel) -> SoilModel:
+    """The soil of the model's felupe items: the sharp Mohr-Coulomb for a rounded one (with the explicit solver
+    the felupe solid only sets the contact penalty scale from its elastic stiffness and is never solved)."""
+    return replace(soil, rounding=None) if soil.rounding is not None else soil
 
 
 def _result(inp: IndentationInput, mesh, dim: int, timer, hist, force, ehist) -> IndentationResult:
@@ -353,7 +363,7 @@ def run_indentation_3d(inp: IndentationInput, progress=None, *,
         centre = mesh.npoints - 1
         region, fieldc = _model.solid_field(mesh, "3d", inp.integration)
         soil = inp.soil
-        items = _model.soil_items(fieldc, soil, felupe_material(soil), 2)
+        items = _model.soil_items(fieldc, soil, felupe_material(_implicit_soil(soil)), 2)
         solid = items[0]
         items.append(fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
                                               axis=[0.0, 1.0, 0.0], friction=inp.friction,

@@ -18,6 +18,7 @@ import numpy as np
 from ...constants import GRAVITY
 from ...errors import ParameterError, check_range
 from . import plasticity
+from .rounded import MCRounding
 
 LAWS = ("mohr-coulomb", "drucker-prager")
 
@@ -44,6 +45,9 @@ class SoilModel:
         matches of :mod:`terramech.soil.matching` (:meth:`drucker_prager`).
     k0 : float or None
         Lateral earth pressure coefficient of the geostatic stress [-]; default ``ν/(1-ν)`` (elastic).
+    rounding : MCRounding or None
+        Mohr-Coulomb only: round the edges and apex of the surface (:mod:`.rounded`, after Abbo & Sloan 1995).
+        The rounded surface has no consistent tangent here: explicit solver only (:mod:`.explicit`).
     name : str
         Free text for messages and plots.
     """
@@ -60,6 +64,7 @@ class SoilModel:
     tan_psi: float = 0.0
     k0: float | None = None
     name: str = ""
+    rounding: MCRounding | None = None
 
     def __post_init__(self) -> None:
         ctx = f"SoilModel {self.name!r}" if self.name else "SoilModel"
@@ -81,6 +86,9 @@ class SoilModel:
             check_range("tan_psi", self.tan_psi, 0.0, self.tan_beta, high_inclusive=True, unit="-", context=ctx)
             if self.dp_cohesion == 0.0 and self.tan_beta == 0.0:
                 raise ParameterError("dp_cohesion", 0.0, "> 0 when tan_beta = 0 (no strength at all)", ctx)
+        if self.rounding is not None and self.law != "mohr-coulomb":
+            raise ParameterError("rounding", self.rounding, "None for law 'drucker-prager' (the rounding is of the "
+                                 "Mohr-Coulomb surface)", ctx)
         if self.k0 is not None:
             check_range("k0", self.k0, 0.0, None, low_inclusive=False, unit="-", context=ctx)
 
@@ -112,6 +120,14 @@ class SoilModel:
             return 1, math.sin(self.friction_angle), self.cohesion, math.sin(self.dilation_angle)
         return 0, self.tan_beta, self.dp_cohesion, self.tan_psi
 
+    def explicit_strength(self) -> tuple[int, float, float, float, float, float]:
+        """``(kind, a, b, c, θT [rad], a_apex [Pa])`` for the explicit solver's kernel: :meth:`strength` with
+        zeros for the rounding, or kind 2 with the rounding of :attr:`rounding` (:mod:`.rounded`)."""
+        kind, a, b, c = self.strength()
+        if self.rounding is None:
+            return kind, a, b, c, 0.0, 0.0
+        return 2, a, b, c, self.rounding.lode_transition_angle, self.rounding.apex(a, b)
+
     def drucker_prager(self, match: str = "thesis") -> "SoilModel":
         """The Drucker-Prager soil matched to this Mohr-Coulomb soil (:func:`terramech.soil.matching.mc_to_dp`).
 
@@ -128,7 +144,7 @@ class SoilModel:
 
         dp = matching.mc_to_dp(self.cohesion, self.friction_angle, match, dilation_angle=self.dilation_angle)
         return replace(self, law="drucker-prager", tan_beta=math.tan(dp.beta), dp_cohesion=float(dp.d),
-                       tan_psi=math.tan(dp.dilation_angle), name=f"{self.name} (DP {match})".strip())
+                       tan_psi=math.tan(dp.dilation_angle), rounding=None, name=f"{self.name} (DP {match})".strip())
 
     @classmethod
     def from_soil(cls, soil, *, dilation_angle: float | None = None, law: str = "mohr-coulomb",
@@ -186,6 +202,10 @@ def felupe_material(model: SoilModel, apex_stiffness: float = 1e-3, viscous_rati
     """
     import felupe as fem
 
+    if model.rounding is not None:
+        raise ParameterError("rounding", model.rounding, "None for the implicit (Newton) solver: the rounded "
+                             "Mohr-Coulomb has no consistent tangent; use the explicit solver "
+                             "(IndentationInput(solver='explicit'))", f"SoilModel {model.name!r}")
     kind, a, b, c = model.strength()
     return fem.MaterialStrain(material=_soil_function, dim=3, statevars=((1,), (1,)), framework="small-strain",
                               bulk=model.bulk_modulus, shear=model.shear_modulus, kind=kind, a=a, b=b, c=c,
