@@ -7,7 +7,8 @@ Usage: ``PYTHONPATH=src python benchmarks/fe_soil_explicit.py KIND LAW [STEPS_PE
 on the same input; GEOMETRY ``3d`` runs the 3D quarter model (contact multiplier 3, as its other runs).  Options:
 ``match=NAME`` (MC → DP match, default thesis), ``dilation=DEG`` (MC dilation angle ψ instead of the thesis's 0),
 ``rounding=DEG`` (rounded Mohr-Coulomb with that Lode transition angle θT, :mod:`terramech.fe.soil.rounded`),
-``max_sd=X`` (final s/d, default 0.1), ``contact=X`` (contact multiplier).
+``max_sd=X`` (final s/d, default 0.1), ``contact=X`` (contact multiplier), ``friction=X`` (wheel–soil
+friction, default 0.5), ``max_relax=N`` (ExplicitSettings.max_relax_steps).
 """
 
 from __future__ import annotations
@@ -46,7 +47,9 @@ def main(argv: list[str]) -> dict:
     contact = float(options.get("contact", 3.0 if geometry == "3d" else 10.0))
     inp = IndentationInput(soil, max_sinkage_ratio=float(options.get("max_sd", 0.1)), increments=increments,
                            refinement=level, solver=solver, contact_multiplier=contact,
-                           explicit=ExplicitSettings(steps_per_increment=steps, strict=False))
+                           friction=float(options.get("friction", 0.5)),
+                           explicit=ExplicitSettings(steps_per_increment=steps, strict=False,
+                                                     max_relax_steps=int(options.get("max_relax", 20000))))
     out: dict = dict(kind=kind, law=law, solver=solver, steps_per_increment=steps, increments=increments,
                      level=level, geometry=geometry, options=options, load_before=os.getloadavg()[0])
     try:

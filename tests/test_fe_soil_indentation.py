@@ -65,11 +65,16 @@ def test_cohesive_curve_rises_monotonically_with_falling_slope(law):
     assert slopes[-3:].mean() < 0.5 * slopes[0]
 
 
-def _explicit(kind, law, *, steps=2000, increments=20, ratio=0.1, refinement=0):
-    """The explicit (dynamic relaxation) solver, level 0, 20 increments to s/d = 0.1 (docs/fe-soil.md)."""
+def _explicit(kind, law, *, steps=2000, increments=20, ratio=0.1, refinement=0, match="thesis", rounding=None):
+    """The explicit (dynamic relaxation) solver, level 0, 20 increments to s/d = 0.1 (docs/fe-soil.md);
+    ``rounding``: a :class:`terramech.fe.soil.rounded.MCRounding` for the Mohr-Coulomb soil."""
+    from dataclasses import replace
+
     from terramech.fe.soil.explicit import ExplicitSettings
 
-    soil = thesis_soil(kind, law=law)
+    soil = thesis_soil(kind, law=law, match=match)
+    if rounding is not None:
+        soil = replace(soil, rounding=rounding)
     return run_indentation(IndentationInput(soil, max_sinkage_ratio=ratio, increments=increments,
                                             refinement=refinement, solver="explicit",
                                             explicit=ExplicitSettings(steps_per_increment=steps)))
@@ -151,9 +156,11 @@ def test_mc_and_dp_are_close_at_small_sinkage(kind):
 def test_frictional_mohr_coulomb_explicit_reaches_full_sinkage_quasi_linear_start():
     """Mohr-Coulomb on the frictional soil, explicit solver (level 0): every increment to s/d = 0.1 reaches the
     equilibrium criteria; quasi-linear to s/d = 0.045 (R² > 0.9 of a line through the origin; measured 0.971),
-    beyond which the recorded loads scatter by about ±30 % (docs/fe-soil.md: the non-associated MC soil keeps
-    flowing at a falling load while the wheel is held), around a rising trend: the mean of the second half of
-    the curve is above 1.3 × that of the first (measured 6.81 / 3.70 = 1.84)."""
+    beyond which the recorded loads scatter by about ±30 % around a rising trend: the mean of the second half of
+    the curve is above 1.3 × that of the first (measured 6.81 / 3.70 = 1.84).  The scatter is not the loading
+    rate, non-associated flow, the Mohr-Coulomb corners, MC itself or the mesh level (docs/fe-soil.md, the
+    soil6 diagnosis: the same with 6000 steps, ψ = φ, the rounded surface, DP under the plane-strain match, and
+    level 1), so this test pins the usable start only."""
     res = _explicit("frictional", "mohr-coulomb")
     assert res.sinkage_ratio[-1] == pytest.approx(0.1)
     start = res.sinkage_ratio <= 0.0451
@@ -162,3 +169,36 @@ def test_frictional_mohr_coulomb_explicit_reaches_full_sinkage_quasi_linear_star
     assert 1 - ((q - k * s) ** 2).sum() / ((q - q.mean()) ** 2).sum() > 0.9
     half = len(res.load_ratio) // 2
     assert res.load_ratio[half:].mean() > 1.3 * res.load_ratio[:half].mean()
+
+
+@pytest.mark.slow
+def test_frictional_mc_and_dp_agree_at_small_sinkage_under_the_plane_strain_match():
+    """Frictional soil, explicit solver, s/d = 0.001 … 0.005 in 5 increments (level 0).
+
+    Theory: with ψ = ψ_DP = 0 the plastic flow is isochoric, and at a yielding point in plane strain it makes
+    s_z = 0; the Drucker-Prager cone is then the Mohr-Coulomb criterion with sinφ* = tanβ/√3 and
+    c*·cosφ* = d/√3.  The plane-strain match (tanβ = √3·sinφ, d = √3·c·cosφ) makes φ* = φ, c* = c: the same
+    plane-strain collapse loads, ratio 1; before collapse s_z ≠ 0 lets DP yield first (DP <= MC).  Asserted:
+    0.85 < DP/MC < 1.05 at each s/d (measured 0.90, 0.94, 0.96, 0.91, 0.94).  The thesis match (tanβ = 2·sinφ,
+    d = 2·c·cosφ; design note's choice) is the MC of φ* = 54.7°, c* = 1.41·c in plane strain, stronger: its
+    DP/MC is above the plane-strain match's at every s/d (measured 1.16, 1.28, 1.46, 1.38, 1.46)."""
+    kw = dict(ratio=0.005, increments=5)
+    mc = _explicit("frictional", "mohr-coulomb", **kw)
+    dp_ps = _explicit("frictional", "drucker-prager", match="plane_strain", **kw)
+    dp_thesis = _explicit("frictional", "drucker-prager", **kw)
+    ratio = dp_ps.load_ratio / mc.load_ratio
+    assert np.all((ratio > 0.85) & (ratio < 1.05))
+    assert np.all(dp_thesis.load_ratio > dp_ps.load_ratio)
+
+
+@pytest.mark.slow
+def test_rounded_mohr_coulomb_leaves_the_cohesive_curve_unchanged():
+    """The rounded Mohr-Coulomb (θT = 29°; φ = 0: Tresca, no apex) on the cohesive soil, explicit solver, level 0,
+    s/d to 0.05 in 10 increments: within 2 % of the sharp surface at every s/d.  The bound: ψ = 0 plane-strain
+    flow is at Lode angle 0, which the rounding does not change; states off θ = 0 change by at most
+    lode_bound(0, 29°) = 0.5 %; the rest is the path spread of the explicit solver (±2 % against Newton)."""
+    from terramech.fe.soil.rounded import MCRounding
+
+    sharp = _explicit("cohesive", "mohr-coulomb", ratio=0.05, increments=10)
+    rounded = _explicit("cohesive", "mohr-coulomb", ratio=0.05, increments=10, rounding=MCRounding())
+    np.testing.assert_allclose(rounded.load_ratio, sharp.load_ratio, rtol=0.02)

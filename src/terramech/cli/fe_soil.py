@@ -8,6 +8,8 @@ reads.
 
 from __future__ import annotations
 
+import math
+
 import click
 
 from ..errors import ParameterError, TerramechError
@@ -201,11 +203,14 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
 @click.option("--relax-tol", type=click.FloatRange(0.0, 1.0, min_open=True), default=None,
               help="Explicit solver: out-of-balance force ratio at which a held increment is in equilibrium "
                    "[default: ExplicitSettings].")
+@click.option("--rounding", type=Quantity("angle", "deg"), default=None,
+              help="Mohr-Coulomb with its edges and apex rounded beyond this Lode angle (e.g. 29deg; Abbo & Sloan "
+                   "1995; terramech.fe.soil.rounded); explicit solver only.")
 @_INCS
 @_REFINE
 @output_options
 def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geometry, contact_multiplier, solver,
-           explicit_steps, relax_tol, increments, refinement, csv_path, plot_path, as_json):
+           explicit_steps, relax_tol, rounding, increments, refinement, csv_path, plot_path, as_json):
     """Rigid wheel indentation (plane strain or 3D): Q/(ρ g b d²) against s/d."""
     try:
         from dataclasses import replace
@@ -214,6 +219,13 @@ def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geome
         from ..fe.soil.indentation import IndentationInput, run_indentation, run_indentation_3d, thesis_soil
 
         soil = thesis_soil(kind, diameter=diameter, law=_law_name(law), match=match)
+        if rounding is not None:
+            from ..fe.soil.rounded import MCRounding
+
+            if law != "mc":
+                raise ParameterError("--rounding", rounding, "only with --law mc (it rounds the Mohr-Coulomb "
+                                     "surface)")
+            soil = replace(soil, rounding=MCRounding(rounding))
         settings = ExplicitSettings()
         if explicit_steps is not None:
             settings = replace(settings, steps_per_increment=explicit_steps)
@@ -230,7 +242,8 @@ def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geome
             "force_N": res.force}
     meta = {"soil": soil.name, "law": _law_name(law), "geometry": geometry, "elements": res.elements,
             "nodes": res.nodes, "dofs": res.dofs, "wall_time_s": res.wall_time, "cpu_time_s": res.cpu_time,
-            "cutbacks": res.cutbacks, "stalled_solves": res.stalled_solves, "solver": solver}
+            "cutbacks": res.cutbacks, "stalled_solves": res.stalled_solves, "solver": solver,
+            "rounding_deg": None if rounding is None else math.degrees(rounding)}
     if res.explicit is not None:
         e = res.explicit
         meta.update(explicit_steps=e.steps, steps_per_increment=settings.steps_per_increment,

@@ -88,7 +88,8 @@ class IndentationInput:
     solver : str
         ``"implicit"`` (default: Newton with the consistent tangent, :func:`._model.run_increments`) or
         ``"explicit"`` (quasi-static dynamic relaxation, :mod:`.explicit`; plane strain only), the solver that
-        reaches s/d = 0.1 on the frictional soil.
+        reaches s/d = 0.1 on the frictional soil.  A rounded Mohr-Coulomb soil (``SoilModel.rounding``,
+        :mod:`.rounded`) needs ``"explicit"``.
     explicit : ExplicitSettings
         Settings of the explicit solver (loading rate, damping, mass scaling, equilibrium tolerance).
     integration : str
