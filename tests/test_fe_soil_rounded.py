@@ -179,3 +179,31 @@ def test_compiled_kernel_equals_numpy_path_for_the_rounded_law(geometry):
     f_sharp = ExplicitSolid(region, sharp, stress0).force(u)
     change = np.abs(f1 - f_sharp).max() / np.abs(f_sharp).max()
     assert 0.0 < change < 0.1
+
+
+def test_cli_indent_rounding_runs_explicit_and_is_refused_elsewhere():
+    """``terramech fe indent --rounding 29deg``: with the explicit solver one short increment of the frictional
+    soil gives a positive load within 10 % of the sharp surface's (s/d = 0.001: mostly elastic, and the rounding
+    moves the strength by at most 1.1 % at φ = 45°) and reports θT; with Newton, or with --law dp, a clear
+    error (exit code 2 or 1, the message names what to use)."""
+    pytest.importorskip("felupe")
+    import json
+
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    args = ["fe", "indent", "--soil", "frictional", "--solver", "explicit", "--max-sinkage-ratio", "0.001",
+            "--increments", "1", "--explicit-steps", "1000", "--json"]
+    runner = CliRunner()
+    rounded_run = runner.invoke(main, args + ["--rounding", "29deg"])
+    assert rounded_run.exit_code == 0, rounded_run.output
+    out = json.loads(rounded_run.stdout)
+    assert out["meta"]["rounding_deg"] == pytest.approx(29.0)
+    sharp = json.loads(runner.invoke(main, args).stdout)
+    assert out["load_ratio"][0] == pytest.approx(sharp["load_ratio"][0], rel=0.10)
+    implicit = runner.invoke(main, ["fe", "indent", "--soil", "frictional", "--rounding", "29deg",
+                                    "--max-sinkage-ratio", "0.001", "--increments", "1"])
+    assert implicit.exit_code != 0 and "explicit" in implicit.output
+    dp = runner.invoke(main, args + ["--rounding", "29deg", "--law", "dp"])
+    assert dp.exit_code != 0 and "--law mc" in dp.output
