@@ -8,7 +8,8 @@ on the same input; GEOMETRY ``3d`` runs the 3D quarter model (contact multiplier
 ``match=NAME`` (MC → DP match, default thesis), ``dilation=DEG`` (MC dilation angle ψ instead of the thesis's 0),
 ``rounding=DEG`` (rounded Mohr-Coulomb with that Lode transition angle θT, :mod:`terramech.fe.soil.rounded`),
 ``max_sd=X`` (final s/d, default 0.1), ``contact=X`` (contact multiplier), ``friction=X`` (wheel–soil
-friction, default 0.5), ``max_relax=N`` (ExplicitSettings.max_relax_steps).
+friction, default 0.5), ``max_relax=N`` (ExplicitSettings.max_relax_steps), ``length=X`` / ``depth=X`` (soil
+block half length and depth in wheel diameters, default 2 and 1).
 """
 
 from __future__ import annotations
@@ -48,6 +49,8 @@ def main(argv: list[str]) -> dict:
     inp = IndentationInput(soil, max_sinkage_ratio=float(options.get("max_sd", 0.1)), increments=increments,
                            refinement=level, solver=solver, contact_multiplier=contact,
                            friction=float(options.get("friction", 0.5)),
+                           domain_length=float(options.get("length", 2.0)) * 0.53,
+                           domain_depth=float(options.get("depth", 1.0)) * 0.53,
                            explicit=ExplicitSettings(steps_per_increment=steps, strict=False,
                                                      max_relax_steps=int(options.get("max_relax", 20000))))
     out: dict = dict(kind=kind, law=law, solver=solver, steps_per_increment=steps, increments=increments,
