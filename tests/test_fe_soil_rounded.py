@@ -207,3 +207,27 @@ def test_cli_indent_rounding_runs_explicit_and_is_refused_elsewhere():
     assert implicit.exit_code != 0 and "explicit" in implicit.output
     dp = runner.invoke(main, args + ["--rounding", "29deg", "--law", "dp"])
     assert dp.exit_code != 0 and "--law mc" in dp.output
+
+
+@pytest.mark.parametrize("sin_psi", [0.0, SIN_PHI])
+def test_cutting_plane_return_converges_without_the_tip_fallback(sin_psi):
+    """Compressive trial stresses up to 5 × |p| of deviatoric overshoot: every plastic return converges by the
+    cutting-plane iterations (no fallback to the tip, which only a trial beyond the tip may take) in at most 20
+    iterations (measured on the thesis frictional soil: mean 2.1–2.7, at most 5), and ends on the surface
+    (|F| within the iteration tolerance, 1e-10 of the trial's stress scale)."""
+    apex = _apex()
+    rng = np.random.default_rng(7)
+    plastic = 0
+    for _ in range(2000):
+        p = -rng.uniform(0.0, 2e5)
+        dev = rng.normal(size=3) * abs(p) * rng.uniform(0.0, 5.0)
+        trial = p + dev - dev.mean()
+        sig, dlam, iterations = rounded.rounded_return_principal(trial, K, G, SIN_PHI, COHESION, sin_psi, THETA_T,
+                                                                  apex)
+        if dlam > 0:
+            plastic += 1
+            assert 0 < iterations <= 20
+            # the iterations stop at |F| <= 1e-10 of the trial's stress scale
+            scale = np.abs(trial).sum() + COHESION
+            assert abs(rounded.rounded_yield(np.diag(sig), SIN_PHI, COHESION, THETA_T, apex)) <= 1e-10 * scale
+    assert plastic > 500

@@ -3,7 +3,8 @@
 Why: the sharp Mohr-Coulomb surface of :mod:`.plasticity` has edges (triaxial compression and extension) and an
 apex, where the flow direction jumps.  The frictional indentation (φ = 45°, ψ = 0, nearly no cohesion) flows
 under a held wheel beyond s/d ≈ 0.05 with the sharp surface (docs/fe-soil.md); a surface that is smooth
-everywhere but close to Mohr-Coulomb tests whether the edges are the cause.  This module adds the rounded
+everywhere but close to Mohr-Coulomb tests whether the edges are the cause (measured: they are not; the
+rounded surface scatters beyond s/d 0.045 as the sharp one, docs/fe-soil.md).  This module adds the rounded
 surface as a separate option (:attr:`.material.SoilModel.rounding`); :mod:`.plasticity` is not changed.
 
 The surface (tension positive, as :mod:`.plasticity`; p = tr σ / 3, σ̄ = sqrt(J2), Lode angle θ ∈ [-30°, 30°]
@@ -42,8 +43,8 @@ from dataclasses import dataclass
 from ...errors import check_range
 from .plasticity import _jitable, _principal
 
-__all__ = ["MCRounding", "rounded_return_many", "lode_constants", "lode_function", "lode_bound", "radius_ratio", "rounded_yield", "rounded_return",
-           "rounded_return_principal"]
+__all__ = ["MCRounding", "check_rounding", "lode_constants", "lode_function", "lode_bound", "radius_ratio",
+           "rounded_yield", "rounded_return", "rounded_return_principal", "rounded_return_many"]
 
 _SQRT3 = math.sqrt(3.0)
 _MAX_ITER = 100
