@@ -83,3 +83,29 @@ def test_explicit_3d_start_matches_implicit():
     explicit = run_indentation_3d(IndentationInput(soil, solver="explicit",
                                                    explicit=ExplicitSettings(steps_per_increment=2000), **common))
     np.testing.assert_allclose(explicit.load_ratio, implicit.load_ratio, rtol=0.04)
+
+
+@pytest.mark.slow
+def test_explicit_3d_frictional_curve_with_rollers_at_the_wheel_edge_is_the_plane_strain_curve():
+    """The 3D quarter model made plane strain (rollers at y = b/2, 132 hex20 at level 0, contact multiplier 3)
+    on the frictional soil (DP, thesis match), explicit, 20 increments to s/d = 0.1: the 3D machinery (20-node
+    contact faces, the penalty fixed at its start value) carries the quasi-linear plane-strain curve.  The
+    fitted slope of a line through the origin and Q at s/d = 0.1 are the plane-strain model's (187 quad8,
+    penalty 10) within 10 % (measured 31.42 against 32.10 at s/d 0.1; point ratios 0.82–1.17 as the two
+    meshes' contact fronts step at different s/d), and Q rises overall (no ±30 % oscillation beyond s/d 0.05
+    as in the full-width 3D run: that is a finite-width effect).  72 s CPU for the 3D run."""
+    from terramech.fe.soil.explicit import ExplicitSettings
+
+    soil = thesis_soil("frictional", law="drucker-prager")
+    settings = ExplicitSettings(steps_per_increment=2000)
+    kw = dict(max_sinkage_ratio=0.1, increments=20, refinement=0, solver="explicit", explicit=settings)
+    q3 = run_indentation_3d(IndentationInput(soil, contact_multiplier=3.0, **kw), lateral_extent=B / 2)
+    q2 = run_indentation(IndentationInput(soil, **kw))
+
+    def slope(res):
+        s, q = res.sinkage_ratio, res.load_ratio
+        return float(s @ q / (s @ s))
+
+    assert slope(q3) == pytest.approx(slope(q2), rel=0.10)
+    assert q3.load_ratio[-1] == pytest.approx(q2.load_ratio[-1], rel=0.10)
+    assert np.all(np.diff(q3.load_ratio) > -0.1 * q3.load_ratio[1:])
