@@ -7,6 +7,7 @@ width trend are marked slow (minutes each on the 2-core machine; timings in docs
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -15,37 +16,45 @@ import pytest
 pytest.importorskip("numba")
 
 from terramech.errors import ParameterError  # noqa: E402
-from terramech.fe.roll.cases import ColumnCase, RollingCase, thesis_soil  # noqa: E402
+from terramech.fe.roll.cases import ColumnCase, RollingCase, WheelGeometry, thesis_soil  # noqa: E402
 from terramech.fe.roll.cases3d import (IndentationCase3D, RollingCase3D, WheelGeometry3D,  # noqa: E402
                                        run_column_3d, run_indentation_3d, run_rolling_3d)
 from terramech.fe.roll.contact import ContactLaw  # noqa: E402
 from terramech.fe.roll.grid3d import Grid3D  # noqa: E402
-from terramech.fe.roll.kernels import SHAPE_CIRCLE  # noqa: E402
-from terramech.fe.roll.kernels3d import wheel_sdf  # noqa: E402
+from terramech.fe.roll.kernels import SHAPE_CIRCLE, body_sdf  # noqa: E402
+from terramech.fe.roll.kernels3d import wheel_params, wheel_sdf  # noqa: E402
 from terramech.fe.roll.material import MpmSoil  # noqa: E402
 from terramech.fe.roll.mpm import Controls  # noqa: E402
 from terramech.fe.roll.mpm3d import MpmModel3D  # noqa: E402
 from terramech.fe.roll.wheel import RigidBody  # noqa: E402
 
 
-def _wheel_model(backend: str, model: str, smoothing: str) -> MpmModel3D:
+_PLAIN = (0.15, 0.08, 0.02)  # (R, b/2, r_f) [m]
+#: the same wheel with 10 lateral lugs (e 25 mm, t 20 mm) and ribs (e 20 mm, t 20 mm, pitch 50 mm)
+_TREADED = tuple(wheel_params(0.15, 0.08, 0.02, 10, 0.025, 0.02, 0.02, 0.02, 0.05))
+
+
+def _wheel_model(backend: str, model: str, smoothing: str, wheel=_PLAIN) -> MpmModel3D:
     grid = Grid3D(length=0.5, depth=0.2, half_width=0.15, cell=0.05, clearance=0.3)
     soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
                    friction_angle=math.radians(30.0), dilation_angle=math.radians(5.0), model=model)
     body = RigidBody(SHAPE_CIRCLE, np.array([0.15, 0.0, 0.0, 0.0]), np.array([0.25, 0.2 + 0.15 - 0.004]),
                      mass=50.0, inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
     return MpmModel3D(grid, soil, Controls(backend=backend, smoothing=smoothing), body=body,
-                      wheel=np.array([0.15, 0.08, 0.02]), contact=ContactLaw(0.5))
+                      wheel=np.array(wheel), contact=ContactLaw(0.5))
 
 
-@pytest.mark.parametrize("model, smoothing", [("drucker-prager", "block"), ("mohr-coulomb", "none"),
-                                              ("drucker-prager", "cell")])
-def test_3d_numba_and_numpy_backends_give_the_same_run(model, smoothing):
+@pytest.mark.parametrize("model, smoothing, wheel", [("drucker-prager", "block", _PLAIN),
+                                                     ("mohr-coulomb", "none", _PLAIN),
+                                                     ("drucker-prager", "cell", _PLAIN),
+                                                     ("drucker-prager", "block", _TREADED)])
+def test_3d_numba_and_numpy_backends_give_the_same_run(model, smoothing, wheel):
     """The compiled 3D kernels and the NumPy fallback run the same operations in the same order: after 20 steps
-    of a loaded, rolling, yielding half model the states agree to 1e-12 (measured: bitwise equal)."""
+    of a loaded, rolling, yielding half model (treadless, or with lateral lugs and longitudinal ribs) the states
+    agree to 1e-12 (measured: bitwise equal)."""
     runs = []
     for backend in ("numba", "numpy"):
-        m = _wheel_model(backend, model, smoothing)
+        m = _wheel_model(backend, model, smoothing, wheel)
         touching = 0.0
         for _ in range(20):
             m.step()
@@ -63,16 +72,55 @@ def test_filleted_wheel_signed_distance_is_exact_on_tread_side_and_fillet():
     """Cylinder R = 0.3, b/2 = 0.1, fillet 0.02, axis through (1, 2): below the tread d = r − R with a radial
     normal; beside the side face d = |z| − b/2 with an axial normal; off the corner the distance to the fillet
     circle centred at (R − r_f, b/2 − r_f) in the (r, |z|) plane."""
-    wp = np.array([0.3, 0.1, 0.02])
-    d, nx, ny, nz = wheel_sdf(wp, 1.0, 2.0, 1.0, 1.6, 0.05)
+    wp = wheel_params(0.3, 0.1, 0.02)
+    d, nx, ny, nz = wheel_sdf(wp, 1.0, 2.0, 0.0, 1.0, 1.6, 0.05)
     assert d == pytest.approx(0.1) and (nx, ny, nz) == pytest.approx((0.0, -1.0, 0.0))
-    d, nx, ny, nz = wheel_sdf(wp, 1.0, 2.0, 1.1, 2.0, -0.15)
+    d, nx, ny, nz = wheel_sdf(wp, 1.0, 2.0, 0.0, 1.1, 2.0, -0.15)
     assert d == pytest.approx(0.05) and (nx, ny, nz) == pytest.approx((0.0, 0.0, -1.0))
     qr, qa = 0.35 - 0.28, 0.13 - 0.08
-    d, nx, ny, nz = wheel_sdf(wp, 1.0, 2.0, 1.0 + 0.35, 2.0, 0.13)
+    d, nx, ny, nz = wheel_sdf(wp, 1.0, 2.0, 0.0, 1.0 + 0.35, 2.0, 0.13)
     assert d == pytest.approx(math.hypot(qr, qa) - 0.02)
     assert (nx, ny, nz) == pytest.approx((qr / math.hypot(qr, qa), 0.0, qa / math.hypot(qr, qa)))
-    assert wheel_sdf(wp, 1.0, 2.0, 1.0, 1.75, 0.0)[0] < 0.0  # inside
+    assert wheel_sdf(wp, 1.0, 2.0, 0.0, 1.0, 1.75, 0.0)[0] < 0.0  # inside
+
+
+def test_treaded_wheel_is_the_2d_lugged_section_extruded_plus_longitudinal_ribs():
+    """Treads as geometry.  Lateral lugs: inside the width (away from the fillets) and outside the wheel, the 3D
+    distance and normal are exactly those of the 2D lugged section (:func:`kernels.body_sdf`), the lugs turn with
+    θ, and beside the side face a point inside a lug's section is |z| − b/2 from the wheel (the lug spans the width).  Longitudinal ribs (height e,
+    width t, pitch p): a point e/2 below the rim is inside a rib on the mid-plane and at z = ±p, and between the
+    ribs it is e/2 from the rim; a rib's side face is |z − z_rib| − t/2 away, its normal along the axle."""
+    rad, hb, rf, e, t = 0.3, 0.15, 0.01, 0.04, 0.03
+    wp = wheel_params(rad, hb, rf, lugs=8, lug_height=e, lug_width=t)
+    rng = np.random.default_rng(1)
+    checked = 0
+    for _ in range(400):
+        px, py = rng.uniform(-0.4, 0.4, 2)
+        pz = rng.uniform(-(hb - rf), hb - rf)
+        theta = rng.uniform(0.0, math.pi)
+        d2, n2x, n2y = body_sdf(SHAPE_CIRCLE, wp, 0.0, 0.0, theta, px, py)
+        if d2 <= 0.0:
+            continue
+        d3 = wheel_sdf(wp, 0.0, 0.0, theta, px, py, pz)
+        assert d3 == pytest.approx((d2, n2x, n2y, 0.0), abs=1e-14)
+        checked += 1
+    assert checked > 100
+    tip = (0.0, -(rad + 0.5 * e))  # mid-height of the first lug at θ = 0 (straight down)
+    assert wheel_sdf(wp, 0.0, 0.0, 0.0, *tip, 0.0)[0] == pytest.approx(-0.5 * t)  # t < e: nearest a lug face
+    assert wheel_sdf(wp, 0.0, 0.0, math.pi / 8, *tip, 0.0)[0] > 0.0  # the lug turned away: outside the rim
+    assert wheel_sdf(wp, 0.0, 0.0, 0.0, *tip, hb + 0.01)[0] == pytest.approx(0.01)
+    assert wheel_sdf(wheel_params(rad, hb, rf), 0.0, 0.0, 0.0, *tip, 0.0)[0] == pytest.approx(0.5 * e)
+
+    pitch = 0.07
+    ribs = wheel_params(rad, hb, rf, rib_height=e, rib_width=t, rib_pitch=pitch)
+    for zc in (0.0, pitch, -pitch):
+        assert wheel_sdf(ribs, 0.0, 0.0, 0.0, *tip, zc)[0] < 0.0
+        d, nx, ny, nz = wheel_sdf(ribs, 0.0, 0.0, 0.0, 0.0, -(rad + 0.01), zc + 0.5 * t + 0.005)
+        assert d == pytest.approx(0.005) and (nx, ny, nz) == pytest.approx((0.0, 0.0, 1.0))
+    assert wheel_sdf(ribs, 0.0, 0.0, 0.0, *tip, 0.5 * pitch)[0] == pytest.approx(0.5 * e)
+    assert wheel_sdf(ribs, 0.0, 0.0, 0.0, *tip, 2 * pitch)[0] > 0.0  # 2p + t/2 > b/2: no rib there
+    single = wheel_params(rad, hb, rf, rib_height=e, rib_width=t)
+    assert wheel_sdf(single, 0.0, 0.0, 0.0, *tip, pitch)[0] == pytest.approx(0.5 * e)
 
 
 def test_3d_gravity_column_reaches_the_k0_stress_state_in_both_lateral_directions():
@@ -158,10 +206,26 @@ def test_tiny_3d_driven_wheel_keeps_its_slip_and_pulls_instead_of_being_towed():
 
 
 
+def test_tiny_3d_treaded_wheels_ride_on_their_treads_and_taller_lugs_lower_the_slip():
+    """Treads as geometry on the tiny towed case.  Lateral lugs (12, t = 30 mm) of height e/d = 0.1 and 0.19, and
+    one longitudinal rib on the mid-plane (e = 53 mm, t = 40 mm): the rim (the sinkage is measured at the rim, the
+    treads not counted) rides higher than the treadless wheel's, with the tread tips in the soil (s + e > 0).  The
+    towed wheel then turns about the tips of the lugs in the soil, an effective radius near R + e, so its slip
+    i = 1 − V/(ωR) falls below the treadless wheel's and falls further for the taller lugs: the direction of
+    thesis Fig 3.18 ("as the e/d ratio increases, the mean slip ratio decreases").  Measured (4 cells per d):
+    slip −0.14 (treadless), −0.31 (e/d 0.1), −0.45 (e/d 0.19), −0.41 (rib)."""
+    plain = run_rolling_3d(_tiny_rolling())
+    lugs = [run_rolling_3d(_tiny_rolling(wheel=WheelGeometry(0.53, 12, e, 0.03))) for e in (0.053, 0.1)]
+    rib = run_rolling_3d(dataclasses.replace(_tiny_rolling(), rib_height=0.053, rib_width=0.04))
+    for res, e in ((lugs[0], 0.053), (lugs[1], 0.1), (rib, 0.053)):
+        assert -e < res.steady.sinkage < plain.steady.sinkage
+    assert lugs[1].steady.slip < lugs[0].steady.slip < plain.steady.slip
+
+
 def test_cli_run3d_writes_histories_and_a_summary_with_the_whole_wheels_load(tmp_path):
     """``terramech fe roll run3d --out DIR --json`` on the tiny case: the summary names the wheel width and b/d,
     its steady sinkage is the mean of histories.csv over the stated window after the load ramp, and a
-    too-narrow soil is a usage error (exit code 2)."""
+    too-narrow soil or a rib wider than the wheel is a usage error (exit code 2)."""
     import csv
     import json
 
@@ -186,6 +250,8 @@ def test_cli_run3d_writes_histories_and_a_summary_with_the_whole_wheels_load(tmp
     assert (tmp_path / "rolling.png").exists() and (tmp_path / "frame_001.png").exists()
     bad = CliRunner().invoke(main, ["fe", "roll", "run3d", "--width", "0.3m", "--soil-half-width", "0.3m"])
     assert bad.exit_code == 2 and "soil_half_width" in bad.output
+    bad = CliRunner().invoke(main, ["fe", "roll", "run3d", "--rib-height", "2cm", "--rib-width", "20cm"])
+    assert bad.exit_code == 2 and "rib_width" in bad.output  # a rib wider than the 16 cm wheel
 
 
 # ----------------------------------------------------------------------------------------------------------------

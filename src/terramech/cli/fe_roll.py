@@ -341,10 +341,17 @@ def indent_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Folder for histories.csv, surface.csv, summary.json and figures.")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as one JSON object.")
+@click.option("--lugs", type=int, default=0, show_default=True, help="Number of lateral treads across the width.")
+@click.option("--lug-height", type=Quantity("length", "m"), default="0m", help="Lateral tread height e.")
+@click.option("--lug-width", type=Quantity("length", "m"), default="0m", help="Lateral tread width t.")
+@click.option("--rib-height", type=Quantity("length", "m"), default="0m", help="Longitudinal tread height e.")
+@click.option("--rib-width", type=Quantity("length", "m"), default="0m", help="Longitudinal tread width t.")
+@click.option("--rib-pitch", type=Quantity("length", "m"), default="0m",
+              help="Longitudinal tread spacing along the axle (0: one rib on the mid-plane).")
 def run3d_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter, cells_per_diameter,
               mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp, side, gravity_time,
               smoothing, load_ratio, width, fillet_ratio, soil_half_width, lateral_refinement, dp_match, frames,
-              out_dir, as_json) -> None:
+              out_dir, as_json, lugs, lug_height, lug_width, rib_height, rib_width, rib_pitch) -> None:
     """Roll a rigid wheel of width b in 3D (half model, explicit MPM; thesis Figs 3.12-3.13); towed or driven."""
     from ..errors import TerramechError
     from ..fe.roll.cases3d import RollingCase3D, run_rolling_3d, summary_json
@@ -352,9 +359,11 @@ def run3d_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_r
     try:
         protocol = _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                                  cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start,
-                                 run_time, load_ramp, side, gravity_time, smoothing, load_ratio, frames=frames)
+                                 run_time, load_ramp, side, gravity_time, smoothing, load_ratio, lugs=lugs,
+                                 lug_height=lug_height, lug_width=lug_width, frames=frames)
         case = RollingCase3D(protocol, width=width, fillet_ratio=fillet_ratio, soil_half_width=soil_half_width,
-                             lateral_refinement=lateral_refinement, dp_match=dp_match)
+                             lateral_refinement=lateral_refinement, dp_match=dp_match, rib_height=rib_height,
+                             rib_width=rib_width, rib_pitch=rib_pitch)
         res = run_rolling_3d(case, progress=_progress("roll3d"))
     except TerramechError as exc:
         fail(exc)

@@ -76,7 +76,7 @@ def run_column_3d(case: ColumnCase, progress: Progress | None = None) -> ColumnR
 # ----------------------------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class WheelGeometry3D:
-    """A treadless rigid wheel of finite width.
+    """A rigid wheel of finite width, treadless or with treads as geometry.
 
     Parameters
     ----------
@@ -87,18 +87,48 @@ class WheelGeometry3D:
     fillet_ratio : float
         Edge-fillet radius as a fraction of d [-] (thesis §3.4: a fillet "was mandatory", size not given;
         default 0.05, i.e. 26.5 mm at d = 0.53 m, about half a coarse cell).
+    lugs : int
+        Lateral treads (grousers) across the whole width, equally spaced on the rim (0: none); their section is
+        the 2D wheel's (:class:`terramech.fe.roll.cases.WheelGeometry`, thesis Fig 3.18's e and t).
+    lug_height, lug_width : float
+        Lug height e and width t along the rim [m].
+    rib_height, rib_width : float
+        Longitudinal treads: rings of height ``rib_height`` e [m] above the rim and width ``rib_width`` t [m]
+        (along the axle; thesis Fig 3.16a, e/t), the first on the wheel's mid-plane (0, 0: none).
+    rib_pitch : float
+        Spacing of the ribs along the axle [m], centre to centre (0: one rib on the mid-plane; ribs are added at
+        ±pitch, ±2·pitch, … while they fit inside the width).
     """
 
     diameter: float = 0.53
     width: float = 0.16
     fillet_ratio: float = 0.05
+    lugs: int = 0
+    lug_height: float = 0.0
+    lug_width: float = 0.0
+    rib_height: float = 0.0
+    rib_width: float = 0.0
+    rib_pitch: float = 0.0
 
     def __post_init__(self) -> None:
         ctx = "WheelGeometry3D"
-        check_range("diameter", self.diameter, 0.0, None, low_inclusive=False, unit="m", context=ctx)
         check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m", context=ctx)
+        self.section  # validates the diameter and the lateral lugs (the 2D checks)
         limit = min(0.5, 0.5 * self.width / self.diameter)
         check_range("fillet_ratio", self.fillet_ratio, 0.0, limit, high_inclusive=True, unit="-", context=ctx)
+        check_range("rib_height", self.rib_height, 0.0, None, unit="m", context=ctx)
+        check_range("rib_width", self.rib_width, 0.0, self.width, high_inclusive=True, unit="m", context=ctx)
+        if (self.rib_height > 0.0) != (self.rib_width > 0.0):
+            raise ParameterError("rib_height/rib_width", (self.rib_height, self.rib_width),
+                                 "both > 0 (a rib) or both 0 (none)", ctx)
+        if self.rib_pitch != 0.0:
+            check_range("rib_pitch", self.rib_pitch, self.rib_width, None, low_inclusive=False, unit="m",
+                        context=ctx)
+
+    @property
+    def section(self) -> WheelGeometry:
+        """The wheel's cross-section in the travel plane (circle with the lateral lugs)."""
+        return WheelGeometry(self.diameter, self.lugs, self.lug_height, self.lug_width)
 
     @property
     def radius(self) -> float:
@@ -111,8 +141,11 @@ class WheelGeometry3D:
         return self.width / self.diameter
 
     def shape_params(self) -> np.ndarray:
-        """``(R, b/2, r_f)`` [m] for :func:`terramech.fe.roll.kernels3d.wheel_sdf`."""
-        return np.array([self.radius, 0.5 * self.width, self.fillet_ratio * self.diameter])
+        """The wheel vector of :func:`terramech.fe.roll.kernels3d.wheel_sdf` [m]: the section's shape parameters,
+        then (b/2, r_f, rib height, width and pitch) (:func:`terramech.fe.roll.kernels3d.wheel_params`)."""
+        return np.concatenate([self.section.shape_params(),
+                               [0.5 * self.width, self.fillet_ratio * self.diameter, self.rib_height,
+                                self.rib_width, self.rib_pitch]])
 
 
 def _grid3d(length: float, depth: float, half_width: float, diameter: float, cells_per_diameter: int,
@@ -214,6 +247,9 @@ class RollingCase3D:
         z spacing h/k [-] (a finer lateral grid resolves the wheel's half width b/2).
     dp_match : str
         Drucker-Prager match (:func:`terramech.fe.roll.material3d.material_vector_3d`).
+    rib_height, rib_width, rib_pitch : float
+        Longitudinal treads [m] (:class:`WheelGeometry3D`); lateral lugs come from ``protocol.wheel`` (``lugs``,
+        ``lug_height``, ``lug_width``) and span the width.
     """
 
     protocol: RollingCase = field(default_factory=lambda: RollingCase(cells_per_diameter=8))
@@ -222,6 +258,9 @@ class RollingCase3D:
     soil_half_width: float = 0.5
     lateral_refinement: int = 1
     dp_match: str = "plane_strain"
+    rib_height: float = 0.0
+    rib_width: float = 0.0
+    rib_pitch: float = 0.0
 
     def __post_init__(self) -> None:
         ctx = "RollingCase3D"
@@ -231,13 +270,13 @@ class RollingCase3D:
             raise ParameterError("soil_half_width", self.soil_half_width,
                                  f">= b/2 + d/2 = {0.5 * (self.width + self.protocol.wheel.diameter):.3g} m "
                                  "(room for the soil displaced sideways)", ctx)
-        if self.protocol.wheel.lugs:
-            raise ParameterError("protocol.wheel.lugs", self.protocol.wheel.lugs, "0 (no treads in 3D yet)", ctx)
 
     @property
     def geometry(self) -> WheelGeometry3D:
-        """The 3D wheel."""
-        return WheelGeometry3D(self.protocol.wheel.diameter, self.width, self.fillet_ratio)
+        """The 3D wheel (the protocol wheel's lateral lugs across the width, and the rib)."""
+        w = self.protocol.wheel
+        return WheelGeometry3D(w.diameter, self.width, self.fillet_ratio, w.lugs, w.lug_height, w.lug_width,
+                               self.rib_height, self.rib_width, self.rib_pitch)
 
     @property
     def wheel(self) -> WheelGeometry:

@@ -27,7 +27,8 @@ surface ``y = depth`` and their areas tile it, also on a grid with a finer later
 the 2D rule, ``a_p = ½ V_p^(1/3)``, area ``(2 a_p)²``).  The body is a cylinder of radius R, half width
 b/2 about the symmetry plane z = 0 and an edge fillet of radius r_f (:func:`wheel_sdf`, the thesis's fillet
 "mandatory to avoid numerical instabilities caused by sharp edges", §3.4), axis along z through (cx, cy),
-rotating about that axis.  The tangential spring is a vector kept in the current tangent plane.
+rotating about that axis; optionally with treads as geometry: lateral lugs across the width (the 2D wheel section
+of :func:`terramech.fe.roll.kernels.body_sdf`, extruded) and a longitudinal rib on the mid-plane.  The tangential spring is a vector kept in the current tangent plane.
 
 Both back-ends run the same operations in the same order (``np.add.at`` accumulates in index order, like the
 loops); the tests check that they agree.
@@ -39,30 +40,69 @@ import math
 
 import numpy as np
 
-from .kernels import HAVE_NUMBA, SMOOTH_BLOCK, SMOOTH_CELL, SMOOTH_NONE, _bspline, _jit, _jitable, bspline_np
+from .kernels import (HAVE_NUMBA, SHAPE_CIRCLE, SMOOTH_BLOCK, SMOOTH_CELL, SMOOTH_NONE, _bspline, _jit, _jitable,
+                      body_sdf, bspline_np)
 from .material3d import stress_update_3d
 
 #: Volumetric smoothing codes the 3D kernels implement (a subset of :data:`kernels.SMOOTHING_CODES`).
 SMOOTHING_CODES_3D = {"none": SMOOTH_NONE, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK}
 
-__all__ = ["HAVE_NUMBA", "SMOOTHING_CODES_3D", "wheel_sdf", "contact_numba", "contact_numpy", "step_numba",
-           "step_numpy"]
+__all__ = ["HAVE_NUMBA", "SMOOTHING_CODES_3D", "WHEEL_PARAMS", "wheel_params", "wheel_sdf", "contact_numba",
+           "contact_numpy", "step_numba", "step_numpy"]
 
 
 # ----------------------------------------------------------------------------------------------------------------
 # geometry
 # ----------------------------------------------------------------------------------------------------------------
-@_jitable
-def wheel_sdf(wp, cx, cy, px, py, pz):
-    """Signed distance [m] from the surface of the filleted cylinder to (px, py, pz) and the outward normal.
+#: Length of the wheel parameter vector ``wp`` of :func:`wheel_sdf`.
+WHEEL_PARAMS = 9
 
-    ``wp = (R, b/2, r_f)``: radius, half width and edge-fillet radius [m]; axis along z through (cx, cy, 0).  In
-    the (r, |z|) half plane the wheel is the rectangle [0, R] × [0, b/2] with its outer corner rounded by r_f.
-    Returns ``(dist, nx, ny, nz)`` (positive outside).
+
+def wheel_params(radius: float, half_width: float, fillet: float, lugs: int = 0, lug_height: float = 0.0,
+                 lug_width: float = 0.0, rib_height: float = 0.0, rib_width: float = 0.0,
+                 rib_pitch: float = 0.0) -> np.ndarray:
+    """The parameter vector ``wp`` of :func:`wheel_sdf` [m] (lug count as a float).
+
+    ``wp[:4] = (R, n_lugs, lug_height, lug_width)`` are the 2D wheel section's shape parameters
+    (:func:`terramech.fe.roll.kernels.body_sdf`, lateral lugs), ``wp[4:] = (b/2, r_f, rib_height, rib_width,
+    rib_pitch)`` the extrusion along the axle: half width, edge-fillet radius and the longitudinal ribs (one on
+    the mid-plane, and more every ``rib_pitch`` along the axle while they fit inside the width; pitch 0: one).
+    """
+    return np.array([radius, float(lugs), lug_height, lug_width, half_width, fillet, rib_height, rib_width,
+                     rib_pitch], dtype=float)
+
+
+@_jitable
+def _rounded_slab(qr, ux, uy, qa, sz, rf):
+    """Distance and normal of a section extruded over |z| <= b/2 with its side edges rounded by r_f.
+
+    ``qr`` = in-plane signed distance of the section + r_f, ``(ux, uy)`` its in-plane normal, ``qa`` = |z| −
+    (b/2 − r_f), ``sz`` the sign of z.  In the (in-plane distance, |z|) quarter plane this is the rounded corner
+    of the filleted cylinder; inside the slab and off the edge it is the section's own distance."""
+    if qr > 0.0 and qa > 0.0:
+        ln = math.sqrt(qr * qr + qa * qa)
+        return ln - rf, ux * qr / ln, uy * qr / ln, sz * qa / ln
+    if qr >= qa:
+        return qr - rf, ux, uy, 0.0
+    return qa - rf, 0.0, 0.0, sz
+
+
+@_jitable
+def wheel_sdf(wp, cx, cy, theta, px, py, pz):
+    """Signed distance [m] from the surface of the (treaded) filleted cylinder to (px, py, pz) and its normal.
+
+    ``wp`` from :func:`wheel_params`: radius R, lateral lugs, half width b/2, edge-fillet radius r_f and a
+    longitudinal rib; axis along z through (cx, cy, 0), turned by ``theta`` [rad] (the first lug at θ from the
+    downward vertical, as in 2D).  The wheel is the 2D section (a circle with lateral lugs,
+    :func:`terramech.fe.roll.kernels.body_sdf`) extruded over |z| <= b/2, its side edges (the lugs' ends too)
+    rounded by r_f; a rib is a ring of outer radius R + rib_height and width rib_width, the first centred on
+    the mid-plane z = 0 and one more at every multiple of rib_pitch along the axle while it fits in |z| <= b/2
+    (edges rounded by min(r_f, rib_width/2)), joined to the wheel.  Returns
+    ``(dist, nx, ny, nz)`` (positive outside).
     """
     rad = wp[0]
-    hb = wp[1]
-    rf = wp[2]
+    hb = wp[4]
+    rf = wp[5]
     rx = px - cx
     ry = py - cy
     r = math.sqrt(rx * rx + ry * ry)
@@ -73,14 +113,25 @@ def wheel_sdf(wp, cx, cy, px, py, pz):
         ux = 0.0
         uy = -1.0
     sz = 1.0 if pz >= 0.0 else -1.0
-    qr = r - (rad - rf)
-    qa = abs(pz) - (hb - rf)
-    if qr > 0.0 and qa > 0.0:
-        ln = math.sqrt(qr * qr + qa * qa)
-        return ln - rf, ux * qr / ln, uy * qr / ln, sz * qa / ln
-    if qr >= qa:
-        return qr - rf, ux, uy, 0.0
-    return qa - rf, 0.0, 0.0, sz
+    az = abs(pz)
+    if wp[1] > 0.0:
+        d2, nx2, ny2 = body_sdf(SHAPE_CIRCLE, wp, cx, cy, theta, px, py)
+        dist, nx, ny, nz = _rounded_slab(d2 + rf, nx2, ny2, az - (hb - rf), sz, rf)
+    else:
+        dist, nx, ny, nz = _rounded_slab(r - (rad - rf), ux, uy, az - (hb - rf), sz, rf)
+    if wp[6] > 0.0:
+        # the nearest rib along the axle (all ribs have the same section, so it is the closest one)
+        zc = 0.0
+        if wp[8] > 0.0:
+            k_max = math.floor((hb - 0.5 * wp[7]) / wp[8] + 1e-12)
+            zc = wp[8] * min(math.floor(az / wp[8] + 0.5), k_max)
+        dz = az - zc
+        sr = sz if dz >= 0.0 else -sz
+        rr = min(rf, 0.5 * wp[7])
+        dr, mx, my, mz = _rounded_slab(r - (rad + wp[6] - rr), ux, uy, abs(dz) - (0.5 * wp[7] - rr), sr, rr)
+        if dr < dist:
+            return dr, mx, my, mz
+    return dist, nx, ny, nz
 
 
 @_jitable
@@ -88,7 +139,7 @@ def _contact_one(wp, body, kpen, mu, dt, xp, yp, zp, vxp, vyp, vzp, volp, size, 
     """Penalty force (fx, fy, fz) on one particle; updates its tangential spring ``ut`` (3,) in place.
     ``size = (a_0, V_0)`` (module docstring)."""
     radius_p = size[0] * (volp / size[1]) ** (1.0 / 3.0)
-    dist, nx, ny, nz = wheel_sdf(wp, body[0], body[1], xp, yp, zp)
+    dist, nx, ny, nz = wheel_sdf(wp, body[0], body[1], body[2], xp, yp, zp)
     gap = dist - radius_p
     if gap >= 0.0:
         ut[0] = 0.0

@@ -22,6 +22,7 @@ import numpy as np
 from ...constants import GRAVITY
 from ...errors import ConvergenceError, ParameterError
 from . import kernels3d
+from .kernels3d import WHEEL_PARAMS, wheel_params
 from .contact import ContactLaw
 from .grid import GHOST
 from .grid3d import Grid3D
@@ -67,7 +68,9 @@ class MpmModel3D:
     body : RigidBody, optional
         The wheel's rigid-body state (x, y, θ and their velocities; per half model).
     wheel : ndarray, optional
-        ``(R, b/2, r_f)`` [m]: radius, half width and edge-fillet radius of the wheel (required with ``body``).
+        ``(R, b/2, r_f)`` [m]: radius, half width and edge-fillet radius of a treadless wheel, or the vector of
+        :func:`terramech.fe.roll.kernels3d.wheel_params` (with lateral lugs and a longitudinal rib); required with
+        ``body``.
     contact : ContactLaw, optional
         Wheel–soil penalty contact with Coulomb friction.
     initial_stress : str
@@ -86,8 +89,12 @@ class MpmModel3D:
         self.smooth = _smoothing_code_3d(controls.smoothing, soil, ctx)
         if body is not None:
             wheel = None if wheel is None else np.asarray(wheel, dtype=float)
-            if wheel is None or wheel.shape != (3,) or not (0.0 <= wheel[2] <= min(wheel[0], wheel[1])):
-                raise ParameterError("wheel", wheel, "(R, b/2, r_f) [m] with 0 <= r_f <= min(R, b/2)", ctx)
+            if wheel is not None and wheel.shape == (3,):
+                wheel = wheel_params(*wheel)
+            if (wheel is None or wheel.shape != (WHEEL_PARAMS,) or not (0.0 <= wheel[5] <= min(wheel[0], wheel[4]))
+                    or wheel[1] < 0.0 or min(wheel[6:]) < 0.0):
+                raise ParameterError("wheel", wheel, "(R, b/2, r_f) [m] with 0 <= r_f <= min(R, b/2), or the vector "
+                                     "of kernels3d.wheel_params", ctx)
         self.grid, self.soil, self.controls, self.body, self.wheel = grid, soil, controls, body, wheel
         self.contact = contact if contact is not None else ContactLaw()
         self.backend = controls.resolved_backend()
