@@ -87,9 +87,10 @@ def test_filleted_wheel_signed_distance_is_exact_on_tread_side_and_fillet():
 def test_treaded_wheel_is_the_2d_lugged_section_extruded_plus_longitudinal_ribs():
     """Treads as geometry.  Lateral lugs: inside the width (away from the fillets) and outside the wheel, the 3D
     distance and normal are exactly those of the 2D lugged section (:func:`kernels.body_sdf`), the lugs turn with
-    θ, and beside the side face a point inside a lug's section is |z| − b/2 from the wheel (the lug spans the width).  Longitudinal ribs (height e,
-    width t, pitch p): a point e/2 below the rim is inside a rib on the mid-plane and at z = ±p, and between the
-    ribs it is e/2 from the rim; a rib's side face is |z − z_rib| − t/2 away, its normal along the axle."""
+    θ, and beside the side face a point inside a lug's section is |z| − b/2 from the wheel (the lug spans the
+    width).  Longitudinal ribs (height e, width t, pitch p): a point e/2 below the rim is inside a rib on the
+    mid-plane and at z = ±p, and between the ribs it is e/2 from the rim; a rib's side face is |z − z_rib| − t/2
+    away, its normal along the axle."""
     rad, hb, rf, e, t = 0.3, 0.15, 0.01, 0.04, 0.03
     wp = wheel_params(rad, hb, rf, lugs=8, lug_height=e, lug_width=t)
     rng = np.random.default_rng(1)

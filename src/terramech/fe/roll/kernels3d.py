@@ -28,7 +28,8 @@ the 2D rule, ``a_p = ½ V_p^(1/3)``, area ``(2 a_p)²``).  The body is a cylinde
 b/2 about the symmetry plane z = 0 and an edge fillet of radius r_f (:func:`wheel_sdf`, the thesis's fillet
 "mandatory to avoid numerical instabilities caused by sharp edges", §3.4), axis along z through (cx, cy),
 rotating about that axis; optionally with treads as geometry: lateral lugs across the width (the 2D wheel section
-of :func:`terramech.fe.roll.kernels.body_sdf`, extruded) and a longitudinal rib on the mid-plane.  The tangential spring is a vector kept in the current tangent plane.
+of :func:`terramech.fe.roll.kernels.body_sdf`, extruded) and longitudinal ribs.  The tangential spring is a vector
+kept in the current tangent plane.
 
 Both back-ends run the same operations in the same order (``np.add.at`` accumulates in index order, like the
 loops); the tests check that they agree.
