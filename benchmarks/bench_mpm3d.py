@@ -1,10 +1,11 @@
 """Cost of the 3D MPM step (numba): particles, nodes and CPU time per step on the rolling half model.
 
-Run: ``PYTHONPATH=src python benchmarks/bench_mpm3d.py [--cells 8] [--lateral 2] [--width 0.16] [--steps 100]``.
+Run: ``PYTHONPATH=src python benchmarks/bench_mpm3d.py [--cells 8] [--lateral 2] [--width 0.16] [--length 3.0]
+[--half-width 0.5] [--start 0.74] [--run-time 1180] [--steps 100]``.
 Builds the thesis's 3D rolling case (:class:`terramech.fe.roll.cases3d.RollingCase3D`) at the given grid, runs
 ``--steps`` steps after a warm-up (compilation excluded) and prints particles, nodes, CPU µs per step and per
-particle-step, the time step and the projected CPU time of the full run (1180 T*).  The load average is printed
-because the shared machine's wall times depend on it.
+particle-step, the time step and the projected CPU time of the full run (``--run-time`` T*, thesis 1180).  The
+load average is printed because the shared machine's wall times depend on it.
 """
 
 from __future__ import annotations
@@ -32,10 +33,13 @@ def main() -> None:
     ap.add_argument("--width", type=float, default=0.16)
     ap.add_argument("--length", type=float, default=3.0)
     ap.add_argument("--half-width", type=float, default=0.5)
+    ap.add_argument("--start", type=float, default=0.74)
+    ap.add_argument("--run-time", type=float, default=1180.0)
     ap.add_argument("--steps", type=int, default=100)
     args = ap.parse_args()
-    case = RollingCase3D(RollingCase(cells_per_diameter=args.cells, length=args.length), width=args.width,
-                         lateral_refinement=args.lateral, soil_half_width=args.half_width)
+    protocol = RollingCase(cells_per_diameter=args.cells, length=args.length, start=args.start,
+                           run_time=args.run_time)
+    case = RollingCase3D(protocol, width=args.width, lateral_refinement=args.lateral, soil_half_width=args.half_width)
     pc, geo = case.protocol, case.geometry
     grid = _grid3d(pc.length, pc.depth, case.soil_half_width, geo.diameter, pc.cells_per_diameter,
                    case.lateral_refinement)
