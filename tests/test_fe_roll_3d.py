@@ -294,6 +294,36 @@ def width_runs():
     return _width_run(0.3), _width_run(0.5)
 
 
+@pytest.fixture(scope="module")
+def fine_width_runs():
+    """The same pair on a finer lateral grid: h_z = h/3 = 22 mm (b/2 = 3.6 and 6 cells), 27 cm of soil beside
+    each wheel, and a shortened protocol to fit the cost (start 0.53 m, 700 T*, 1.8 m block); 27 648 and 31 104
+    particles, 20 546 steps, about 14–16 min CPU per run (docs/fe_roll_3d.md)."""
+    return _short_width_pair(3, 1.9)
+
+
+def _short_width_pair(lateral_refinement: int, wide_load_ratio: float):
+    """b/d 0.3 at Q/(ρgbd²) 1.9 and b/d 0.5 at ``wide_load_ratio``, on the shortened protocol."""
+    runs = []
+    for ratio, half_width, load_ratio in ((0.3, 0.35, 1.9), (0.5, 0.4, wide_load_ratio)):
+        protocol = RollingCase(cells_per_diameter=8, length=1.8, start=0.53, run_time=700.0, frames=0,
+                               load_ratio=load_ratio)
+        runs.append(run_rolling_3d(RollingCase3D(protocol, width=ratio * 0.53, soil_half_width=half_width,
+                                                 lateral_refinement=lateral_refinement)))
+    return tuple(runs)
+
+
+@pytest.mark.slow
+def test_at_the_same_load_the_wider_wheel_sinks_much_less_as_thesis_section_3_4_says():
+    """Thesis §3.4 on Fig 3.12: "by increasing the aspect ratio of the wheel and for the same amount of vertical
+    load ... the steady state vertical displacement [is] decreasing", b/d 0.3 → 0.5 by "more than 70 %".  With
+    the same Q (1.67 kN: Q/(ρgbd²) 1.9 at b/d 0.3, 1.14 at 0.5), 8 cells per d, h_z = h, shortened protocol:
+    measured last-window s/d 0.0216 → 0.0061 (−72 %; about 4 min CPU for the pair).  The check asks for 60 %
+    less, a margin for the ±5 % window tolerance and the wide wheel's 6 % window change."""
+    narrow, wide = _short_width_pair(1, 1.9 * 0.3 / 0.5)
+    assert wide.steady.sinkage_ratio < 0.4 * narrow.steady.sinkage_ratio
+
+
 @pytest.mark.slow
 def test_both_widths_reach_a_quasi_static_steady_state(width_runs):
     """Both runs meet the stated steady-state criterion of the 2D code within 1180 T* (measured window changes
