@@ -298,7 +298,7 @@ def width_runs():
 def fine_width_runs():
     """The same pair on a finer lateral grid: h_z = h/3 = 22 mm (b/2 = 3.6 and 6 cells), 27 cm of soil beside
     each wheel, and a shortened protocol to fit the cost (start 0.53 m, 700 T*, 1.8 m block); 27 648 and 31 104
-    particles, 20 546 steps, about 14–16 min CPU per run (docs/fe_roll_3d.md)."""
+    particles, 20 547 steps, 930 and 1 040 s CPU (docs/fe_roll_3d.md)."""
     return _short_width_pair(3, 1.9)
 
 
@@ -345,11 +345,13 @@ def test_wider_wheel_bulldozes_more_thesis_section_3_4(width_runs):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at 8 cells per d (h_z = h): steady s/d 0.0210 (b/d 0.3) -> 0.0193 (b/d 0.5), "
-                          "8 % less, inside the resolution (the steady sinkage is a sixth of a cell); thesis: more "
-                          "than 70 % less", strict=False)
-def test_wider_wheel_gives_less_steady_sinkage_thesis_fig_3_12(width_runs):
-    """Thesis Fig 3.12: b/d 0.3 → 0.5 at Q/(ρ·g·b·d²) = 1.9 gives more than 70 % less steady sinkage.  The check
-    asks for at least 10 % less (a margin beyond the ±5 % steady-window tolerance of each run)."""
-    narrow, wide = width_runs
+@pytest.mark.xfail(reason="not resolved: last-window s/d 0.0194 (b/d 0.3) -> 0.0200 (b/d 0.5) at h_z = h/3 (b/2 = "
+                          "3.6 and 6 cells; neither steady at 700 T*, window changes 10 % and 14 %), 0.0186 -> 0.0180 "
+                          "at the end; 0.0210 -> 0.0193 (-8 %) at h_z = h on the thesis protocol; thesis: more than "
+                          "70 % less (measured -72 % at the same Q instead of the same Q/(rho g b d^2))", strict=False)
+def test_wider_wheel_gives_less_steady_sinkage_thesis_fig_3_12(fine_width_runs):
+    """Thesis Fig 3.12: b/d 0.3 → 0.5 at Q/(ρ·g·b·d²) = 1.9 gives more than 70 % less steady sinkage.  On the
+    finer lateral grid (h_z = h/3, about 33 min CPU for the pair) the check asks for at least 10 % less in the
+    last window (a margin beyond the ±5 % steady-window tolerance of each run)."""
+    narrow, wide = fine_width_runs
     assert wide.steady.sinkage_ratio < 0.9 * narrow.steady.sinkage_ratio
