@@ -495,18 +495,23 @@ TRACK_SIZE = 2 * 2 * 2 * TRACK_FIELDS
 @_njit
 def node_buffers(scratch, n_rule, n_panel):
     """Views of the scratch array (:func:`scratch_for`) after its first SCRATCH_ROWS + n_rule rows: the node
-    angles θ, weights, the NODE_COLS × capacity outputs, and the kink track (TRACK_SIZE)."""
-    cap_n = node_capacity(n_rule, n_panel)
-    flat = scratch[SCRATCH_ROWS + n_rule:].reshape(-1)
-    end = (2 + NODE_COLS) * cap_n
-    return flat[:cap_n], flat[cap_n:2 * cap_n], flat[2 * cap_n:end].reshape(NODE_COLS, cap_n), \
-        flat[end:end + TRACK_SIZE]
+    angles θ, weights, the NODE_COLS × width outputs, and the kink track (TRACK_SIZE), one row each (plain row
+    slices: a reshape of a flat view, as before kernel6, cost ~0.25 µs per surface)."""
+    b = SCRATCH_ROWS + n_rule
+    return scratch[b], scratch[b + 1], scratch[b + 2:b + 2 + NODE_COLS], scratch[b + 2 + NODE_COLS]
 
 
 @_njit
 def scratch_rows(n_rule, n_panel):
-    """Rows (of 5) of the scratch array for a rule of n_rule nodes, panels of at most n_panel nodes."""
-    return SCRATCH_ROWS + n_rule + -(-((2 + NODE_COLS) * node_capacity(n_rule, n_panel) + TRACK_SIZE) // 5)
+    """Rows of the scratch array for a rule of n_rule nodes, panels of at most n_panel nodes: the work rows,
+    one per rule node (the per-panel sums of a split panel), θ, weights, NODE_COLS outputs, the kink track."""
+    return SCRATCH_ROWS + n_rule + 3 + NODE_COLS
+
+
+@_njit
+def scratch_width(n_rule, n_panel):
+    """Columns of the scratch array: the node capacity, at least TRACK_SIZE and 5."""
+    return max(node_capacity(n_rule, n_panel), TRACK_SIZE, 5)
 
 
 KINK_HINT_SLIP = 1e-3  # slip difference of the last two tracked points below which the hint is not extrapolated
@@ -746,7 +751,7 @@ def outer_angles(radius, z_outer, slip, p):
 def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch, part=0):
     """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
 
-    ``scratch``: (:data:`SCRATCH_ROWS` + nodes, 5) work array (:func:`scratch_for`).  Returns (θ0, θM, θr).
+    ``scratch``: the work array of :func:`scratch_for`.  Returns (θ0, θM, θr).
     """
     t0, tm, tr = contact_angles(z, radius, slip, p)
     for k in range(5):
@@ -1002,7 +1007,8 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
     sinkage search of a point with the previous point's load and slip angle starts from the neighbours' sinkage,
     extrapolated linearly in (slip, ln z) from the two previous points, with the previous search's slope."""
     acc = np.zeros(5)
-    scratch = np.zeros((scratch_rows(x.shape[0], (panels.shape[1] - 5) // 2), 5))
+    n_panel = (panels.shape[1] - 5) // 2
+    scratch = np.zeros((scratch_rows(x.shape[0], n_panel), scratch_width(x.shape[0], n_panel)))
     prev_load, prev_z = -1.0, -1.0
     run = 0  # consecutive points of the same load and slip angle before this one
     dyn_slope = -1.0
@@ -1042,7 +1048,8 @@ O_ZDYN, O_ZS, O_RADIUS, O_BULL, O_FZS = (O["dynamic_sinkage"], O["static_sinkage
 # ----------------------------------------------------------------------------------------------- Python side
 def scratch_for(rule: Any) -> np.ndarray:
     """The work array :func:`surface` and the functions above it need for a quadrature rule."""
-    return np.zeros((scratch_rows(rule.size, (rule.panels.shape[1] - 5) // 2), 5))
+    n_panel = (rule.panels.shape[1] - 5) // 2
+    return np.zeros((scratch_rows(rule.size, n_panel), scratch_width(rule.size, n_panel)))
 
 
 def part_parameters(part: Any, radius: float) -> tuple[float, ...]:
