@@ -329,3 +329,34 @@ def test_kink_followed_along_a_curve_gives_the_points_solved_alone(soil_name):
             value = float(np.asarray(getattr(curve, name))[k])
             assert rel(value, getattr(one, name)) < 1e-11, (name, k)
             assert rel(value, np.asarray(getattr(other, name))[k]) < 1e-12, (name, k)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+@pytest.mark.parametrize("load, slip", [(4000.0, 0.2), (4000.0, np.linspace(-0.5, 0.9, 7)),
+                                        (np.array([[3e3], [4e3]]), np.array([0.1, 0.4, 0.8]))])
+def test_kernel_result_equals_the_wheel_result_constructor(backend, load, slip):
+    """kernel.evaluate builds its WheelResult without the dataclass's __post_init__ walk (kernel._new_result):
+    it must be the object WheelResult(**fields) builds — equal fields, shapes, types, the same read-only arrays
+    (a WheelResult is immutable), defaults for the fields not given — for scalar, 1-D and 2-D batches."""
+    if backend == "numba":
+        pytest.importorskip("numba")
+    from dataclasses import fields as dc_fields
+
+    from terramech.wheel.result import WheelResult
+
+    res = K.evaluate(K.problem(WHEEL, get_soil("Loam")), load, slip, backend=backend)
+    ref = WheelResult(**{f.name: getattr(res, f.name) for f in dc_fields(WheelResult)})
+    assert res.shape == np.broadcast_shapes(np.shape(load), np.shape(slip))
+    for f in dc_fields(WheelResult):
+        x, y = getattr(res, f.name), getattr(ref, f.name)
+        assert type(x) is type(y), f.name
+        if isinstance(x, np.ndarray):
+            assert x.shape == res.shape and x.dtype == y.dtype and np.array_equal(x, y), f.name
+            assert not x.flags.writeable, f.name
+            with pytest.raises(ValueError):
+                x[...] = 0
+        else:
+            assert x == y or x is y, f.name
+    assert res.stresses is None
+    with pytest.raises(AttributeError):
+        res.torque = None

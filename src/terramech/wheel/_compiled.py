@@ -1121,7 +1121,8 @@ def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, war
 
         raise ConvergenceError(f"compiled kernel failed at operating point {bad} (status "
                                f"{int(out[bad, O_STATUS])}) where the NumPy back-end succeeds")
-    return {name: out[:, k] for k, name in enumerate(OUT[:-1])}
+    out.setflags(write=False)  # its column views are then read-only too (the WheelResult's arrays)
+    return dict(zip(OUT[:-1], out.T))
 
 
 _PARAMS: dict[int, tuple[Any, np.ndarray]] = {}

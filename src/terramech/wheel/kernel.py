@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import MISSING, dataclass, field, fields, replace
 from functools import lru_cache
 from typing import Any, Callable
 
@@ -790,6 +790,11 @@ def _points(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tup
     return _points_checked(load, slip, slip_angle, options)
 
 
+def _same(a: np.ndarray) -> bool:
+    """Whether all entries of a non-empty 1-D array are equal (one pass: the first and the others)."""
+    return bool(a.size) and (a.size == 1 or bool((a[1:] == a[0]).all()))
+
+
 def _extremes(a: np.ndarray) -> tuple[float, float]:
     if a.ndim == 0:
         return float(a), float(a)
@@ -874,35 +879,49 @@ def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray
 def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
             a: dict[str, np.ndarray]) -> WheelResult:
     h, v = tread_of(pb.wheel)
-    voids_filled = a["dynamic_sinkage"] > h if v > 0 else np.ones(a["dynamic_sinkage"].shape, dtype=bool)
+    z_dyn = a["dynamic_sinkage"]
+    voids_filled = z_dyn > h if v > 0 else np.ones(z_dyn.shape, dtype=bool)
     if v > 0 and not voids_filled.all():
         bad = i[~voids_filled]
         warnings.warn(
             f"the dynamic sinkage is at most the tread height {h:g} m at slip {bad.min():g}…{bad.max():g}: the voids "
             "are not filled with soil and take no soil shear there (thesis §6.3.3 warns that such results may be "
             "invalid)", VoidsNotFilledWarning, stacklevel=3)
-
-    def shaped(x: np.ndarray) -> np.ndarray:
-        x = np.asarray(x, dtype=float)
-        return x if x.shape == shape else x.reshape(shape)
-
-    lat_soil = a["lateral_force_soil"]
+    values = {name: a[name] for name in _RESULT_COLUMNS}
+    values.update(slip=i, slip_angle=alpha, drawbar_pull=a["thrust"] - a["compaction_resistance"],
+                  lateral_force=a["lateral_force_soil"] + a["lateral_force_bulldozing"], voids_filled=voids_filled)
+    if len(shape) != 1 or shape[0] != w.size:  # (the flat arrays are already shaped for 1-D input)
+        values = {name: x.reshape(shape) for name, x in values.items()}
     defl = pb.deflection(w) if pb.is_tyre else None
-    same_load = w.size > 0 and w.min() == w.max()
-    return WheelResult(
-        slip=shaped(i), slip_angle=shaped(alpha),
-        drawbar_pull=shaped(a["thrust"] - a["compaction_resistance"]), thrust=shaped(a["thrust"]),
-        compaction_resistance=shaped(a["compaction_resistance"]), torque=shaped(a["torque"]),
-        vertical_force=shaped(a["vertical_force"]),
-        lateral_force=shaped(lat_soil + a["lateral_force_bulldozing"]), lateral_force_soil=shaped(lat_soil),
-        lateral_force_bulldozing=shaped(a["lateral_force_bulldozing"]), dynamic_sinkage=shaped(a["dynamic_sinkage"]),
-        entry_angle=shaped(a["entry_angle"]), exit_angle=shaped(a["exit_angle"]),
-        max_stress_angle=shaped(a["max_stress_angle"]), voids_filled=voids_filled.reshape(shape),
-        static_sinkage=shaped(a["static_sinkage"]), static_vertical_force=shaped(a["static_vertical_force"]),
-        substitute_radius=shaped(a["substitute_radius"]),
-        load=float(w[0]) if same_load else shaped(w),
-        tyre_deflection=0.0 if defl is None else float(defl[0]) if same_load else shaped(defl),
-        options=pb.options, wheel=pb.wheel, soil=pb.soil)
+    same_load = _same(w)
+    values.update(load=float(w[0]) if same_load else w.reshape(shape),
+                  tyre_deflection=0.0 if defl is None else float(defl[0]) if same_load else defl.reshape(shape),
+                  options=pb.options, wheel=pb.wheel, soil=pb.soil)
+    return _new_result(values)
+
+
+#: The WheelResult fields that are columns of the kernel's output as they are.
+_RESULT_COLUMNS = ("thrust", "compaction_resistance", "torque", "vertical_force", "lateral_force_soil",
+                   "lateral_force_bulldozing", "dynamic_sinkage", "entry_angle", "exit_angle", "max_stress_angle",
+                   "static_sinkage", "static_vertical_force", "substitute_radius")
+
+
+def _new_result(values: dict[str, Any]) -> WheelResult:
+    """``WheelResult(**values)`` without the generic field walk of its ``__post_init__`` (~20 µs per call, a
+    fifth of a 101-point curve's Python): the same frozen object with the same read-only arrays, built by
+    ``object.__setattr__`` as the dataclass's own ``__init__`` does (test
+    ``test_kernel_result_equals_the_wheel_result_constructor``).  Fields not given take their defaults."""
+    res = object.__new__(WheelResult)
+    for name in _RESULT_FIELDS:
+        value = values.get(name, _RESULT_DEFAULTS.get(name))
+        if isinstance(value, np.ndarray) and value.flags.writeable:  # (views of a read-only output are not)
+            value.setflags(write=False)
+        object.__setattr__(res, name, value)
+    return res
+
+
+_RESULT_FIELDS = tuple(f.name for f in fields(WheelResult))
+_RESULT_DEFAULTS = {f.name: f.default for f in fields(WheelResult) if f.default is not MISSING}
 
 
 def solve(wheel: Any, soil: Any, load: Any, slip: Any, slip_angle: Any = 0.0, *, pressure_law: str = "lsa",
