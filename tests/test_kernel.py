@@ -360,3 +360,22 @@ def test_kernel_result_equals_the_wheel_result_constructor(backend, load, slip):
     assert res.stresses is None
     with pytest.raises(AttributeError):
         res.torque = None
+
+
+@pytest.mark.parametrize("soil_name", ["Sand 1", "Sand 4", "Sandy Loam"])
+def test_thin_cap_layer_piece_with_two_nodes_equals_the_full_panel_rule(soil_name, monkeypatch):
+    """On sand the rubber-friction cap takes over in a layer 1e-9…3e-5 of the interval next to θr at every slip;
+    the piece of the sinh panel inside it gets SINH_THIN_NODES = 2 Gauss nodes instead of the panel's 6
+    (kernel._piece_orders).  The integrand is nearly linear there and the piece is worth <= ~3e-5 of the integral,
+    so 2-node Gauss (error <= ~1e-4 of the piece) must give the curve of the panel's nodes on every piece to 1e-8
+    of each force's scale (3e-9 seen on Sandy Loam's thrust), far below the 1e-4 target.  NumPy back-end: its
+    rule is read at run time; the compiled one is checked against it to 1e-12 elsewhere."""
+    pb = K.problem(WHEEL, get_soil(soil_name))
+    slips = np.linspace(-0.5, 0.9, 29)
+    thin = K.evaluate(pb, 4000.0, slips, backend="numpy")
+    monkeypatch.setattr(K, "SINH_THIN_U", -1.0)  # every piece: the panel's nodes
+    full = K.evaluate(pb, 4000.0, slips, backend="numpy")
+    for name in ("thrust", "compaction_resistance", "torque", "vertical_force", "dynamic_sinkage"):
+        x, y = getattr(thin, name), getattr(full, name)
+        assert np.max(np.abs(x - y)) <= 1e-8 * np.max(np.abs(y)), name
+    assert not np.array_equal(thin.thrust, full.thrust)  # the thin rule was used

@@ -246,6 +246,8 @@ KINK_RTOL = 1e-7  # as kernel.KINK_RTOL
 KINK_FLOOR = 1e-15  # as kernel.KINK_FLOOR
 KINK_ITER = 60  # as kernel.KINK_ITER
 KINK_MAX = 4  # as kernel.KINK_MAX
+SINH_THIN_U = 0.1  # as kernel.SINH_THIN_U
+SINH_THIN_NODES = 2  # as kernel.SINH_THIN_NODES
 SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(); then one per rule node
 # (the per-panel sums of a split panel) and the node buffers and kink track of node_buffers()
 
@@ -705,23 +707,30 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         scale = panels[q, 4 + 2 * n_max]  # > 0: a sinh panel (kernel._sinh_nodes)
         left = p_lo
         m_nodes = 0
+        u_a = u_b = 0.0
+        if scale > 0.0:
+            u_a = math.asinh(abs(p_lo - end) / length / scale)
         for m in range(j, j_end + 2):
             right = found[m, 0] if m <= j_end else p_hi
             piece = right - left
-            u_a = u_b = 0.0
+            g, order = q, size
             if scale > 0.0:
-                u_a, u_b = math.asinh(abs(left - end) / length / scale), math.asinh(abs(right - end) / length / scale)
-            for i in range(size):
+                u_b = math.asinh(abs(right - end) / length / scale)
+                order = SINH_THIN_NODES if max(u_a, u_b) <= SINH_THIN_U else size  # kernel._piece_orders
+                g = panels.shape[0] - n_max + order - 1  # the Gauss rows of kernel.Rule.panels
+            for i in range(order):
                 if scale > 0.0:
-                    e_u = math.exp(u_b + (u_a - u_b) * panels[q, 4 + i])  # sinh and cosh from one exp
+                    e_u = math.exp(u_b + (u_a - u_b) * panels[g, 4 + i])  # sinh and cosh from one exp
                     s_node = scale * 0.5 * (e_u - 1.0 / e_u)
                     th[m_nodes] = end - length * s_node if toward_hi else end + length * s_node
-                    wt[m_nodes] = length * scale * 0.5 * (e_u + 1.0 / e_u) * abs(u_a - u_b) * panels[q, 4 + n_max + i]
+                    wt[m_nodes] = length * scale * 0.5 * (e_u + 1.0 / e_u) * abs(u_a - u_b) * panels[g, 4 + n_max + i]
                 else:
-                    th[m_nodes] = left + piece * panels[q, 4 + i]
-                    wt[m_nodes] = piece * panels[q, 4 + n_max + i]
+                    th[m_nodes] = left + piece * panels[g, 4 + i]
+                    wt[m_nodes] = piece * panels[g, 4 + n_max + i]
                 m_nodes += 1
             left = right
+            if scale > 0.0:
+                u_a = u_b
         _eval_nodes(th, wt, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
         for k in range(5):
             total = 0.0

@@ -75,8 +75,9 @@ class Rule:
         The target relative error the rule was built for.
     panels : ndarray
         One row per Gauss panel, in the order of ``x``: [x_lo, x_hi, first node index, node count, the panel's
-        Gauss nodes on [0, 1] (padded), their weights (padded with 0)]; a kink inside a panel is handled by
-        splitting that panel only (:func:`_interval`).
+        Gauss nodes on [0, 1] (padded), their weights (padded with 0), d (> 0: a sinh panel)]; a kink inside a
+        panel is handled by splitting that panel only (:func:`_interval`).  Then n_max rows (x_lo = x_hi = inf)
+        holding the Gauss rules of orders 1 … n_max, for the pieces of a split sinh panel (:func:`_piece_orders`).
     """
 
     x: np.ndarray
@@ -171,12 +172,40 @@ def graded_rule(accuracy: float = DEFAULT_ACCURACY) -> Rule:
         xs.append(xp[order])
         ws.append(wp[order])
         pad = n_max - size
-        rows.append(np.concatenate(([x_lo, x_hi, start, size], t01, np.full(pad, 0.5), w01, np.zeros(pad), [scale])))
+        rows.append(_panel_row(x_lo, x_hi, start, t01, w01, n_max, scale))
         start += size
+    for order in range(1, n_max + 1):  # Gauss rules of every order (the pieces of a split sinh panel)
+        t, wt = np.polynomial.legendre.leggauss(order)
+        rows.append(_panel_row(math.inf, math.inf, 0, 0.5 * (t + 1.0), 0.5 * wt, n_max, 0.0))
     x, w, panels = np.concatenate(xs), np.concatenate(ws), np.array(rows)
     for a in (x, w, panels):
         a.setflags(write=False)
     return Rule(x, w, accuracy, panels)
+
+
+def _panel_row(x_lo: float, x_hi: float, start: int, t01: np.ndarray, w01: np.ndarray, n_max: int,
+               scale: float) -> np.ndarray:
+    """A row of ``Rule.panels``: [x_lo, x_hi, first node, node count, Gauss nodes on [0, 1] (padded with 0.5),
+    weights (padded with 0), d]."""
+    pad = n_max - t01.size
+    return np.concatenate(([x_lo, x_hi, start, t01.size], t01, np.full(pad, 0.5), w01, np.zeros(pad), [scale]))
+
+
+#: A piece of a split sinh panel that lies within u = asinh(s/d) <= SINH_THIN_U of the end of the contact
+#: (s <= ~0.1·d: the rubber-friction cap's layer at θr on sand, 1e-9…3e-5 of the interval) gets SINH_THIN_NODES
+#: Gauss nodes instead of the panel's (kernel6, :func:`_piece_orders`).
+SINH_THIN_U = 0.1
+SINH_THIN_NODES = 2
+
+
+def _piece_orders(size: Any, u_far: Any) -> Any:
+    """Node count of a piece of a split sinh panel of ``size`` nodes whose far side from the end of the contact
+    is at u = ``u_far``: SINH_THIN_NODES in the thin layer u_far <= SINH_THIN_U, else the panel's.  There the
+    piece is shorter than a tenth of the LSA pole's distance beyond the end (~d or more), so the integrand is
+    nearly linear on it (2-node Gauss error ~(s/δ)⁴ of a piece worth <= ~3e-5 of the interval's integral).
+    (Nodes in proportion to a piece's u share were tried: 4.5e-5 on a drawbar pull, Sand 1 at slip −0.35 — a
+    piece that holds the pole's layer needs the panel's nodes.)"""
+    return np.where(u_far <= SINH_THIN_U, SINH_THIN_NODES, size).astype(int)
 
 
 # ---------------------------------------------------------------------------------------------- integrand (NumPy)
@@ -361,8 +390,11 @@ def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool
     if mapped.any():  # a piece of a sinh panel: Gauss in u = asinh(s/d), s the distance to the graded end
         length_p = (hi - lo)[prow[mapped]][:, None]
         end = (hi if toward_hi else lo)[prow[mapped]][:, None]
+        d = scale[mapped, None]
         s_a, s_b = np.abs(a[mapped, None] - end) / length_p, np.abs(b[mapped, None] - end) / length_p
-        x_p, w_p = _sinh_nodes(s_a, s_b, scale[mapped, None], t[mapped], wt[mapped])
+        n_piece = _piece_orders(pan[ppan[mapped], 3:4], np.maximum(np.arcsinh(s_a / d), np.arcsinh(s_b / d)))
+        g = pan.shape[0] - n_max + n_piece[:, 0] - 1  # the Gauss rows of Rule.panels
+        x_p, w_p = _sinh_nodes(s_a, s_b, d, pan[g, 4:4 + n_max], pan[g, 4 + n_max:4 + 2 * n_max])
         s_p = 1.0 - x_p
         theta_p[mapped] = end - length_p * s_p if toward_hi else end + length_p * s_p
         weight_p[mapped] = length_p * w_p
