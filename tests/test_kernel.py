@@ -251,7 +251,9 @@ def test_batch_over_soils_equals_one_soil_at_a_time():
             one = K.solve(WHEEL, soils[c], 3000.0, float(slips[r, 0]))
             assert rel(batch.drawbar_pull[r, c], one.drawbar_pull) < 1e-10
             assert rel(batch.dynamic_sinkage[r, c], one.dynamic_sinkage) < 1e-10
-    assert batch.drawbar_pull[0, 0] == batch.drawbar_pull[0, 2]  # the same soil twice: the same problem
+    # the same soil twice: one problem, one batch (equal to ~1e-13, not bitwise: the second point starts its kink
+    # search from the first's kink, docs/kernel.md "Following")
+    assert rel(batch.drawbar_pull[0, 2], batch.drawbar_pull[0, 0]) < 1e-12
 
 
 @pytest.mark.parametrize("slip", [-0.318, 0.27])

@@ -180,14 +180,15 @@ def test_compiled_surface_forces_equal_the_numpy_kernel_with_kinks():
 def test_vector_pass_polynomials_equal_the_library_functions_on_their_ranges():
     """The polynomial sin, cos, ln, expm1 and atan of the vector node pass (no libm call, so that LLVM vectorises
     the loop) to rounding on the ranges _fast_constants admits: |θ| <= π/2; u >= 0 (both branches of expm1 and
-    the clamp); ln on |x − 1|/(x + 1) <= LOG_Y_MAX; atan(1/y) for y <= 1/VECTOR_ATAN."""
+    the clamp); ln on |x − 1|/(x + 1) <= LOG_Y_MAX; atan(1/y) for y <= 1/VECTOR_ATAN.  sin, cos and ln to 2 ulp
+    (4.5e-16; 2.3e-16 before kernel6): the series in Estrin's form round a little differently from Horner's."""
     for x in np.concatenate((RNG.uniform(-np.pi / 2, np.pi / 2, N), [0.0, np.pi / 2, -np.pi / 2])):
-        assert abs(C.poly_sin(x) - math.sin(x)) <= 2.3e-16 and abs(C.poly_cos(x) - math.cos(x)) <= 2.3e-16
+        assert abs(C.poly_sin(x) - math.sin(x)) <= 4.5e-16 and abs(C.poly_cos(x) - math.cos(x)) <= 4.5e-16
     for u in np.concatenate((10 ** RNG.uniform(-12, 1.8, N), [0.0, 0.5 - 1e-15, 0.5, C.EXP_CLAMP, 100.0])):
         assert close(C.poly_expm1_neg(u), math.expm1(-u), 2e-14)
     y_max = C.LOG_Y_MAX
     for x in np.concatenate((RNG.uniform((1 - y_max) / (1 + y_max), (1 + y_max) / (1 - y_max), N), [1.0])):
-        assert abs(C.poly_log(x) - math.log(x)) <= 2e-16 * max(1.0, abs(math.log(x))) + 1e-300
+        assert abs(C.poly_log(x) - math.log(x)) <= 4.5e-16 * max(1.0, abs(math.log(x))) + 1e-300  # 2 ulp
     for y in np.concatenate((10 ** RNG.uniform(-8, -1, N), [1.0 / C.VECTOR_ATAN])):
         assert close(C.poly_atan_large(y), math.atan(1.0 / y), 1e-15)
 

@@ -340,52 +340,72 @@ NODE_COLS = 7  # the five weighted force integrands, jx, τ_soil − μσ
 
 
 @_inline
+def _b8(c0, c1, c2, c3, c4, c5, c6, c7, y, y2, y4):
+    """c0 + c1·y + … + c7·y⁷ by Estrin's scheme: a dependency chain of three multiply-adds instead of Horner's
+    seven, so that the vector node loop is not bound by the latency of its series (kernel6)."""
+    return (c0 + c1 * y + (c2 + c3 * y) * y2) + (c4 + c5 * y + (c6 + c7 * y) * y2) * y4
+
+
+@_inline
+def _powers(y):
+    """(y, y², y⁴, y⁸, y¹⁶): the powers the series in Estrin's form (:func:`_b8`) take."""
+    y2 = y * y
+    y4 = y2 * y2
+    y8 = y4 * y4
+    return y, y2, y4, y8, y8 * y8
+
+
+@_inline
 def poly_sin(x):
     """sin x for |x| <= π/2 (Taylor to x²³: error < 2e-18)."""
-    x2 = x * x
-    return x * (_SIN[0] + x2 * (_SIN[1] + x2 * (_SIN[2] + x2 * (_SIN[3] + x2 * (_SIN[4] + x2 * (_SIN[5] + x2 * (
-        _SIN[6] + x2 * (_SIN[7] + x2 * (_SIN[8] + x2 * (_SIN[9] + x2 * (_SIN[10] + x2 * (_SIN[11]))))))))))))
+    y, y2, y4, y8, _ = _powers(x * x)
+    c = _SIN
+    return x * (_b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], y, y2, y4)
+                + (c[8] + c[9] * y + (c[10] + c[11] * y) * y2) * y8)
 
 
 @_inline
 def poly_cos(x):
     """cos x for |x| <= π/2 (Taylor to x²⁴: error < 1e-19)."""
-    x2 = x * x
-    return _COS[0] + x2 * (_COS[1] + x2 * (_COS[2] + x2 * (_COS[3] + x2 * (_COS[4] + x2 * (_COS[5] + x2 * (
-        _COS[6] + x2 * (_COS[7] + x2 * (_COS[8] + x2 * (_COS[9] + x2 * (_COS[10] + x2 * (_COS[11] + x2 * (
-        _COS[12]))))))))))))
+    y, y2, y4, y8, _ = _powers(x * x)
+    c = _COS
+    return _b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], y, y2, y4) \
+        + (c[8] + c[9] * y + (c[10] + c[11] * y) * y2 + c[12] * y4) * y8
 
 
 @_inline
 def poly_expm1_neg(u):
     """expm1(−u) for u >= 0: a Taylor series below 0.5, else (e^(−u/64))^64 − 1 (relative error ~1e-14)."""
     v = min(u, EXP_CLAMP) * (1.0 / 64.0)
-    e = _EXP[0] + v * (_EXP[1] + v * (_EXP[2] + v * (_EXP[3] + v * (_EXP[4] + v * (_EXP[5] + v * (
-        _EXP[6] + v * (_EXP[7] + v * (_EXP[8] + v * (_EXP[9] + v * (_EXP[10] + v * (_EXP[11] + v * (
-        _EXP[12] + v * (_EXP[13] + v * (_EXP[14] + v * (_EXP[15] + v * (_EXP[16]))))))))))))))))
+    v1, v2, v4, v8, v16 = _powers(v)
+    c = _EXP
+    e = _b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], v1, v2, v4) \
+        + _b8(c[8], c[9], c[10], c[11], c[12], c[13], c[14], c[15], v1, v2, v4) * v8 + c[16] * v16
     for _ in range(EXP_SQUARINGS):
         e = e * e
-    return u * (_EXPM1[0] + u * (_EXPM1[1] + u * (_EXPM1[2] + u * (_EXPM1[3] + u * (_EXPM1[4] + u * (
-        _EXPM1[5] + u * (_EXPM1[6] + u * (_EXPM1[7] + u * (_EXPM1[8] + u * (_EXPM1[9] + u * (_EXPM1[10] + u * (
-        _EXPM1[11] + u * (_EXPM1[12] + u * (_EXPM1[13] + u * (_EXPM1[14]))))))))))))))) if u < 0.5 else e - 1.0
+    u1, u2, u4, u8, _ = _powers(u)
+    f = _EXPM1
+    series = _b8(f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], u1, u2, u4) \
+        + (f[8] + f[9] * u1 + (f[10] + f[11] * u1) * u2 + (f[12] + f[13] * u1 + f[14] * u2) * u4) * u8
+    return u * series if u < 0.5 else e - 1.0
 
 
 @_inline
 def poly_log(x):
-    """ln x for |x − 1|/(x + 1) <= LOG_Y_MAX (atanh series to y²³)."""
+    """ln x for |x − 1|/(x + 1) <= LOG_Y_MAX (atanh series to y³¹)."""
     y = (x - 1.0) / (x + 1.0)
-    y2 = y * y
-    return y * (_LOG[0] + y2 * (_LOG[1] + y2 * (_LOG[2] + y2 * (_LOG[3] + y2 * (_LOG[4] + y2 * (_LOG[5] + y2 * (
-        _LOG[6] + y2 * (_LOG[7] + y2 * (_LOG[8] + y2 * (_LOG[9] + y2 * (_LOG[10] + y2 * (_LOG[11] + y2 * (
-        _LOG[12] + y2 * (_LOG[13] + y2 * (_LOG[14] + y2 * (_LOG[15]))))))))))))))))
+    z, z2, z4, z8, _ = _powers(y * y)
+    c = _LOG
+    return y * (_b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], z, z2, z4)
+                + _b8(c[8], c[9], c[10], c[11], c[12], c[13], c[14], c[15], z, z2, z4) * z8)
 
 
 @_inline
 def poly_atan_large(y):
     """atan(1/y) for 0 < y <= 1/VECTOR_ATAN: π/2 − (y − y³/3 + … − y¹⁵/15) (atan_large to rounding)."""
-    y2 = y * y
-    return _HALF_PI - y * (_ATAN[0] + y2 * (_ATAN[1] + y2 * (_ATAN[2] + y2 * (_ATAN[3] + y2 * (_ATAN[4] + y2 * (
-        _ATAN[5] + y2 * (_ATAN[6] + y2 * (_ATAN[7]))))))))
+    z, z2, z4, _, _ = _powers(y * y)
+    c = _ATAN
+    return _HALF_PI - y * _b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], z, z2, z4)
 
 
 @_njit
