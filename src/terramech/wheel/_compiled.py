@@ -554,6 +554,7 @@ def _kink_hint(track, base, slip):
 
 KINK_HINT_STEP = 1e-4  # second probe of a hinted kink search: this fraction of its distance from the graded end
 KINK_HINT_ITER = 8
+KINK_SECANT_SAFETY = 0.1  # a secant iterate is taken when its estimated error is below this fraction of KINK_RTOL
 
 
 @_inline
@@ -561,7 +562,7 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
     """Kink (sign change of switch ``kind``) in [a, b] from a predicted position c: secant iterations from c and
     a probe KINK_HINT_STEP·|c − end| beyond it, kept inside the shrinking bracket (a regula falsi step where the
     secant leaves it); converged when a step is below KINK_RTOL·|θ − end| (superlinear: the error is then far
-    below it).  Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
+    below it), or when the error estimated from the last steps is below KINK_SECANT_SAFETY of that (kernel6).  Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
     b_given = b
     x0 = c
     f0 = _switch(kind, x0, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
@@ -574,6 +575,7 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
     h = KINK_HINT_STEP * abs(x0 - end)
     x1 = x0 + h if b > x0 else x0 - h  # toward the side that holds the sign change
     x1 = min(max(x1, a), b)
+    xm = math.nan  # the iterate before x0 (none yet)
     for _ in range(KINK_HINT_ITER):
         f1 = _switch(kind, x1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
         if f1 == 0.0:
@@ -585,9 +587,15 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
         x2 = x1 - f1 * (x1 - x0) / (f1 - f0) if f1 != f0 else 0.5 * (a + b)
         if not a < x2 < b:
             x2 = b - fb * (b - a) / (fb - fa)
-        if abs(x2 - x1) <= max(KINK_RTOL * abs(x2 - end), tol_floor):
+        tol = max(KINK_RTOL * abs(x2 - end), tol_floor)
+        step_now = abs(x2 - x1)
+        if step_now <= tol:
             return x2, True
-        x0, f0, x1 = x1, f1, x2
+        # superlinear convergence (kernel6): e_new = K·e1·e0 with K from the last step, ≈ step²/|x1 − xm|;
+        # accepted at a tenth of the tolerance without evaluating the switch there (one evaluation fewer)
+        if step_now * step_now <= KINK_SECANT_SAFETY * tol * abs(x1 - xm) and step_now < abs(x1 - x0):
+            return x2, True
+        xm, x0, f0, x1 = x0, x1, f1, x2
     return b_given, False
 
 
