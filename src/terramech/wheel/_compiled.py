@@ -562,7 +562,8 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
     """Kink (sign change of switch ``kind``) in [a, b] from a predicted position c: secant iterations from c and
     a probe KINK_HINT_STEP·|c − end| beyond it, kept inside the shrinking bracket (a regula falsi step where the
     secant leaves it); converged when a step is below KINK_RTOL·|θ − end| (superlinear: the error is then far
-    below it), or when the error estimated from the last steps is below KINK_SECANT_SAFETY of that (kernel6).  Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
+    below it), or when the error estimated from the last steps is below KINK_SECANT_SAFETY of that (kernel6).
+    Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
     b_given = b
     x0 = c
     f0 = _switch(kind, x0, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
