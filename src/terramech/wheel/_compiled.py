@@ -327,11 +327,10 @@ def _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k):
 # (:func:`_fast_constants` checks them per interval; elsewhere the scalar :func:`_node` runs).
 _SIN = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(12))  # x, x³, …, x²³: |x| <= π/2
 _COS = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(13))  # 1, x², …, x²⁴
-_EXP = tuple((-1.0) ** k / math.factorial(k) for k in range(17))  # e^(−v), 0 <= v <= 40/64
-_EXPM1 = tuple((-1.0) ** (k + 1) / math.factorial(k + 1) for k in range(15))  # expm1(−u), 0 <= u < 0.5
+_EXPM1 = tuple((-1.0) ** (k + 1) / math.factorial(k + 1) for k in range(12))  # expm1(−v), 0 <= v <= 40/256
 _LOG = tuple(2.0 / (2 * k + 1) for k in range(16))  # ln x = 2 atanh(y), y = (x − 1)/(x + 1), |y| <= 0.35
 _ATAN = tuple((-1.0) ** k / (2 * k + 1) for k in range(8))  # atan x = π/2 − atan(y), y = 1/x <= 1/VECTOR_ATAN
-EXP_SQUARINGS = 6  # e^(−u) = (e^(−u/64))^64
+EXP_DOUBLINGS = 8  # expm1(−u) from expm1(−u/256) by expm1(2x) = expm1(x)·(expm1(x) + 2) (kernel7)
 EXP_CLAMP = 40.0  # e^(−40) = 4e-18: expm1(−u) = −1 to rounding above
 LOG_Y_MAX = 0.35  # |y| of the ln-series (truncation |y|³²/33 < 1e-16)
 VECTOR_ATAN = 10.0  # smallest depth ratio of the vector pass' atan series (truncation y¹⁷/17 < 1e-18)
@@ -375,19 +374,19 @@ def poly_cos(x):
 
 @_inline
 def poly_expm1_neg(u):
-    """expm1(−u) for u >= 0: a Taylor series below 0.5, else (e^(−u/64))^64 − 1 (relative error ~1e-14)."""
-    v = min(u, EXP_CLAMP) * (1.0 / 64.0)
-    v1, v2, v4, v8, v16 = _powers(v)
-    c = _EXP
-    e = _b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], v1, v2, v4) \
-        + _b8(c[8], c[9], c[10], c[11], c[12], c[13], c[14], c[15], v1, v2, v4) * v8 + c[16] * v16
-    for _ in range(EXP_SQUARINGS):
-        e = e * e
-    u1, u2, u4, u8, _ = _powers(u)
+    """expm1(−u) for u >= 0 (clamped at EXP_CLAMP): m = expm1(−u/256) by its Taylor series (to v¹², truncation
+    < 3e-18 relative), then EXP_DOUBLINGS doublings expm1(2x) = m·(m + 2), which keep the relative error (no
+    cancellation: m + 2 >= 1), a few ulp.  kernel7: one series and eight multiply-adds instead of kernel5's two
+    series (e^(−u/64) and expm1(−u), 17 + 15 terms), six squarings and a select; no branch (relative error
+    < 2e-15 on the test's range)."""
+    v = min(u, EXP_CLAMP) * (1.0 / 256.0)
+    v1, v2, v4, v8, _ = _powers(v)
     f = _EXPM1
-    series = _b8(f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], u1, u2, u4) \
-        + (f[8] + f[9] * u1 + (f[10] + f[11] * u1) * u2 + (f[12] + f[13] * u1 + f[14] * u2) * u4) * u8
-    return u * series if u < 0.5 else e - 1.0
+    m = v * (_b8(f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], v1, v2, v4)
+             + (f[8] + f[9] * v1 + (f[10] + f[11] * v1) * v2) * v8)
+    for _ in range(EXP_DOUBLINGS):
+        m = m * (m + 2.0)
+    return m
 
 
 @_inline
@@ -408,7 +407,7 @@ def poly_atan_large(y):
     return _HALF_PI - y * _b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], z, z2, z4)
 
 
-@_njit
+@_inline
 def _fast_constants(lo, hi, radius, t0, z, sin_half_step, p):
     """Whether the vector pass may run on [lo, hi] (θ [rad]), and its constants (ln(L/(R·sin(Δ/2)·c)), 1/c).
 
@@ -480,7 +479,7 @@ def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_h
         o[5, j], o[6, j] = jx, sw_cap
 
 
-@_njit
+@_inline
 def _eval_nodes(th, wt, o, m, fast, front, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
     """The nodes θ = th[0:m] with weights wt[0:m] into the node buffer ``o``: rows 0–4 the weighted force
     integrands (:func:`_integrands` of :func:`_node`), 5 and 6 the kink switches jx and τ_soil − μσ.  The vector
@@ -509,8 +508,9 @@ def node_capacity(n_rule, n_panel):
 
 
 #: Kink tracking: per surface (2), interval (2) and switch kind (2), the first kink's position (fraction of its
-#: interval) at the last two operating points that had one there: [count, x, slip, x before, slip before].
-TRACK_FIELDS = 5
+#: interval) at the last three operating points that had one there: [count, x, slip, x before, slip before,
+#: x before that, slip before that] (kernel7: three, for the quadratic hint).
+TRACK_FIELDS = 7
 TRACK_SIZE = 2 * 2 * 2 * TRACK_FIELDS
 
 
@@ -542,14 +542,22 @@ KINK_HINT_SLIP = 1e-3  # slip difference of the last two tracked points below wh
 @_inline
 def _kink_hint(track, base, slip):
     """Predicted position (fraction of the interval) of the first kink of a kind: the tracked positions
-    extrapolated linearly in slip, or the last one; −1 without a tracked kink."""
+    extrapolated in slip, quadratically through the last three (kernel7; linearly through two, as before, where
+    the third is missing or its slip within KINK_HINT_SLIP of the next), or the last one; −1 without a tracked
+    kink."""
     count = track[base]
     if count < 1.0:
         return -1.0
-    x1, i1 = track[base + 1], track[base + 2]
-    if count < 2.0 or abs(i1 - track[base + 4]) < KINK_HINT_SLIP:
+    x1, i1, x0, i0 = track[base + 1], track[base + 2], track[base + 3], track[base + 4]
+    if count < 2.0 or abs(i1 - i0) < KINK_HINT_SLIP:
         return x1
-    return x1 + (x1 - track[base + 3]) * (slip - i1) / (i1 - track[base + 4])
+    linear = x1 + (x1 - x0) * (slip - i1) / (i1 - i0)
+    xm, im = track[base + 5], track[base + 6]
+    if count < 3.0 or abs(i0 - im) < KINK_HINT_SLIP or abs(i1 - im) < KINK_HINT_SLIP:
+        return linear
+    d1 = (x1 - x0) / (i1 - i0)  # Newton's divided differences
+    d2 = (d1 - (x0 - xm) / (i0 - im)) / (i1 - im)
+    return linear + d2 * (slip - i1) * (slip - i0)
 
 
 KINK_HINT_STEP = 1e-4  # second probe of a hinted kink search: this fraction of its distance from the graded end
@@ -606,10 +614,12 @@ def _track(track, base, x, slip):
     if x < 0.0:
         track[base] = 0.0
         return
-    if track[base] >= 1.0 and track[base + 2] != slip:
+    count = track[base]
+    if count >= 1.0 and track[base + 2] != slip:
+        track[base + 5], track[base + 6] = track[base + 3], track[base + 4]
         track[base + 3], track[base + 4] = track[base + 1], track[base + 2]
-        track[base] = 2.0
-    else:
+        track[base] = min(count + 1.0, 3.0)
+    elif count < 1.0:
         track[base] = 1.0
     track[base + 1], track[base + 2] = x, slip
 
@@ -1041,7 +1051,7 @@ def at_sinkage(z, slip, alpha, deflection, p, x, w, panels, out, acc, scratch):
 @_njit
 def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
     """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused, and
-    warm-starts the next search otherwise (unless ``guess`` gives start values).  Under ``enforce`` the dynamic
+    warm-starts the next search otherwise (unless ``guess`` gives start values; an empty array: none).  Under ``enforce`` the dynamic
     sinkage search of a point with the previous point's load and slip angle starts from the neighbours' sinkage,
     extrapolated linearly in (slip, ln z) from the two previous points, with the previous search's slope."""
     acc = np.zeros(5)
@@ -1066,7 +1076,7 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
         if known > 0.0:  # same static state as the previous row: point() keeps its static force
             out[k, O_ZS], out[k, O_RADIUS], out[k, O_FZS] = out[k - 1, O_ZS], out[k - 1, O_RADIUS], \
                 out[k - 1, O_FZS]
-        if guess[k] > 0.0:
+        if guess.shape[0] > 0 and guess[k] > 0.0:  # (an empty guess: none; kernel7)
             start, start_load = guess[k], -1.0
         else:  # the neighbouring (previous) operating point's static sinkage
             start, start_load = prev_z, prev_load
@@ -1139,6 +1149,22 @@ def parameters(pb: Any) -> np.ndarray:
 NO_TABLE = np.zeros(0)  # an empty static-sinkage table: root search
 
 
+@_njit
+def extremes(a):
+    """(min, max) of a non-empty 1-D float array in one pass; (NaN, NaN) if it holds a NaN (kernel7:
+    ``kernel._points``' range check, ~0.3 µs instead of ~4.5 µs for NumPy's two reductions)."""
+    lo = hi = a[0]
+    for k in range(a.shape[0]):
+        v = a[k]
+        if v != v:
+            return math.nan, math.nan
+        if v < lo:
+            lo = v
+        elif v > hi:
+            hi = v
+    return lo, hi
+
+
 def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, warm_start: Any,
              static_table: Any = None) -> dict[str, Any]:
     """Batch evaluation with the compiled loop; the arrays :func:`terramech.wheel.kernel.evaluate` needs.
@@ -1146,7 +1172,7 @@ def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, war
     On a failure (soil cannot carry the load, digging in, no convergence) the NumPy back-end is run on the
     failing point, so that the error raised is exactly the NumPy back-end's.
     """
-    guess = np.full(load.shape, -1.0) if warm_start is None else \
+    guess = NO_TABLE if warm_start is None else \
         np.ascontiguousarray(np.broadcast_to(np.asarray(warm_start, dtype=float), load.shape))
     out = np.empty((load.size, N_OUT))
     bad = batch(load, slip, alpha, guess, pb_parameters(pb), pb.rule.x, pb.rule.w, pb.rule.panels,

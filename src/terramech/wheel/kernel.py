@@ -828,11 +828,26 @@ def _same(a: np.ndarray) -> bool:
 
 
 def _extremes(a: np.ndarray) -> tuple[float, float]:
+    """(min, max) of an array (NaN where it holds one); ValueError if it is empty.  A contiguous 1-D float
+    array (a curve's slips) by the compiled one-pass :func:`_compiled.extremes` where numba is installed."""
     if a.ndim == 0:
         return float(a), float(a)
     if a.size == 0:
         raise ValueError("no operating points")
+    if a.ndim == 1 and a.dtype == np.float64 and a.flags.c_contiguous and _compiled_extremes() is not None:
+        return _EXTREMES[0](a)
     return float(a.min()), float(a.max())
+
+
+_EXTREMES: list = []  # [_compiled.extremes or None], filled on first use (the compiled module loads lazily)
+
+
+def _compiled_extremes() -> Any:
+    if not _EXTREMES:
+        from . import _compiled
+
+        _EXTREMES.append(_compiled.extremes if _compiled.AVAILABLE else None)
+    return _EXTREMES[0]
 
 
 def _flat(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
@@ -885,7 +900,7 @@ def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backen
         arrays = _compiled.evaluate(pb, w, i, alpha, warm_start, static_table)
     else:
         arrays = _evaluate_numpy(pb, w, i, alpha, warm_start, static_table)
-    return _result(pb, shape, w, i, alpha, arrays)
+    return _result(pb, shape, w, i, alpha, arrays, same_load=True if np.ndim(load) == 0 else None)
 
 
 def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
@@ -909,7 +924,9 @@ def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray
 
 
 def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
-            a: dict[str, np.ndarray]) -> WheelResult:
+            a: dict[str, np.ndarray], same_load: bool | None = None) -> WheelResult:
+    """The :class:`WheelResult` of a batch; ``same_load``: whether all loads are equal (None: look; True for a
+    scalar load, kernel7: saves the ~3 µs array comparison per call)."""
     h, v = tread_of(pb.wheel)
     z_dyn = a["dynamic_sinkage"]
     voids_filled = z_dyn > h if v > 0 else np.ones(z_dyn.shape, dtype=bool)
@@ -925,7 +942,7 @@ def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, a
     if len(shape) != 1 or shape[0] != w.size:  # (the flat arrays are already shaped for 1-D input)
         values = {name: x.reshape(shape) for name, x in values.items()}
     defl = pb.deflection(w) if pb.is_tyre else None
-    same_load = _same(w)
+    same_load = _same(w) if same_load is None else same_load
     values.update(load=float(w[0]) if same_load else w.reshape(shape),
                   tyre_deflection=0.0 if defl is None else float(defl[0]) if same_load else defl.reshape(shape),
                   options=pb.options, wheel=pb.wheel, soil=pb.soil)
@@ -940,20 +957,27 @@ _RESULT_COLUMNS = ("thrust", "compaction_resistance", "torque", "vertical_force"
 
 def _new_result(values: dict[str, Any]) -> WheelResult:
     """``WheelResult(**values)`` without the generic field walk of its ``__post_init__`` (~20 µs per call, a
-    fifth of a 101-point curve's Python): the same frozen object with the same read-only arrays, built by
-    ``object.__setattr__`` as the dataclass's own ``__init__`` does (test
-    ``test_kernel_result_equals_the_wheel_result_constructor``).  Fields not given take their defaults."""
+    fifth of a 101-point curve's Python): the same frozen object with the same read-only arrays (test
+    ``test_kernel_result_equals_the_wheel_result_constructor``).  Fields not given take their defaults; keys that
+    are not fields are ignored.  kernel7: the instance dictionary is filled in one update instead of one
+    ``object.__setattr__`` per field (14 → ~4 µs per call; the dataclass is frozen, not slotted)."""
     res = object.__new__(WheelResult)
-    for name in _RESULT_FIELDS:
-        value = values.get(name, _RESULT_DEFAULTS.get(name))
-        if isinstance(value, np.ndarray) and value.flags.writeable:  # (views of a read-only output are not)
-            value.setflags(write=False)
-        object.__setattr__(res, name, value)
+    state = dict(_RESULT_DEFAULTS)
+    for name, value in values.items():
+        if name in _RESULT_FIELD_SET:
+            if isinstance(value, np.ndarray) and value.flags.writeable:  # (views of a read-only output are not)
+                value.setflags(write=False)
+            state[name] = value
+    missing = _RESULT_FIELD_SET.difference(state)
+    if missing:
+        raise TypeError(f"WheelResult fields missing: {', '.join(sorted(missing))}")
+    res.__dict__.update(state)
     return res
 
 
 _RESULT_FIELDS = tuple(f.name for f in fields(WheelResult))
 _RESULT_DEFAULTS = {f.name: f.default for f in fields(WheelResult) if f.default is not MISSING}
+_RESULT_FIELD_SET = frozenset(_RESULT_FIELDS)
 
 
 def solve(wheel: Any, soil: Any, load: Any, slip: Any, slip_angle: Any = 0.0, *, pressure_law: str = "lsa",
