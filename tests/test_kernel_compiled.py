@@ -185,12 +185,26 @@ def test_vector_pass_polynomials_equal_the_library_functions_on_their_ranges():
     for x in np.concatenate((RNG.uniform(-np.pi / 2, np.pi / 2, N), [0.0, np.pi / 2, -np.pi / 2])):
         assert abs(C.poly_sin(x) - math.sin(x)) <= 4.5e-16 and abs(C.poly_cos(x) - math.cos(x)) <= 4.5e-16
     for u in np.concatenate((10 ** RNG.uniform(-12, 1.8, N), [0.0, 0.5 - 1e-15, 0.5, C.EXP_CLAMP, 100.0])):
-        assert close(C.poly_expm1_neg(u), math.expm1(-u), 2e-14)
+        assert close(C.poly_expm1_neg(u), math.expm1(-u), 2e-15)  # (kernel7: doublings, 9e-16 seen; was 2e-14)
+    for u in np.concatenate((RNG.uniform(0.0, C.EXP_U_MAX, N), [0.0, 1e-12, C.EXP_U_MAX])):
+        assert close(C.poly_exp(u), math.exp(u), 1.5e-14)  # 16 ulp: four squarings (7e-15 seen)
     y_max = C.LOG_Y_MAX
     for x in np.concatenate((RNG.uniform((1 - y_max) / (1 + y_max), (1 + y_max) / (1 - y_max), N), [1.0])):
         assert abs(C.poly_log(x) - math.log(x)) <= 4.5e-16 * max(1.0, abs(math.log(x))) + 1e-300  # 2 ulp
     for y in np.concatenate((10 ** RNG.uniform(-8, -1, N), [1.0 / C.VECTOR_ATAN])):
         assert close(C.poly_atan_large(y), math.atan(1.0 / y), 1e-15)
+
+
+@pytest.mark.parametrize("accuracy", [1e-4, 1e-5, K.SINH_MIN_ACCURACY])
+def test_sinh_panels_stay_inside_the_range_of_the_polynomial_exp(accuracy):
+    """The split pieces of a sinh panel map u to θ by poly_exp (_sinh_map, kernel7), valid for u <= EXP_U_MAX:
+    the largest u of any sinh panel of the rule, asinh(s_far/d), must lie inside."""
+    panels = K.graded_rule(accuracy).panels
+    n_max = (panels.shape[1] - 5) // 2
+    rows = np.isfinite(panels[:, 0]) & (panels[:, 4 + 2 * n_max] > 0.0)
+    assert rows.any()
+    u_far = np.arcsinh((1.0 - panels[rows, 0]) / panels[rows, 4 + 2 * n_max])
+    assert np.all(u_far <= C.EXP_U_MAX)
 
 
 @pytest.mark.parametrize("soil_name", ["Sand 1", "Loam", "Wet Clay 1"])

@@ -624,6 +624,37 @@ def _track(track, base, x, slip):
     track[base + 1], track[base + 2] = x, slip
 
 
+_EXP = tuple(1.0 / math.factorial(k) for k in range(18))  # e^y, 0 <= y <= EXP_U_MAX / 16
+EXP_U_SQUARINGS = 4  # e^u = (e^(u/16))^16
+EXP_U_MAX = 8.0  # the largest u of a sinh panel: asinh(σ/SINH_SCALE) = asinh(500) = 6.9 (truncation y¹⁸/18! < 1e-18)
+
+
+@_inline
+def poly_exp(u):
+    """e^u for 0 <= u <= EXP_U_MAX: (Taylor series of e^(u/16) to y¹⁷)^16 (relative error a few 1e-15)."""
+    y1, y2, y4, y8, y16 = _powers(u * (1.0 / 16.0))
+    c = _EXP
+    e = _b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], y1, y2, y4) \
+        + _b8(c[8], c[9], c[10], c[11], c[12], c[13], c[14], c[15], y1, y2, y4) * y8 + (c[16] + c[17] * y1) * y16
+    for _ in range(EXP_U_SQUARINGS):
+        e = e * e
+    return e
+
+
+@_njit_vector
+def _sinh_map(th, wt, m, end, signed_scale):
+    """The pieces of a split sinh panel (kernel._sinh_nodes): u in th[0:m] and the Gauss weights in u in
+    wt[0:m] become θ = end + signed_scale·sinh(u) and the weights |signed_scale|·cosh(u)·w (signed_scale =
+    ∓ interval length × SINH_SCALE·…).  One vectorised pass with :func:`poly_exp` instead of one libm exp per node
+    (kernel7)."""
+    mag = abs(signed_scale)
+    for j in range(m):
+        e = poly_exp(th[j])
+        inv = 1.0 / e
+        th[j] = end + signed_scale * (0.5 * (e - inv))
+        wt[j] = wt[j] * (mag * (0.5 * (e + inv)))
+
+
 @_njit
 def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
               work, contrib, nodes, slot, hi_jx, hi_cap):
@@ -758,11 +789,9 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
                 order = SINH_THIN_NODES if max(u_a, u_b) <= SINH_THIN_U else size  # kernel._piece_orders
                 g = panels.shape[0] - n_max + order - 1  # the Gauss rows of kernel.Rule.panels
             for i in range(order):
-                if scale > 0.0:
-                    e_u = math.exp(u_b + (u_a - u_b) * panels[g, 4 + i])  # sinh and cosh from one exp
-                    s_node = scale * 0.5 * (e_u - 1.0 / e_u)
-                    th[m_nodes] = end - length * s_node if toward_hi else end + length * s_node
-                    wt[m_nodes] = length * scale * 0.5 * (e_u + 1.0 / e_u) * abs(u_a - u_b) * panels[g, 4 + n_max + i]
+                if scale > 0.0:  # u and the Gauss weight in u; mapped to θ by _sinh_map below
+                    th[m_nodes] = u_b + (u_a - u_b) * panels[g, 4 + i]
+                    wt[m_nodes] = abs(u_a - u_b) * panels[g, 4 + n_max + i]
                 else:
                     th[m_nodes] = left + piece * panels[g, 4 + i]
                     wt[m_nodes] = piece * panels[g, 4 + n_max + i]
@@ -770,6 +799,8 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             left = right
             if scale > 0.0:
                 u_a = u_b
+        if scale > 0.0:
+            _sinh_map(th, wt, m_nodes, end, -length * scale if toward_hi else length * scale)
         _eval_nodes(th, wt, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
         for k in range(5):
             total = 0.0
