@@ -56,19 +56,33 @@ DYNAMIC_ROOT_RTOL = 1e-13  # as kernel.DYNAMIC_ROOT_RTOL
 JUMP_TOL = 1e-8  # as kernel.JUMP_TOL
 
 
+#: numba's (underscored, long-standing) option that compiles a function without the NRT reference counting
+_NO_NRT = {"_nrt": False}
+
+
 def _njit(fn):
+    """numba.njit without the reference-count runtime (NRT): the compiled functions allocate nothing (their
+    arrays are the caller's and views of them, alive for the whole call), so the atomic reference counts numba
+    keeps for every array argument and view of a non-inlined call are not needed.  kernel7: this alone made
+    ``wheel_forces`` ×1.4 and the curve ×1.35–1.5 faster (docs/kernel.md).  :func:`_njit_nrt` for the one
+    function that allocates (:func:`batch`)."""
+    return numba.njit(cache=True, error_model="numpy", **_NO_NRT)(fn) if AVAILABLE else fn
+
+
+def _njit_nrt(fn):
+    """:func:`_njit` with the NRT (a function that allocates arrays: :func:`batch`)."""
     return numba.njit(cache=True, error_model="numpy")(fn) if AVAILABLE else fn
 
 
 def _inline(fn):
     """:func:`_njit`, inlined into its callers at the Numba IR level (the per-node helpers: a call costs as much
     as their arithmetic, and LLVM does not inline across numba functions)."""
-    return numba.njit(cache=True, error_model="numpy", inline="always")(fn) if AVAILABLE else fn
+    return numba.njit(cache=True, error_model="numpy", inline="always", **_NO_NRT)(fn) if AVAILABLE else fn
 
 
 def _njit_vector(fn):
     """:func:`_njit` with fused multiply-adds allowed (the vector node pass, :func:`_nodes_fast`)."""
-    return numba.njit(cache=True, error_model="numpy", fastmath={"contract"})(fn) if AVAILABLE else fn
+    return numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, **_NO_NRT)(fn) if AVAILABLE else fn
 
 
 # ---------------------------------------------------------------------------- compiled copies of stress.py
@@ -1079,7 +1093,7 @@ def at_sinkage(z, slip, alpha, deflection, p, x, w, panels, out, acc, scratch):
     out[O_BULL] = bulldozing(z, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
 
 
-@_njit
+@_njit_nrt
 def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
     """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused, and
     warm-starts the next search otherwise (unless ``guess`` gives start values; an empty array: none).  Under ``enforce`` the dynamic
