@@ -1096,12 +1096,18 @@ def at_sinkage(z, slip, alpha, deflection, p, x, w, panels, out, acc, scratch):
 @_njit_nrt
 def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
     """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused, and
-    warm-starts the next search otherwise (unless ``guess`` gives start values; an empty array: none).  Under ``enforce`` the dynamic
-    sinkage search of a point with the previous point's load and slip angle starts from the neighbours' sinkage,
-    extrapolated linearly in (slip, ln z) from the two previous points, with the previous search's slope."""
-    acc = np.zeros(5)
+    warm-starts the next search otherwise (unless ``guess`` gives start values; an empty array: none).  Under
+    ``enforce`` the dynamic sinkage search of a point with the previous point's load and slip angle starts from
+    the neighbours' sinkage, extrapolated linearly in (slip, ln z) from the two previous points, with the
+    previous search's slope.  Allocates the work arrays and runs :func:`_batch_loop`."""
     n_panel = (panels.shape[1] - 5) // 2
     scratch = np.zeros((scratch_rows(x.shape[0], n_panel), scratch_width(x.shape[0], n_panel)))
+    return _batch_loop(load, slip, alpha, guess, p, x, w, panels, table, ztab, out, np.zeros(5), scratch)
+
+
+@_njit
+def _batch_loop(load, slip, alpha, guess, p, x, w, panels, table, ztab, out, acc, scratch):
+    """:func:`batch` after its allocations (compiled without the NRT, as everything below it: kernel7)."""
     prev_load, prev_z = -1.0, -1.0
     run = 0  # consecutive points of the same load and slip angle before this one
     dyn_slope = -1.0
