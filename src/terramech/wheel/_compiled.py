@@ -640,7 +640,7 @@ def _track(track, base, x, slip):
 
 _EXP = tuple(1.0 / math.factorial(k) for k in range(18))  # e^y, 0 <= y <= EXP_U_MAX / 16
 EXP_U_SQUARINGS = 4  # e^u = (e^(u/16))^16
-EXP_U_MAX = 8.0  # the largest u of a sinh panel: asinh(σ/SINH_SCALE) = asinh(500) = 6.9 (truncation y¹⁸/18! < 1e-18)
+EXP_U_MAX = 8.0  # largest u of a sinh panel: asinh(σ/SINH_SCALE) = asinh(500) = 6.9 (truncation y¹⁸/18! < 1e-18)
 
 
 @_inline
