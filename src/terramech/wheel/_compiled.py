@@ -669,7 +669,7 @@ def _sinh_map(th, wt, m, end, signed_scale):
         wt[j] = wt[j] * (mag * (0.5 * (e + inv)))
 
 
-@_njit
+@_inline
 def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
               work, contrib, nodes, slot, hi_jx, hi_cap):
     """Integrals over [lo, hi] into ``sums`` (``kernel._interval``): graded rule, and the Gauss panels that
@@ -840,7 +840,7 @@ def outer_angles(radius, z_outer, slip, p):
     return contact_angles(z, radius - p[q + 1], slip, p)
 
 
-@_njit
+@_inline
 def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch, part=0):
     """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
 
