@@ -251,7 +251,9 @@ def test_batch_over_soils_equals_one_soil_at_a_time():
             one = K.solve(WHEEL, soils[c], 3000.0, float(slips[r, 0]))
             assert rel(batch.drawbar_pull[r, c], one.drawbar_pull) < 1e-10
             assert rel(batch.dynamic_sinkage[r, c], one.dynamic_sinkage) < 1e-10
-    assert batch.drawbar_pull[0, 0] == batch.drawbar_pull[0, 2]  # the same soil twice: the same problem
+    # the same soil twice: one problem, one batch (equal to ~1e-13, not bitwise: the second point starts its kink
+    # search from the first's kink, docs/kernel.md "Following")
+    assert rel(batch.drawbar_pull[0, 2], batch.drawbar_pull[0, 0]) < 1e-12
 
 
 @pytest.mark.parametrize("slip", [-0.318, 0.27])
@@ -329,3 +331,53 @@ def test_kink_followed_along_a_curve_gives_the_points_solved_alone(soil_name):
             value = float(np.asarray(getattr(curve, name))[k])
             assert rel(value, getattr(one, name)) < 1e-11, (name, k)
             assert rel(value, np.asarray(getattr(other, name))[k]) < 1e-12, (name, k)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+@pytest.mark.parametrize("load, slip", [(4000.0, 0.2), (4000.0, np.linspace(-0.5, 0.9, 7)),
+                                        (np.array([[3e3], [4e3]]), np.array([0.1, 0.4, 0.8]))])
+def test_kernel_result_equals_the_wheel_result_constructor(backend, load, slip):
+    """kernel.evaluate builds its WheelResult without the dataclass's __post_init__ walk (kernel._new_result):
+    it must be the object WheelResult(**fields) builds — equal fields, shapes, types, the same read-only arrays
+    (a WheelResult is immutable), defaults for the fields not given — for scalar, 1-D and 2-D batches."""
+    if backend == "numba":
+        pytest.importorskip("numba")
+    from dataclasses import fields as dc_fields
+
+    from terramech.wheel.result import WheelResult
+
+    res = K.evaluate(K.problem(WHEEL, get_soil("Loam")), load, slip, backend=backend)
+    ref = WheelResult(**{f.name: getattr(res, f.name) for f in dc_fields(WheelResult)})
+    assert res.shape == np.broadcast_shapes(np.shape(load), np.shape(slip))
+    for f in dc_fields(WheelResult):
+        x, y = getattr(res, f.name), getattr(ref, f.name)
+        assert type(x) is type(y), f.name
+        if isinstance(x, np.ndarray):
+            assert x.shape == res.shape and x.dtype == y.dtype and np.array_equal(x, y), f.name
+            assert not x.flags.writeable, f.name
+            with pytest.raises(ValueError):
+                x[...] = 0
+        else:
+            assert x == y or x is y, f.name
+    assert res.stresses is None
+    with pytest.raises(AttributeError):
+        res.torque = None
+
+
+@pytest.mark.parametrize("soil_name", ["Sand 1", "Sand 4", "Sandy Loam"])
+def test_thin_cap_layer_piece_with_two_nodes_equals_the_full_panel_rule(soil_name, monkeypatch):
+    """On sand the rubber-friction cap takes over in a layer 1e-9…3e-5 of the interval next to θr at every slip;
+    the piece of the sinh panel inside it gets SINH_THIN_NODES = 2 Gauss nodes instead of the panel's 6
+    (kernel._piece_orders).  The integrand is nearly linear there and the piece is worth <= ~3e-5 of the integral,
+    so 2-node Gauss (error <= ~1e-4 of the piece) must give the curve of the panel's nodes on every piece to 1e-8
+    of each force's scale (3e-9 seen on Sandy Loam's thrust), far below the 1e-4 target.  NumPy back-end: its
+    rule is read at run time; the compiled one is checked against it to 1e-12 elsewhere."""
+    pb = K.problem(WHEEL, get_soil(soil_name))
+    slips = np.linspace(-0.5, 0.9, 29)
+    thin = K.evaluate(pb, 4000.0, slips, backend="numpy")
+    monkeypatch.setattr(K, "SINH_THIN_U", -1.0)  # every piece: the panel's nodes
+    full = K.evaluate(pb, 4000.0, slips, backend="numpy")
+    for name in ("thrust", "compaction_resistance", "torque", "vertical_force", "dynamic_sinkage"):
+        x, y = getattr(thin, name), getattr(full, name)
+        assert np.max(np.abs(x - y)) <= 1e-8 * np.max(np.abs(y)), name
+    assert not np.array_equal(thin.thrust, full.thrust)  # the thin rule was used

@@ -56,19 +56,33 @@ DYNAMIC_ROOT_RTOL = 1e-13  # as kernel.DYNAMIC_ROOT_RTOL
 JUMP_TOL = 1e-8  # as kernel.JUMP_TOL
 
 
+#: numba's (underscored, long-standing) option that compiles a function without the NRT reference counting
+_NO_NRT = {"_nrt": False}
+
+
 def _njit(fn):
+    """numba.njit without the reference-count runtime (NRT): the compiled functions allocate nothing (their
+    arrays are the caller's and views of them, alive for the whole call), so the atomic reference counts numba
+    keeps for every array argument and view of a non-inlined call are not needed.  kernel7: this alone made
+    ``wheel_forces`` ×1.4 and the curve ×1.35–1.5 faster (docs/kernel.md).  :func:`_njit_nrt` for the one
+    function that allocates (:func:`batch`)."""
+    return numba.njit(cache=True, error_model="numpy", **_NO_NRT)(fn) if AVAILABLE else fn
+
+
+def _njit_nrt(fn):
+    """:func:`_njit` with the NRT (a function that allocates arrays: :func:`batch`)."""
     return numba.njit(cache=True, error_model="numpy")(fn) if AVAILABLE else fn
 
 
 def _inline(fn):
     """:func:`_njit`, inlined into its callers at the Numba IR level (the per-node helpers: a call costs as much
     as their arithmetic, and LLVM does not inline across numba functions)."""
-    return numba.njit(cache=True, error_model="numpy", inline="always")(fn) if AVAILABLE else fn
+    return numba.njit(cache=True, error_model="numpy", inline="always", **_NO_NRT)(fn) if AVAILABLE else fn
 
 
 def _njit_vector(fn):
     """:func:`_njit` with fused multiply-adds allowed (the vector node pass, :func:`_nodes_fast`)."""
-    return numba.njit(cache=True, error_model="numpy", fastmath={"contract"})(fn) if AVAILABLE else fn
+    return numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, **_NO_NRT)(fn) if AVAILABLE else fn
 
 
 # ---------------------------------------------------------------------------- compiled copies of stress.py
@@ -246,6 +260,8 @@ KINK_RTOL = 1e-7  # as kernel.KINK_RTOL
 KINK_FLOOR = 1e-15  # as kernel.KINK_FLOOR
 KINK_ITER = 60  # as kernel.KINK_ITER
 KINK_MAX = 4  # as kernel.KINK_MAX
+SINH_THIN_U = 0.1  # as kernel.SINH_THIN_U
+SINH_THIN_NODES = 2  # as kernel.SINH_THIN_NODES
 SCRATCH_ROWS = 2 * KINK_MAX + 3  # rows of the work array of surface() / wheel_forces(); then one per rule node
 # (the per-panel sums of a split panel) and the node buffers and kink track of node_buffers()
 
@@ -325,11 +341,10 @@ def _scan_kinks(jx, sw_cap, prev_jx, prev_cap, prev_theta, theta, found, n_k):
 # (:func:`_fast_constants` checks them per interval; elsewhere the scalar :func:`_node` runs).
 _SIN = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(12))  # x, x³, …, x²³: |x| <= π/2
 _COS = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(13))  # 1, x², …, x²⁴
-_EXP = tuple((-1.0) ** k / math.factorial(k) for k in range(17))  # e^(−v), 0 <= v <= 40/64
-_EXPM1 = tuple((-1.0) ** (k + 1) / math.factorial(k + 1) for k in range(15))  # expm1(−u), 0 <= u < 0.5
+_EXPM1 = tuple((-1.0) ** (k + 1) / math.factorial(k + 1) for k in range(12))  # expm1(−v), 0 <= v <= 40/256
 _LOG = tuple(2.0 / (2 * k + 1) for k in range(16))  # ln x = 2 atanh(y), y = (x − 1)/(x + 1), |y| <= 0.35
 _ATAN = tuple((-1.0) ** k / (2 * k + 1) for k in range(8))  # atan x = π/2 − atan(y), y = 1/x <= 1/VECTOR_ATAN
-EXP_SQUARINGS = 6  # e^(−u) = (e^(−u/64))^64
+EXP_DOUBLINGS = 8  # expm1(−u) from expm1(−u/256) by expm1(2x) = expm1(x)·(expm1(x) + 2) (kernel7)
 EXP_CLAMP = 40.0  # e^(−40) = 4e-18: expm1(−u) = −1 to rounding above
 LOG_Y_MAX = 0.35  # |y| of the ln-series (truncation |y|³²/33 < 1e-16)
 VECTOR_ATAN = 10.0  # smallest depth ratio of the vector pass' atan series (truncation y¹⁷/17 < 1e-18)
@@ -338,55 +353,75 @@ NODE_COLS = 7  # the five weighted force integrands, jx, τ_soil − μσ
 
 
 @_inline
+def _b8(c0, c1, c2, c3, c4, c5, c6, c7, y, y2, y4):
+    """c0 + c1·y + … + c7·y⁷ by Estrin's scheme: a dependency chain of three multiply-adds instead of Horner's
+    seven, so that the vector node loop is not bound by the latency of its series (kernel6)."""
+    return (c0 + c1 * y + (c2 + c3 * y) * y2) + (c4 + c5 * y + (c6 + c7 * y) * y2) * y4
+
+
+@_inline
+def _powers(y):
+    """(y, y², y⁴, y⁸, y¹⁶): the powers the series in Estrin's form (:func:`_b8`) take."""
+    y2 = y * y
+    y4 = y2 * y2
+    y8 = y4 * y4
+    return y, y2, y4, y8, y8 * y8
+
+
+@_inline
 def poly_sin(x):
     """sin x for |x| <= π/2 (Taylor to x²³: error < 2e-18)."""
-    x2 = x * x
-    return x * (_SIN[0] + x2 * (_SIN[1] + x2 * (_SIN[2] + x2 * (_SIN[3] + x2 * (_SIN[4] + x2 * (_SIN[5] + x2 * (
-        _SIN[6] + x2 * (_SIN[7] + x2 * (_SIN[8] + x2 * (_SIN[9] + x2 * (_SIN[10] + x2 * (_SIN[11]))))))))))))
+    y, y2, y4, y8, _ = _powers(x * x)
+    c = _SIN
+    return x * (_b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], y, y2, y4)
+                + (c[8] + c[9] * y + (c[10] + c[11] * y) * y2) * y8)
 
 
 @_inline
 def poly_cos(x):
     """cos x for |x| <= π/2 (Taylor to x²⁴: error < 1e-19)."""
-    x2 = x * x
-    return _COS[0] + x2 * (_COS[1] + x2 * (_COS[2] + x2 * (_COS[3] + x2 * (_COS[4] + x2 * (_COS[5] + x2 * (
-        _COS[6] + x2 * (_COS[7] + x2 * (_COS[8] + x2 * (_COS[9] + x2 * (_COS[10] + x2 * (_COS[11] + x2 * (
-        _COS[12]))))))))))))
+    y, y2, y4, y8, _ = _powers(x * x)
+    c = _COS
+    return _b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], y, y2, y4) \
+        + (c[8] + c[9] * y + (c[10] + c[11] * y) * y2 + c[12] * y4) * y8
 
 
 @_inline
 def poly_expm1_neg(u):
-    """expm1(−u) for u >= 0: a Taylor series below 0.5, else (e^(−u/64))^64 − 1 (relative error ~1e-14)."""
-    v = min(u, EXP_CLAMP) * (1.0 / 64.0)
-    e = _EXP[0] + v * (_EXP[1] + v * (_EXP[2] + v * (_EXP[3] + v * (_EXP[4] + v * (_EXP[5] + v * (
-        _EXP[6] + v * (_EXP[7] + v * (_EXP[8] + v * (_EXP[9] + v * (_EXP[10] + v * (_EXP[11] + v * (
-        _EXP[12] + v * (_EXP[13] + v * (_EXP[14] + v * (_EXP[15] + v * (_EXP[16]))))))))))))))))
-    for _ in range(EXP_SQUARINGS):
-        e = e * e
-    return u * (_EXPM1[0] + u * (_EXPM1[1] + u * (_EXPM1[2] + u * (_EXPM1[3] + u * (_EXPM1[4] + u * (
-        _EXPM1[5] + u * (_EXPM1[6] + u * (_EXPM1[7] + u * (_EXPM1[8] + u * (_EXPM1[9] + u * (_EXPM1[10] + u * (
-        _EXPM1[11] + u * (_EXPM1[12] + u * (_EXPM1[13] + u * (_EXPM1[14]))))))))))))))) if u < 0.5 else e - 1.0
+    """expm1(−u) for u >= 0 (clamped at EXP_CLAMP): m = expm1(−u/256) by its Taylor series (to v¹², truncation
+    < 3e-18 relative), then EXP_DOUBLINGS doublings expm1(2x) = m·(m + 2), which keep the relative error (no
+    cancellation: m + 2 >= 1), a few ulp.  kernel7: one series and eight multiply-adds instead of kernel5's two
+    series (e^(−u/64) and expm1(−u), 17 + 15 terms), six squarings and a select; no branch (relative error
+    < 2e-15 on the test's range)."""
+    v = min(u, EXP_CLAMP) * (1.0 / 256.0)
+    v1, v2, v4, v8, _ = _powers(v)
+    f = _EXPM1
+    m = v * (_b8(f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], v1, v2, v4)
+             + (f[8] + f[9] * v1 + (f[10] + f[11] * v1) * v2) * v8)
+    for _ in range(EXP_DOUBLINGS):
+        m = m * (m + 2.0)
+    return m
 
 
 @_inline
 def poly_log(x):
-    """ln x for |x − 1|/(x + 1) <= LOG_Y_MAX (atanh series to y²³)."""
+    """ln x for |x − 1|/(x + 1) <= LOG_Y_MAX (atanh series to y³¹)."""
     y = (x - 1.0) / (x + 1.0)
-    y2 = y * y
-    return y * (_LOG[0] + y2 * (_LOG[1] + y2 * (_LOG[2] + y2 * (_LOG[3] + y2 * (_LOG[4] + y2 * (_LOG[5] + y2 * (
-        _LOG[6] + y2 * (_LOG[7] + y2 * (_LOG[8] + y2 * (_LOG[9] + y2 * (_LOG[10] + y2 * (_LOG[11] + y2 * (
-        _LOG[12] + y2 * (_LOG[13] + y2 * (_LOG[14] + y2 * (_LOG[15]))))))))))))))))
+    z, z2, z4, z8, _ = _powers(y * y)
+    c = _LOG
+    return y * (_b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], z, z2, z4)
+                + _b8(c[8], c[9], c[10], c[11], c[12], c[13], c[14], c[15], z, z2, z4) * z8)
 
 
 @_inline
 def poly_atan_large(y):
     """atan(1/y) for 0 < y <= 1/VECTOR_ATAN: π/2 − (y − y³/3 + … − y¹⁵/15) (atan_large to rounding)."""
-    y2 = y * y
-    return _HALF_PI - y * (_ATAN[0] + y2 * (_ATAN[1] + y2 * (_ATAN[2] + y2 * (_ATAN[3] + y2 * (_ATAN[4] + y2 * (
-        _ATAN[5] + y2 * (_ATAN[6] + y2 * (_ATAN[7]))))))))
+    z, z2, z4, _, _ = _powers(y * y)
+    c = _ATAN
+    return _HALF_PI - y * _b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], z, z2, z4)
 
 
-@_njit
+@_inline
 def _fast_constants(lo, hi, radius, t0, z, sin_half_step, p):
     """Whether the vector pass may run on [lo, hi] (θ [rad]), and its constants (ln(L/(R·sin(Δ/2)·c)), 1/c).
 
@@ -458,7 +493,7 @@ def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_h
         o[5, j], o[6, j] = jx, sw_cap
 
 
-@_njit
+@_inline
 def _eval_nodes(th, wt, o, m, fast, front, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
     """The nodes θ = th[0:m] with weights wt[0:m] into the node buffer ``o``: rows 0–4 the weighted force
     integrands (:func:`_integrands` of :func:`_node`), 5 and 6 the kink switches jx and τ_soil − μσ.  The vector
@@ -487,26 +522,32 @@ def node_capacity(n_rule, n_panel):
 
 
 #: Kink tracking: per surface (2), interval (2) and switch kind (2), the first kink's position (fraction of its
-#: interval) at the last two operating points that had one there: [count, x, slip, x before, slip before].
-TRACK_FIELDS = 5
+#: interval) at the last three operating points that had one there: [count, x, slip, x before, slip before,
+#: x before that, slip before that] (kernel7: three, for the quadratic hint).
+TRACK_FIELDS = 7
 TRACK_SIZE = 2 * 2 * 2 * TRACK_FIELDS
 
 
 @_njit
 def node_buffers(scratch, n_rule, n_panel):
     """Views of the scratch array (:func:`scratch_for`) after its first SCRATCH_ROWS + n_rule rows: the node
-    angles θ, weights, the NODE_COLS × capacity outputs, and the kink track (TRACK_SIZE)."""
-    cap_n = node_capacity(n_rule, n_panel)
-    flat = scratch[SCRATCH_ROWS + n_rule:].reshape(-1)
-    end = (2 + NODE_COLS) * cap_n
-    return flat[:cap_n], flat[cap_n:2 * cap_n], flat[2 * cap_n:end].reshape(NODE_COLS, cap_n), \
-        flat[end:end + TRACK_SIZE]
+    angles θ, weights, the NODE_COLS × width outputs, and the kink track (TRACK_SIZE), one row each (plain row
+    slices: a reshape of a flat view, as before kernel6, cost ~0.25 µs per surface)."""
+    b = SCRATCH_ROWS + n_rule
+    return scratch[b], scratch[b + 1], scratch[b + 2:b + 2 + NODE_COLS], scratch[b + 2 + NODE_COLS]
 
 
 @_njit
 def scratch_rows(n_rule, n_panel):
-    """Rows (of 5) of the scratch array for a rule of n_rule nodes, panels of at most n_panel nodes."""
-    return SCRATCH_ROWS + n_rule + -(-((2 + NODE_COLS) * node_capacity(n_rule, n_panel) + TRACK_SIZE) // 5)
+    """Rows of the scratch array for a rule of n_rule nodes, panels of at most n_panel nodes: the work rows,
+    one per rule node (the per-panel sums of a split panel), θ, weights, NODE_COLS outputs, the kink track."""
+    return SCRATCH_ROWS + n_rule + 3 + NODE_COLS
+
+
+@_njit
+def scratch_width(n_rule, n_panel):
+    """Columns of the scratch array: the node capacity, at least TRACK_SIZE and 5."""
+    return max(node_capacity(n_rule, n_panel), TRACK_SIZE, 5)
 
 
 KINK_HINT_SLIP = 1e-3  # slip difference of the last two tracked points below which the hint is not extrapolated
@@ -515,18 +556,27 @@ KINK_HINT_SLIP = 1e-3  # slip difference of the last two tracked points below wh
 @_inline
 def _kink_hint(track, base, slip):
     """Predicted position (fraction of the interval) of the first kink of a kind: the tracked positions
-    extrapolated linearly in slip, or the last one; −1 without a tracked kink."""
+    extrapolated in slip, quadratically through the last three (kernel7; linearly through two, as before, where
+    the third is missing or its slip within KINK_HINT_SLIP of the next), or the last one; −1 without a tracked
+    kink."""
     count = track[base]
     if count < 1.0:
         return -1.0
-    x1, i1 = track[base + 1], track[base + 2]
-    if count < 2.0 or abs(i1 - track[base + 4]) < KINK_HINT_SLIP:
+    x1, i1, x0, i0 = track[base + 1], track[base + 2], track[base + 3], track[base + 4]
+    if count < 2.0 or abs(i1 - i0) < KINK_HINT_SLIP:
         return x1
-    return x1 + (x1 - track[base + 3]) * (slip - i1) / (i1 - track[base + 4])
+    linear = x1 + (x1 - x0) * (slip - i1) / (i1 - i0)
+    xm, im = track[base + 5], track[base + 6]
+    if count < 3.0 or abs(i0 - im) < KINK_HINT_SLIP or abs(i1 - im) < KINK_HINT_SLIP:
+        return linear
+    d1 = (x1 - x0) / (i1 - i0)  # Newton's divided differences
+    d2 = (d1 - (x0 - xm) / (i0 - im)) / (i1 - im)
+    return linear + d2 * (slip - i1) * (slip - i0)
 
 
 KINK_HINT_STEP = 1e-4  # second probe of a hinted kink search: this fraction of its distance from the graded end
 KINK_HINT_ITER = 8
+KINK_SECANT_SAFETY = 0.1  # a secant iterate is taken when its estimated error is below this fraction of KINK_RTOL
 
 
 @_inline
@@ -534,7 +584,8 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
     """Kink (sign change of switch ``kind``) in [a, b] from a predicted position c: secant iterations from c and
     a probe KINK_HINT_STEP·|c − end| beyond it, kept inside the shrinking bracket (a regula falsi step where the
     secant leaves it); converged when a step is below KINK_RTOL·|θ − end| (superlinear: the error is then far
-    below it).  Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
+    below it), or when the error estimated from the last steps is below KINK_SECANT_SAFETY of that (kernel6).
+    Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
     b_given = b
     x0 = c
     f0 = _switch(kind, x0, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
@@ -547,6 +598,7 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
     h = KINK_HINT_STEP * abs(x0 - end)
     x1 = x0 + h if b > x0 else x0 - h  # toward the side that holds the sign change
     x1 = min(max(x1, a), b)
+    xm = math.nan  # the iterate before x0 (none yet)
     for _ in range(KINK_HINT_ITER):
         f1 = _switch(kind, x1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
         if f1 == 0.0:
@@ -558,9 +610,15 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
         x2 = x1 - f1 * (x1 - x0) / (f1 - f0) if f1 != f0 else 0.5 * (a + b)
         if not a < x2 < b:
             x2 = b - fb * (b - a) / (fb - fa)
-        if abs(x2 - x1) <= max(KINK_RTOL * abs(x2 - end), tol_floor):
+        tol = max(KINK_RTOL * abs(x2 - end), tol_floor)
+        step_now = abs(x2 - x1)
+        if step_now <= tol:
             return x2, True
-        x0, f0, x1 = x1, f1, x2
+        # superlinear convergence (kernel6): e_new = K·e1·e0 with K from the last step, ≈ step²/|x1 − xm|;
+        # accepted at a tenth of the tolerance without evaluating the switch there (one evaluation fewer)
+        if step_now * step_now <= KINK_SECANT_SAFETY * tol * abs(x1 - xm) and step_now < abs(x1 - x0):
+            return x2, True
+        xm, x0, f0, x1 = x0, x1, f1, x2
     return b_given, False
 
 
@@ -570,15 +628,48 @@ def _track(track, base, x, slip):
     if x < 0.0:
         track[base] = 0.0
         return
-    if track[base] >= 1.0 and track[base + 2] != slip:
+    count = track[base]
+    if count >= 1.0 and track[base + 2] != slip:
+        track[base + 5], track[base + 6] = track[base + 3], track[base + 4]
         track[base + 3], track[base + 4] = track[base + 1], track[base + 2]
-        track[base] = 2.0
-    else:
+        track[base] = min(count + 1.0, 3.0)
+    elif count < 1.0:
         track[base] = 1.0
     track[base + 1], track[base + 2] = x, slip
 
 
-@_njit
+_EXP = tuple(1.0 / math.factorial(k) for k in range(18))  # e^y, 0 <= y <= EXP_U_MAX / 16
+EXP_U_SQUARINGS = 4  # e^u = (e^(u/16))^16
+EXP_U_MAX = 8.0  # largest u of a sinh panel: asinh(σ/SINH_SCALE) = asinh(500) = 6.9 (truncation y¹⁸/18! < 1e-18)
+
+
+@_inline
+def poly_exp(u):
+    """e^u for 0 <= u <= EXP_U_MAX: (Taylor series of e^(u/16) to y¹⁷)^16 (relative error a few 1e-15)."""
+    y1, y2, y4, y8, y16 = _powers(u * (1.0 / 16.0))
+    c = _EXP
+    e = _b8(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], y1, y2, y4) \
+        + _b8(c[8], c[9], c[10], c[11], c[12], c[13], c[14], c[15], y1, y2, y4) * y8 + (c[16] + c[17] * y1) * y16
+    for _ in range(EXP_U_SQUARINGS):
+        e = e * e
+    return e
+
+
+@_njit_vector
+def _sinh_map(th, wt, m, end, signed_scale):
+    """The pieces of a split sinh panel (kernel._sinh_nodes): u in th[0:m] and the Gauss weights in u in
+    wt[0:m] become θ = end + signed_scale·sinh(u) and the weights |signed_scale|·cosh(u)·w (signed_scale =
+    ∓ interval length × SINH_SCALE·…).  One vectorised pass with :func:`poly_exp` instead of one libm exp per node
+    (kernel7)."""
+    mag = abs(signed_scale)
+    for j in range(m):
+        e = poly_exp(th[j])
+        inv = 1.0 / e
+        th[j] = end + signed_scale * (0.5 * (e - inv))
+        wt[j] = wt[j] * (mag * (0.5 * (e + inv)))
+
+
+@_inline
 def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, x, w, panels, sums,
               work, contrib, nodes, slot, hi_jx, hi_cap):
     """Integrals over [lo, hi] into ``sums`` (``kernel._interval``): graded rule, and the Gauss panels that
@@ -700,23 +791,30 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         scale = panels[q, 4 + 2 * n_max]  # > 0: a sinh panel (kernel._sinh_nodes)
         left = p_lo
         m_nodes = 0
+        u_a = u_b = 0.0
+        if scale > 0.0:
+            u_a = math.asinh(abs(p_lo - end) / length / scale)
         for m in range(j, j_end + 2):
             right = found[m, 0] if m <= j_end else p_hi
             piece = right - left
-            u_a = u_b = 0.0
+            g, order = q, size
             if scale > 0.0:
-                u_a, u_b = math.asinh(abs(left - end) / length / scale), math.asinh(abs(right - end) / length / scale)
-            for i in range(size):
-                if scale > 0.0:
-                    e_u = math.exp(u_b + (u_a - u_b) * panels[q, 4 + i])  # sinh and cosh from one exp
-                    s_node = scale * 0.5 * (e_u - 1.0 / e_u)
-                    th[m_nodes] = end - length * s_node if toward_hi else end + length * s_node
-                    wt[m_nodes] = length * scale * 0.5 * (e_u + 1.0 / e_u) * abs(u_a - u_b) * panels[q, 4 + n_max + i]
+                u_b = math.asinh(abs(right - end) / length / scale)
+                order = SINH_THIN_NODES if max(u_a, u_b) <= SINH_THIN_U else size  # kernel._piece_orders
+                g = panels.shape[0] - n_max + order - 1  # the Gauss rows of kernel.Rule.panels
+            for i in range(order):
+                if scale > 0.0:  # u and the Gauss weight in u; mapped to θ by _sinh_map below
+                    th[m_nodes] = u_b + (u_a - u_b) * panels[g, 4 + i]
+                    wt[m_nodes] = abs(u_a - u_b) * panels[g, 4 + n_max + i]
                 else:
-                    th[m_nodes] = left + piece * panels[q, 4 + i]
-                    wt[m_nodes] = piece * panels[q, 4 + n_max + i]
+                    th[m_nodes] = left + piece * panels[g, 4 + i]
+                    wt[m_nodes] = piece * panels[g, 4 + n_max + i]
                 m_nodes += 1
             left = right
+            if scale > 0.0:
+                u_a = u_b
+        if scale > 0.0:
+            _sinh_map(th, wt, m_nodes, end, -length * scale if toward_hi else length * scale)
         _eval_nodes(th, wt, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
         for k in range(5):
             total = 0.0
@@ -742,11 +840,11 @@ def outer_angles(radius, z_outer, slip, p):
     return contact_angles(z, radius - p[q + 1], slip, p)
 
 
-@_njit
+@_inline
 def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch, part=0):
     """The five force integrals of one rigid circle into ``acc`` (``kernel.surface_forces_numpy``).
 
-    ``scratch``: (:data:`SCRATCH_ROWS` + nodes, 5) work array (:func:`scratch_for`).  Returns (θ0, θM, θr).
+    ``scratch``: the work array of :func:`scratch_for`.  Returns (θ0, θM, θr).
     """
     t0, tm, tr = contact_angles(z, radius, slip, p)
     for k in range(5):
@@ -995,14 +1093,21 @@ def at_sinkage(z, slip, alpha, deflection, p, x, w, panels, out, acc, scratch):
     out[O_BULL] = bulldozing(z, p[P_WIDTH], alpha, p[P_C], p[P_PHI], p[P_GAMMA])
 
 
-@_njit
+@_njit_nrt
 def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
     """:func:`point` for every operating point; the static sinkage of equal consecutive loads is reused, and
-    warm-starts the next search otherwise (unless ``guess`` gives start values).  Under ``enforce`` the dynamic
-    sinkage search of a point with the previous point's load and slip angle starts from the neighbours' sinkage,
-    extrapolated linearly in (slip, ln z) from the two previous points, with the previous search's slope."""
-    acc = np.zeros(5)
-    scratch = np.zeros((scratch_rows(x.shape[0], (panels.shape[1] - 5) // 2), 5))
+    warm-starts the next search otherwise (unless ``guess`` gives start values; an empty array: none).  Under
+    ``enforce`` the dynamic sinkage search of a point with the previous point's load and slip angle starts from
+    the neighbours' sinkage, extrapolated linearly in (slip, ln z) from the two previous points, with the
+    previous search's slope.  Allocates the work arrays and runs :func:`_batch_loop`."""
+    n_panel = (panels.shape[1] - 5) // 2
+    scratch = np.zeros((scratch_rows(x.shape[0], n_panel), scratch_width(x.shape[0], n_panel)))
+    return _batch_loop(load, slip, alpha, guess, p, x, w, panels, table, ztab, out, np.zeros(5), scratch)
+
+
+@_njit
+def _batch_loop(load, slip, alpha, guess, p, x, w, panels, table, ztab, out, acc, scratch):
+    """:func:`batch` after its allocations (compiled without the NRT, as everything below it: kernel7)."""
     prev_load, prev_z = -1.0, -1.0
     run = 0  # consecutive points of the same load and slip angle before this one
     dyn_slope = -1.0
@@ -1022,7 +1127,7 @@ def batch(load, slip, alpha, guess, p, x, w, panels, table, ztab, out):
         if known > 0.0:  # same static state as the previous row: point() keeps its static force
             out[k, O_ZS], out[k, O_RADIUS], out[k, O_FZS] = out[k - 1, O_ZS], out[k - 1, O_RADIUS], \
                 out[k - 1, O_FZS]
-        if guess[k] > 0.0:
+        if guess.shape[0] > 0 and guess[k] > 0.0:  # (an empty guess: none; kernel7)
             start, start_load = guess[k], -1.0
         else:  # the neighbouring (previous) operating point's static sinkage
             start, start_load = prev_z, prev_load
@@ -1042,7 +1147,8 @@ O_ZDYN, O_ZS, O_RADIUS, O_BULL, O_FZS = (O["dynamic_sinkage"], O["static_sinkage
 # ----------------------------------------------------------------------------------------------- Python side
 def scratch_for(rule: Any) -> np.ndarray:
     """The work array :func:`surface` and the functions above it need for a quadrature rule."""
-    return np.zeros((scratch_rows(rule.size, (rule.panels.shape[1] - 5) // 2), 5))
+    n_panel = (rule.panels.shape[1] - 5) // 2
+    return np.zeros((scratch_rows(rule.size, n_panel), scratch_width(rule.size, n_panel)))
 
 
 def part_parameters(part: Any, radius: float) -> tuple[float, ...]:
@@ -1094,6 +1200,22 @@ def parameters(pb: Any) -> np.ndarray:
 NO_TABLE = np.zeros(0)  # an empty static-sinkage table: root search
 
 
+@_njit
+def extremes(a):
+    """(min, max) of a non-empty 1-D float array in one pass; (NaN, NaN) if it holds a NaN (kernel7:
+    ``kernel._points``' range check, ~0.3 µs instead of ~4.5 µs for NumPy's two reductions)."""
+    lo = hi = a[0]
+    for k in range(a.shape[0]):
+        v = a[k]
+        if v != v:
+            return math.nan, math.nan
+        if v < lo:
+            lo = v
+        elif v > hi:
+            hi = v
+    return lo, hi
+
+
 def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, warm_start: Any,
              static_table: Any = None) -> dict[str, Any]:
     """Batch evaluation with the compiled loop; the arrays :func:`terramech.wheel.kernel.evaluate` needs.
@@ -1101,7 +1223,7 @@ def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, war
     On a failure (soil cannot carry the load, digging in, no convergence) the NumPy back-end is run on the
     failing point, so that the error raised is exactly the NumPy back-end's.
     """
-    guess = np.full(load.shape, -1.0) if warm_start is None else \
+    guess = NO_TABLE if warm_start is None else \
         np.ascontiguousarray(np.broadcast_to(np.asarray(warm_start, dtype=float), load.shape))
     out = np.empty((load.size, N_OUT))
     bad = batch(load, slip, alpha, guess, pb_parameters(pb), pb.rule.x, pb.rule.w, pb.rule.panels,
@@ -1114,7 +1236,8 @@ def evaluate(pb: Any, load: np.ndarray, slip: np.ndarray, alpha: np.ndarray, war
 
         raise ConvergenceError(f"compiled kernel failed at operating point {bad} (status "
                                f"{int(out[bad, O_STATUS])}) where the NumPy back-end succeeds")
-    return {name: out[:, k] for k, name in enumerate(OUT[:-1])}
+    out.setflags(write=False)  # its column views are then read-only too (the WheelResult's arrays)
+    return dict(zip(OUT[:-1], out.T))
 
 
 _PARAMS: dict[int, tuple[Any, np.ndarray]] = {}

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import MISSING, dataclass, field, fields, replace
 from functools import lru_cache
 from typing import Any, Callable
 
@@ -75,8 +75,9 @@ class Rule:
         The target relative error the rule was built for.
     panels : ndarray
         One row per Gauss panel, in the order of ``x``: [x_lo, x_hi, first node index, node count, the panel's
-        Gauss nodes on [0, 1] (padded), their weights (padded with 0)]; a kink inside a panel is handled by
-        splitting that panel only (:func:`_interval`).
+        Gauss nodes on [0, 1] (padded), their weights (padded with 0), d (> 0: a sinh panel)]; a kink inside a
+        panel is handled by splitting that panel only (:func:`_interval`).  Then n_max rows (x_lo = x_hi = inf)
+        holding the Gauss rules of orders 1 … n_max, for the pieces of a split sinh panel (:func:`_piece_orders`).
     """
 
     x: np.ndarray
@@ -171,12 +172,40 @@ def graded_rule(accuracy: float = DEFAULT_ACCURACY) -> Rule:
         xs.append(xp[order])
         ws.append(wp[order])
         pad = n_max - size
-        rows.append(np.concatenate(([x_lo, x_hi, start, size], t01, np.full(pad, 0.5), w01, np.zeros(pad), [scale])))
+        rows.append(_panel_row(x_lo, x_hi, start, t01, w01, n_max, scale))
         start += size
+    for order in range(1, n_max + 1):  # Gauss rules of every order (the pieces of a split sinh panel)
+        t, wt = np.polynomial.legendre.leggauss(order)
+        rows.append(_panel_row(math.inf, math.inf, 0, 0.5 * (t + 1.0), 0.5 * wt, n_max, 0.0))
     x, w, panels = np.concatenate(xs), np.concatenate(ws), np.array(rows)
     for a in (x, w, panels):
         a.setflags(write=False)
     return Rule(x, w, accuracy, panels)
+
+
+def _panel_row(x_lo: float, x_hi: float, start: int, t01: np.ndarray, w01: np.ndarray, n_max: int,
+               scale: float) -> np.ndarray:
+    """A row of ``Rule.panels``: [x_lo, x_hi, first node, node count, Gauss nodes on [0, 1] (padded with 0.5),
+    weights (padded with 0), d]."""
+    pad = n_max - t01.size
+    return np.concatenate(([x_lo, x_hi, start, t01.size], t01, np.full(pad, 0.5), w01, np.zeros(pad), [scale]))
+
+
+#: A piece of a split sinh panel that lies within u = asinh(s/d) <= SINH_THIN_U of the end of the contact
+#: (s <= ~0.1·d: the rubber-friction cap's layer at θr on sand, 1e-9…3e-5 of the interval) gets SINH_THIN_NODES
+#: Gauss nodes instead of the panel's (kernel6, :func:`_piece_orders`).
+SINH_THIN_U = 0.1
+SINH_THIN_NODES = 2
+
+
+def _piece_orders(size: Any, u_far: Any) -> Any:
+    """Node count of a piece of a split sinh panel of ``size`` nodes whose far side from the end of the contact
+    is at u = ``u_far``: SINH_THIN_NODES in the thin layer u_far <= SINH_THIN_U, else the panel's.  There the
+    piece is shorter than a tenth of the LSA pole's distance beyond the end (~d or more), so the integrand is
+    nearly linear on it (2-node Gauss error ~(s/δ)⁴ of a piece worth <= ~3e-5 of the interval's integral).
+    (Nodes in proportion to a piece's u share were tried: 4.5e-5 on a drawbar pull, Sand 1 at slip −0.35 — a
+    piece that holds the pole's layer needs the panel's nodes.)"""
+    return np.where(u_far <= SINH_THIN_U, SINH_THIN_NODES, size).astype(int)
 
 
 # ---------------------------------------------------------------------------------------------- integrand (NumPy)
@@ -361,8 +390,11 @@ def _interval(fields: _Stresses, lo: np.ndarray, hi: np.ndarray, toward_hi: bool
     if mapped.any():  # a piece of a sinh panel: Gauss in u = asinh(s/d), s the distance to the graded end
         length_p = (hi - lo)[prow[mapped]][:, None]
         end = (hi if toward_hi else lo)[prow[mapped]][:, None]
+        d = scale[mapped, None]
         s_a, s_b = np.abs(a[mapped, None] - end) / length_p, np.abs(b[mapped, None] - end) / length_p
-        x_p, w_p = _sinh_nodes(s_a, s_b, scale[mapped, None], t[mapped], wt[mapped])
+        n_piece = _piece_orders(pan[ppan[mapped], 3:4], np.maximum(np.arcsinh(s_a / d), np.arcsinh(s_b / d)))
+        g = pan.shape[0] - n_max + n_piece[:, 0] - 1  # the Gauss rows of Rule.panels
+        x_p, w_p = _sinh_nodes(s_a, s_b, d, pan[g, 4:4 + n_max], pan[g, 4 + n_max:4 + 2 * n_max])
         s_p = 1.0 - x_p
         theta_p[mapped] = end - length_p * s_p if toward_hi else end + length_p * s_p
         weight_p[mapped] = length_p * w_p
@@ -790,20 +822,42 @@ def _points(load: Any, slip: Any, slip_angle: Any, options: SolveOptions) -> tup
     return _points_checked(load, slip, slip_angle, options)
 
 
+def _same(a: np.ndarray) -> bool:
+    """Whether all entries of a non-empty 1-D array are equal (one pass: the first and the others)."""
+    return bool(a.size) and (a.size == 1 or bool((a[1:] == a[0]).all()))
+
+
 def _extremes(a: np.ndarray) -> tuple[float, float]:
+    """(min, max) of an array (NaN where it holds one); ValueError if it is empty.  A contiguous 1-D float
+    array (a curve's slips) by the compiled one-pass :func:`_compiled.extremes` where numba is installed."""
     if a.ndim == 0:
         return float(a), float(a)
     if a.size == 0:
         raise ValueError("no operating points")
+    if a.ndim == 1 and a.dtype == np.float64 and a.flags.c_contiguous and _compiled_extremes() is not None:
+        return _EXTREMES[0](a)
     return float(a.min()), float(a.max())
+
+
+_EXTREMES: list = []  # [_compiled.extremes or None], filled on first use (the compiled module loads lazily)
+
+
+def _compiled_extremes() -> Any:
+    if not _EXTREMES:
+        from . import _compiled
+
+        _EXTREMES.append(_compiled.extremes if _compiled.AVAILABLE else None)
+    return _EXTREMES[0]
 
 
 def _flat(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     """A flat float copy of ``a`` broadcast to ``shape``."""
     if a.shape == shape:
         return np.array(a, dtype=float).ravel()
-    if a.ndim == 0:
-        return np.full(math.prod(shape), float(a))
+    if a.ndim == 0:  # (empty + fill: ~0.5 µs less than np.full)
+        out = np.empty(math.prod(shape))
+        out.fill(float(a))
+        return out
     return np.array(np.broadcast_to(a, shape), dtype=float).ravel()
 
 
@@ -848,7 +902,7 @@ def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backen
         arrays = _compiled.evaluate(pb, w, i, alpha, warm_start, static_table)
     else:
         arrays = _evaluate_numpy(pb, w, i, alpha, warm_start, static_table)
-    return _result(pb, shape, w, i, alpha, arrays)
+    return _result(pb, shape, w, i, alpha, arrays, same_load=True if np.ndim(load) == 0 else None)
 
 
 def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
@@ -872,37 +926,60 @@ def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray
 
 
 def _result(pb: Problem, shape: tuple[int, ...], w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
-            a: dict[str, np.ndarray]) -> WheelResult:
+            a: dict[str, np.ndarray], same_load: bool | None = None) -> WheelResult:
+    """The :class:`WheelResult` of a batch; ``same_load``: whether all loads are equal (None: look; True for a
+    scalar load, kernel7: saves the ~3 µs array comparison per call)."""
     h, v = tread_of(pb.wheel)
-    voids_filled = a["dynamic_sinkage"] > h if v > 0 else np.ones(a["dynamic_sinkage"].shape, dtype=bool)
+    z_dyn = a["dynamic_sinkage"]
+    voids_filled = z_dyn > h if v > 0 else np.ones(z_dyn.shape, dtype=bool)
     if v > 0 and not voids_filled.all():
         bad = i[~voids_filled]
         warnings.warn(
             f"the dynamic sinkage is at most the tread height {h:g} m at slip {bad.min():g}…{bad.max():g}: the voids "
             "are not filled with soil and take no soil shear there (thesis §6.3.3 warns that such results may be "
             "invalid)", VoidsNotFilledWarning, stacklevel=3)
-
-    def shaped(x: np.ndarray) -> np.ndarray:
-        x = np.asarray(x, dtype=float)
-        return x if x.shape == shape else x.reshape(shape)
-
-    lat_soil = a["lateral_force_soil"]
+    values = {name: a[name] for name in _RESULT_COLUMNS}
+    values.update(slip=i, slip_angle=alpha, drawbar_pull=a["thrust"] - a["compaction_resistance"],
+                  lateral_force=a["lateral_force_soil"] + a["lateral_force_bulldozing"], voids_filled=voids_filled)
+    if len(shape) != 1 or shape[0] != w.size:  # (the flat arrays are already shaped for 1-D input)
+        values = {name: x.reshape(shape) for name, x in values.items()}
     defl = pb.deflection(w) if pb.is_tyre else None
-    same_load = w.size > 0 and w.min() == w.max()
-    return WheelResult(
-        slip=shaped(i), slip_angle=shaped(alpha),
-        drawbar_pull=shaped(a["thrust"] - a["compaction_resistance"]), thrust=shaped(a["thrust"]),
-        compaction_resistance=shaped(a["compaction_resistance"]), torque=shaped(a["torque"]),
-        vertical_force=shaped(a["vertical_force"]),
-        lateral_force=shaped(lat_soil + a["lateral_force_bulldozing"]), lateral_force_soil=shaped(lat_soil),
-        lateral_force_bulldozing=shaped(a["lateral_force_bulldozing"]), dynamic_sinkage=shaped(a["dynamic_sinkage"]),
-        entry_angle=shaped(a["entry_angle"]), exit_angle=shaped(a["exit_angle"]),
-        max_stress_angle=shaped(a["max_stress_angle"]), voids_filled=voids_filled.reshape(shape),
-        static_sinkage=shaped(a["static_sinkage"]), static_vertical_force=shaped(a["static_vertical_force"]),
-        substitute_radius=shaped(a["substitute_radius"]),
-        load=float(w[0]) if same_load else shaped(w),
-        tyre_deflection=0.0 if defl is None else float(defl[0]) if same_load else shaped(defl),
-        options=pb.options, wheel=pb.wheel, soil=pb.soil)
+    same_load = _same(w) if same_load is None else same_load
+    values.update(load=float(w[0]) if same_load else w.reshape(shape),
+                  tyre_deflection=0.0 if defl is None else float(defl[0]) if same_load else defl.reshape(shape),
+                  options=pb.options, wheel=pb.wheel, soil=pb.soil)
+    return _new_result(values)
+
+
+#: The WheelResult fields that are columns of the kernel's output as they are.
+_RESULT_COLUMNS = ("thrust", "compaction_resistance", "torque", "vertical_force", "lateral_force_soil",
+                   "lateral_force_bulldozing", "dynamic_sinkage", "entry_angle", "exit_angle", "max_stress_angle",
+                   "static_sinkage", "static_vertical_force", "substitute_radius")
+
+
+def _new_result(values: dict[str, Any]) -> WheelResult:
+    """``WheelResult(**values)`` without the generic field walk of its ``__post_init__`` (~20 µs per call, a
+    fifth of a 101-point curve's Python): the same frozen object with the same read-only arrays (test
+    ``test_kernel_result_equals_the_wheel_result_constructor``).  Fields not given take their defaults; keys that
+    are not fields are ignored.  kernel7: the instance dictionary is filled in one update instead of one
+    ``object.__setattr__`` per field (14 → ~4 µs per call; the dataclass is frozen, not slotted)."""
+    res = object.__new__(WheelResult)
+    state = dict(_RESULT_DEFAULTS)
+    for name, value in values.items():
+        if name in _RESULT_FIELD_SET:
+            if isinstance(value, np.ndarray) and value.flags.writeable:  # (views of a read-only output are not)
+                value.setflags(write=False)
+            state[name] = value
+    missing = _RESULT_FIELD_SET.difference(state)
+    if missing:
+        raise TypeError(f"WheelResult fields missing: {', '.join(sorted(missing))}")
+    res.__dict__.update(state)
+    return res
+
+
+_RESULT_FIELDS = tuple(f.name for f in fields(WheelResult))
+_RESULT_DEFAULTS = {f.name: f.default for f in fields(WheelResult) if f.default is not MISSING}
+_RESULT_FIELD_SET = frozenset(_RESULT_FIELDS)
 
 
 def solve(wheel: Any, soil: Any, load: Any, slip: Any, slip_angle: Any = 0.0, *, pressure_law: str = "lsa",
