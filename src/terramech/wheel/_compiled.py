@@ -56,8 +56,19 @@ DYNAMIC_ROOT_RTOL = 1e-13  # as kernel.DYNAMIC_ROOT_RTOL
 JUMP_TOL = 1e-8  # as kernel.JUMP_TOL
 
 
-#: numba's (underscored, long-standing) option that compiles a function without the NRT reference counting
-_NO_NRT = {"_nrt": False}
+def _no_nrt_option() -> dict:
+    """numba's (underscored, long-standing) option that compiles a function without the NRT reference counting,
+    or nothing where this numba does not know it (the kernel is then only slower, results are the same)."""
+    if not AVAILABLE:
+        return {}
+    try:
+        from numba.core.cpu import CPUTargetOptions
+    except ImportError:
+        return {}
+    return {"_nrt": False} if hasattr(CPUTargetOptions, "_nrt") else {}
+
+
+_NO_NRT = _no_nrt_option()
 
 
 def _njit(fn):
