@@ -7,6 +7,7 @@ Usage (one heavy run at a time; nice and single-threaded on the shared machine):
     nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 0.95 --smoothing block --stiff 1e8
     nice -n 5 python scripts/fe_roll_diagnostics.py indent --cells 12
     nice -n 5 python scripts/fe_roll_diagnostics.py roll --cells 12 --psi 10 [--smoothing nodal]
+    nice -n 5 python scripts/fe_roll_diagnostics.py felupe --level 2 --increments 20 --raw felupe_l2.txt
 
 Prints the plateau (punch) or Q/(ρgbd²) at s/d = 0.01 … 0.1 and its ratio to the felupe curve (indentation), with
 particle counts, steps and CPU time.
@@ -15,6 +16,7 @@ particle counts, steps and CPU time.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import time
 
@@ -32,9 +34,10 @@ FELUPE_COHESIVE = np.array([1.20, 1.87, 2.26, 2.62, 2.93, 3.13, 3.39, 3.45, 3.57
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("case", choices=["punch", "indent", "roll"])
+    ap.add_argument("case", choices=["punch", "indent", "roll", "felupe"])
     ap.add_argument("--cells", type=int, default=10, help="cells per half-footing (punch) or per diameter")
     ap.add_argument("--flip", type=float, default=1.0)
+    ap.add_argument("--transfer", default="flip", choices=["flip", "apic"], help="grid-to-particle transfer")
     ap.add_argument("--smoothing", default=None, help="default: the case's default controls")
     ap.add_argument("--damping", type=float, default=0.05)
     ap.add_argument("--per-cell", type=int, default=2)
@@ -50,9 +53,18 @@ def main() -> None:
     ap.add_argument("--length", type=float, default=3.0, help="roll: soil block length [m]")
     ap.add_argument("--run-time", type=float, default=1180.0, help="roll: run time [T*]")
     ap.add_argument("--symmetric", action="store_true", help="indent: half model (symmetry plane x = 0)")
-    ap.add_argument("--raw", default=None, help="indent: write the whole curve to this text file")
+    ap.add_argument("--raw", default=None, help="indent, felupe: write the whole curve to this text file")
+    ap.add_argument("--elastic", action="store_true",
+                    help="indent, felupe: elastic soil (MPM model 'elastic'; felupe: cohesion x 1e4), same E, ν, ρ")
+    ap.add_argument("--max-sinkage", type=float, default=0.1, help="indent, felupe: final s/d")
+    ap.add_argument("--level", type=int, default=1, help="felupe: mesh refinement level")
+    ap.add_argument("--increments", type=int, default=20, help="felupe: sinkage increments to s/d 0.1")
+    ap.add_argument("--solver", default="implicit", choices=["implicit", "explicit"], help="felupe: solver")
     a = ap.parse_args()
     t0 = time.process_time()
+    if a.case == "felupe":
+        felupe_reference(a.level, a.increments, a.solver, a.raw, a.elastic, a.max_sinkage)
+        return
     if a.case == "roll":
         rc = {} if a.smoothing is None else {"controls": rolling_controls(smoothing=a.smoothing)}
         r = run_rolling(RollingCase(cells_per_diameter=a.cells, load_ratio=a.load_ratio, frames=0, length=a.length,
@@ -65,7 +77,8 @@ def main() -> None:
               f"{r.inertia_ratio:.1e}; particles {r.n_particles}, steps {r.n_steps}, "
               f"CPU {time.process_time() - t0:.1f} s, wall {r.wall_time:.1f} s")
         return
-    ctrl = Controls(damping=a.damping, flip=a.flip, smoothing=a.smoothing or "block", per_cell=a.per_cell)
+    ctrl = Controls(damping=a.damping, flip=a.flip, smoothing=a.smoothing or "block", per_cell=a.per_cell,
+                    transfer=a.transfer)
     if a.case == "punch":
         kw = {}
         if a.stiff is not None:
@@ -76,19 +89,48 @@ def main() -> None:
               f"{r.n_particles}, steps {r.n_steps}, CPU {time.process_time() - t0:.1f} s, wall {r.wall_time:.1f} s")
         return
     d = 0.53
-    r = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), length=4 * d, depth=d,
+    r = run_indentation(IndentationCase(soil=thesis_soil(model="elastic" if a.elastic else "mohr-coulomb"),
+                                        length=4 * d, depth=d, max_sinkage_ratio=a.max_sinkage,
                                         cells_per_diameter=a.cells, records=200, speed=a.speed, controls=ctrl,
                                         grid_offset=a.offset, symmetric=a.symmetric,
                                         contact=ContactLaw(a.friction, samples=a.samples, method=a.contact,
                                                            reach=a.reach)))
-    q = np.interp(np.arange(1, 11) * 0.01, r.sinkage_ratio, r.load_ratio)
+    sd = np.arange(1, 11) * 0.1 * a.max_sinkage
+    q = np.interp(sd, r.sinkage_ratio, r.load_ratio)
     print(f"particles {r.n_particles}, steps {r.n_steps}, CPU {time.process_time() - t0:.1f} s, "
           f"wall {r.wall_time:.1f} s")
-    print("s/d        ", " ".join(f"{s:5.2f}" for s in np.arange(1, 11) * 0.01))
-    print("MPM        ", " ".join(f"{v:5.2f}" for v in q))
-    print("MPM/felupe ", " ".join(f"{v:5.2f}" for v in q / FELUPE_COHESIVE))
+    print("s/d        ", " ".join(f"{s:5.3f}" for s in sd))
+    print("MPM        ", " ".join(f"{v:5.3f}" for v in q))
+    if not a.elastic and a.max_sinkage == 0.1:
+        print("MPM/felupe ", " ".join(f"{v:5.2f}" for v in q / FELUPE_COHESIVE))
     if a.raw:
         np.savetxt(a.raw, np.c_[r.sinkage_ratio, r.load_ratio], header="s/d Q/(rho g b d^2)")
+
+
+def felupe_reference(level: int, increments: int, solver: str, raw: str | None, elastic: bool = False,
+                     max_sinkage: float = 0.1) -> None:
+    """The felupe indentation curve of the cohesive thesis soil (Mohr-Coulomb, plane strain) at one mesh level
+    (read-only use of :mod:`terramech.fe.soil.indentation`): Q/(ρgbd²) at s/d = 0.01 … 0.1 and the ratio to the
+    level-1 values the MPM is compared with (``FELUPE_COHESIVE``)."""
+    from terramech.fe.soil.indentation import IndentationInput, run_indentation as felupe_indentation
+    from terramech.fe.soil.indentation import thesis_soil as felupe_soil
+
+    t0 = time.process_time()
+    soil = felupe_soil("cohesive")
+    if elastic:
+        soil = dataclasses.replace(soil, cohesion=1e4 * soil.cohesion)
+    r = felupe_indentation(IndentationInput(soil, max_sinkage_ratio=max_sinkage, increments=increments,
+                                            refinement=level, solver=solver))
+    s = np.r_[0.0, r.sinkage_ratio]
+    q = np.interp(np.arange(1, 11) * 0.1 * max_sinkage, s, np.r_[0.0, r.load_ratio])
+    print(f"felupe level {level} ({solver}, {increments} increments): {r.elements} quad8, {r.nodes} nodes, "
+          f"CPU {time.process_time() - t0:.1f} s, wall {r.wall_time:.1f} s")
+    print("s/d        ", " ".join(f"{v:5.3f}" for v in np.arange(1, 11) * 0.1 * max_sinkage))
+    print("felupe     ", " ".join(f"{v:5.3f}" for v in q))
+    if not elastic and max_sinkage == 0.1:
+        print("÷ level 1  ", " ".join(f"{v:5.3f}" for v in q / FELUPE_COHESIVE))
+    if raw:
+        np.savetxt(raw, np.c_[r.sinkage_ratio, r.load_ratio], header="s/d Q/(rho g b d^2)")
 
 
 if __name__ == "__main__":

@@ -28,29 +28,30 @@ PRANDTL = 2.0 + math.pi
 
 
 def _wheel_model(backend: str, model: str, smoothing: str = "block", contact: str = "particle",
-                 dilation_deg: float = 5.0) -> MpmModel:
+                 dilation_deg: float = 5.0, transfer: str = "flip") -> MpmModel:
     grid = Grid(length=0.8, depth=0.3, cell=0.05, clearance=0.4)
     soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
                    friction_angle=math.radians(30.0), dilation_angle=math.radians(dilation_deg), model=model)
     body = RigidBody(SHAPE_CIRCLE, np.array([0.2, 0.0, 0.0, 0.0]), np.array([0.4, 0.3 + 0.2 - 0.002]), mass=50.0,
                      inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
-    return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing), body=body,
+    return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing, transfer=transfer), body=body,
                     contact=ContactLaw(0.5, method=contact, reach=0.5))
 
 
-@pytest.mark.parametrize("model, smoothing, contact", [
-    ("drucker-prager", "block", "particle"), ("mohr-coulomb", "block", "particle"),
-    ("drucker-prager", "nodal", "particle"), ("drucker-prager", "cell", "particle"),
-    ("drucker-prager", "coarse", "particle"), ("drucker-prager", "none", "particle"),
-    ("drucker-prager", "block-elastic", "particle"), ("mohr-coulomb", "block-elastic", "particle"),
-    ("drucker-prager", "block-elastic", "grid")])
-def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact):
+@pytest.mark.parametrize("model, smoothing, contact, transfer", [
+    ("drucker-prager", "block", "particle", "flip"), ("mohr-coulomb", "block", "particle", "flip"),
+    ("drucker-prager", "nodal", "particle", "flip"), ("drucker-prager", "cell", "particle", "flip"),
+    ("drucker-prager", "coarse", "particle", "flip"), ("drucker-prager", "none", "particle", "flip"),
+    ("drucker-prager", "block-elastic", "particle", "flip"), ("mohr-coulomb", "block-elastic", "particle", "flip"),
+    ("drucker-prager", "block-elastic", "grid", "flip"), ("mohr-coulomb", "block", "particle", "apic"),
+    ("drucker-prager", "block-elastic", "grid", "apic")])
+def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact, transfer):
     """The compiled kernels and the NumPy fallback run the same operations: states agree to round-off
     (1e-9 relative after 40 steps of a loaded, rolling, yielding model; only summation round-off may differ),
-    for each volumetric smoothing and both contact methods."""
+    for each volumetric smoothing, both contact methods and both velocity transfers."""
     runs = []
     for backend in ("numba", "numpy"):
-        m = _wheel_model(backend, model, smoothing, contact)
+        m = _wheel_model(backend, model, smoothing, contact, transfer=transfer)
         touching = 0.0
         for _ in range(40):
             m.step()
@@ -59,7 +60,9 @@ def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact):
     a, b = runs
     assert np.max(a.plastic) > 0.0  # the comparison covers plastic returns
     assert touching > 0  # ... and contact
-    for name in ("x", "v", "sig", "vol", "plastic", "ut"):
+    if transfer == "apic":
+        assert np.max(np.abs(a.affine)) > 0.0
+    for name in ("x", "v", "sig", "vol", "plastic", "ut", "affine"):
         np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-9,
                                    atol=1e-9 * np.max(np.abs(getattr(a, name))), err_msg=name)
     np.testing.assert_allclose(a.body.centre, b.body.centre, rtol=1e-12)

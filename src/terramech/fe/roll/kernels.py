@@ -7,8 +7,10 @@ One time step (modified update-stress-last, MUSL; Sulsky, Zhou & Schreyer 1995; 
 2. grid update: local non-viscous damping ``f_i ← f_i − α |f_i| sign(v_i)`` (Cundall 1987; it vanishes in
    static equilibrium and in steady flow, unlike mass-proportional damping, so it does not bias a quasi-static
    result), momentum ``p_i += Δt f_i``, boundary conditions (fixed velocity components set to zero);
-3. grid → particle: FLIP velocity ``v_p += Δt Σ N a_i`` blended with PIC ``Σ N v_i`` (weight ``flip``),
-   position ``x_p += Δt Σ N v_i``;
+3. grid → particle: FLIP velocity ``v_p += Δt Σ N a_i`` blended with PIC ``Σ N v_i`` (weight ``flip``), or,
+   with ``apic`` (affine PIC, Jiang et al. 2015), ``v_p = Σ N v_i`` and the particle's affine velocity matrix
+   ``C_p = (4/h²) Σ N v_i ⊗ (x_i − x_p)`` (``4/h²`` = D_p⁻¹ of quadratic B-splines), which the particle →
+   grid transfers carry as ``m_p N (v_p + C_p (x_i − x_p))``; position ``x_p += Δt Σ N v_i``;
 4. MUSL re-map of the new particle momentum to the grid, the boundary conditions again, and the velocity
    gradient ``L_p = Σ v_i ⊗ ∇N_ip`` from it; strain increment ``Δε = sym(L)Δt`` whose in-plane volumetric part
    ``tr L_p`` is replaced, by ``smooth``, with a smoothed ``ε̄v_p`` (a B-bar device against the locking of
@@ -329,7 +331,7 @@ def _contact_loop(x, v, vol, ut, fpart, shape, sp, body, kpen, mu, dt, out, samp
 
 
 def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind,
-               mp, gm, gp, gf, gv, ga, gcon, shape, sp, body, mu, reach, cres):
+               mp, gm, gp, gf, gv, ga, gcon, shape, sp, body, mu, reach, cres, apic, cp):
     """One MUSL step on all particles, in place (see the module docstring).
 
     Returns 1 (and changes nothing) when a particle is outside the grid's interior or not finite, else 0.
@@ -360,8 +362,14 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
                 gyw = wx[a] * dy[b] * inv_h
                 wm = w * m_in[p]
                 gm[n] += wm
-                gp[n, 0] += wm * v[p, 0]
-                gp[n, 1] += wm * v[p, 1]
+                if apic:
+                    rx = origin[0] + (bx + a) * h - x[p, 0]
+                    ry = origin[1] + (by + b) * h - x[p, 1]
+                    gp[n, 0] += wm * (v[p, 0] + cp[p, 0] * rx + cp[p, 1] * ry)
+                    gp[n, 1] += wm * (v[p, 1] + cp[p, 2] * rx + cp[p, 3] * ry)
+                else:
+                    gp[n, 0] += wm * v[p, 0]
+                    gp[n, 1] += wm * v[p, 1]
                 gf[n, 0] += -vol[p] * (sig[p, 0] * gxw + sig[p, 3] * gyw) + w * fpart[p, 0]
                 gf[n, 1] += -vol[p] * (sig[p, 3] * gxw + sig[p, 1] * gyw) + w * (fpart[p, 1] + m_w[p] * gy)
     # 2. grid update
@@ -409,14 +417,42 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
                 ay += w * ga[n, 1]
                 vx += w * gv[n, 0]
                 vy += w * gv[n, 1]
-        v[p, 0] = flip * (v[p, 0] + dt * ax) + (1.0 - flip) * vx
-        v[p, 1] = flip * (v[p, 1] + dt * ay) + (1.0 - flip) * vy
+        if apic:
+            c00 = 0.0
+            c01 = 0.0
+            c10 = 0.0
+            c11 = 0.0
+            for a in range(3):
+                for b in range(3):
+                    n = (bx + a) * nny + (by + b)
+                    w = wx[a] * wy[b] * 4.0 * inv_h * inv_h
+                    rx = origin[0] + (bx + a) * h - x[p, 0]
+                    ry = origin[1] + (by + b) * h - x[p, 1]
+                    c00 += w * gv[n, 0] * rx
+                    c01 += w * gv[n, 0] * ry
+                    c10 += w * gv[n, 1] * rx
+                    c11 += w * gv[n, 1] * ry
+            cp[p, 0] = c00
+            cp[p, 1] = c01
+            cp[p, 2] = c10
+            cp[p, 3] = c11
+            v[p, 0] = vx
+            v[p, 1] = vy
+        else:
+            v[p, 0] = flip * (v[p, 0] + dt * ax) + (1.0 - flip) * vx
+            v[p, 1] = flip * (v[p, 1] + dt * ay) + (1.0 - flip) * vy
         for a in range(3):
             for b in range(3):
                 n = (bx + a) * nny + (by + b)
                 wm = wx[a] * wy[b] * m_in[p]
-                gp[n, 0] += wm * v[p, 0]
-                gp[n, 1] += wm * v[p, 1]
+                if apic:
+                    rx = origin[0] + (bx + a) * h - x[p, 0]
+                    ry = origin[1] + (by + b) * h - x[p, 1]
+                    gp[n, 0] += wm * (v[p, 0] + cp[p, 0] * rx + cp[p, 1] * ry)
+                    gp[n, 1] += wm * (v[p, 1] + cp[p, 2] * rx + cp[p, 3] * ry)
+                else:
+                    gp[n, 0] += wm * v[p, 0]
+                    gp[n, 1] += wm * v[p, 1]
     for n in range(n_nodes):
         for c in range(2):
             if gm[n] > 0.0 and not fix[n, c]:
@@ -585,7 +621,7 @@ def _coarse_np(x, origin, h, nny):
 
 
 def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix, gy, dt, damp, flip, smooth, kind,
-               mp, gm, gp, gf, gv, ga, gcon, shape, sp, body, mu, reach, cres):
+               mp, gm, gp, gf, gv, ga, gcon, shape, sp, body, mu, reach, cres, apic, cp):
     """NumPy back-end of :func:`step_numba` (same arguments, results and return value)."""
     nnx = gm.shape[0] // nny
     xi = (x[:, 0] - origin[0]) / h
@@ -599,8 +635,14 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
     gf[:] = 0.0
     wm = w * m_in[:, None]
     np.add.at(gm, flat, wm.ravel())
-    np.add.at(gp[:, 0], flat, (wm * v[:, 0:1]).ravel())
-    np.add.at(gp[:, 1], flat, (wm * v[:, 1:2]).ravel())
+    if apic:  # node minus particle position, (n, 9) each
+        rx = origin[0] + (nodes // nny) * h - x[:, 0:1]
+        ry = origin[1] + (nodes % nny) * h - x[:, 1:2]
+        np.add.at(gp[:, 0], flat, (wm * (v[:, 0:1] + cp[:, 0:1] * rx + cp[:, 1:2] * ry)).ravel())
+        np.add.at(gp[:, 1], flat, (wm * (v[:, 1:2] + cp[:, 2:3] * rx + cp[:, 3:4] * ry)).ravel())
+    else:
+        np.add.at(gp[:, 0], flat, (wm * v[:, 0:1]).ravel())
+        np.add.at(gp[:, 1], flat, (wm * v[:, 1:2]).ravel())
     vol_c = -vol[:, None]
     fx = vol_c * (sig[:, 0:1] * gxw + sig[:, 3:4] * gyw) + w * fpart[:, 0:1]
     fy = vol_c * (sig[:, 3:4] * gxw + sig[:, 1:2] * gyw) + w * (fpart[:, 1:2] + (m_w * gy)[:, None])
@@ -627,11 +669,25 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
         ay += w[:, k] * ga[nk, 1]
         vx += w[:, k] * gv[nk, 0]
         vy += w[:, k] * gv[nk, 1]
-    v[:, 0] = flip * (v[:, 0] + dt * ax) + (1.0 - flip) * vx
-    v[:, 1] = flip * (v[:, 1] + dt * ay) + (1.0 - flip) * vy
     gp[:] = 0.0
-    np.add.at(gp[:, 0], flat, (wm * v[:, 0:1]).ravel())
-    np.add.at(gp[:, 1], flat, (wm * v[:, 1:2]).ravel())
+    if apic:
+        cp[:] = 0.0
+        for k in range(9):
+            nk = nodes[:, k]
+            wk = w[:, k] * 4.0 * (1.0 / h) * (1.0 / h)
+            cp[:, 0] += wk * gv[nk, 0] * rx[:, k]
+            cp[:, 1] += wk * gv[nk, 0] * ry[:, k]
+            cp[:, 2] += wk * gv[nk, 1] * rx[:, k]
+            cp[:, 3] += wk * gv[nk, 1] * ry[:, k]
+        v[:, 0] = vx
+        v[:, 1] = vy
+        np.add.at(gp[:, 0], flat, (wm * (v[:, 0:1] + cp[:, 0:1] * rx + cp[:, 1:2] * ry)).ravel())
+        np.add.at(gp[:, 1], flat, (wm * (v[:, 1:2] + cp[:, 2:3] * rx + cp[:, 3:4] * ry)).ravel())
+    else:
+        v[:, 0] = flip * (v[:, 0] + dt * ax) + (1.0 - flip) * vx
+        v[:, 1] = flip * (v[:, 1] + dt * ay) + (1.0 - flip) * vy
+        np.add.at(gp[:, 0], flat, (wm * v[:, 0:1]).ravel())
+        np.add.at(gp[:, 1], flat, (wm * v[:, 1:2]).ravel())
     gp[:] = np.where(has[:, None] & ~fix, gp / safe_m, 0.0)
     if gcon:
         grid_contact(gm, gp, False, origin, h, nny, fix, shape, sp, body, mu, reach, dt, cres)

@@ -30,6 +30,10 @@ from .material import MpmSoil
 from .wheel import RigidBody
 
 
+#: Grid → particle velocity transfers of :class:`Controls`.
+TRANSFERS = ("flip", "apic")
+
+
 @dataclass(frozen=True)
 class Controls:
     """Numerical controls of an explicit MPM run.
@@ -61,6 +65,13 @@ class Controls:
         10 cells 5.34 / 5.62 / 5.60 / 5.87 for block / cell / nodal / none.
     backend : str
         ``"numba"`` (compiled) or ``"numpy"``; ``"auto"`` picks numba when installed.
+    transfer : str
+        Grid → particle velocity transfer: ``"flip"`` (the ``flip`` blend above) or ``"apic"`` (affine PIC,
+        Jiang et al. 2015: the particle takes the grid velocity and its affine part, ``flip`` is not used).
+        Pure FLIP keeps particle velocity modes the grid cannot see and does not damp them; with a wheel in
+        contact their kinetic energy grew to ~100× the physical one and the soil crept away from a held wheel
+        (docs/fe_roll.md, "Indentation"); APIC has no such modes and, unlike a PIC blend, no viscosity on
+        affine (linear) velocity fields.  Plane strain only (the 3D model uses ``flip``).
     """
 
     per_cell: int = 2
@@ -70,6 +81,7 @@ class Controls:
     flip: float = 1.0
     smoothing: str = "block-elastic"
     backend: str = "auto"
+    transfer: str = "flip"
 
     def __post_init__(self) -> None:
         check_range("per_cell", self.per_cell, 1, 4, high_inclusive=True, context="Controls")
@@ -80,6 +92,8 @@ class Controls:
         if self.smoothing not in kernels.SMOOTHING_CODES:
             raise ParameterError("smoothing", self.smoothing, "one of " + ", ".join(map(repr, kernels.SMOOTHING_CODES)),
                                  "Controls")
+        if self.transfer not in TRANSFERS:
+            raise ParameterError("transfer", self.transfer, " or ".join(map(repr, TRANSFERS)), "Controls")
         if self.backend not in ("auto", "numba", "numpy"):
             raise ParameterError("backend", self.backend, "'auto', 'numba' or 'numpy'", "Controls")
         if self.backend == "numba" and not kernels.HAVE_NUMBA:
@@ -130,6 +144,7 @@ class MpmModel:
         self.plastic = np.zeros(n)  # accumulated plastic multiplier [-] (output only)
         self.plastic_dilation_rate = np.zeros(n)  # plastic volumetric strain rate of the last step [1/s]
         self.ut = np.zeros(n)
+        self.affine = np.zeros((n, 4))  # APIC affine velocity matrix C_p (xx, xy, yx, yy) [1/s]
         self.fpart = np.zeros((n, 2))
         self.kind, self.mp = soil.material_vector()
         nnx, nny = grid.shape
@@ -188,7 +203,8 @@ class MpmModel:
                        self.origin, self.grid.cell, self.nny, self.fix, -GRAVITY * self.gravity_factor, dt,
                        self.controls.damping, self.controls.flip, smooth, self.kind, self.mp, self.gm, self.gp,
                        self.gf, self.gv, self.ga, gcon, shape, sp, body, self.contact.friction,
-                       self.contact.reach * self.grid.cell, self.contact_resultant)
+                       self.contact.reach * self.grid.cell, self.contact_resultant,
+                       self.controls.transfer == "apic", self.affine)
         if outside:
             self._fail()
         if self.body is not None:
