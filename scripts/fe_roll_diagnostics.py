@@ -8,6 +8,7 @@ Usage (one heavy run at a time; nice and single-threaded on the shared machine):
     nice -n 5 python scripts/fe_roll_diagnostics.py indent --cells 12
     nice -n 5 python scripts/fe_roll_diagnostics.py roll --cells 12 --psi 10 [--smoothing nodal]
     nice -n 5 python scripts/fe_roll_diagnostics.py felupe --level 2 --increments 20 --raw felupe_l2.txt
+    nice -n 5 python scripts/fe_roll_diagnostics.py hold --cells 12 --flip 1.0 [--transfer apic] [--elastic]
 
 Prints the plateau (punch) or Q/(ρgbd²) at s/d = 0.01 … 0.1 and its ratio to the felupe curve (indentation), with
 particle counts, steps and CPU time.
@@ -34,9 +35,10 @@ FELUPE_COHESIVE = np.array([1.20, 1.87, 2.26, 2.62, 2.93, 3.13, 3.39, 3.45, 3.57
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("case", choices=["punch", "indent", "roll", "felupe"])
+    ap.add_argument("case", choices=["punch", "indent", "roll", "felupe", "hold"])
     ap.add_argument("--cells", type=int, default=10, help="cells per half-footing (punch) or per diameter")
-    ap.add_argument("--flip", type=float, default=1.0)
+    ap.add_argument("--flip", type=float, default=None,
+                    help="FLIP fraction (default: the case's, 1.0 for the punch, 0.95 for indent and hold)")
     ap.add_argument("--transfer", default="flip", choices=["flip", "apic"], help="grid-to-particle transfer")
     ap.add_argument("--smoothing", default=None, help="default: the case's default controls")
     ap.add_argument("--damping", type=float, default=0.05)
@@ -65,6 +67,9 @@ def main() -> None:
     if a.case == "felupe":
         felupe_reference(a.level, a.increments, a.solver, a.raw, a.elastic, a.max_sinkage)
         return
+    if a.case == "hold":
+        hold(a)
+        return
     if a.case == "roll":
         rc = {} if a.smoothing is None else {"controls": rolling_controls(smoothing=a.smoothing)}
         r = run_rolling(RollingCase(cells_per_diameter=a.cells, load_ratio=a.load_ratio, frames=0, length=a.length,
@@ -77,8 +82,8 @@ def main() -> None:
               f"{r.inertia_ratio:.1e}; particles {r.n_particles}, steps {r.n_steps}, "
               f"CPU {time.process_time() - t0:.1f} s, wall {r.wall_time:.1f} s")
         return
-    ctrl = Controls(damping=a.damping, flip=a.flip, smoothing=a.smoothing or "block", per_cell=a.per_cell,
-                    transfer=a.transfer)
+    ctrl = Controls(damping=a.damping, flip=(1.0 if a.case == "punch" else 0.95) if a.flip is None else a.flip,
+                    smoothing=a.smoothing or "block", per_cell=a.per_cell, transfer=a.transfer)
     if a.case == "punch":
         kw = {}
         if a.stiff is not None:
@@ -131,6 +136,49 @@ def felupe_reference(level: int, increments: int, solver: str, raw: str | None, 
         print("÷ level 1  ", " ".join(f"{v:5.3f}" for v in q / FELUPE_COHESIVE))
     if raw:
         np.savetxt(raw, np.c_[r.sinkage_ratio, r.load_ratio], header="s/d Q/(rho g b d^2)")
+
+
+def hold(a) -> None:
+    """Push the wheel at ``--speed`` to s/d = ``--max-sinkage`` (default here 0.02), then hold it for 0.6 s:
+    a quasi-static model keeps its load (a few per cent of relaxation at most) and its soil kinetic energy stays
+    of the order of ½·m·V² of the soil moving with the wheel (~0.1 J/m here)."""
+    from terramech.constants import GRAVITY
+    from terramech.fe.roll.cases import WheelGeometry, _wheel_grid
+    from terramech.fe.roll.kernels import SHAPE_CIRCLE
+    from terramech.fe.roll.mpm import MpmModel
+    from terramech.fe.roll.wheel import RigidBody
+
+    d, v = 0.53, a.speed
+    s_hold = (0.02 if a.max_sinkage == 0.1 else a.max_sinkage) * d
+    t_hold = s_hold / v
+    soil = thesis_soil(model="elastic" if a.elastic else "mohr-coulomb")
+    grid = _wheel_grid(4 * d, d, d, a.cells)
+    wheel = WheelGeometry(d)
+    body = RigidBody(SHAPE_CIRCLE, wheel.shape_params(), np.array([0.5 * grid.length, grid.depth + wheel.radius]),
+                     mass=1.0, inertia=1.0, vx=lambda t: 0.0, vy=lambda t: -v if t < t_hold else 0.0,
+                     omega=lambda t: 0.0)
+    ctrl = Controls(damping=a.damping, flip=0.95 if a.flip is None else a.flip, smoothing=a.smoothing or "block",
+                    per_cell=a.per_cell, transfer=a.transfer)
+    model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(a.friction), initial_stress="geostatic")
+    rgd2 = soil.density * GRAVITY * d * d
+    t0 = time.process_time()
+    n = int((t_hold + 0.6) / model.dt)
+    every = n // 20
+    acc, na = 0.0, 0
+    print("t [s]   s/d     Q/(rho g d^2)  soil KE [J/m]  contact chord / 2√(s(d − s))")
+    for k in range(n):
+        model.step()
+        acc += model.contact_resultant[1]
+        na += 1
+        if (k + 1) % every == 0:
+            s = grid.depth + wheel.radius - body.centre[1]
+            xs = model.x[np.any(model.fpart != 0.0, axis=1), 0]
+            # particles in contact span their centres; each covers half a particle spacing beyond its centre
+            chord = np.ptp(xs) + math.sqrt(float(np.median(model.vol))) if xs.size else 0.0
+            print(f"{model.time:.3f}  {s / d:.4f}  {acc / na / rgd2:8.3f}       {model.kinetic_energy:8.3g}"
+                  f"       {chord / (2 * math.sqrt(s * (d - s))):.3f}")
+            acc, na = 0.0, 0
+    print(f"particles {model.n_particles}, steps {n}, CPU {time.process_time() - t0:.1f} s")
 
 
 if __name__ == "__main__":

@@ -16,7 +16,8 @@ pytest.importorskip("numba")
 
 from terramech.errors import ParameterError  # noqa: E402
 from terramech.fe.roll.cases import (ColumnCase, IndentationCase, PunchCase, RollingCase,  # noqa: E402
-                                     run_column, run_indentation, run_punch, run_rolling, thesis_soil)
+                                     run_column, run_indentation, run_punch, run_rolling, thesis_soil,
+                                     window_ratio)
 from terramech.fe.roll.contact import ContactLaw  # noqa: E402
 from terramech.fe.roll.grid import Grid  # noqa: E402
 from terramech.fe.roll.kernels import SHAPE_CIRCLE, body_sdf  # noqa: E402
@@ -170,9 +171,9 @@ def test_prandtl_punch_plateau_converges_to_two_plus_pi_within_5_percent():
 
 def test_indentation_on_cohesive_soil_rises_with_decreasing_slope_near_the_chord_estimate():
     """Thesis Fig 3.8 trend (cohesive, φ = ψ = 0, c/(ρgd) = 1.25): Q rises monotonically with a decreasing slope
-    up to s/d = 0.1.  Plane strain has no published curve (the felupe curves of the soil issue were not available
-    to this branch); the flat-punch estimate (2 + π)·c·chord is a guide within 30 % (it neglects the curved
-    contact and the heave; measured +19 % at 12 cells per diameter)."""
+    up to s/d = 0.1.  The flat-strip estimate ((2 + π)·c + γs)·chord is a guide within 30 % at s/d = 0.1 (it
+    neglects the curved contact, the heave and the elastic sinkage; the comparison with felupe is the slow
+    test below)."""
     res = run_indentation(IndentationCase(cells_per_diameter=12, length=1.2, records=10))
     q, s = res.load, res.sinkage_ratio
     # rises: each fifth of the curve above the one before (single records step by ±3 %: the contact takes
@@ -184,6 +185,81 @@ def test_indentation_on_cohesive_soil_rises_with_decreasing_slope_near_the_chord
     second = (q[-1] - q[half]) / (s[-1] - s[half])
     assert second < 0.75 * first
     np.testing.assert_allclose(q[-1], res.chord_estimate[-1], rtol=0.30)
+
+
+@pytest.fixture(scope="module")
+def felupe_cohesive_curve():
+    """felupe's plane-strain indentation curve of the same soil and wheel (level 1, 20 increments to s/d 0.1;
+    about 60 s CPU): (s/d, Q/(ρgbd²))."""
+    pytest.importorskip("felupe")
+    from terramech.fe.soil.indentation import IndentationInput
+    from terramech.fe.soil.indentation import run_indentation as felupe_indentation
+    from terramech.fe.soil.indentation import thesis_soil as felupe_soil
+
+    res = felupe_indentation(IndentationInput(felupe_soil("cohesive"), max_sinkage_ratio=0.1, increments=20,
+                                              refinement=1))
+    return res.sinkage_ratio, res.load_ratio
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("cells", [12, 16])
+def test_indentation_matches_the_felupe_curve_within_5_percent_at_small_sinkage(felupe_cohesive_curve, cells):
+    """Design note validation step 3: the MPM indentation curve against felupe's for the same soil (Tresca,
+    c/(ρgd) = 1.25, E/(ρgd) = 10³, ν = 0.3, geostatic K0 = ν/(1 − ν), gravity), wheel (d = 0.53 m, friction
+    0.5, sinkage from first touch) and block (4d × d, fixed base, roller sides): the mean load over
+    s/d = 0.01–0.05 within 5 %.  The felupe window mean moves by 0.6 % from mesh level 0 to 2, so level 1 is a
+    converged reference.  A window mean, not pointwise ratios: both curves step where a particle row or a node
+    enters the contact, at discretisation-dependent sinkages (pointwise MPM/felupe 0.89–1.20).  Beyond
+    s/d = 0.05 the MPM is 16–23 % above the small-strain felupe curve at every grid tried (docs/fe_roll.md);
+    that window is not asserted."""
+    d = 0.53
+    res = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), length=4 * d, depth=d,
+                                          cells_per_diameter=cells, records=200))
+    ratio = window_ratio(res.sinkage_ratio, res.load_ratio, *felupe_cohesive_curve, 0.01, 0.05)
+    assert ratio == pytest.approx(1.0, abs=0.05)
+
+
+def test_window_ratio_of_proportional_curves_is_their_factor_and_a_window_beyond_a_curve_is_refused():
+    """window_ratio compares curves sampled at different sinkages: a linear curve against its resampling ÷ 1.1
+    gives 1.1 (linear interpolation is exact for it)."""
+    s = np.linspace(0.001, 0.1, 50)
+    q = 1.0 + 30.0 * s
+    s2 = np.linspace(0.002, 0.1, 13)
+    assert window_ratio(s, q, s2, (1.0 + 30.0 * s2) / 1.1, 0.01, 0.05) == pytest.approx(1.1, rel=1e-12)
+    with pytest.raises(ParameterError):
+        window_ratio(s, q, s2, q[:13], 0.01, 0.2)
+
+
+def _held_indentation(flip: float):
+    """12 cells per diameter on a small block (2d × 0.6d): push to s/d = 0.02 at 0.05 m/s, hold 0.2 s."""
+    d = 0.53
+    res = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), cells_per_diameter=12,
+                                          length=2 * d, depth=0.6 * d, max_sinkage_ratio=0.02, hold_time=0.2,
+                                          records=20, controls=Controls(damping=0.05, flip=flip)))
+    push = res.time <= 0.02 * d / 0.05 + 1e-9
+    work = float(np.trapezoid(res.load[push], res.sinkage_ratio[push] * d))
+    return res.load[push][-1], res.load[~push], float(np.max(res.kinetic_energy)) / work
+
+
+def test_indentation_is_quasi_static_a_held_wheel_keeps_its_load():
+    """With the indentation's default controls (FLIP 0.95) the soil's kinetic energy stays below 1 % of the work
+    done (measured 0.2 %) and a wheel held at s/d = 0.02 keeps its load: within 10 % of the end of the push
+    (which includes the rate-dependent PIC part, measured −5 %) and, after the first quarter of the hold, steady
+    within 3 % (measured 1 %): no creep, so the load at a given sinkage is a static one, as felupe's is."""
+    end, held, ke = _held_indentation(0.95)
+    assert ke < 0.01
+    assert held[-1] > 0.9 * end
+    late = held[len(held) // 4:]
+    assert np.ptp(late) < 0.03 * np.mean(late)
+
+
+def test_pure_flip_indentation_is_not_quasi_static():
+    """Why the indentation does not use the punch's pure FLIP: under the wheel contact its particle velocity noise
+    grows (kinetic energy measured 17 % of the work, against ½mV² ~ 0.1 %) and the held wheel loses more than
+    half its load within 0.2 s (measured: to 1 %); this made the MPM curve 12 % low at every grid."""
+    end, held, ke = _held_indentation(1.0)
+    assert ke > 0.05
+    assert held[-1] < 0.5 * end
 
 
 SMALL_ROLL = dict(cells_per_diameter=8, length=1.8, run_time=480.0, frames=2, records=200)

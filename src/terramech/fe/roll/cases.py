@@ -291,7 +291,15 @@ class IndentationCase:
     diagnostic of grid-alignment error.  ``contact`` is the wheel–soil contact law (friction, penalty,
     face samples); ``None`` gives ``ContactLaw(friction)``.  ``symmetric``: model only the half x >= 0 of the
     block with the wheel centre on the symmetry plane x = 0 (a roller, as in the Prandtl punch and the felupe
-    half model); the load is then twice the half model's and ``grid_offset`` is not used.
+    half model); the load is then twice the half model's and ``grid_offset`` is not used.  ``hold_time`` [s]:
+    after the push, the wheel is held at ``max_sinkage_ratio`` for this long (records continue), a check that the
+    load is quasi-static (a rate-independent soil keeps it).
+
+    ``controls`` default to FLIP 0.95 (5 % PIC, the rolling runs' value), not the pure FLIP of the punch: with
+    pure FLIP the particle velocity noise grows under the wheel contact (soil kinetic energy 15–19 % of the work
+    done, ~100× the physical ½mV²) and a wheel held at s/d = 0.02 loses all its load within 0.25 s, which made
+    the curve 12 % low at every grid; FLIP 0.99 and APIC still let the held load creep down by 20–30 % in
+    0.3–0.5 s at 12 cells per diameter, FLIP 0.95 keeps it within 2 % (docs/fe_roll.md, "Indentation").
     """
 
     wheel: WheelGeometry = WheelGeometry()
@@ -302,14 +310,16 @@ class IndentationCase:
     max_sinkage_ratio: float = 0.1
     speed: float = 0.05
     friction: float = 0.5
-    controls: Controls = Controls(damping=0.05)
+    controls: Controls = Controls(damping=0.05, flip=0.95)
     records: int = 60
     grid_offset: float = 0.0
     contact: ContactLaw | None = None
     symmetric: bool = False
+    hold_time: float = 0.0
 
     def __post_init__(self) -> None:
         check_range("grid_offset", self.grid_offset, 0.0, 1.0, context="IndentationCase")
+        check_range("hold_time", self.hold_time, 0.0, None, unit="s", context="IndentationCase")
 
 
 @dataclass(frozen=True)
@@ -317,9 +327,10 @@ class IndentationResult:
     """Load–sinkage curve of the indenting wheel.
 
     Attributes: ``sinkage_ratio`` s/d [-], ``load`` Q' [N/m] (mean over each record interval), ``load_ratio``
-    Q'/(ρ·g·d²) = Q/(ρ·g·b·d²) [-], ``chord_estimate`` (2 + π)·c·ℓ(s) [N/m] with ℓ = 2√(s(d − s)) the chord of
-    the contact (a flat-punch estimate of the plane-strain load on cohesive soil), ``n_particles``,
-    ``n_steps``, ``wall_time`` [s], ``cell`` [m].
+    Q'/(ρ·g·d²) = Q/(ρ·g·b·d²) [-], ``chord_estimate`` ((2 + π)·c + ρ·g·s)·ℓ(s) [N/m] with ℓ = 2√(s(d − s))
+    the chord of the contact (a rough flat strip of width ℓ at depth s on φ = 0 soil: Prandtl plus the
+    overburden; :func:`chord_estimate`), ``n_particles``, ``n_steps``, ``wall_time`` [s], ``cell`` [m],
+    ``time`` [s] and the soil ``kinetic_energy`` [J/m] at each record.
     """
 
     sinkage_ratio: np.ndarray
@@ -330,6 +341,42 @@ class IndentationResult:
     n_steps: int
     wall_time: float
     cell: float
+    time: np.ndarray
+    kinetic_energy: np.ndarray
+
+
+def chord_estimate(sinkage: np.ndarray, diameter: float, cohesion: float, unit_weight: float) -> np.ndarray:
+    """Plane-strain load [N/m] of a rigid rough strip as wide as the wheel's chord ℓ = 2√(s(d − s)) at depth s
+    on φ = 0 (Tresca) soil: ``((2 + π)·c + γ·s)·ℓ`` (Prandtl's bearing capacity with the overburden γ·s, Nq = 1).
+
+    An independent anchor for the wheel indentation at small sinkage.  It neglects the elastic part of the
+    sinkage (which lowers the load at a given s), the curved, inclined contact beyond the flat strip and the
+    heave that widens the contact (which raise it), and the effect of roughness on a curved contact.
+    """
+    s = np.asarray(sinkage, dtype=float)
+    chord = 2.0 * np.sqrt(np.clip(s * (diameter - s), 0.0, None))
+    return ((2.0 + math.pi) * cohesion + unit_weight * s) * chord
+
+
+def window_ratio(s_a: np.ndarray, q_a: np.ndarray, s_b: np.ndarray, q_b: np.ndarray, low: float,
+                 high: float) -> float:
+    """Mean of curve a over the sinkage window [low, high] ÷ the mean of curve b over it (both linearly
+    interpolated, from zero load at zero sinkage, at 401 equally spaced sinkages).
+
+    For two load–sinkage curves that both step where their contact takes on a new particle row or node: the
+    steps sit at discretisation-dependent sinkages, so pointwise ratios scatter by ±10–20 % while the mean over
+    a window a few steps wide does not (docs/fe_roll.md, "Indentation").
+    """
+    end = min(float(np.max(s_a)), float(np.max(s_b)))
+    if not 0.0 <= low < high <= end * (1.0 + 1e-9):
+        raise ParameterError("window", (low, high), f"0 <= low < high <= the shorter curve's end ({end:.4g})",
+                             "window_ratio")
+    grid = np.linspace(low, high, 401)
+
+    def mean(s, q):
+        return float(np.mean(np.interp(grid, np.r_[0.0, s], np.r_[0.0, q])))
+
+    return mean(s_a, q_a) / mean(s_b, q_b)
 
 
 def _wheel_grid(length: float, depth: float, diameter: float, cells_per_diameter: int, side: str = "roller") -> Grid:
@@ -352,28 +399,37 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
         centre_x = 0.5 * grid.length + case.grid_offset * grid.cell
     centre0 = np.array([centre_x, grid.depth + case.wheel.radius])
     halves = 2.0 if case.symmetric else 1.0
+    depth = case.max_sinkage_ratio * d
+    t_push = depth / case.speed
     body = RigidBody(SHAPE_CIRCLE, case.wheel.shape_params(), centre0, mass=1.0, inertia=1.0,
-                     vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
+                     vx=lambda t: 0.0, vy=lambda t: -case.speed if t < t_push else 0.0, omega=lambda t: 0.0)
     law = case.contact if case.contact is not None else ContactLaw(case.friction)
     model = MpmModel(grid, soil, case.controls, body=body, contact=law, initial_stress="geostatic")
-    s, q, n_steps = press(model, body, case.max_sinkage_ratio * d, case.speed, case.records, halves, progress)
+    extra = {"time": [], "kinetic_energy": []}
+    s, q, n_steps = press(model, body, depth, case.speed, case.records, halves, progress, hold_time=case.hold_time,
+                          extra=extra)
     rgd2 = soil.density * GRAVITY * d * d
-    chord = 2.0 * np.sqrt(np.clip(s * (d - s), 0.0, None))
-    return IndentationResult(s / d, q, q / rgd2, (2.0 + math.pi) * soil.cohesion * chord, model.n_particles,
-                             n_steps, _time.perf_counter() - t0, grid.cell)
+    return IndentationResult(s / d, q, q / rgd2, chord_estimate(s, d, soil.cohesion, soil.density * GRAVITY),
+                             model.n_particles, n_steps, _time.perf_counter() - t0, grid.cell,
+                             np.array(extra["time"]), halves * np.array(extra["kinetic_energy"]))
 
 
 def press(model, body: RigidBody, depth: float, speed: float, records: int, scale: float,
-          progress: Progress | None = None) -> tuple[np.ndarray, np.ndarray, int]:
+          progress: Progress | None = None, hold_time: float = 0.0,
+          extra: dict | None = None) -> tuple[np.ndarray, np.ndarray, int]:
     """Drive the wheel ``body`` of a built model down by ``depth`` [m] at ``speed`` [m/s] (indentation).
 
     Shared by :func:`run_indentation` and the 3D ``run_indentation_3d``.  Returns the sinkage [m] and the
     step-averaged vertical contact force × ``scale`` (whole wheel: 2 for a half model, 4 for a quarter model)
-    [N or N/m] at ``records`` records, and the number of steps.
+    [N or N/m] at ``records`` records, and the number of steps.  ``hold_time`` [s] of steps follow the push,
+    recorded at the same spacing (the body's prescribed velocity must be zero by then).  ``extra``, if given,
+    receives the time [s] and the model's soil kinetic energy at each record (lists ``"time"`` and
+    ``"kinetic_energy"``).
     """
     y0 = float(body.centre[1])
-    n_steps = int(math.ceil(depth / speed / model.dt))
-    every = max(1, n_steps // records)
+    n_push = int(math.ceil(depth / speed / model.dt))
+    n_steps = n_push + int(math.ceil(hold_time / model.dt))
+    every = max(1, n_push // records)
     s_hist, f_hist = [], []
     acc = [0.0, 0]
     for k in range(n_steps):
@@ -384,6 +440,9 @@ def press(model, body: RigidBody, depth: float, speed: float, records: int, scal
             s_hist.append(y0 - body.centre[1])
             f_hist.append(scale * acc[0] / acc[1])
             acc[0], acc[1] = 0.0, 0
+            if extra is not None:
+                extra["time"].append(model.time)
+                extra["kinetic_energy"].append(model.kinetic_energy)
             if progress is not None:
                 progress((k + 1) / n_steps)
     return np.array(s_hist), np.array(f_hist), n_steps
