@@ -59,6 +59,7 @@ def main() -> None:
     ap.add_argument("--elastic", action="store_true",
                     help="indent, felupe: elastic soil (MPM model 'elastic'; felupe: cohesion x 1e4), same E, ν, ρ")
     ap.add_argument("--max-sinkage", type=float, default=0.1, help="indent, felupe: final s/d")
+    ap.add_argument("--hold-sinkage", type=float, default=0.02, help="hold: s/d at which the wheel is held")
     ap.add_argument("--level", type=int, default=1, help="felupe: mesh refinement level")
     ap.add_argument("--increments", type=int, default=20, help="felupe: sinkage increments to s/d 0.1")
     ap.add_argument("--solver", default="implicit", choices=["implicit", "explicit"], help="felupe: solver")
@@ -139,7 +140,7 @@ def felupe_reference(level: int, increments: int, solver: str, raw: str | None, 
 
 
 def hold(a) -> None:
-    """Push the wheel at ``--speed`` to s/d = ``--max-sinkage`` (default here 0.02), then hold it for 0.6 s:
+    """Push the wheel at ``--speed`` to s/d = ``--hold-sinkage`` (default 0.02), then hold it for 0.6 s:
     a quasi-static model keeps its load (a few per cent of relaxation at most) and its soil kinetic energy stays
     of the order of ½·m·V² of the soil moving with the wheel (~0.1 J/m here)."""
     from terramech.constants import GRAVITY
@@ -149,7 +150,7 @@ def hold(a) -> None:
     from terramech.fe.roll.wheel import RigidBody
 
     d, v = 0.53, a.speed
-    s_hold = (0.02 if a.max_sinkage == 0.1 else a.max_sinkage) * d
+    s_hold = a.hold_sinkage * d
     t_hold = s_hold / v
     soil = thesis_soil(model="elastic" if a.elastic else "mohr-coulomb")
     grid = _wheel_grid(4 * d, d, d, a.cells)
@@ -165,6 +166,7 @@ def hold(a) -> None:
     n = int((t_hold + 0.6) / model.dt)
     every = n // 20
     acc, na = 0.0, 0
+    # the chord column counts whole particles (±h/4 each): it is within about ±h/2 of the true contact width
     print("t [s]   s/d     Q/(rho g d^2)  soil KE [J/m]  contact chord / 2√(s(d − s))")
     for k in range(n):
         model.step()

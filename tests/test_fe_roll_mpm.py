@@ -204,7 +204,8 @@ def felupe_cohesive_curve():
 @pytest.mark.slow
 @pytest.mark.parametrize("cells", [12, pytest.param(16, marks=pytest.mark.xfail(
     reason="measured 1.081 (1.063 at half the speed; 24 cells per diameter 1.078): the MPM is 6-8 % above "
-           "felupe in this window at 16 and 24 cells per diameter, docs/fe_roll.md", strict=False))])
+           "felupe in this window at 16 and 24 cells per diameter, docs/fe_roll.md", raises=AssertionError,
+    strict=False))])
 def test_indentation_matches_the_felupe_curve_within_5_percent_at_small_sinkage(felupe_cohesive_curve, cells):
     """Design note validation step 3: the MPM indentation curve against felupe's for the same soil (Tresca,
     c/(ρgd) = 1.25, E/(ρgd) = 10³, ν = 0.3, geostatic K0 = ν/(1 − ν), gravity), wheel (d = 0.53 m, friction
