@@ -59,6 +59,7 @@ def main() -> None:
     ap.add_argument("--elastic", action="store_true",
                     help="indent, felupe: elastic soil (MPM model 'elastic'; felupe: cohesion x 1e4), same E, ν, ρ")
     ap.add_argument("--max-sinkage", type=float, default=0.1, help="indent, felupe: final s/d")
+    ap.add_argument("--hold", type=float, default=0.0, help="punch: hold the footing this long [s] after the push")
     ap.add_argument("--hold-sinkage", type=float, default=0.02, help="hold: s/d at which the wheel is held")
     ap.add_argument("--level", type=int, default=1, help="felupe: mesh refinement level")
     ap.add_argument("--increments", type=int, default=20, help="felupe: sinkage increments to s/d 0.1")
@@ -90,9 +91,14 @@ def main() -> None:
         if a.stiff is not None:
             kw = dict(soil=MpmSoil(density=2000.0, youngs_modulus=a.stiff, poisson_ratio=0.3, cohesion=1e4,
                                    model="drucker-prager"), max_settlement_ratio=0.01)
-        r = run_punch(PunchCase(cells_per_half_width=a.cells, controls=ctrl, speed=a.speed, **kw))
+        r = run_punch(PunchCase(cells_per_half_width=a.cells, controls=ctrl, speed=a.speed, hold_time=a.hold, **kw))
         print(f"plateau q/c = {r.plateau:.3f} ({100 * (r.plateau / r.prandtl - 1):+.1f} %), particles "
               f"{r.n_particles}, steps {r.n_steps}, CPU {time.process_time() - t0:.1f} s, wall {r.wall_time:.1f} s")
+        if a.hold > 0:
+            held = r.time > r.time[np.argmax(r.settlement_ratio)] + 1e-12
+            print("held footing, q/c every 0.1 s:", " ".join(
+                f"{np.interp(t, r.time[held], r.bearing_ratio[held]):.3f}"
+                for t in r.time[held][0] + np.arange(0.0, a.hold - 1e-9, 0.1)))
         return
     d = 0.53
     r = run_indentation(IndentationCase(soil=thesis_soil(model="elastic" if a.elastic else "mohr-coulomb"),

@@ -177,6 +177,10 @@ class PunchCase:
     friction: float = 0.5
     controls: Controls = Controls(damping=0.05)
     records: int = 80
+    hold_time: float = 0.0
+
+    def __post_init__(self) -> None:
+        check_range("hold_time", self.hold_time, 0.0, None, unit="s", context="PunchCase")
 
 
 @dataclass(frozen=True)
@@ -184,8 +188,9 @@ class PunchResult:
     """Pressure–settlement curve of the punch.
 
     Attributes: ``settlement_ratio`` s/B [-], ``pressure`` q [Pa] (mean over each record interval),
-    ``bearing_ratio`` q/c [-], ``plateau`` the mean q/c over the last quarter of the settlement [-],
-    ``prandtl`` 2 + π, ``n_particles``, ``n_steps``, ``wall_time`` [s], ``cell`` [m].
+    ``bearing_ratio`` q/c [-], ``plateau`` the mean q/c over the last quarter of the settlement [-] (push
+    records only), ``prandtl`` 2 + π, ``n_particles``, ``n_steps``, ``wall_time`` [s], ``cell`` [m], ``time``
+    [s] of each record (records after the push are the ``hold_time`` phase, the footing at rest).
     """
 
     settlement_ratio: np.ndarray
@@ -197,6 +202,7 @@ class PunchResult:
     n_steps: int
     wall_time: float
     cell: float
+    time: np.ndarray
 
 
 def run_punch(case: PunchCase, progress: Progress | None = None) -> PunchResult:
@@ -210,19 +216,23 @@ def run_punch(case: PunchCase, progress: Progress | None = None) -> PunchResult:
     h = b2 / case.cells_per_half_width
     width = 2.0 * b2
     grid = Grid(length=case.domain[0] * width, depth=case.domain[1] * width, cell=h, clearance=4 * h)
+    t_push = case.max_settlement_ratio * width / case.speed
     body = RigidBody(SHAPE_BOX, np.array([b2, 2.0 * h]), np.array([0.0, grid.depth + 2.0 * h]),
-                     mass=1.0, inertia=1.0, vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
+                     mass=1.0, inertia=1.0, vx=lambda t: 0.0, vy=lambda t: -case.speed if t < t_push else 0.0,
+                     omega=lambda t: 0.0)
     model = MpmModel(grid, case.soil, case.controls, body=body, contact=ContactLaw(case.friction),
                      initial_stress="zero")
     model.gravity_factor = 0.0
-    n_steps = int(math.ceil(case.max_settlement_ratio * width / case.speed / model.dt))
-    every = max(1, n_steps // case.records)
-    s_hist, q_hist = [], []
+    n_push = int(math.ceil(t_push / model.dt))
+    n_steps = n_push + int(math.ceil(case.hold_time / model.dt))
+    every = max(1, n_push // case.records)
+    s_hist, q_hist, t_hist = [], [], []
     acc = {"f": 0.0, "n": 0}
 
     def record(k: int) -> None:
         s_hist.append(grid.depth + 2.0 * h - body.centre[1])
         q_hist.append(acc["f"] / max(acc["n"], 1) / b2)
+        t_hist.append(model.time)
         acc["f"], acc["n"] = 0.0, 0
 
     for k in range(n_steps):
@@ -235,10 +245,11 @@ def run_punch(case: PunchCase, progress: Progress | None = None) -> PunchResult:
                 progress((k + 1) / n_steps)
     s = np.array(s_hist) / width
     q = np.array(q_hist)
+    t = np.array(t_hist)
     c = case.soil.cohesion
-    last = s >= 0.75 * s[-1]
+    last = (s >= 0.75 * s[-1]) & (t <= t_push + model.dt)
     return PunchResult(s, q, q / c, float(np.mean(q[last]) / c), 2.0 + math.pi, model.n_particles, n_steps,
-                       _time.perf_counter() - t0, h)
+                       _time.perf_counter() - t0, h, t)
 
 
 # ----------------------------------------------------------------------------------------------------------------
