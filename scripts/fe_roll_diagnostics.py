@@ -5,6 +5,7 @@ Usage (one heavy run at a time; nice and single-threaded on the shared machine):
     export OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 PYTHONPATH=src
     nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 1.0 --smoothing block
     nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 0.95 --smoothing block --stiff 1e8
+    nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 0.95 --stop-time 0.2 --hold 0.5
     nice -n 5 python scripts/fe_roll_diagnostics.py indent --cells 12
     nice -n 5 python scripts/fe_roll_diagnostics.py roll --cells 12 --psi 10 [--smoothing nodal]
     nice -n 5 python scripts/fe_roll_diagnostics.py felupe --level 2 --increments 20 --raw felupe_l2.txt
@@ -60,6 +61,8 @@ def main() -> None:
                     help="indent, felupe: elastic soil (MPM model 'elastic'; felupe: cohesion x 1e4), same E, ν, ρ")
     ap.add_argument("--max-sinkage", type=float, default=0.1, help="indent, felupe: final s/d")
     ap.add_argument("--hold", type=float, default=0.0, help="punch: hold the footing this long [s] after the push")
+    ap.add_argument("--stop-time", type=float, default=0.0,
+                    help="punch: half-cosine deceleration of the footing to rest over this time [s] (0: abrupt)")
     ap.add_argument("--hold-sinkage", type=float, default=0.02, help="hold: s/d at which the wheel is held")
     ap.add_argument("--level", type=int, default=1, help="felupe: mesh refinement level")
     ap.add_argument("--increments", type=int, default=20, help="felupe: sinkage increments to s/d 0.1")
@@ -91,14 +94,20 @@ def main() -> None:
         if a.stiff is not None:
             kw = dict(soil=MpmSoil(density=2000.0, youngs_modulus=a.stiff, poisson_ratio=0.3, cohesion=1e4,
                                    model="drucker-prager"), max_settlement_ratio=0.01)
-        r = run_punch(PunchCase(cells_per_half_width=a.cells, controls=ctrl, speed=a.speed, hold_time=a.hold, **kw))
+        r = run_punch(PunchCase(cells_per_half_width=a.cells, controls=ctrl, speed=a.speed, hold_time=a.hold,
+                                stop_time=a.stop_time, **kw))
+        push = r.time <= r.push_time + 1e-12
+        ke_push = float(np.max(r.kinetic_energy[push]))
         print(f"plateau q/c = {r.plateau:.3f} ({100 * (r.plateau / r.prandtl - 1):+.1f} %), particles "
               f"{r.n_particles}, steps {r.n_steps}, CPU {time.process_time() - t0:.1f} s, wall {r.wall_time:.1f} s")
+        print(f"push: max soil KE {ke_push:.3g} J/m, work {r.work[push][-1]:.4g} J/m, KE/work {ke_push / r.work[push][-1]:.2e}")
         if a.hold > 0:
-            held = r.time > r.time[np.argmax(r.settlement_ratio)] + 1e-12
+            held = r.time > r.push_time + 1e-12
+            print(f"held q/c (last tenth of the hold) {r.held:.3f} = {r.held / r.plateau:.3f} x plateau; "
+                  f"max KE in the hold {np.max(r.kinetic_energy[held]):.3g} J/m, at the end {r.kinetic_energy[-1]:.3g}")
             print("held footing, q/c every 0.1 s:", " ".join(
                 f"{np.interp(t, r.time[held], r.bearing_ratio[held]):.3f}"
-                for t in r.time[held][0] + np.arange(0.0, a.hold - 1e-9, 0.1)))
+                for t in r.push_time + np.arange(0.0, a.hold + 1e-9, 0.1)))
         return
     d = 0.53
     r = run_indentation(IndentationCase(soil=thesis_soil(model="elastic" if a.elastic else "mohr-coulomb"),

@@ -380,6 +380,30 @@ def test_cli_roll_column_prints_json_with_k0(tmp_path):
     assert np.sum(k0[rows] * syy[rows]) / np.sum(syy[rows]) == pytest.approx(0.3 / 0.7, rel=0.035)
 
 
+def test_cli_roll_indent_uses_the_quasi_static_indentation_controls():
+    """``terramech fe roll indent`` runs with the IndentationCase default transfer (FLIP 0.95, not the pure
+    FLIP that loses the load under a held wheel) and the given mass scaling, and the soil pushes back: the load
+    rises with the sinkage (first half of the records against the second, s/d 0 … 0.01 on a coarse grid)."""
+    import json
+
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    res = CliRunner().invoke(main, ["fe", "roll", "indent", "--cells-per-diameter", "6", "--sinkage", "0.01",
+                                    "--mass-scaling", "3", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout.strip().splitlines()[-1])
+    ctrl = data["meta"]["controls"]
+    default = IndentationCase().controls
+    assert ctrl["flip"] == default.flip < 1.0
+    assert ctrl["transfer"] == default.transfer and ctrl["damping"] == default.damping
+    assert ctrl["mass_scaling"] == 3.0
+    q = np.array(data["Q [N/m]"])
+    half = q.size // 2
+    assert np.mean(q[half:]) > np.mean(q[:half]) > 0.0
+
+
 def test_cli_roll_run_rejects_a_too_long_path():
     """A run that would leave the soil block is refused with a usage error (exit code 2), not a traceback."""
     from click.testing import CliRunner

@@ -309,20 +309,27 @@ def column_cmd(cell, csv_path, as_json) -> None:
 @click.option("--json", "as_json", is_flag=True)
 def indent_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                cells_per_diameter, mass_scaling, sinkage, csv_path, as_json) -> None:
-    """Rigid wheel indentation (design note case 5, plane strain): Q/(rho g b d^2) against s/d."""
+    """Rigid wheel indentation (design note case 5, plane strain): Q/(rho g b d^2) against s/d.
+
+    Numerical controls: the IndentationCase default (FLIP 0.95, local damping 0.05; pure FLIP is not
+    quasi-static under the wheel, docs/fe_roll.md) with the given mass scaling.
+    """
+    import dataclasses
+
     from ..fe.roll.cases import IndentationCase, WheelGeometry, run_indentation, thesis_soil
-    from ..fe.roll.mpm import Controls
 
     soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
                        stiffness_ratio=stiffness_ratio, model=model)
+    controls = dataclasses.replace(IndentationCase.__dataclass_fields__["controls"].default,
+                                   mass_scaling=mass_scaling)
     res = run_indentation(IndentationCase(wheel=WheelGeometry(diameter), soil=soil,
                                           cells_per_diameter=cells_per_diameter, max_sinkage_ratio=sinkage,
-                                          length=3.0 * diameter,
-                                          controls=Controls(damping=0.05, mass_scaling=mass_scaling)),
+                                          length=3.0 * diameter, controls=controls),
                           progress=_progress("indent"))
     emit_table({"s/d [-]": res.sinkage_ratio, "Q/(rho g b d^2) [-]": res.load_ratio, "Q [N/m]": res.load,
                 "chord estimate [N/m]": res.chord_estimate}, csv_path=csv_path, as_json=as_json,
-               meta={"particles": res.n_particles, "steps": res.n_steps, "wall_time_s": res.wall_time})
+               meta={"particles": res.n_particles, "steps": res.n_steps, "wall_time_s": res.wall_time,
+                     "controls": dataclasses.asdict(controls)})
 
 
 @roll.command("run3d")

@@ -178,9 +178,32 @@ class PunchCase:
     controls: Controls = Controls(damping=0.05)
     records: int = 80
     hold_time: float = 0.0
+    stop_time: float = 0.0
 
     def __post_init__(self) -> None:
         check_range("hold_time", self.hold_time, 0.0, None, unit="s", context="PunchCase")
+        check_range("stop_time", self.stop_time, 0.0, None, unit="s", context="PunchCase")
+        check_range("speed", self.speed, 0.0, None, low_inclusive=False, unit="m/s", context="PunchCase")
+        if 0.5 * self.stop_time * self.speed >= self.max_settlement_ratio * 2.0 * self.half_width:
+            raise ParameterError("stop_time", self.stop_time,
+                                 f"< 2·s_max/speed = {4.0 * self.max_settlement_ratio * self.half_width / self.speed:.4g} s "
+                                 "(the deceleration must end inside the settlement)", "PunchCase")
+
+    @property
+    def constant_speed_time(self) -> float:
+        """End of the constant-speed push [s]: the deceleration ramp (``stop_time``) starts there and ends at the
+        final settlement, ``speed·(t₁ + stop_time/2) = max_settlement_ratio·B``."""
+        return self.max_settlement_ratio * 2.0 * self.half_width / self.speed - 0.5 * self.stop_time
+
+    def footing_speed(self, t: float) -> float:
+        """Downward footing speed [m/s] at time ``t`` [s]: ``speed`` up to :attr:`constant_speed_time`, then a
+        half-cosine deceleration to rest over ``stop_time`` (0: the abrupt stop), then at rest (hold)."""
+        t1 = self.constant_speed_time
+        if t < t1:
+            return self.speed
+        if t < t1 + self.stop_time:
+            return 0.5 * self.speed * (1.0 + math.cos(math.pi * (t - t1) / self.stop_time))
+        return 0.0
 
 
 @dataclass(frozen=True)
@@ -188,9 +211,12 @@ class PunchResult:
     """Pressure–settlement curve of the punch.
 
     Attributes: ``settlement_ratio`` s/B [-], ``pressure`` q [Pa] (mean over each record interval),
-    ``bearing_ratio`` q/c [-], ``plateau`` the mean q/c over the last quarter of the settlement [-] (push
-    records only), ``prandtl`` 2 + π, ``n_particles``, ``n_steps``, ``wall_time`` [s], ``cell`` [m], ``time``
-    [s] of each record (records after the push are the ``hold_time`` phase, the footing at rest).
+    ``bearing_ratio`` q/c [-], ``plateau`` the mean q/c over the last quarter of the settlement [-] (records of
+    the constant-speed push only), ``prandtl`` 2 + π, ``n_particles``, ``n_steps``, ``wall_time`` [s], ``cell``
+    [m], ``time`` [s] of each record (records after the push are the ``hold_time`` phase, the footing at rest),
+    ``kinetic_energy`` [J/m] of the half model's soil at each record, ``work`` [J/m] done by the footing on the
+    half model up to each record, ``held`` q/c [-] averaged over the last tenth of the hold (NaN without a
+    hold), ``push_time`` [s] when the footing comes to rest.
     """
 
     settlement_ratio: np.ndarray
@@ -203,22 +229,28 @@ class PunchResult:
     wall_time: float
     cell: float
     time: np.ndarray
+    kinetic_energy: np.ndarray
+    work: np.ndarray
+    held: float
+    push_time: float
 
 
 def run_punch(case: PunchCase, progress: Progress | None = None) -> PunchResult:
     """Press the strip footing to ``max_settlement_ratio`` (design note validation step 2).
 
-    The plateau is the mean of q/c over the last quarter of the settlement.  Prandtl's (2 + π)·c holds for
-    a smooth and for a rough footing on φ = 0 soil.
+    The plateau is the mean of q/c over the last quarter of the settlement (constant-speed records only).
+    Prandtl's (2 + π)·c holds for a smooth and for a rough footing on φ = 0 soil.  With ``hold_time`` > 0 the
+    footing is then held at rest; a quasi-static solution keeps its load (``held`` ≈ ``plateau``).
     """
     t0 = _time.perf_counter()
     b2 = case.half_width
     h = b2 / case.cells_per_half_width
     width = 2.0 * b2
     grid = Grid(length=case.domain[0] * width, depth=case.domain[1] * width, cell=h, clearance=4 * h)
-    t_push = case.max_settlement_ratio * width / case.speed
+    t_const = case.constant_speed_time
+    t_push = t_const + case.stop_time
     body = RigidBody(SHAPE_BOX, np.array([b2, 2.0 * h]), np.array([0.0, grid.depth + 2.0 * h]),
-                     mass=1.0, inertia=1.0, vx=lambda t: 0.0, vy=lambda t: -case.speed if t < t_push else 0.0,
+                     mass=1.0, inertia=1.0, vx=lambda t: 0.0, vy=lambda t: -case.footing_speed(t),
                      omega=lambda t: 0.0)
     model = MpmModel(grid, case.soil, case.controls, body=body, contact=ContactLaw(case.friction),
                      initial_stress="zero")
@@ -226,19 +258,23 @@ def run_punch(case: PunchCase, progress: Progress | None = None) -> PunchResult:
     n_push = int(math.ceil(t_push / model.dt))
     n_steps = n_push + int(math.ceil(case.hold_time / model.dt))
     every = max(1, n_push // case.records)
-    s_hist, q_hist, t_hist = [], [], []
-    acc = {"f": 0.0, "n": 0}
+    s_hist, q_hist, t_hist, ke_hist, w_hist = [], [], [], [], []
+    acc = {"f": 0.0, "n": 0, "w": 0.0}
 
     def record(k: int) -> None:
         s_hist.append(grid.depth + 2.0 * h - body.centre[1])
         q_hist.append(acc["f"] / max(acc["n"], 1) / b2)
         t_hist.append(model.time)
+        ke_hist.append(model.kinetic_energy)
+        w_hist.append(acc["w"])
         acc["f"], acc["n"] = 0.0, 0
 
     for k in range(n_steps):
+        v_down = case.footing_speed(model.time)
         model.step()
         acc["f"] += model.contact_resultant[1]
         acc["n"] += 1
+        acc["w"] += model.contact_resultant[1] * v_down * model.dt
         if (k + 1) % every == 0 or (k + 1 == n_steps and n_steps % every):
             record(k + 1)
             if progress is not None:
@@ -247,9 +283,15 @@ def run_punch(case: PunchCase, progress: Progress | None = None) -> PunchResult:
     q = np.array(q_hist)
     t = np.array(t_hist)
     c = case.soil.cohesion
-    last = (s >= 0.75 * s[-1]) & (t <= t_push + model.dt)
+    s_end = case.max_settlement_ratio
+    last = (s >= 0.75 * s_end) & (t <= t_const + model.dt)
+    if not np.any(last):
+        raise ConvergenceError("no constant-speed records in the last quarter of the settlement: shorten "
+                               "PunchCase.stop_time or raise PunchCase.records")
+    hold = t >= t_push + 0.9 * case.hold_time
+    held = float(np.mean(q[hold]) / c) if case.hold_time > 0.0 and np.any(hold) else math.nan
     return PunchResult(s, q, q / c, float(np.mean(q[last]) / c), 2.0 + math.pi, model.n_particles, n_steps,
-                       _time.perf_counter() - t0, h, t)
+                       _time.perf_counter() - t0, h, t, np.array(ke_hist), np.array(w_hist), held, t_push)
 
 
 # ----------------------------------------------------------------------------------------------------------------
