@@ -100,7 +100,9 @@ def main() -> None:
         ke_push = float(np.max(r.kinetic_energy[push]))
         print(f"plateau q/c = {r.plateau:.3f} ({100 * (r.plateau / r.prandtl - 1):+.1f} %), particles "
               f"{r.n_particles}, steps {r.n_steps}, CPU {time.process_time() - t0:.1f} s, wall {r.wall_time:.1f} s")
-        print(f"push: max soil KE {ke_push:.3g} J/m, work {r.work[push][-1]:.4g} J/m, KE/work {ke_push / r.work[push][-1]:.2e}")
+        work = r.work[push][-1]
+        print(f"push: max soil KE {ke_push:.3g} J/m, work {work:.4g} J/m, KE/work {ke_push / work:.2e}, q/c at rest "
+              f"after the stop {r.bearing_ratio[push][-1]:.3f}")
         if a.hold > 0:
             held = r.time > r.push_time + 1e-12
             print(f"held q/c (last tenth of the hold) {r.held:.3f} = {r.held / r.plateau:.3f} x plateau; "

@@ -7,6 +7,7 @@ Default tests are small (coarse grids, a few thousand steps); the validation at 
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -15,7 +16,7 @@ import pytest
 pytest.importorskip("numba")
 
 from terramech.errors import ParameterError  # noqa: E402
-from terramech.fe.roll.cases import (ColumnCase, IndentationCase, PunchCase, RollingCase,  # noqa: E402
+from terramech.fe.roll.cases import (ColumnCase, IndentationCase, PunchCase, PunchResult, RollingCase,  # noqa: E402
                                      run_column, run_indentation, run_punch, run_rolling, thesis_soil,
                                      window_ratio)
 from terramech.fe.roll.contact import ContactLaw  # noqa: E402
@@ -158,15 +159,81 @@ def test_prandtl_punch_coarse_plateau_is_above_and_near_two_plus_pi():
     assert np.ptp(last) < 0.05 * res.plateau  # levelled off (measured 1 % over the last quarter)
 
 
+def test_punch_deceleration_ramp_ends_at_rest_at_the_final_settlement():
+    """The smooth stop (``stop_time``): the footing speed integrates to the final settlement s/B·B (trapezoid
+    rule on 10⁵ intervals, 1e-6), is continuous where the ramp starts and is zero at its end and in the hold; a
+    ramp longer than the settlement allows is refused."""
+    case = PunchCase(stop_time=0.2, hold_time=0.1)
+    t1 = case.constant_speed_time
+    t = np.linspace(0.0, t1 + case.stop_time + case.hold_time, 100001)
+    v = np.array([case.footing_speed(ti) for ti in t])
+    assert np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(t)) == pytest.approx(0.04 * 1.0, rel=1e-6)
+    assert case.footing_speed(t1 - 1e-9) == pytest.approx(case.footing_speed(t1 + 1e-9), rel=1e-6)
+    assert case.footing_speed(t1 + case.stop_time) == 0.0
+    with pytest.raises(ParameterError, match="stop_time"):
+        PunchCase(stop_time=2.0)
+
+
 @pytest.mark.slow
 def test_prandtl_punch_plateau_converges_to_two_plus_pi_within_5_percent():
-    """Two levels (10 and 20 cells under the half-footing): the plateau falls with refinement towards 2 + π and
-    is within 5 % of it at both (design note validation step 2; measured +3.8 % and +1.5 %)."""
+    """Two levels (10 and 20 cells under the half-footing): the constant-speed plateau (pure FLIP, 0.05 m/s)
+    falls with refinement towards 2 + π and is within 5 % of it at both (measured +3.8 % and +1.5 %).  This is
+    the pushed value, not a quasi-static one: the same footing held at rest loses half its load (pure FLIP) or
+    creeps by 10–13 % in 0.5 s (FLIP 0.9/0.95, APIC), see the xfail test below and docs/fe_roll.md, so design
+    note validation step 2 is not closed by this test."""
     coarse = run_punch(PunchCase(cells_per_half_width=10))
     fine = run_punch(PunchCase(cells_per_half_width=20))
     assert PRANDTL < fine.plateau < coarse.plateau
     assert coarse.plateau == pytest.approx(PRANDTL, rel=0.05)
     assert fine.plateau == pytest.approx(PRANDTL, rel=0.05)
+
+
+@functools.lru_cache(maxsize=None)
+def _held_punch(cells: int, smoothing: str) -> PunchResult:
+    """The held-punch protocol of docs/fe_roll.md ("Held punch"): FLIP 0.9, 0.05 m/s to s/B = 0.04, 0.2 s
+    half-cosine stop, 0.5 s at rest (cached: the slow tests share the 10-cell run)."""
+    return run_punch(PunchCase(cells_per_half_width=cells, stop_time=0.2, hold_time=0.5,
+                               controls=Controls(damping=0.05, flip=0.9, smoothing=smoothing)))
+
+
+def _end_of_push(res: PunchResult) -> float:
+    return float(res.bearing_ratio[res.time <= res.push_time + 1e-12][-1])
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the block volumetric smoothing creeps in yielded soil at rest: held q/c "
+                   "5.47 -> 5.19 in 0.5 s at 10 cells (0.95 x), still falling; docs/fe_roll.md 'Held punch'")
+def test_prandtl_punch_with_block_smoothing_keeps_its_load_at_rest():
+    """A rate-independent soil at rest keeps its load: the held q/c (mean over the last tenth of the hold) within
+    2 % of the q/c at rest right after the stop.  With the default block smoothing it is not (measured −5 % in
+    0.5 s with FLIP 0.9, the same at half and a quarter of the push speed; an elastic soil keeps its load)."""
+    res = _held_punch(10, "block")
+    assert res.kinetic_energy[-1] < 1e-4 * res.work[-1]  # the soil is at rest (measured 4e-6)
+    assert res.held == pytest.approx(_end_of_push(res), rel=0.02)
+
+
+@pytest.mark.slow
+def test_prandtl_punch_with_cell_smoothing_is_quasi_static_at_rest():
+    """The quasi-static protocol: with the cell volumetric smoothing the footing held at rest keeps its load
+    within 2 % (measured −1.0 % at 10 cells) and the soil comes to rest (kinetic energy < 10⁻⁴ of the work;
+    measured 10⁻⁸)."""
+    res = _held_punch(10, "cell")
+    assert res.kinetic_energy[-1] < 1e-4 * res.work[-1]
+    assert res.held == pytest.approx(_end_of_push(res), rel=0.02)
+
+
+@pytest.mark.slow
+def test_quasi_static_prandtl_punch_converges_to_two_plus_pi_within_5_percent():
+    """Design note validation step 2 on a quasi-static solution (the held q/c of the cell-smoothing protocol):
+    it falls with refinement and is within 5 % of 2 + π at 20 cells per half-width, where the hold has levelled
+    off (change over the last 0.3 s of the hold below 1 %).  Measured held q/c 5.526 (+7.5 %, not within 5 %)
+    at 10 cells and 5.330 (+3.7 %) at 20 cells, last-0.3-s change −0.45 % (docs/fe_roll.md "Held punch")."""
+    coarse, fine = _held_punch(10, "cell"), _held_punch(20, "cell")
+    assert PRANDTL < fine.held < coarse.held
+    assert fine.held == pytest.approx(PRANDTL, rel=0.05)
+    late = fine.time >= fine.push_time + 0.2
+    q = fine.bearing_ratio[late]
+    assert abs(q[-1] - q[0]) < 0.01 * fine.held
 
 
 def test_indentation_on_cohesive_soil_rises_with_decreasing_slope_near_the_chord_estimate():

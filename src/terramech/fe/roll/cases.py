@@ -185,9 +185,9 @@ class PunchCase:
         check_range("stop_time", self.stop_time, 0.0, None, unit="s", context="PunchCase")
         check_range("speed", self.speed, 0.0, None, low_inclusive=False, unit="m/s", context="PunchCase")
         if 0.5 * self.stop_time * self.speed >= self.max_settlement_ratio * 2.0 * self.half_width:
-            raise ParameterError("stop_time", self.stop_time,
-                                 f"< 2·s_max/speed = {4.0 * self.max_settlement_ratio * self.half_width / self.speed:.4g} s "
-                                 "(the deceleration must end inside the settlement)", "PunchCase")
+            limit = 4.0 * self.max_settlement_ratio * self.half_width / self.speed
+            raise ParameterError("stop_time", self.stop_time, f"< 2·s_max/speed = {limit:.4g} s (the deceleration "
+                                 "must end inside the settlement)", "PunchCase")
 
     @property
     def constant_speed_time(self) -> float:
