@@ -5,11 +5,12 @@ Usage (one heavy run at a time; nice and single-threaded on the shared machine):
     export OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 PYTHONPATH=src
     nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 1.0 --smoothing block
     nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 0.95 --smoothing block --stiff 1e8
-    nice -n 5 python scripts/fe_roll_diagnostics.py punch --cells 10 --flip 0.95 --stop-time 0.2 --hold 0.5
+    nice -n 5 python scripts/fe_roll_diagnostics.py punch --flip 0.9 --smoothing cell --stop-time 0.2 --hold 0.5
     nice -n 5 python scripts/fe_roll_diagnostics.py indent --cells 12
     nice -n 5 python scripts/fe_roll_diagnostics.py roll --cells 12 --psi 10 [--smoothing nodal]
     nice -n 5 python scripts/fe_roll_diagnostics.py felupe --level 2 --increments 20 --raw felupe_l2.txt
     nice -n 5 python scripts/fe_roll_diagnostics.py hold --cells 12 --flip 1.0 [--transfer apic] [--elastic]
+    nice -n 5 python scripts/fe_roll_diagnostics.py hold --cells 8 [--smoothing cell]
 
 Prints the plateau (punch) or Q/(ρgbd²) at s/d = 0.01 … 0.1 and its ratio to the felupe curve (indentation), with
 particle counts, steps and CPU time.

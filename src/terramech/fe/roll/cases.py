@@ -165,6 +165,19 @@ class PunchCase:
         Footing speed [m/s].
     domain : tuple
         Soil block (length, depth) in footing widths B.
+    friction : float
+        Footing–soil Coulomb friction coefficient [-].
+    controls : Controls
+        Numerical controls (default pure FLIP, block smoothing: the constant-speed plateau).  The quasi-static
+        protocol of docs/fe_roll.md ("Held punch") uses ``Controls(damping=0.05, flip=0.9, smoothing="cell")``
+        with ``stop_time = 0.2`` and ``hold_time = 0.5``: the block smoothing creeps in yielded soil at rest.
+    records : int
+        Number of records over the push.
+    hold_time : float
+        Time [s] the footing is held at rest after the push (0: none); :attr:`PunchResult.held` is the load then.
+    stop_time : float
+        Duration [s] of the half-cosine deceleration at the end of the push (0: the abrupt stop); the final
+        settlement is ``max_settlement_ratio`` either way.
     """
 
     half_width: float = 0.5

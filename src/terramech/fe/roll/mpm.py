@@ -62,7 +62,10 @@ class Controls:
         elastic particles of its block, which lose their confinement, yield and dilate in turn: a φ = 45°,
         ψ = 10° rolling run heaved without bound, docs/fe_roll.md), ``"cell"`` (one per cell), ``"nodal"``
         (projected on the velocity nodes) or ``"none"``.  Only the blocks remove the locking: Prandtl plateau at
-        10 cells 5.34 / 5.62 / 5.60 / 5.87 for block / cell / nodal / none.
+        10 cells 5.34 / 5.62 / 5.60 / 5.87 for block / cell / nodal / none.  But the blocks creep in yielded
+        soil at rest: a held footing (FLIP 0.9, 10 cells) loses 5 % of its load in 0.5 s with the blocks, 1 %
+        with the cell or nodal smoothing; a held wheel at 8 cells/d 51 % against 3.7 % (docs/fe_roll.md,
+        "Held punch"); the quasi-static punch protocol uses ``"cell"``.
     backend : str
         ``"numba"`` (compiled) or ``"numpy"``; ``"auto"`` picks numba when installed.
     transfer : str
