@@ -7,6 +7,7 @@ Default tests are small (coarse grids, a few thousand steps); the validation at 
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -15,8 +16,9 @@ import pytest
 pytest.importorskip("numba")
 
 from terramech.errors import ParameterError  # noqa: E402
-from terramech.fe.roll.cases import (ColumnCase, IndentationCase, PunchCase, RollingCase,  # noqa: E402
-                                     run_column, run_indentation, run_punch, run_rolling, thesis_soil)
+from terramech.fe.roll.cases import (ColumnCase, IndentationCase, PunchCase, PunchResult, RollingCase,  # noqa: E402
+                                     run_column, run_indentation, run_punch, run_rolling, thesis_soil,
+                                     window_ratio)
 from terramech.fe.roll.contact import ContactLaw  # noqa: E402
 from terramech.fe.roll.grid import Grid  # noqa: E402
 from terramech.fe.roll.kernels import SHAPE_CIRCLE, body_sdf  # noqa: E402
@@ -28,29 +30,30 @@ PRANDTL = 2.0 + math.pi
 
 
 def _wheel_model(backend: str, model: str, smoothing: str = "block", contact: str = "particle",
-                 dilation_deg: float = 5.0) -> MpmModel:
+                 dilation_deg: float = 5.0, transfer: str = "flip") -> MpmModel:
     grid = Grid(length=0.8, depth=0.3, cell=0.05, clearance=0.4)
     soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
                    friction_angle=math.radians(30.0), dilation_angle=math.radians(dilation_deg), model=model)
     body = RigidBody(SHAPE_CIRCLE, np.array([0.2, 0.0, 0.0, 0.0]), np.array([0.4, 0.3 + 0.2 - 0.002]), mass=50.0,
                      inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
-    return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing), body=body,
+    return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing, transfer=transfer), body=body,
                     contact=ContactLaw(0.5, method=contact, reach=0.5))
 
 
-@pytest.mark.parametrize("model, smoothing, contact", [
-    ("drucker-prager", "block", "particle"), ("mohr-coulomb", "block", "particle"),
-    ("drucker-prager", "nodal", "particle"), ("drucker-prager", "cell", "particle"),
-    ("drucker-prager", "coarse", "particle"), ("drucker-prager", "none", "particle"),
-    ("drucker-prager", "block-elastic", "particle"), ("mohr-coulomb", "block-elastic", "particle"),
-    ("drucker-prager", "block-elastic", "grid")])
-def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact):
+@pytest.mark.parametrize("model, smoothing, contact, transfer", [
+    ("drucker-prager", "block", "particle", "flip"), ("mohr-coulomb", "block", "particle", "flip"),
+    ("drucker-prager", "nodal", "particle", "flip"), ("drucker-prager", "cell", "particle", "flip"),
+    ("drucker-prager", "coarse", "particle", "flip"), ("drucker-prager", "none", "particle", "flip"),
+    ("drucker-prager", "block-elastic", "particle", "flip"), ("mohr-coulomb", "block-elastic", "particle", "flip"),
+    ("drucker-prager", "block-elastic", "grid", "flip"), ("mohr-coulomb", "block", "particle", "apic"),
+    ("drucker-prager", "block-elastic", "grid", "apic")])
+def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact, transfer):
     """The compiled kernels and the NumPy fallback run the same operations: states agree to round-off
     (1e-9 relative after 40 steps of a loaded, rolling, yielding model; only summation round-off may differ),
-    for each volumetric smoothing and both contact methods."""
+    for each volumetric smoothing, both contact methods and both velocity transfers."""
     runs = []
     for backend in ("numba", "numpy"):
-        m = _wheel_model(backend, model, smoothing, contact)
+        m = _wheel_model(backend, model, smoothing, contact, transfer=transfer)
         touching = 0.0
         for _ in range(40):
             m.step()
@@ -59,7 +62,9 @@ def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact):
     a, b = runs
     assert np.max(a.plastic) > 0.0  # the comparison covers plastic returns
     assert touching > 0  # ... and contact
-    for name in ("x", "v", "sig", "vol", "plastic", "ut"):
+    if transfer == "apic":
+        assert np.max(np.abs(a.affine)) > 0.0
+    for name in ("x", "v", "sig", "vol", "plastic", "ut", "affine"):
         np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-9,
                                    atol=1e-9 * np.max(np.abs(getattr(a, name))), err_msg=name)
     np.testing.assert_allclose(a.body.centre, b.body.centre, rtol=1e-12)
@@ -154,10 +159,28 @@ def test_prandtl_punch_coarse_plateau_is_above_and_near_two_plus_pi():
     assert np.ptp(last) < 0.05 * res.plateau  # levelled off (measured 1 % over the last quarter)
 
 
+def test_punch_deceleration_ramp_ends_at_rest_at_the_final_settlement():
+    """The smooth stop (``stop_time``): the footing speed integrates to the final settlement s/B·B (trapezoid
+    rule on 10⁵ intervals, 1e-6), is continuous where the ramp starts and is zero at its end and in the hold; a
+    ramp longer than the settlement allows is refused."""
+    case = PunchCase(stop_time=0.2, hold_time=0.1)
+    t1 = case.constant_speed_time
+    t = np.linspace(0.0, t1 + case.stop_time + case.hold_time, 100001)
+    v = np.array([case.footing_speed(ti) for ti in t])
+    assert np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(t)) == pytest.approx(0.04 * 1.0, rel=1e-6)
+    assert case.footing_speed(t1 - 1e-9) == pytest.approx(case.footing_speed(t1 + 1e-9), rel=1e-6)
+    assert case.footing_speed(t1 + case.stop_time) == 0.0
+    with pytest.raises(ParameterError, match="stop_time"):
+        PunchCase(stop_time=2.0)
+
+
 @pytest.mark.slow
 def test_prandtl_punch_plateau_converges_to_two_plus_pi_within_5_percent():
-    """Two levels (10 and 20 cells under the half-footing): the plateau falls with refinement towards 2 + π and
-    is within 5 % of it at both (design note validation step 2; measured +3.8 % and +1.5 %)."""
+    """Two levels (10 and 20 cells under the half-footing): the constant-speed plateau (pure FLIP, 0.05 m/s)
+    falls with refinement towards 2 + π and is within 5 % of it at both (measured +3.8 % and +1.5 %).  This is
+    the pushed value, not a quasi-static one: the same footing held at rest loses half its load (pure FLIP) or
+    creeps by 10–13 % in 0.5 s (FLIP 0.9/0.95, APIC), see the xfail test below and docs/fe_roll.md, so design
+    note validation step 2 is not closed by this test."""
     coarse = run_punch(PunchCase(cells_per_half_width=10))
     fine = run_punch(PunchCase(cells_per_half_width=20))
     assert PRANDTL < fine.plateau < coarse.plateau
@@ -165,11 +188,59 @@ def test_prandtl_punch_plateau_converges_to_two_plus_pi_within_5_percent():
     assert fine.plateau == pytest.approx(PRANDTL, rel=0.05)
 
 
+@functools.lru_cache(maxsize=None)
+def _held_punch(cells: int, smoothing: str) -> PunchResult:
+    """The held-punch protocol of docs/fe_roll.md ("Held punch"): FLIP 0.9, 0.05 m/s to s/B = 0.04, 0.2 s
+    half-cosine stop, 0.5 s at rest (cached: the slow tests share the 10-cell run)."""
+    return run_punch(PunchCase(cells_per_half_width=cells, stop_time=0.2, hold_time=0.5,
+                               controls=Controls(damping=0.05, flip=0.9, smoothing=smoothing)))
+
+
+def _end_of_push(res: PunchResult) -> float:
+    return float(res.bearing_ratio[res.time <= res.push_time + 1e-12][-1])
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the block volumetric smoothing creeps in yielded soil at rest: held q/c "
+                   "5.47 -> 5.19 in 0.5 s at 10 cells (0.95 x), still falling; docs/fe_roll.md 'Held punch'")
+def test_prandtl_punch_with_block_smoothing_keeps_its_load_at_rest():
+    """A rate-independent soil at rest keeps its load: the held q/c (mean over the last tenth of the hold) within
+    2 % of the q/c at rest right after the stop.  With the default block smoothing it is not (measured −5 % in
+    0.5 s with FLIP 0.9, the same at half and a quarter of the push speed; an elastic soil keeps its load)."""
+    res = _held_punch(10, "block")
+    assert res.kinetic_energy[-1] < 1e-4 * res.work[-1]  # the soil is at rest (measured 4e-6)
+    assert res.held == pytest.approx(_end_of_push(res), rel=0.02)
+
+
+@pytest.mark.slow
+def test_prandtl_punch_with_cell_smoothing_is_quasi_static_at_rest():
+    """The quasi-static protocol: with the cell volumetric smoothing the footing held at rest keeps its load
+    within 2 % (measured −1.0 % at 10 cells) and the soil comes to rest (kinetic energy < 10⁻⁴ of the work;
+    measured 10⁻⁸)."""
+    res = _held_punch(10, "cell")
+    assert res.kinetic_energy[-1] < 1e-4 * res.work[-1]
+    assert res.held == pytest.approx(_end_of_push(res), rel=0.02)
+
+
+@pytest.mark.slow
+def test_quasi_static_prandtl_punch_converges_to_two_plus_pi_within_5_percent():
+    """Design note validation step 2 on a quasi-static solution (the held q/c of the cell-smoothing protocol):
+    it falls with refinement and is within 5 % of 2 + π at 20 cells per half-width, where the hold has levelled
+    off (change over the last 0.3 s of the hold below 1 %).  Measured held q/c 5.526 (+7.5 %, not within 5 %)
+    at 10 cells and 5.330 (+3.7 %) at 20 cells, last-0.3-s change −0.45 % (docs/fe_roll.md "Held punch")."""
+    coarse, fine = _held_punch(10, "cell"), _held_punch(20, "cell")
+    assert PRANDTL < fine.held < coarse.held
+    assert fine.held == pytest.approx(PRANDTL, rel=0.05)
+    late = fine.time >= fine.push_time + 0.2
+    q = fine.bearing_ratio[late]
+    assert abs(q[-1] - q[0]) < 0.01 * fine.held
+
+
 def test_indentation_on_cohesive_soil_rises_with_decreasing_slope_near_the_chord_estimate():
     """Thesis Fig 3.8 trend (cohesive, φ = ψ = 0, c/(ρgd) = 1.25): Q rises monotonically with a decreasing slope
-    up to s/d = 0.1.  Plane strain has no published curve (the felupe curves of the soil issue were not available
-    to this branch); the flat-punch estimate (2 + π)·c·chord is a guide within 30 % (it neglects the curved
-    contact and the heave; measured +19 % at 12 cells per diameter)."""
+    up to s/d = 0.1.  The flat-strip estimate ((2 + π)·c + γs)·chord is a guide within 30 % at s/d = 0.1 (it
+    neglects the curved contact, the heave and the elastic sinkage; the comparison with felupe is the slow
+    test below)."""
     res = run_indentation(IndentationCase(cells_per_diameter=12, length=1.2, records=10))
     q, s = res.load, res.sinkage_ratio
     # rises: each fifth of the curve above the one before (single records step by ±3 %: the contact takes
@@ -181,6 +252,85 @@ def test_indentation_on_cohesive_soil_rises_with_decreasing_slope_near_the_chord
     second = (q[-1] - q[half]) / (s[-1] - s[half])
     assert second < 0.75 * first
     np.testing.assert_allclose(q[-1], res.chord_estimate[-1], rtol=0.30)
+
+
+@pytest.fixture(scope="module")
+def felupe_cohesive_curve():
+    """felupe's plane-strain indentation curve of the same soil and wheel (level 1, 20 increments to s/d 0.1;
+    about 60 s CPU): (s/d, Q/(ρgbd²))."""
+    pytest.importorskip("felupe")
+    from terramech.fe.soil.indentation import IndentationInput
+    from terramech.fe.soil.indentation import run_indentation as felupe_indentation
+    from terramech.fe.soil.indentation import thesis_soil as felupe_soil
+
+    res = felupe_indentation(IndentationInput(felupe_soil("cohesive"), max_sinkage_ratio=0.1, increments=20,
+                                              refinement=1))
+    return res.sinkage_ratio, res.load_ratio
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("cells", [12, pytest.param(16, marks=pytest.mark.xfail(
+    reason="measured 1.081 (1.063 at half the speed; 24 cells per diameter 1.078): the MPM is 6-8 % above "
+           "felupe in this window at 16 and 24 cells per diameter, docs/fe_roll.md", raises=AssertionError,
+    strict=False))])
+def test_indentation_matches_the_felupe_curve_within_5_percent_at_small_sinkage(felupe_cohesive_curve, cells):
+    """Design note validation step 3: the MPM indentation curve against felupe's for the same soil (Tresca,
+    c/(ρgd) = 1.25, E/(ρgd) = 10³, ν = 0.3, geostatic K0 = ν/(1 − ν), gravity), wheel (d = 0.53 m, friction
+    0.5, sinkage from first touch) and block (4d × d, fixed base, roller sides): the mean load over
+    s/d = 0.01–0.05 within 5 %.  The felupe window mean moves by 0.6 % from mesh level 0 to 2, so level 1 is a
+    converged reference.  A window mean, not pointwise ratios: both curves step where a particle row or a node
+    enters the contact, at discretisation-dependent sinkages (pointwise MPM/felupe 0.89–1.20).  Measured:
+    1.036 at 12 cells per diameter, 1.081 at 16 (xfail).  Beyond
+    s/d = 0.05 the MPM is 16–23 % above the small-strain felupe curve at every grid tried (docs/fe_roll.md);
+    that window is not asserted."""
+    d = 0.53
+    res = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), length=4 * d, depth=d,
+                                          cells_per_diameter=cells, records=200))
+    ratio = window_ratio(res.sinkage_ratio, res.load_ratio, *felupe_cohesive_curve, 0.01, 0.05)
+    assert ratio == pytest.approx(1.0, abs=0.05)
+
+
+def test_window_ratio_of_proportional_curves_is_their_factor_and_a_window_beyond_a_curve_is_refused():
+    """window_ratio compares curves sampled at different sinkages: a linear curve against its resampling ÷ 1.1
+    gives 1.1 (linear interpolation is exact for it)."""
+    s = np.linspace(0.001, 0.1, 50)
+    q = 1.0 + 30.0 * s
+    s2 = np.linspace(0.002, 0.1, 13)
+    assert window_ratio(s, q, s2, (1.0 + 30.0 * s2) / 1.1, 0.01, 0.05) == pytest.approx(1.1, rel=1e-12)
+    with pytest.raises(ParameterError):
+        window_ratio(s, q, s2, q[:13], 0.01, 0.2)
+
+
+def _held_indentation(flip: float):
+    """12 cells per diameter on a small block (2d × 0.6d): push to s/d = 0.02 at 0.05 m/s, hold 0.2 s."""
+    d = 0.53
+    res = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), cells_per_diameter=12,
+                                          length=2 * d, depth=0.6 * d, max_sinkage_ratio=0.02, hold_time=0.2,
+                                          records=20, controls=Controls(damping=0.05, flip=flip)))
+    push = res.time <= 0.02 * d / 0.05 + 1e-9
+    work = float(np.trapezoid(res.load[push], res.sinkage_ratio[push] * d))
+    return res.load[push][-1], res.load[~push], float(np.max(res.kinetic_energy)) / work
+
+
+def test_indentation_is_quasi_static_a_held_wheel_keeps_its_load():
+    """With the indentation's default controls (FLIP 0.95) the soil's kinetic energy stays below 1 % of the work
+    done (measured 0.2 %) and a wheel held at s/d = 0.02 keeps its load: within 10 % of the end of the push
+    (which includes the rate-dependent PIC part, measured −5 %) and, after the first quarter of the hold, steady
+    within 3 % (measured 1 %): no creep, so the load at a given sinkage is a static one, as felupe's is."""
+    end, held, ke = _held_indentation(0.95)
+    assert ke < 0.01
+    assert held[-1] > 0.9 * end
+    late = held[len(held) // 4:]
+    assert np.ptp(late) < 0.03 * np.mean(late)
+
+
+def test_pure_flip_indentation_is_not_quasi_static():
+    """Why the indentation does not use the punch's pure FLIP: under the wheel contact its particle velocity noise
+    grows (kinetic energy measured 17 % of the work, against ½mV² ~ 0.1 %) and the held wheel loses more than
+    half its load within 0.2 s (measured: to 1 %); this made the MPM curve 12 % low at every grid."""
+    end, held, ke = _held_indentation(1.0)
+    assert ke > 0.05
+    assert held[-1] < 0.5 * end
 
 
 SMALL_ROLL = dict(cells_per_diameter=8, length=1.8, run_time=480.0, frames=2, records=200)
@@ -295,6 +445,30 @@ def test_cli_roll_column_prints_json_with_k0(tmp_path):
     syy = np.array(data["sigma_yy [Pa]"])
     rows = slice(4, -4)  # rows 4…15 of 20: the three interior blocks of four particle rows
     assert np.sum(k0[rows] * syy[rows]) / np.sum(syy[rows]) == pytest.approx(0.3 / 0.7, rel=0.035)
+
+
+def test_cli_roll_indent_uses_the_quasi_static_indentation_controls():
+    """``terramech fe roll indent`` runs with the IndentationCase default transfer (FLIP 0.95, not the pure
+    FLIP that loses the load under a held wheel) and the given mass scaling, and the soil pushes back: the load
+    rises with the sinkage (first half of the records against the second, s/d 0 … 0.01 on a coarse grid)."""
+    import json
+
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    res = CliRunner().invoke(main, ["fe", "roll", "indent", "--cells-per-diameter", "6", "--sinkage", "0.01",
+                                    "--mass-scaling", "3", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout.strip().splitlines()[-1])
+    ctrl = data["meta"]["controls"]
+    default = IndentationCase().controls
+    assert ctrl["flip"] == default.flip < 1.0
+    assert ctrl["transfer"] == default.transfer and ctrl["damping"] == default.damping
+    assert ctrl["mass_scaling"] == 3.0
+    q = np.array(data["Q [N/m]"])
+    half = q.size // 2
+    assert np.mean(q[half:]) > np.mean(q[:half]) > 0.0
 
 
 def test_cli_roll_run_rejects_a_too_long_path():
