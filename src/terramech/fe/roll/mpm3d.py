@@ -87,6 +87,9 @@ class MpmModel3D:
         if initial_stress not in ("geostatic", "zero"):
             raise ParameterError("initial_stress", initial_stress, "'geostatic' or 'zero'", ctx)
         self.smooth = _smoothing_code_3d(controls.smoothing, soil, ctx)
+        if controls.transfer != "flip":
+            raise ParameterError("controls.transfer", controls.transfer,
+                                 "'flip' (the 3D model has no affine (APIC) transfer yet; the 2D model has)", ctx)
         if body is not None:
             wheel = None if wheel is None else np.asarray(wheel, dtype=float)
             if wheel is not None and wheel.shape == (3,):
