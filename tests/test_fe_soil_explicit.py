@@ -19,18 +19,13 @@ from terramech.fe.soil.indentation import (IndentationInput, indentation_mesh, r
                                            thesis_soil)
 from terramech.fe.soil.material import felupe_material, geostatic_stress, quadrature_points  # noqa: E402
 
+from _fe_soil_meshes import small_soil_mesh  # noqa: E402
+
 
 def _body(kind, law, geometry="plane-strain"):
     """The level-0 indentation soil body: felupe items and an ExplicitSolid with the same geostatic stress."""
-    import felupe as fem
-
     soil = thesis_soil(kind, law=law)
-    if geometry == "3d":
-        mesh = fem.mesh.Grid(*(np.linspace(0.0, 0.2, 3),) * 2, np.linspace(-0.2, 0.0, 3)).convert(order=2)
-        axis = 2
-    else:
-        mesh = indentation_mesh(IndentationInput(soil, refinement=0))
-        axis = 1
+    mesh, axis = small_soil_mesh(soil, geometry)
     region, fieldc = _model.solid_field(mesh, geometry)
     items = _model.soil_items(fieldc, soil, felupe_material(soil), axis)
     depth = np.maximum(-quadrature_points(fieldc[0])[axis], 0.0)

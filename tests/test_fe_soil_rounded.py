@@ -19,6 +19,8 @@ from terramech.fe.soil import rounded
 from terramech.fe.soil.material import SoilModel
 from terramech.fe.soil.plasticity import mc_return, mc_yield
 
+from _fe_soil_meshes import small_soil_mesh
+
 PHI = math.radians(30.0)
 SIN_PHI = math.sin(PHI)
 COHESION = 10e3
@@ -151,21 +153,14 @@ def test_compiled_kernel_equals_numpy_path_for_the_rounded_law(geometry):
     pytest.importorskip("felupe")
     from dataclasses import replace
 
-    import felupe as fem
-
     from terramech.fe.soil import _model
     from terramech.fe.soil.explicit import ExplicitSolid
-    from terramech.fe.soil.indentation import IndentationInput, indentation_mesh, thesis_soil
+    from terramech.fe.soil.indentation import thesis_soil
     from terramech.fe.soil.material import geostatic_stress, quadrature_points
 
     sharp = thesis_soil("frictional")
     soil = replace(sharp, rounding=rounded.MCRounding())
-    if geometry == "3d":
-        mesh = fem.mesh.Grid(*(np.linspace(0.0, 0.2, 3),) * 2, np.linspace(-0.2, 0.0, 3)).convert(order=2)
-        axis = 2
-    else:
-        mesh = indentation_mesh(IndentationInput(sharp, refinement=0))
-        axis = 1
+    mesh, axis = small_soil_mesh(sharp, geometry)
     region, fieldc = _model.solid_field(mesh, geometry)
     stress0 = geostatic_stress(soil, np.maximum(-quadrature_points(fieldc[0])[axis], 0.0), axis)
     solid = ExplicitSolid(region, soil, stress0)
