@@ -22,7 +22,7 @@ def _progress(label: str):
     return lambda frac: report(int(round(1000 * frac)))
 
 
-def _soil_options(func):
+def _soil_options(func, mass_scaling: float = 10.0):
     func = click.option("--model", type=click.Choice(["drucker-prager", "mohr-coulomb"]), default="drucker-prager",
                         show_default=True, help="Yield criterion (DP matched to MC in plane strain).")(func)
     func = click.option("--stiffness-ratio", type=float, default=1e3, show_default=True,
@@ -37,7 +37,7 @@ def _soil_options(func):
                         help="Wheel diameter d.")(func)
     func = click.option("--cells-per-diameter", type=int, default=16, show_default=True,
                         help="Grid resolution h = d / N.")(func)
-    func = click.option("--mass-scaling", type=float, default=10.0, show_default=True,
+    func = click.option("--mass-scaling", type=float, default=mass_scaling, show_default=True,
                         help="Factor on inertial masses (quasi-static; the inertia ratio is reported).")(func)
     return func
 
@@ -303,33 +303,56 @@ def column_cmd(cell, csv_path, as_json) -> None:
 
 
 @roll.command("indent")
-@_soil_options
+@(lambda func: _soil_options(func, mass_scaling=1.0))
+@click.option("--dp-match", default="plane_strain", show_default=True,
+              help="Drucker-Prager match to MC: plane_strain (the MPM's own) or thesis (Eq 3.12-3.13), or any "
+                   "terramech.soil.matching match.")
 @click.option("--sinkage", type=float, default=0.1, show_default=True, help="Final s/d.")
+@click.option("--speed", type=float, default=0.05, show_default=True, help="Wheel speed [m/s].")
+@click.option("--records", type=int, default=60, show_default=True, help="Records over the push.")
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--json", "as_json", is_flag=True)
 def indent_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
-               cells_per_diameter, mass_scaling, sinkage, csv_path, as_json) -> None:
+               cells_per_diameter, mass_scaling, dp_match, sinkage, speed, records, csv_path, as_json) -> None:
     """Rigid wheel indentation (design note case 5, plane strain): Q/(rho g b d^2) against s/d.
 
-    Numerical controls: the IndentationCase default (FLIP 0.95, local damping 0.05; pure FLIP is not
-    quasi-static under the wheel, docs/fe_roll.md) with the given mass scaling.
+    Numerical controls: the IndentationCase default (FLIP 0.95, local damping 0.05, no mass scaling; pure FLIP
+    is not quasi-static under the wheel, docs/fe_roll.md) with the given mass scaling.  The frictional thesis
+    curve (Fig 3.9, to s/d 0.1): --model mohr-coulomb --friction-angle 45deg --cohesion-ratio 0.0125
+    --cells-per-diameter 12 (docs/fe_roll.md, "Frictional indentation to s/d 0.1").
     """
     import dataclasses
+    import math
 
-    from ..fe.roll.cases import IndentationCase, WheelGeometry, run_indentation, thesis_soil
+    from ..errors import TerramechError
+    from ..fe.roll.cases import IndentationCase, WheelGeometry, run_indentation
+    from ..fe.soil.frictional import linearity, mpm_soil
 
-    soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
-                       stiffness_ratio=stiffness_ratio, model=model)
-    controls = dataclasses.replace(IndentationCase.__dataclass_fields__["controls"].default,
-                                   mass_scaling=mass_scaling)
-    res = run_indentation(IndentationCase(wheel=WheelGeometry(diameter), soil=soil,
-                                          cells_per_diameter=cells_per_diameter, max_sinkage_ratio=sinkage,
-                                          length=3.0 * diameter, controls=controls),
-                          progress=_progress("indent"))
+    try:
+        soil = mpm_soil(model, dp_match, cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
+                        stiffness_ratio=stiffness_ratio)
+        controls = dataclasses.replace(IndentationCase.__dataclass_fields__["controls"].default,
+                                       mass_scaling=mass_scaling)
+        res = run_indentation(IndentationCase(wheel=WheelGeometry(diameter), soil=soil,
+                                              cells_per_diameter=cells_per_diameter, max_sinkage_ratio=sinkage,
+                                              length=3.0 * diameter, controls=controls, speed=speed,
+                                              records=records),
+                              progress=_progress("indent"))
+    except TerramechError as exc:
+        fail(exc)
+    try:
+        lin = linearity(res.sinkage_ratio, res.load_ratio, 0.0, float(res.sinkage_ratio[-1]))
+        straight = {"r_squared": lin.r_squared, "slope_ratio": lin.slope_ratio}
+    except TerramechError:  # too few records or no rise over the first half: nothing to measure
+        straight = {"r_squared": None, "slope_ratio": None}
     emit_table({"s/d [-]": res.sinkage_ratio, "Q/(rho g b d^2) [-]": res.load_ratio, "Q [N/m]": res.load,
                 "chord estimate [N/m]": res.chord_estimate}, csv_path=csv_path, as_json=as_json,
                meta={"particles": res.n_particles, "steps": res.n_steps, "wall_time_s": res.wall_time,
-                     "controls": dataclasses.asdict(controls)})
+                     "controls": dataclasses.asdict(controls),
+                     "soil": {"model": soil.model, "dp_match": dp_match if model == "drucker-prager" else None,
+                              "cohesion_pa": soil.cohesion, "friction_angle_deg": math.degrees(soil.friction_angle),
+                              "dilation_angle_deg": math.degrees(soil.dilation_angle)},
+                     **straight})
 
 
 @roll.command("run3d")

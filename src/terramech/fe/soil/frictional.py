@@ -1,0 +1,250 @@
+"""Frictional rigid-wheel indentation to s/d = 0.1 by the large-deformation MPM (design note soil case 5, issue 6).
+
+The felupe model (small strain) is usable on the frictional soil only to s/d ≈ 0.045 (docs/fe-soil.md); the
+curve to s/d = 0.1 is computed with the plane-strain material point method of :mod:`terramech.fe.roll`
+(validated against felupe on the cohesive soil).  This module holds
+
+- :func:`mpm_soil` — the thesis's frictional soil (φ 45°, ψ 0, c/(ρgd) 1.25·10⁻², E/(ρgd) 10³) as an
+  :class:`~terramech.fe.roll.material.MpmSoil`, with the Drucker-Prager cone of any
+  :data:`terramech.soil.matching.MATCHES` match (the MPM itself builds its cone with the plane-strain match;
+  another match is passed as the Mohr-Coulomb parameters whose plane-strain match *is* that cone);
+- :class:`FrictionalIndentation` / :func:`run_frictional_indentation` — one curve, a pure function of a frozen
+  input (a process pool can run several);
+- :func:`linearity` — the thesis's "quasi-linear" trend as two numbers (R² of a straight line, slope ratio of
+  the two halves).
+
+Forces are per metre of width (plane strain), so ``Q/(ρ·g·b·d²) = Q'/(ρ·g·d²)``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ...errors import ParameterError, check_range
+from ...soil.matching import MATCHES, dp_to_mc, mc_to_dp
+
+__all__ = ["FrictionalIndentation", "FrictionalIndentationResult", "Linearity", "linearity", "mpm_soil",
+           "run_frictional_indentation"]
+
+#: The thesis's frictional indentation soil (thesis §3.3, Fig 3.9; design note case 5).
+FRICTION_ANGLE = math.radians(45.0)
+COHESION_RATIO = 1.25e-2
+
+
+def mpm_soil(model: str = "mohr-coulomb", match: str = "plane_strain", cohesion_ratio: float = COHESION_RATIO,
+             friction_angle: float = FRICTION_ANGLE, dilation_angle: float = 0.0, diameter: float = 0.53,
+             stiffness_ratio: float = 1e3):
+    """The MPM soil of the frictional indentation with the Drucker-Prager cone of ``match``.
+
+    Parameters
+    ----------
+    model : str
+        ``"mohr-coulomb"`` or ``"drucker-prager"``.
+    match : str
+        MC → DP match of the DP cone (:data:`terramech.soil.matching.MATCHES`; ignored for Mohr-Coulomb).
+        ``"plane_strain"`` is the MPM's own (with ψ = 0: tanβ = √3 sinφ, d = √3 c cosφ, the same plane-strain
+        collapse stress as MC); ``"thesis"`` is thesis Eq 3.12–3.13 (tanβ = 2 sinφ, d = 2 c cosφ).
+    cohesion_ratio : float
+        c/(ρ·g·d) [-] (thesis: 1.25·10⁻²).
+    friction_angle, dilation_angle : float
+        Mohr-Coulomb φ and ψ [rad] (thesis: 45°, 0).
+    diameter : float
+        Wheel diameter d [m] (0.53 m).
+    stiffness_ratio : float
+        E/(ρ·g·d) [-] (thesis: 10³).
+
+    Returns
+    -------
+    MpmSoil
+        For DP with ``match != "plane_strain"``: the soil whose plane-strain DP cone (what the MPM builds) is
+        ``mc_to_dp(c, φ, match, ψ)``, i.e. the (c*, φ*, ψ*) of ``dp_to_mc(β, d, "plane_strain", ψ_DP)``.  For the
+        thesis match at φ = 45°, ψ = 0: φ* = 54.7°, c* = 1.41·c (docs/fe-soil.md).
+    """
+    from ..roll.cases import thesis_soil
+
+    if model not in ("mohr-coulomb", "drucker-prager"):
+        raise ParameterError("model", model, "'mohr-coulomb' or 'drucker-prager'", "mpm_soil")
+    if match not in MATCHES:
+        raise ParameterError("match", match, "one of " + ", ".join(map(repr, MATCHES)), "mpm_soil")
+    soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
+                       stiffness_ratio=stiffness_ratio, model=model)
+    if model == "mohr-coulomb" or match == "plane_strain":
+        return soil
+    dp = mc_to_dp(soil.cohesion, friction_angle, match,
+                  dilation_angle=None if match.startswith("plane_strain_") else dilation_angle)
+    mc = dp_to_mc(dp.beta, dp.d, "plane_strain", dilation_angle=dp.dilation_angle)
+    return replace(soil, cohesion=mc.cohesion, friction_angle=mc.friction_angle, dilation_angle=mc.dilation_angle)
+
+
+@dataclass(frozen=True)
+class Linearity:
+    """How straight a load–sinkage curve is (thesis §3.3: frictional "quasi-linear", cohesive "the rate of
+    increase gradually decreases").
+
+    Attributes
+    ----------
+    r_squared : float
+        Coefficient of determination [-] of the least-squares line Q = a + k·s over the records in the window.
+    slope_ratio : float
+        Secant slope of the second half of the window ÷ that of the first half [-]:
+        ``(Q(s1) − Q(sm)) / (Q(sm) − Q(s0))`` with sm the midpoint, Q interpolated from the records (and
+        Q(0) = 0).  1 for a straight line; < 1 for a falling slope (cohesive soil), > 1 for a rising one.
+    """
+
+    r_squared: float
+    slope_ratio: float
+
+
+def linearity(sinkage_ratio, load_ratio, low: float = 0.0, high: float = 0.1) -> Linearity:
+    """:class:`Linearity` of a curve over the sinkage window [low, high] (s/d, [-]).
+
+    Parameters
+    ----------
+    sinkage_ratio, load_ratio : array_like
+        s/d [-] (ascending) and Q/(ρ·g·b·d²) [-] of the records.
+    low, high : float
+        The window [-]; ``0 <= low < high <= the last record``.
+    """
+    s = np.asarray(sinkage_ratio, dtype=float)
+    q = np.asarray(load_ratio, dtype=float)
+    if s.shape != q.shape or s.ndim != 1 or s.size < 3:
+        raise ParameterError("sinkage_ratio/load_ratio", (s.shape, q.shape), "two 1-D arrays of equal length >= 3",
+                             "linearity")
+    if not 0.0 <= low < high <= float(s.max()) * (1.0 + 1e-9):
+        raise ParameterError("window", (low, high), f"0 <= low < high <= the last record ({s.max():.4g})",
+                             "linearity")
+    inside = (s >= low - 1e-12) & (s <= high + 1e-12)
+    if inside.sum() < 3:
+        raise ParameterError("window", (low, high), "a window holding at least 3 records", "linearity")
+    k, a = np.polyfit(s[inside], q[inside], 1)
+    resid = q[inside] - (a + k * s[inside])
+    total = np.sum((q[inside] - q[inside].mean()) ** 2)
+    r2 = 1.0 - float(np.sum(resid**2) / total) if total > 0 else 1.0
+    mid = 0.5 * (low + high)
+    q0, qm, q1 = np.interp([low, mid, high], np.r_[0.0, s], np.r_[0.0, q])
+    if qm <= q0:
+        raise ParameterError("load_ratio", (q0, qm), "a load rising over the first half of the window", "linearity")
+    return Linearity(r2, float((q1 - qm) / (qm - q0)))
+
+
+@dataclass(frozen=True)
+class FrictionalIndentation:
+    """Input of one frictional MPM indentation curve (SI units; the soil in the thesis's groups).
+
+    Parameters
+    ----------
+    model : str
+        ``"mohr-coulomb"`` or ``"drucker-prager"``.
+    match : str
+        Drucker-Prager match (:func:`mpm_soil`): ``"plane_strain"`` (default) or ``"thesis"`` (or another of
+        :data:`~terramech.soil.matching.MATCHES`).
+    cells_per_diameter : int
+        Grid resolution h = d/N (12, 16, 24 measured; docs/fe_roll.md).
+    speed : float
+        Wheel speed [m/s] (0.05: the MPM indentation default).
+    max_sinkage_ratio : float
+        Final s/d [-].
+    records : int
+        Records over the push (each the mean contact force over its interval).
+    cohesion_ratio, friction_angle, dilation_angle, diameter : float
+        c/(ρgd) [-], φ, ψ [rad], d [m] (thesis: 1.25·10⁻², 45°, 0, 0.53 m).
+    friction : float
+        Wheel–soil Coulomb friction [-] (thesis 0.5).
+    length, depth : float
+        Soil block [m] (1.6 m × 0.5 m, the :class:`~terramech.fe.roll.cases.IndentationCase` default).
+    smoothing : str
+        Volumetric strain smoothing of the MPM (:class:`~terramech.fe.roll.mpm.Controls`; default
+        ``"block-elastic"``, the validated one; others for diagnosis).
+    """
+
+    model: str = "mohr-coulomb"
+    match: str = "plane_strain"
+    cells_per_diameter: int = 12
+    speed: float = 0.05
+    max_sinkage_ratio: float = 0.1
+    records: int = 40
+    cohesion_ratio: float = COHESION_RATIO
+    friction_angle: float = FRICTION_ANGLE
+    dilation_angle: float = 0.0
+    diameter: float = 0.53
+    friction: float = 0.5
+    length: float = 1.6
+    depth: float = 0.5
+    smoothing: str = "block-elastic"
+
+    def __post_init__(self) -> None:
+        ctx = "FrictionalIndentation"
+        check_range("cells_per_diameter", self.cells_per_diameter, 4, 64, high_inclusive=True, context=ctx)
+        check_range("speed", self.speed, 0.0, None, low_inclusive=False, unit="m/s", context=ctx)
+        check_range("max_sinkage_ratio", self.max_sinkage_ratio, 0.0, 0.5, low_inclusive=False, context=ctx)
+        check_range("records", self.records, 3, None, context=ctx)
+        from ..roll.kernels import SMOOTHING_CODES
+
+        if self.smoothing not in SMOOTHING_CODES:
+            raise ParameterError("smoothing", self.smoothing, "one of " + ", ".join(map(repr, SMOOTHING_CODES)), ctx)
+        mpm_soil(self.model, self.match, self.cohesion_ratio, self.friction_angle, self.dilation_angle,
+                 self.diameter)  # validates the soil
+
+
+@dataclass(frozen=True)
+class FrictionalIndentationResult:
+    """One frictional curve: ``sinkage_ratio`` s/d [-], ``load_ratio`` Q/(ρgbd²) [-], ``linearity`` over
+    s/d 0–``max_sinkage_ratio``, ``n_particles``, ``n_steps``, ``wall_time`` and ``cpu_time`` [s] (process time
+    of this call), ``load_average`` (1-min, before and after), ``soil`` (the MPM soil's c [Pa], φ, ψ [rad] and
+    model actually run), ``case`` (the input)."""
+
+    sinkage_ratio: np.ndarray
+    load_ratio: np.ndarray
+    linearity: Linearity
+    n_particles: int
+    n_steps: int
+    wall_time: float
+    cpu_time: float
+    load_average: tuple[float, float]
+    soil: dict
+    case: FrictionalIndentation
+
+    def to_dict(self) -> dict:
+        """A JSON-ready summary (the curve rounded to 4 decimals)."""
+        from dataclasses import asdict
+
+        return {"case": asdict(self.case), "soil": self.soil,
+                "sinkage_ratio": [round(float(v), 5) for v in self.sinkage_ratio],
+                "load_ratio": [round(float(v), 4) for v in self.load_ratio],
+                "r_squared": self.linearity.r_squared, "slope_ratio": self.linearity.slope_ratio,
+                "n_particles": self.n_particles, "n_steps": self.n_steps, "wall_s": round(self.wall_time, 1),
+                "cpu_s": round(self.cpu_time, 1), "load_average": self.load_average}
+
+
+def run_frictional_indentation(case: FrictionalIndentation, progress=None) -> FrictionalIndentationResult:
+    """Press the rigid wheel into the frictional soil with the MPM and return the Q/(ρgbd²)–s/d curve.
+
+    The numerical controls are the :class:`~terramech.fe.roll.cases.IndentationCase` defaults (FLIP 0.95, local
+    damping 0.05, no mass scaling, block-elastic smoothing), the set validated against felupe on the cohesive
+    soil (docs/fe_roll.md, "Indentation against felupe").
+    """
+    from ..roll.cases import IndentationCase, WheelGeometry, run_indentation
+
+    soil = mpm_soil(case.model, case.match, case.cohesion_ratio, case.friction_angle, case.dilation_angle,
+                    case.diameter)
+    controls = replace(IndentationCase.__dataclass_fields__["controls"].default, smoothing=case.smoothing)
+    load0 = os.getloadavg()[0]
+    cpu0 = time.process_time()
+    res = run_indentation(IndentationCase(wheel=WheelGeometry(case.diameter), soil=soil,
+                                          cells_per_diameter=case.cells_per_diameter, length=case.length,
+                                          depth=case.depth, max_sinkage_ratio=case.max_sinkage_ratio,
+                                          speed=case.speed, friction=case.friction, records=case.records,
+                                          controls=controls),
+                          progress=progress)
+    cpu = time.process_time() - cpu0
+    lin = linearity(res.sinkage_ratio, res.load_ratio, 0.0, min(case.max_sinkage_ratio, float(res.sinkage_ratio[-1])))
+    return FrictionalIndentationResult(res.sinkage_ratio, res.load_ratio, lin, res.n_particles, res.n_steps,
+                                       res.wall_time, cpu, (load0, os.getloadavg()[0]),
+                                       {"model": soil.model, "cohesion_pa": soil.cohesion,
+                                        "friction_angle_deg": math.degrees(soil.friction_angle),
+                                        "dilation_angle_deg": math.degrees(soil.dilation_angle)}, case)

@@ -1,0 +1,157 @@
+"""Frictional rigid-wheel indentation to s/d = 0.1 by the plane-strain MPM (design note soil case 5, issue 6;
+docs/fe_roll.md, "Frictional indentation to s/d 0.1").
+
+Soil: φ = 45°, ψ = 0, c/(ρgd) = 1.25·10⁻², E/(ρgd) = 10³ (thesis §3.3, Fig 3.9).  Default tests: the matches the
+MPM soil is built with, the single-point plane-strain limit that makes MC and the plane-strain-matched DP equal
+at collapse, the linearity measure, the CLI.  The 12 cells/d curves (about 45 s CPU) are marked slow.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("numba")
+
+from terramech.errors import ParameterError  # noqa: E402
+from terramech.fe.roll.material import stress_update  # noqa: E402
+from terramech.fe.soil.frictional import (FrictionalIndentation, linearity, mpm_soil,  # noqa: E402
+                                          run_frictional_indentation)
+
+PHI = math.radians(45.0)
+
+
+def test_mpm_drucker_prager_soil_carries_the_cone_of_the_requested_match():
+    """The MPM builds its DP cone with the plane-strain match; :func:`mpm_soil` passes another match as the
+    Mohr-Coulomb soil whose plane-strain cone is that match's.  Thesis Eq 3.12–3.13: tanβ = 2 sinφ,
+    d = 2c cosφ; plane strain, ψ = 0: tanβ = √3 sinφ, d = √3 c cosφ (to rounding, 1e-12)."""
+    mc = mpm_soil("mohr-coulomb")
+    c = mc.cohesion
+    assert c == pytest.approx(1.25e-2 * 2000.0 * 9.81 * 0.53, rel=1e-3)
+    kind, ps = mpm_soil("drucker-prager", "plane_strain").material_vector()
+    np.testing.assert_allclose(ps[2:], [math.sqrt(3) * math.sin(PHI), math.sqrt(3) * c * math.cos(PHI), 0.0],
+                               rtol=1e-12)
+    thesis = mpm_soil("drucker-prager", "thesis")
+    np.testing.assert_allclose(thesis.material_vector()[1][2:], [2 * math.sin(PHI), 2 * c * math.cos(PHI), 0.0],
+                               rtol=1e-12, atol=1e-12)
+    # the plane-strain Mohr-Coulomb that the thesis-match cone is (docs/fe-soil.md): φ* = 54.7°, c* = 1.41 c
+    assert math.degrees(thesis.friction_angle) == pytest.approx(54.7356, abs=1e-3)
+    assert thesis.cohesion / c == pytest.approx(1.4142, rel=1e-3)
+    with pytest.raises(ParameterError, match="match"):
+        mpm_soil("drucker-prager", "no-such-match")
+
+
+def _plane_strain_compression(soil, steps: int = 120, strain_step: float = -5e-5):
+    """σyy [Pa] along a plane-strain compression (ε̇zz = 0) at constant σxx = −428.6 Pa from the K0 state
+    σyy = −1 kPa, σxx = σzz = K0·σyy (the MPM's geostatic start), through the MPM's own stress update."""
+    kind, mp = soil.material_vector()
+    sig = np.array([-1000.0 * soil.k0, -1000.0, -1000.0 * soil.k0, 0.0])
+    out = []
+    for _ in range(steps):
+        def trial(dx):
+            s = sig.copy()
+            stress_update(kind, mp, np.array([dx, strain_step, 0.0, 0.0]), s)
+            return s
+
+        dx = 0.0
+        for _ in range(40):  # Newton on Δεxx for Δσxx = 0 (finite-difference slope)
+            s = trial(dx)
+            res = s[0] - sig[0]
+            if abs(res) < 1e-7:
+                break
+            dx -= res / ((trial(dx + 1e-9)[0] - s[0]) / 1e-9)
+        sig = trial(dx)
+        out.append(sig[1])
+    return np.array(out)
+
+
+def test_plane_strain_matched_dp_and_mc_reach_the_same_plane_strain_limit_at_a_point():
+    """Why the plane-strain match is the one under which the two laws are comparable: with ψ = ψ_DP = 0 a
+    yielding DP point in plane strain drifts to s_z = 0, where its cone is the Mohr-Coulomb criterion of
+    sinφ* = tanβ/√3, c* cosφ* = d/√3 — φ* = φ, c* = c for the plane-strain match.  Along a plane-strain
+    compression at constant σxx = σ3 both reach σ1 = Kp·σ3 + 2c√Kp, Kp = (1 + sinφ)/(1 − sinφ) (within 0.1 %);
+    DP gets there later (it yields first while s_z ≠ 0: below 95 % of the limit after 5·10⁻⁴ strain).  The
+    thesis-match cone reaches the limit of φ* = 54.7°, c* = 1.41 c instead (73 % stronger here)."""
+    sigma3 = 1000.0 * 0.3 / 0.7
+    mc_soil, dp_soil, th_soil = mpm_soil("mohr-coulomb"), mpm_soil("drucker-prager"), mpm_soil("drucker-prager",
+                                                                                             "thesis")
+
+    def limit(soil):
+        kp = (1 + math.sin(soil.friction_angle)) / (1 - math.sin(soil.friction_angle))
+        return kp * sigma3 + 2 * soil.cohesion * math.sqrt(kp)
+
+    mc, dp, th = (-_plane_strain_compression(s) for s in (mc_soil, dp_soil, th_soil))
+    assert mc[-1] == pytest.approx(limit(mc_soil), rel=1e-3)
+    assert dp[-1] == pytest.approx(limit(mc_soil), rel=1e-3)
+    assert dp[9] < 0.95 * mc[9]
+    assert th[-1] == pytest.approx(limit(th_soil), rel=1e-3)
+    assert th[-1] / mc[-1] > 1.6
+
+
+def test_linearity_of_a_line_is_exact_and_a_bending_curve_has_a_falling_slope_ratio():
+    """The linearity measure on closed forms: Q = k·s gives R² = 1 and slope ratio 1; Q = √s (the shape of a
+    curve whose slope falls, like the cohesive one) gives (1 − √½)/√½ = 0.414 over [0, 0.1]."""
+    s = np.linspace(0.0025, 0.1, 40)
+    line = linearity(s, 3.0 * s)
+    assert line.r_squared == pytest.approx(1.0, abs=1e-12)
+    assert line.slope_ratio == pytest.approx(1.0, rel=1e-9)
+    root = linearity(s, np.sqrt(s))
+    assert root.slope_ratio == pytest.approx((1 - math.sqrt(0.5)) / math.sqrt(0.5), rel=1e-6)
+    assert root.r_squared < line.r_squared
+    with pytest.raises(ParameterError, match="window"):
+        linearity(s, s, 0.0, 0.2)
+
+
+def test_frictional_indentation_input_rejects_bad_values():
+    """Bad input is refused with the name of the parameter."""
+    with pytest.raises(ParameterError, match="smoothing"):
+        FrictionalIndentation(smoothing="blocky")
+    with pytest.raises(ParameterError, match="speed"):
+        FrictionalIndentation(speed=0.0)
+    with pytest.raises(ParameterError, match="model"):
+        FrictionalIndentation(model="tresca")
+
+
+def _cli_indent(*args):
+    import json
+
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    res = CliRunner().invoke(main, ["fe", "roll", "indent", "--friction-angle", "45deg", "--cohesion-ratio",
+                                    "0.0125", "--cells-per-diameter", "6", "--sinkage", "0.02", "--records", "8",
+                                    "--json", *args])
+    assert res.exit_code == 0, res.output
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+def test_cli_roll_indent_runs_the_frictional_mohr_coulomb_and_the_thesis_match_dp():
+    """``terramech fe roll indent`` runs the frictional soil with either law and DP match, without mass scaling
+    (the validated indentation controls): the thesis-match DP is the plane-strain MC of φ* = 54.7°; the load
+    rises with the sinkage (second half of the records above the first, coarse grid, s/d 0 … 0.02) and the
+    linearity of the curve is reported."""
+    mc = _cli_indent("--model", "mohr-coulomb")
+    assert mc["meta"]["controls"]["mass_scaling"] == 1.0
+    assert mc["meta"]["soil"]["model"] == "mohr-coulomb"
+    assert mc["meta"]["soil"]["friction_angle_deg"] == pytest.approx(45.0)
+    q = np.array(mc["Q/(rho g b d^2) [-]"])
+    assert np.mean(q[4:]) > np.mean(q[:4]) > 0.0
+    assert mc["meta"]["r_squared"] is not None
+    dp = _cli_indent("--model", "drucker-prager", "--dp-match", "thesis")
+    assert dp["meta"]["soil"]["friction_angle_deg"] == pytest.approx(54.7356, abs=1e-3)
+    assert dp["meta"]["soil"]["dp_match"] == "thesis"
+
+
+def test_cli_roll_indent_refuses_an_unknown_match():
+    """An unknown --dp-match is a usage error (exit code 2) naming the matches, not a traceback."""
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    res = CliRunner().invoke(main, ["fe", "roll", "indent", "--model", "drucker-prager", "--dp-match", "nope",
+                                    "--cells-per-diameter", "6", "--sinkage", "0.01"])
+    assert res.exit_code == 2
+    assert "thesis" in res.output
