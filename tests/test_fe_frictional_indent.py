@@ -90,6 +90,47 @@ def test_plane_strain_matched_dp_and_mc_reach_the_same_plane_strain_limit_at_a_p
     assert th[-1] / mc[-1] > 1.6
 
 
+def _strain_path(soil, lateral: float, steps: int = 3000, strain_step: float = -1e-5):
+    """Stresses (σxx, σyy, σzz, σxy) [Pa] along the plane-strain strain path Δεyy = strain_step,
+    Δεxx = lateral·strain_step (Δεzz = 0) from the K0 state at σyy = −1 kPa, by the MPM's stress update."""
+    kind, mp = soil.material_vector()
+    sig = np.array([-1000.0 * soil.k0, -1000.0, -1000.0 * soil.k0, 0.0])
+    out = np.empty((steps, 4))
+    for k in range(steps):
+        stress_update(kind, mp, np.array([lateral * strain_step, strain_step, 0.0, 0.0]), sig)
+        out[k] = sig
+    return out
+
+
+@pytest.mark.parametrize("lateral, low, high", [(-0.9, 1.12, 1.19), (-0.5, 1.14, 1.21)])
+def test_plane_strain_matched_dp_stays_below_mc_while_the_pressure_keeps_rising(lateral, low, high):
+    """The plane-strain match makes the two laws equal only where the stress is stationary (collapse).  On a
+    shearing path that keeps compressing the soil (Δεxx = −0.9 / −0.5 × Δεyy: plastic shear plus a continuing
+    elastic volume loss, the pressure rising as under the sinking wheel) both have the same 3D mean stress
+    (ψ = 0: the same elastic volume change), but they split it differently: MC's plastic flow has no
+    out-of-plane part, so σzz follows elasticity and stays off the in-plane mean (s_z ≈ 0.28 of the in-plane
+    deviator, measured), and the in-plane mean — what the frictional strength of both depends on in plane
+    strain — is higher; DP's flow drives s_z towards 0 (0.03 / 0.17).  So MC carries more in-plane deviator
+    σyy − σxx: MC/DP = 1.154 / 1.175 (measured from 1 % to 12 % strain; asserted at 3 %), while at constant σ3
+    (the test above) both reach the same limit.  The frictional indentation is such a contained,
+    pressure-rising flow (Q ∝ s, no collapse); on φ = 0 soil the strength does not depend on the mean stress
+    and the split does not matter."""
+    mc = _strain_path(mpm_soil("mohr-coulomb"), lateral)
+    dp = _strain_path(mpm_soil("drucker-prager"), lateral)
+    ratio = (mc[:, 0] - mc[:, 1]) / (dp[:, 0] - dp[:, 1])
+    assert low < ratio[-1] < high
+    assert abs(ratio[-1] - ratio[len(ratio) // 3]) < 0.01  # sustained, not a transient
+    np.testing.assert_allclose(mc[-1, :3].sum(), dp[-1, :3].sum(), rtol=1e-6)  # the same 3D mean stress
+
+    def split(o):  # s_z / in-plane deviator and in-plane mean stress [Pa]
+        mean = 0.5 * (o[-1, 0] + o[-1, 1])
+        return (o[-1, 2] - mean) / (o[-1, 0] - o[-1, 1]), mean
+
+    (mc_sz, mc_mean), (dp_sz, dp_mean) = split(mc), split(dp)
+    assert abs(mc_sz) > 0.2 and abs(dp_sz) < abs(mc_sz)
+    assert mc_mean / dp_mean > 1.05
+
+
 def test_linearity_of_a_line_is_exact_and_a_bending_curve_has_a_falling_slope_ratio():
     """The linearity measure on closed forms: Q = k·s gives R² = 1 and slope ratio 1; Q = √s (the shape of a
     curve whose slope falls, like the cohesive one) gives (1 − √½)/√½ = 0.414 over [0, 0.1]."""
