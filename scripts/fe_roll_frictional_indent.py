@@ -29,6 +29,8 @@ def main(argv=None) -> dict:
                         "plane_strain, the MPM's own)")
     parser.add_argument("--speed", type=float, default=0.05, help="wheel speed [m/s] (default 0.05)")
     parser.add_argument("--records", type=int, default=40)
+    parser.add_argument("--length", type=float, default=1.6, help="soil block length [m] (default 1.6)")
+    parser.add_argument("--depth", type=float, default=0.5, help="soil block depth [m] (default 0.5)")
     parser.add_argument("--smoothing", default="block-elastic", help="MPM volumetric smoothing (diagnosis)")
     parser.add_argument("--max-sinkage", type=float, default=0.1, help="final s/d (default 0.1)")
     parser.add_argument("--json-out", default=None, help="append the result as one JSON line to this file")
@@ -41,11 +43,11 @@ def main(argv=None) -> dict:
         return punch(args)
     case = FrictionalIndentation(model=args.model, match=args.match, cells_per_diameter=args.cells,
                                  speed=args.speed, records=args.records, max_sinkage_ratio=args.max_sinkage,
-                                 smoothing=args.smoothing)
+                                 smoothing=args.smoothing, length=args.length, depth=args.depth)
     res = run_frictional_indentation(case)
     out = res.to_dict()
     print(f"{args.model} ({args.match if args.model == 'drucker-prager' else 'MC'}), {args.cells} cells/d, "
-          f"speed {args.speed} m/s, {args.smoothing}: {res.n_particles} particles, {res.n_steps} steps, CPU {res.cpu_time:.1f} s, "
+          f"speed {args.speed} m/s, {args.smoothing}, block {args.length} x {args.depth} m: {res.n_particles} particles, {res.n_steps} steps, CPU {res.cpu_time:.1f} s, "
           f"wall {res.wall_time:.1f} s, load average {res.load_average[0]:.2f} -> {res.load_average[1]:.2f}")
     print(f"R^2 of a line over s/d 0-{args.max_sinkage:g}: {res.linearity.r_squared:.4f}; slope ratio of the "
           f"halves: {res.linearity.slope_ratio:.3f}")

@@ -2,8 +2,9 @@
 docs/fe_roll.md, "Frictional indentation to s/d 0.1").
 
 Soil: φ = 45°, ψ = 0, c/(ρgd) = 1.25·10⁻², E/(ρgd) = 10³ (thesis §3.3, Fig 3.9).  Default tests: the matches the
-MPM soil is built with, the single-point plane-strain limit that makes MC and the plane-strain-matched DP equal
-at collapse, the linearity measure, the CLI.  The 12 cells/d curves (about 45 s CPU) are marked slow.
+MPM soil is built with; at a point, through the MPM's stress update, the plane-strain limit that makes MC and the
+plane-strain-matched DP equal at collapse and the pressure-rising shear path on which they are not; the
+linearity measure; the CLI.  The 12 cells/d curves (about 45 s CPU) are marked slow.
 """
 
 from __future__ import annotations
@@ -196,3 +197,58 @@ def test_cli_roll_indent_refuses_an_unknown_match():
                                     "--cells-per-diameter", "6", "--sinkage", "0.01"])
     assert res.exit_code == 2
     assert "thesis" in res.output
+
+
+# ------------------------------------------------------------------------------------------------ the MPM curves
+@pytest.fixture(scope="module")
+def curves_12():
+    """The frictional curves at 12 cells/d, s/d 0 … 0.1, 40 records (about 33 s CPU for MC, 6 s for each DP)."""
+    return {key: run_frictional_indentation(FrictionalIndentation(model=model, match=match, cells_per_diameter=12))
+            for key, model, match in [("mc", "mohr-coulomb", "plane_strain"), ("dp", "drucker-prager", "plane_strain"),
+                                      ("dp_thesis", "drucker-prager", "thesis")]}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("key", ["mc", "dp", "dp_thesis"])
+def test_frictional_mpm_curve_rises_quasi_linearly_to_s_d_0_1(curves_12, key):
+    """Thesis §3.3 (Fig 3.9): on the frictional soil "the vertical force varies in a quasi-linear way with
+    sinkage", where the cohesive one rises with a falling slope.  Criterion: the slope of the second half of
+    s/d 0 … 0.1 over that of the first (:func:`linearity`) lies between 0.75 — a straight line's 1 less a
+    quarter for the MPM's contact staircase; the cohesive MPM curve is below 0.75 (tests/test_fe_roll_mpm.py)
+    and a √s curve gives 0.41 — and 1.83, the s^1.5 of a pure surcharge term (a plane-strain frictional
+    wheel carries ½γℓ²Nγ ∝ s plus γsℓNq ∝ s^1.5, ℓ the chord).  R² of a straight line does not separate the
+    shapes (0.967 for √s), so it only guards against scatter: > 0.95.  And the load rises: each fifth of the
+    records above the one before.  Measured at 12 cells/d: slope ratio MC 1.29, DP 1.29, DP thesis match
+    1.67; R² 0.985, 0.991, 0.983 (docs/fe_roll.md, "Frictional indentation to s/d 0.1")."""
+    res = curves_12[key]
+    assert res.sinkage_ratio[-1] == pytest.approx(0.1, abs=1e-3)
+    assert 0.75 < res.linearity.slope_ratio < 1.83
+    assert res.linearity.r_squared > 0.95
+    fifths = res.load_ratio[: 40].reshape(5, -1).mean(axis=1)
+    assert np.all(np.diff(fifths) > 0.0)
+
+
+@pytest.mark.slow
+def test_mc_and_dp_stay_within_the_plane_strain_match_band_and_the_thesis_match_dp_is_far_stronger(curves_12):
+    """"MC and DP close at small sinkage" (thesis §3.3; design note case 5), in plane strain at 12 cells/d.
+
+    Under the plane-strain match (the one under which the two laws have the same collapse load: the frictional
+    punch plateaus agree within 2 %, docs/fe_roll.md) the MPM's MC/DP, window means over s/d 0–0.02 and
+    0.05–0.1 (:func:`~terramech.fe.roll.cases.window_ratio`), lies in [1.0, 1.3]: DP never above MC, and below
+    it by about the 15–18 % that the two laws differ by on a shearing path with rising pressure (the point test
+    above) — measured 1.18 and 1.25 (16 / 24 cells/d: 1.25 / 1.23 and 1.16 / 1.34).  felupe, which resolves
+    the small sinkage the MPM does not (MPM/felupe 0.5–0.8 over s/d 0–0.02), has MC/DP 0.98–1.03 over
+    s/d 0–0.04 under this match (level 0, benchmarks/results/frictional_felupe_2026-12-14.jsonl; the slow test
+    in tests/test_fe_soil_indentation.py asserts 0.85–1.05 at s/d 0.001–0.005).  Under the thesis match the
+    DP cone is the plane-strain MC of φ* = 54.7°: MC/DP over s/d 0.05–0.1 is below 0.75 (measured 0.68; 0.60
+    at 16 cells/d), on its way to the 1/1.73 of the collapse limit; its apparent closeness at s/d <= 0.02 in
+    the MPM (0.84) is the unresolved contact (felupe: 0.68 there)."""
+    from terramech.fe.roll.cases import window_ratio
+
+    def ratio(a, b, low, high):
+        ra, rb = curves_12[a], curves_12[b]
+        return window_ratio(ra.sinkage_ratio, ra.load_ratio, rb.sinkage_ratio, rb.load_ratio, low, high)
+
+    for low, high in ((0.0, 0.02), (0.05, 0.0999)):
+        assert 1.0 <= ratio("mc", "dp", low, high) <= 1.3
+    assert ratio("mc", "dp_thesis", 0.05, 0.0999) < 0.75

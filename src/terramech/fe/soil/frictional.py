@@ -193,13 +193,15 @@ class FrictionalIndentation:
 
 @dataclass(frozen=True)
 class FrictionalIndentationResult:
-    """One frictional curve: ``sinkage_ratio`` s/d [-], ``load_ratio`` Q/(ρgbd²) [-], ``linearity`` over
+    """One frictional curve: ``sinkage_ratio`` s/d [-], ``load_ratio`` Q/(ρgbd²) [-], ``kinetic_energy`` of
+    the soil [J/m] at each record, ``linearity`` over
     s/d 0–``max_sinkage_ratio``, ``n_particles``, ``n_steps``, ``wall_time`` and ``cpu_time`` [s] (process time
     of this call), ``load_average`` (1-min, before and after), ``soil`` (the MPM soil's c [Pa], φ, ψ [rad] and
     model actually run), ``case`` (the input)."""
 
     sinkage_ratio: np.ndarray
     load_ratio: np.ndarray
+    kinetic_energy: np.ndarray
     linearity: Linearity
     n_particles: int
     n_steps: int
@@ -216,6 +218,7 @@ class FrictionalIndentationResult:
         return {"case": asdict(self.case), "soil": self.soil,
                 "sinkage_ratio": [round(float(v), 5) for v in self.sinkage_ratio],
                 "load_ratio": [round(float(v), 4) for v in self.load_ratio],
+                "kinetic_energy_j_per_m": [float(f"{v:.3e}") for v in self.kinetic_energy],
                 "r_squared": self.linearity.r_squared, "slope_ratio": self.linearity.slope_ratio,
                 "n_particles": self.n_particles, "n_steps": self.n_steps, "wall_s": round(self.wall_time, 1),
                 "cpu_s": round(self.cpu_time, 1), "load_average": self.load_average}
@@ -243,7 +246,7 @@ def run_frictional_indentation(case: FrictionalIndentation, progress=None) -> Fr
                           progress=progress)
     cpu = time.process_time() - cpu0
     lin = linearity(res.sinkage_ratio, res.load_ratio, 0.0, min(case.max_sinkage_ratio, float(res.sinkage_ratio[-1])))
-    return FrictionalIndentationResult(res.sinkage_ratio, res.load_ratio, lin, res.n_particles, res.n_steps,
+    return FrictionalIndentationResult(res.sinkage_ratio, res.load_ratio, res.kinetic_energy, lin, res.n_particles, res.n_steps,
                                        res.wall_time, cpu, (load0, os.getloadavg()[0]),
                                        {"model": soil.model, "cohesion_pa": soil.cohesion,
                                         "friction_angle_deg": math.degrees(soil.friction_angle),
