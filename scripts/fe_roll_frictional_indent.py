@@ -9,7 +9,9 @@ IndentationCase controls (FLIP 0.95), :func:`terramech.fe.soil.frictional.run_fr
         --json-out benchmarks/results/frictional_indent.jsonl
 
 prints Q/(ρ·g·b·d²) against s/d, the linearity (R², slope ratio of the halves), particles, steps, CPU and wall
-time and the load average; ``--json-out`` appends the same as one JSON line.
+time and the load average; ``--json-out`` appends the same as one JSON line.  ``--length 3.2 --depth 1.0``: a
+larger soil block (the default 1.6 m × 0.5 m confines the φ = 45° mechanism).  ``MODEL 5 --punch 30``: the
+collapse check instead (rough strip on weightless c–φ soil, MC and plane-strain-matched DP should agree).
 """
 from __future__ import annotations
 
@@ -47,7 +49,8 @@ def main(argv=None) -> dict:
     res = run_frictional_indentation(case)
     out = res.to_dict()
     print(f"{args.model} ({args.match if args.model == 'drucker-prager' else 'MC'}), {args.cells} cells/d, "
-          f"speed {args.speed} m/s, {args.smoothing}, block {args.length} x {args.depth} m: {res.n_particles} particles, {res.n_steps} steps, CPU {res.cpu_time:.1f} s, "
+          f"speed {args.speed} m/s, {args.smoothing}, block {args.length} x {args.depth} m: {res.n_particles} "
+          f"particles, {res.n_steps} steps, CPU {res.cpu_time:.1f} s, "
           f"wall {res.wall_time:.1f} s, load average {res.load_average[0]:.2f} -> {res.load_average[1]:.2f}")
     print(f"R^2 of a line over s/d 0-{args.max_sinkage:g}: {res.linearity.r_squared:.4f}; slope ratio of the "
           f"halves: {res.linearity.slope_ratio:.3f}")

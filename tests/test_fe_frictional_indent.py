@@ -114,8 +114,8 @@ def test_plane_strain_matched_dp_stays_below_mc_while_the_pressure_keeps_rising(
     strain — is higher; DP's flow drives s_z towards 0 (0.03 / 0.17).  So MC carries more in-plane deviator
     σyy − σxx: MC/DP = 1.154 / 1.175 (measured from 1 % to 12 % strain; asserted at 3 %), while at constant σ3
     (the test above) both reach the same limit.  The frictional indentation is such a contained,
-    pressure-rising flow (Q ∝ s, no collapse); on φ = 0 soil the strength does not depend on the mean stress
-    and the split does not matter."""
+    pressure-rising flow (Q ∝ s, no collapse).  On the cohesive soil (φ = 0, c/(ρgd) = 1.25) the strength does
+    not depend on the mean stress and the same paths give MC/DP = 1.000 / 1.018 (asserted within 3 %)."""
     mc = _strain_path(mpm_soil("mohr-coulomb"), lateral)
     dp = _strain_path(mpm_soil("drucker-prager"), lateral)
     ratio = (mc[:, 0] - mc[:, 1]) / (dp[:, 0] - dp[:, 1])
@@ -130,6 +130,9 @@ def test_plane_strain_matched_dp_stays_below_mc_while_the_pressure_keeps_rising(
     (mc_sz, mc_mean), (dp_sz, dp_mean) = split(mc), split(dp)
     assert abs(mc_sz) > 0.2 and abs(dp_sz) < abs(mc_sz)
     assert mc_mean / dp_mean > 1.05
+    mc0 = _strain_path(mpm_soil("mohr-coulomb", cohesion_ratio=1.25, friction_angle=0.0), lateral)
+    dp0 = _strain_path(mpm_soil("drucker-prager", cohesion_ratio=1.25, friction_angle=0.0), lateral)
+    assert (mc0[-1, 0] - mc0[-1, 1]) / (dp0[-1, 0] - dp0[-1, 1]) == pytest.approx(1.0, abs=0.03)
 
 
 def test_linearity_of_a_line_is_exact_and_a_bending_curve_has_a_falling_slope_ratio():

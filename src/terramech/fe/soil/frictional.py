@@ -156,7 +156,9 @@ class FrictionalIndentation:
     friction : float
         Wheel–soil Coulomb friction [-] (thesis 0.5).
     length, depth : float
-        Soil block [m] (1.6 m × 0.5 m, the :class:`~terramech.fe.roll.cases.IndentationCase` default).
+        Soil block [m] (1.6 m × 0.5 m, the :class:`~terramech.fe.roll.cases.IndentationCase` default).  It
+        confines the φ = 45° mechanism: a 3.2 m × 1.0 m block gives a 28–30 % lower DP curve
+        (docs/fe_roll.md, "Frictional indentation to s/d 0.1").
     smoothing : str
         Volumetric strain smoothing of the MPM (:class:`~terramech.fe.roll.mpm.Controls`; default
         ``"block-elastic"``, the validated one; others for diagnosis).
@@ -246,7 +248,8 @@ def run_frictional_indentation(case: FrictionalIndentation, progress=None) -> Fr
                           progress=progress)
     cpu = time.process_time() - cpu0
     lin = linearity(res.sinkage_ratio, res.load_ratio, 0.0, min(case.max_sinkage_ratio, float(res.sinkage_ratio[-1])))
-    return FrictionalIndentationResult(res.sinkage_ratio, res.load_ratio, res.kinetic_energy, lin, res.n_particles, res.n_steps,
+    return FrictionalIndentationResult(res.sinkage_ratio, res.load_ratio, res.kinetic_energy, lin,
+                                       res.n_particles, res.n_steps,
                                        res.wall_time, cpu, (load0, os.getloadavg()[0]),
                                        {"model": soil.model, "cohesion_pa": soil.cohesion,
                                         "friction_angle_deg": math.degrees(soil.friction_angle),
