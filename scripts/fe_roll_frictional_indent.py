@@ -12,6 +12,7 @@ prints Q/(ρ·g·b·d²) against s/d, the linearity (R², slope ratio of the hal
 time and the load average; ``--json-out`` appends the same as one JSON line.  ``--length 3.2 --depth 1.0``: a
 larger soil block (the default 1.6 m × 0.5 m confines the φ = 45° mechanism).  ``MODEL 5 --punch 30``: the
 collapse check instead (rough strip on weightless c–φ soil, MC and plane-strain-matched DP should agree).
+``--summarise FILE`` prints the tables of docs/fe_roll.md from a ``--json-out`` file.
 """
 from __future__ import annotations
 
@@ -23,7 +24,50 @@ from terramech.fe.soil.frictional import FrictionalIndentation, run_frictional_i
 from terramech.soil.matching import MATCHES
 
 
+def summarise(path: str) -> None:
+    """Print, for every curve in a ``--json-out`` file, Q at s/d 0.02/0.05/0.08/0.1, the window means over s/d
+    0-0.02, 0.01-0.04, 0.05-0.1, R² and slope ratio, particles, steps, CPU/wall; then MC/DP window ratios of
+    the runs that share grid, speed, smoothing and block (the tables of docs/fe_roll.md)."""
+    import numpy as np
+
+    from terramech.fe.roll.cases import window_ratio
+
+    windows = ((0.0, 0.02), (0.01, 0.04), (0.05, 0.0999))
+    runs = {}
+    with open(path) as fh:
+        for line in fh:
+            d = json.loads(line)
+            if d.get("punch"):
+                print(f"punch {d['model']} phi {d['friction_angle_deg']:g} deg, {d['cells_per_half_width']} cells: "
+                      f"plateau q/c {d['plateau']:.2f}, CPU {d['cpu_s']} s")
+                continue
+            c = d["case"]
+            law = "MC" if c["model"] == "mohr-coulomb" else f"DP {c['match']}"
+            setting = (c["cells_per_diameter"], c["speed"], c.get("smoothing", "block-elastic"),
+                       c.get("length", 1.6), c.get("depth", 0.5))
+            runs[(law, setting)] = d  # a repeated run replaces the earlier one
+    for (law, setting), d in runs.items():
+        s, q = np.array(d["sinkage_ratio"]), np.array(d["load_ratio"])
+        at = np.interp([0.02, 0.05, 0.08, 0.1], s, q)
+        means = [np.mean(np.interp(np.linspace(lo, hi, 401), np.r_[0.0, s], np.r_[0.0, q])) for lo, hi in windows]
+        print(f"{law:16s} {setting}: Q {' / '.join(f'{v:.2f}' for v in at)}; means "
+              f"{' / '.join(f'{v:.2f}' for v in means)}; R² {d['r_squared']:.3f}, slope ratio "
+              f"{d['slope_ratio']:.2f}; {d['n_particles']} particles, {d['n_steps']} steps, CPU {d['cpu_s']} s, "
+              f"wall {d['wall_s']} s")
+    for (law, setting), d in runs.items():
+        if law != "MC":
+            continue
+        for other, e in runs.items():
+            if other[1] == setting and other[0] != "MC":
+                r = [window_ratio(np.array(d["sinkage_ratio"]), np.array(d["load_ratio"]),
+                                  np.array(e["sinkage_ratio"]), np.array(e["load_ratio"]), lo, hi)
+                     for lo, hi in windows]
+                print(f"MC / {other[0]} {setting}: {' / '.join(f'{v:.3f}' for v in r)}")
+
+
 def main(argv=None) -> dict:
+    if argv and argv[0] == "--summarise":
+        return summarise(argv[1])
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("model", choices=("mohr-coulomb", "drucker-prager"))
     parser.add_argument("cells", type=int, nargs="?", default=12, help="cells per diameter (default 12)")
