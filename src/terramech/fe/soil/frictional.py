@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 import os
 import time
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -215,8 +215,6 @@ class FrictionalIndentationResult:
 
     def to_dict(self) -> dict:
         """A JSON-ready summary (the curve rounded to 4 decimals)."""
-        from dataclasses import asdict
-
         return {"case": asdict(self.case), "soil": self.soil,
                 "sinkage_ratio": [round(float(v), 5) for v in self.sinkage_ratio],
                 "load_ratio": [round(float(v), 4) for v in self.load_ratio],
@@ -231,7 +229,22 @@ def run_frictional_indentation(case: FrictionalIndentation, progress=None) -> Fr
 
     The numerical controls are the :class:`~terramech.fe.roll.cases.IndentationCase` defaults (FLIP 0.95, local
     damping 0.05, no mass scaling, block-elastic smoothing), the set validated against felupe on the cohesive
-    soil (docs/fe_roll.md, "Indentation against felupe").
+    soil (docs/fe_roll.md, "Indentation against felupe").  What was measured with it — grids 12/16/24 cells/d,
+    speed, smoothing, block size, felupe, MC/DP under both matches — is in docs/fe_roll.md, "Frictional
+    indentation to s/d 0.1": the curves are quasi-linear to s/d 0.08 on every grid, the weaker laws (MC, DP of
+    the plane-strain match) are not grid-converged beyond s/d ≈ 0.07 on the default block, and the default
+    1.6 m × 0.5 m block confines the φ = 45° mechanism (about 30 % on the DP curve).
+
+    Parameters
+    ----------
+    case : FrictionalIndentation
+        The input.
+    progress : callable, optional
+        Called with the fraction done (0…1).
+
+    Returns
+    -------
+    FrictionalIndentationResult
     """
     from ..roll.cases import IndentationCase, WheelGeometry, run_indentation
 
@@ -247,7 +260,8 @@ def run_frictional_indentation(case: FrictionalIndentation, progress=None) -> Fr
                                           controls=controls),
                           progress=progress)
     cpu = time.process_time() - cpu0
-    lin = linearity(res.sinkage_ratio, res.load_ratio, 0.0, min(case.max_sinkage_ratio, float(res.sinkage_ratio[-1])))
+    lin = linearity(res.sinkage_ratio, res.load_ratio, 0.0,
+                    min(case.max_sinkage_ratio, float(res.sinkage_ratio[-1])))
     return FrictionalIndentationResult(res.sinkage_ratio, res.load_ratio, res.kinetic_energy, lin,
                                        res.n_particles, res.n_steps,
                                        res.wall_time, cpu, (load0, os.getloadavg()[0]),
