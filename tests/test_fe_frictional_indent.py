@@ -42,6 +42,9 @@ def test_mpm_drucker_prager_soil_carries_the_cone_of_the_requested_match():
     assert thesis.cohesion / c == pytest.approx(1.4142, rel=1e-3)
     with pytest.raises(ParameterError, match="match"):
         mpm_soil("drucker-prager", "no-such-match")
+    # triaxial compression at φ = 45°: tanβ = 1.85 > √3, a cone no plane-strain MC soil is
+    with pytest.raises(ParameterError, match="plane-strain MPM"):
+        mpm_soil("drucker-prager", "triaxial_compression")
 
 
 def _plane_strain_compression(soil, steps: int = 120, strain_step: float = -5e-5):

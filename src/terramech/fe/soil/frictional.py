@@ -77,7 +77,12 @@ def mpm_soil(model: str = "mohr-coulomb", match: str = "plane_strain", cohesion_
         return soil
     dp = mc_to_dp(soil.cohesion, friction_angle, match,
                   dilation_angle=None if match.startswith("plane_strain_") else dilation_angle)
-    mc = dp_to_mc(dp.beta, dp.d, "plane_strain", dilation_angle=dp.dilation_angle)
+    try:
+        mc = dp_to_mc(dp.beta, dp.d, "plane_strain", dilation_angle=dp.dilation_angle)
+    except ParameterError:
+        raise ParameterError("match", match, f"a match whose cone the plane-strain MPM can build: {match!r} gives "
+                             f"tanβ = {math.tan(dp.beta):.4g} at φ = {math.degrees(friction_angle):g} deg, above "
+                             "the plane-strain match's limit (tanβ < √3 at ψ = 0)", "mpm_soil") from None
     return replace(soil, cohesion=mc.cohesion, friction_angle=mc.friction_angle, dilation_angle=mc.dilation_angle)
 
 
