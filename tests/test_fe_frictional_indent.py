@@ -258,3 +258,25 @@ def test_mc_and_dp_stay_within_the_plane_strain_match_band_and_the_thesis_match_
     for low, high in ((0.0, 0.02), (0.05, 0.0999)):
         assert 1.0 <= ratio("mc", "dp", low, high) <= 1.3
     assert ratio("mc", "dp_thesis", 0.05, 0.0999) < 0.75
+
+
+@pytest.mark.slow
+def test_on_a_large_block_the_frictional_curves_are_quasi_linear_and_keep_the_mc_dp_band():
+    """The default 1.6 m × 0.5 m block confines the φ = 45° mechanism (it reaches about 6 chords from the
+    wheel): on a 3.2 m × 1.0 m block the curves are 13–30 % lower, and the drops that the small block shows
+    beyond s/d ≈ 0.07 on finer grids are gone (docs/fe_roll.md).  There, at 12 cells/d (6 624 particles; about
+    100 s CPU for MC, 35 s for DP): quasi-linear to s/d 0.1 by the criterion above (measured slope ratio MC 1.44,
+    DP 1.29; 16 cells/d: 1.53, 1.47, within 3 % of the 12-cell load at s/d 0.1), and MC/DP over s/d 0–0.02
+    and 0.05–0.1 in the plane-strain-match band [1.0, 1.3] (measured 1.17, 1.25; 16 cells/d 1.19, 1.29)."""
+    from terramech.fe.roll.cases import window_ratio
+
+    big = {model: run_frictional_indentation(FrictionalIndentation(model=model, cells_per_diameter=12,
+                                                                   length=3.2, depth=1.0))
+           for model in ("mohr-coulomb", "drucker-prager")}
+    for res in big.values():
+        assert 0.75 < res.linearity.slope_ratio < 1.83
+        assert res.linearity.r_squared > 0.95
+    mc, dp = big["mohr-coulomb"], big["drucker-prager"]
+    for low, high in ((0.0, 0.02), (0.05, 0.0999)):
+        assert 1.0 <= window_ratio(mc.sinkage_ratio, mc.load_ratio, dp.sinkage_ratio, dp.load_ratio, low,
+                                   high) <= 1.3
