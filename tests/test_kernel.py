@@ -381,3 +381,86 @@ def test_thin_cap_layer_piece_with_two_nodes_equals_the_full_panel_rule(soil_nam
         x, y = getattr(thin, name), getattr(full, name)
         assert np.max(np.abs(x - y)) <= 1e-8 * np.max(np.abs(y)), name
     assert not np.array_equal(thin.thrust, full.thrust)  # the thin rule was used
+
+
+def _same_result(a, b):
+    """Whether two WheelResults are the same: equal types, bitwise equal arrays of equal shape and dtype, all
+    read-only."""
+    from dataclasses import fields as dc_fields
+
+    for f in dc_fields(a):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        assert type(x) is type(y), f.name
+        if isinstance(x, np.ndarray):
+            assert x.shape == y.shape and x.dtype == y.dtype and np.array_equal(x, y), f.name
+            assert not x.flags.writeable, f.name
+        else:
+            assert x == y or x is y, f.name
+
+
+@pytest.mark.parametrize("wheel, soil_name, slip_angle, options", [
+    (WHEEL, "Loam", 0.0, {}),
+    (WHEEL, "Sand 1", 0.05, {}),
+    (PneumaticTyre(0.4364, 0.215, vertical_stiffness=2e5), "Sandy Loam", 0.0, {}),
+    (WHEEL, "Wet Clay 2", 0.1, {"vertical_balance": "enforce"}),
+    (WHEEL, "Sandy loam 15% (LLL)", 0.0, {"pressure_law": "bekker"}),
+])
+@pytest.mark.parametrize("with_table", [False, True])
+def test_curve_fast_path_gives_the_generic_path_result_bitwise(wheel, soil_name, slip_angle, options, with_table,
+                                                               monkeypatch):
+    """kernel8: kernel.evaluate with a scalar load and slip angle and a 1-D float array of slips runs the compiled
+    kernel._evaluate_curve (range checks and the derived columns in _compiled.curve, the result's arrays views of
+    its one output); the same operating points as a list take the generic path (_points, _compiled.evaluate,
+    _result).  Both must give the same WheelResult bitwise — and the fast path must really be taken."""
+    pytest.importorskip("numba")
+    pb = K.problem(wheel, get_soil(soil_name), **options)
+    table = K.static_table(pb) if with_table else None
+    load = 2000.0 if options.get("pressure_law") == "bekker" else 4000.0
+    slips = np.linspace(-0.5, 0.9, 15)
+    generic = K.evaluate(pb, load, list(slips), slip_angle, static_table=table)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the fast path fell back to the generic one")
+
+    monkeypatch.setattr(K, "_points", refuse)
+    fast = K.evaluate(pb, load, slips, slip_angle, static_table=table)
+    _same_result(fast, generic)
+    assert fast.shape == (15,) and type(fast.load) is float and fast.voids_filled.all()
+    assert fast.tyre_deflection == (load / wheel.stiffness if isinstance(wheel, PneumaticTyre) else 0.0)
+    # the result does not alias the caller's array
+    assert not np.shares_memory(fast.slip, slips)
+
+
+@pytest.mark.parametrize("load, slips, slip_angle, kwargs, error, match", [
+    (4000.0, [0.1, 1.0], 0.0, {}, ParameterError, "slip"),
+    (4000.0, [0.1, math.nan], 0.0, {}, ParameterError, "slip"),
+    (4000.0, [-1.2, 0.1], 0.0, {}, ParameterError, "slip"),
+    (-1.0, [0.1, 0.2], 0.0, {}, ParameterError, "load"),
+    (math.nan, [0.1, 0.2], 0.0, {}, ParameterError, "load"),
+    (math.inf, [0.1, 0.2], 0.0, {}, ParameterError, "load"),
+    (4000.0, [0.1, 0.2], 1.6, {}, ParameterError, "slip_angle"),
+    (4000.0, [0.1, 0.8], 0.0, {"a0": 0.9, "a1": 0.2}, ParameterError, "a0 \\+ a1"),
+    (1e6, [0.1, 0.2], 0.0, {}, SoilFailureError, "cannot carry"),
+])
+def test_curve_fast_path_raises_the_generic_paths_errors(load, slips, slip_angle, kwargs, error, match):
+    """Input the compiled range check of the fast path refuses (or a point where its loop fails) goes through the
+    generic path: the same error, the same message, as the same points given as a list."""
+    pytest.importorskip("numba")
+    pb = K.problem(WHEEL, get_soil("Wet Clay 1"), **kwargs)
+    with pytest.raises(error, match=match) as generic:
+        K.evaluate(pb, load, slips, slip_angle)
+    with pytest.raises(error, match=match) as fast:
+        K.evaluate(pb, load, np.array(slips), slip_angle)
+    assert str(fast.value) == str(generic.value)
+
+
+def test_curve_fast_path_digging_in_raises_the_generic_error():
+    """A curve whose dynamic sinkage passes the cap at high slip (thesis Eq 6.6) fails in the compiled loop: the
+    fast path hands it to the generic path, which raises SoilFailureError 'digs in' as before."""
+    pytest.importorskip("numba")
+    pb = K.problem(RigidWheel(0.3, 0.15), get_soil("Sand 1"))
+    with pytest.raises(SoilFailureError, match="digs in") as fast:
+        K.evaluate(pb, 4000.0, np.linspace(0.0, 0.9, 10))
+    with pytest.raises(SoilFailureError, match="digs in") as generic:
+        K.evaluate(pb, 4000.0, list(np.linspace(0.0, 0.9, 10)))
+    assert str(fast.value) == str(generic.value)

@@ -1154,6 +1154,43 @@ O_STATUS, O_T0, O_TM, O_TR = O["status"], O["entry_angle"], O["max_stress_angle"
 O_ZDYN, O_ZS, O_RADIUS, O_BULL, O_FZS = (O["dynamic_sinkage"], O["static_sinkage"], O["substitute_radius"],
                                          O["lateral_force_bulldozing"], O["static_vertical_force"])
 
+#: Columns of :func:`curve`'s output: :data:`OUT` (status included, where :func:`point` writes it), then the
+#: WheelResult columns the Python side used to compute (kernel8), so that every result array is a view of one
+#: compiled output.
+CURVE_OUT = OUT + ("drawbar_pull", "lateral_force", "slip", "slip_angle")
+N_CURVE = len(CURVE_OUT)
+O_DP, O_LF, O_SLIP, O_ALPHA = N_OUT, N_OUT + 1, N_OUT + 2, N_OUT + 3
+INVALID = -2  # curve(): an operating point outside the ranges kernel._points accepts
+
+
+@_njit_nrt
+def curve(load, slip, alpha, p, x, w, panels, table, ztab, out):
+    """:func:`batch` for one load W [N] > 0 and one slip angle α [rad] over the slips i [-] of a 1-D array
+    (kernel8: ``kernel.evaluate``'s common case without its Python).  Checks the ranges ``kernel._points``
+    accepts first (W finite and > 0, |α| < π/2, −1 <= i < 1, 0 <= a0 + a1·i <= 1; NaN fails them) and returns
+    INVALID without evaluating anything if one fails (the caller then takes the generic path, which raises the
+    error naming it); else :func:`batch`'s return value.  ``out`` (points × N_CURVE) receives :func:`point`'s
+    columns and drawbar pull (thrust − compaction resistance), the lateral force (soil + bulldozing), slip and
+    slip angle: the same operations as ``kernel._result``, so the same numbers bitwise."""
+    n = slip.shape[0]
+    if not (load > 0.0 and load < math.inf and -_HALF_PI < alpha < _HALF_PI):
+        return INVALID
+    a0, a1 = p[P_A0], p[P_A1]
+    for k in range(n):
+        r = a0 + a1 * slip[k]
+        if not (-1.0 <= slip[k] < 1.0 and 0.0 <= r <= 1.0):
+            return INVALID
+    n_panel = (panels.shape[1] - 5) // 2
+    scratch = np.zeros((scratch_rows(x.shape[0], n_panel), scratch_width(x.shape[0], n_panel)))
+    bad = _batch_loop(np.full(n, load), slip, np.full(n, alpha), np.zeros(0), p, x, w, panels, table, ztab, out,
+                      np.zeros(5), scratch)
+    if bad < 0:
+        for k in range(n):
+            out[k, O_DP] = out[k, 0] - out[k, 1]
+            out[k, O_LF] = out[k, 4] + out[k, O_BULL]
+            out[k, O_SLIP], out[k, O_ALPHA] = slip[k], alpha
+    return bad
+
 
 # ----------------------------------------------------------------------------------------------- Python side
 def scratch_for(rule: Any) -> np.ndarray:

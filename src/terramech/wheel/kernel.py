@@ -894,6 +894,10 @@ def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backen
         :func:`static_table` of this problem: the loads inside its range take the table's static sinkage (within
         its 1e-12 relative) instead of a root search; ``static_vertical_force`` is then the load.
     """
+    if warm_start is None and type(slip) is np.ndarray and (backend == "auto" or backend == "numba"):
+        res = _evaluate_curve(pb, load, slip, slip_angle, static_table)
+        if res is not None:
+            return res
     shape, w, i, alpha = _points(load, slip, slip_angle, pb.options)
     which = _backend(backend)
     if which == "numba":
@@ -903,6 +907,75 @@ def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backen
     else:
         arrays = _evaluate_numpy(pb, w, i, alpha, warm_start, static_table)
     return _result(pb, shape, w, i, alpha, arrays, same_load=True if np.ndim(load) == 0 else None)
+
+
+def _evaluate_curve(pb: Problem, load: Any, slip: np.ndarray, slip_angle: Any,
+                    static_table: np.ndarray | None) -> WheelResult | None:
+    """:func:`evaluate`'s common case by the compiled :func:`_compiled.curve` (kernel8): one scalar load and slip
+    angle, a 1-D contiguous float array of slips, a slick rigid wheel or a tyre, no warm start, numba installed.
+    The range checks run in the compiled function, the derived columns (drawbar pull, lateral force, slip, slip
+    angle) are written there, and every result array is a read-only column view of its one output array: ~5 µs
+    of Python per call instead of ~35.  None where the case does not apply, an operating point is outside the
+    accepted ranges or the compiled loop fails: the generic path then gives the result or raises its error."""
+    if not (isinstance(load, (float, int)) and isinstance(slip_angle, (float, int)) and slip.ndim == 1
+            and slip.dtype == np.float64 and slip.flags.c_contiguous and slip.shape[0]):
+        return None
+    fast = _curve_inputs(pb)
+    if fast is None:
+        return None
+    c, p, x, w, panels, guess_table, constant, stiffness = fast
+    n = slip.shape[0]
+    out = np.empty((n, c.N_CURVE))
+    if c.curve(load, slip, slip_angle, p, x, w, panels, guess_table, c.NO_TABLE if static_table is None
+               else static_table, out) != -1:
+        return None
+    out.setflags(write=False)  # (its column views are then read-only too)
+    state = dict(zip(c.CURVE_OUT, out.T))
+    del state["status"]
+    state.update(constant)
+    state["load"] = float(load)
+    state["tyre_deflection"] = 0.0 if stiffness is None else float(load) / stiffness
+    state["voids_filled"] = _all_true(n)
+    res = object.__new__(WheelResult)
+    res.__dict__.update(state)
+    return res
+
+
+_CURVE: dict[int, tuple[Problem, Any]] = {}  # id(problem) → (problem, _curve_inputs), at most 64
+
+
+def _curve_inputs(pb: Problem) -> tuple | None:
+    """What :func:`_evaluate_curve` passes for a problem, cached per problem object (problems are immutable):
+    (the compiled module, P, rule nodes, weights and panels, the start-value table, the result fields that do
+    not depend on the call, the tyre stiffness Cz [N/m] or None); None without numba or for a treaded wheel
+    (whose voids_filled and warning the generic path computes)."""
+    hit = _CURVE.get(id(pb))
+    if hit is not None and hit[0] is pb:
+        return hit[1]
+    from . import _compiled
+
+    fast = None
+    if _compiled.AVAILABLE and tread_of(pb.wheel)[1] == 0.0:
+        constant = dict(_RESULT_DEFAULTS, options=pb.options, wheel=pb.wheel, soil=pb.soil)
+        fast = (_compiled, _compiled.pb_parameters(pb), pb.rule.x, pb.rule.w, pb.rule.panels, pb.guess_table,
+                constant, pb.wheel.stiffness if pb.is_tyre else None)
+    if len(_CURVE) > 64:
+        _CURVE.clear()
+    _CURVE[id(pb)] = (pb, fast)
+    return fast
+
+
+_TRUE: list = [np.ones(0, dtype=bool)]  # a read-only all-True array, grown as needed; views of it are shared
+
+
+def _all_true(n: int) -> np.ndarray:
+    """A read-only all-True bool array of n entries (a view: no allocation per call; a view of a read-only array
+    cannot be made writeable)."""
+    if _TRUE[0].size < n:
+        base = np.ones(max(n, 2 * _TRUE[0].size), dtype=bool)
+        base.setflags(write=False)
+        _TRUE[0] = base
+    return _TRUE[0][:n]
 
 
 def _evaluate_numpy(pb: Problem, w: np.ndarray, i: np.ndarray, alpha: np.ndarray,
