@@ -92,8 +92,12 @@ def _inline(fn):
 
 
 def _njit_vector(fn):
-    """:func:`_njit` with fused multiply-adds allowed (the vector node pass, :func:`_nodes_fast`)."""
-    return numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, **_NO_NRT)(fn) if AVAILABLE else fn
+    """:func:`_njit` with fastmath (the vector node pass, :func:`_nodes_fast`, and :func:`_sinh_map`): fused
+    multiply-adds (kernel5), and since kernel8 all of LLVM's fast-math flags (reassociation, reciprocals,
+    approximate reciprocals and functions, no NaN/inf: its inputs are finite, and the one division that can
+    be 0/0, τ/u at u = 0, is selected away) — wheel_forces x1.02-1.04 in a one-process A/B, the curves within
+    ~1e-13 of the contract-only build (tests: the vector pass against the scalar node, back-ends to 1e-12)."""
+    return numba.njit(cache=True, error_model="numpy", fastmath=True, **_NO_NRT)(fn) if AVAILABLE else fn
 
 
 # ---------------------------------------------------------------------------- compiled copies of stress.py
