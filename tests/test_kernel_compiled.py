@@ -215,7 +215,7 @@ def test_vector_node_pass_equals_the_scalar_node(soil_name):
     counts fully; only their signs and zeros are used) at the rule's nodes and weights, in both intervals, with
     and without the friction cap, at slips and slip angles across the range; at the interval's ends (sampled
     for the switches only; the local sinkage there is rounding noise, ~1e-17 m) the switches have the same
-    signs."""
+    signs.  The sums _eval_nodes returns (kernel8) are those of the weighted integrands it wrote."""
     pb = K.problem(RigidWheel(0.4364, 0.215), get_soil(soil_name))
     p = C.parameters(pb)
     cap_n = C.node_capacity(pb.rule.size, 8)
@@ -234,8 +234,13 @@ def test_vector_node_pass_equals_the_scalar_node(soil_name):
                 th[:m - 2] = lo + (hi - lo) * pb.rule.x if front else hi - (hi - lo) * pb.rule.x
                 th[m - 2:m], wt[:m - 2], wt[m - 2:m] = (lo, hi), (hi - lo) * pb.rule.w, 0.0
                 args = (radius, t0, tm, tr, slip, math.tan(alpha), cap, step, math.sin(t0), p)
-                C._eval_nodes(th, wt, o_fast, m, fast, front, *args)
-                C._eval_nodes(th, wt, o_slow, m, (False, 0.0, 0.0), front, *args)
+                sum_fast = np.array(C._eval_nodes(th, wt, o_fast, m, fast, front, *args))
+                sum_slow = np.array(C._eval_nodes(th, wt, o_slow, m, (False, 0.0, 0.0), front, *args))
+                # kernel8: the sums returned by the node loop are those of the buffer (the ends weigh 0), 1e-13 of
+                # the largest |integrand| sum (the vector loop's reduction may be reordered)
+                for o_buf, total in ((o_fast, sum_fast), (o_slow, sum_slow)):
+                    sums = o_buf[:5, :m - 2].sum(axis=1)
+                    assert np.all(np.abs(total - sums) <= 1e-13 * np.abs(o_buf[:5, :m - 2]).sum(axis=1) + 1e-300)
                 for row in range(C.NODE_COLS):
                     scale = np.max(np.abs(o_slow[row, :m - 2])) + 1e-300
                     rtol = 1e-13 if row < 5 else 1e-11

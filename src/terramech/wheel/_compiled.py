@@ -465,7 +465,8 @@ def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_h
                 inv_cmid, p):
     """:func:`_eval_nodes` for the LSA law with ``segment`` plates (where :func:`_fast_constants` admits it):
     :func:`_node`'s formulas with polynomial sin, cos, ln and expm1 and no branch per node, so that the loop is
-    vectorised.  ``front``: the interval [θM, θ0] (else [θr, θM])."""
+    vectorised.  ``front``: the interval [θM, θ0] (else [θr, θM]).  Returns the sums of the five weighted
+    integrands over the m nodes (kernel8: accumulated in the vectorised loop, a reduction LLVM may reorder)."""
     k = P_LAWPAR
     k_c, k_cr, k_z, k_zr, k_b, k_el, h, a0 = p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], p[k + 5], p[k + 6], \
         p[k + 7]
@@ -475,6 +476,7 @@ def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_h
     rear_q = (t0 - tm) / (span if span > 0.0 else 1.0)
     two_r = 2.0 * radius
     capped = cap >= 0.0
+    s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
     for j in range(m):
         theta = th[j]
         sin_th, cos_th = poly_sin(theta), poly_cos(theta)
@@ -503,9 +505,15 @@ def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_h
         sw_cap = tau - limit if capped else 1.0
         tau = min(tau, limit) if capped else tau
         per_u = tau / u if u > 0.0 else 0.0
-        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = _integrands(wt[j], sigma, per_u * ux, per_u * uy, sin_th,
-                                                                  cos_th)
+        f_0, f_1, f_2, f_3, f_4 = _integrands(wt[j], sigma, per_u * ux, per_u * uy, sin_th, cos_th)
+        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = f_0, f_1, f_2, f_3, f_4
+        s_0 += f_0
+        s_1 += f_1
+        s_2 += f_2
+        s_3 += f_3
+        s_4 += f_4
         o[5, j], o[6, j] = jx, sw_cap
+    return s_0, s_1, s_2, s_3, s_4
 
 
 @_inline
@@ -513,19 +521,27 @@ def _eval_nodes(th, wt, o, m, fast, front, radius, t0, tm, tr, slip, tan_a, cap,
     """The nodes θ = th[0:m] with weights wt[0:m] into the node buffer ``o``: rows 0–4 the weighted force
     integrands (:func:`_integrands` of :func:`_node`), 5 and 6 the kink switches jx and τ_soil − μσ.  The vector
     pass where ``fast`` = (admitted, ln constant, 1/c) of :func:`_fast_constants` admits it (th, wt padded to a
-    multiple of LANES), else the scalar node."""
+    multiple of LANES), else the scalar node.  Returns the sums of the five weighted integrands over the nodes
+    (kernel8: summed in the node loop; the padding and the end samples have weight 0)."""
     if fast[0]:
         m_pad = (m + LANES - 1) // LANES * LANES
         for j in range(m, m_pad):
             th[j], wt[j] = th[m - 1], 0.0
-        _nodes_fast(th, wt, o, m_pad, front, radius, t0, tm, tr, slip, tan_a, cap, step[0], step[1], sin_t0,
-                    fast[1], fast[2], p)
-        return
+        return _nodes_fast(th, wt, o, m_pad, front, radius, t0, tm, tr, slip, tan_a, cap, step[0], step[1], sin_t0,
+                           fast[1], fast[2], p)
+    s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
     for j in range(m):
         sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(th[j], radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0,
                                                           p)
-        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = _integrands(wt[j], sigma, tx, ty, sin_th, cos_th)
+        f_0, f_1, f_2, f_3, f_4 = _integrands(wt[j], sigma, tx, ty, sin_th, cos_th)
+        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = f_0, f_1, f_2, f_3, f_4
+        s_0 += f_0
+        s_1 += f_1
+        s_2 += f_2
+        s_3 += f_3
+        s_4 += f_4
         o[5, j], o[6, j] = jx, sw_cap
+    return s_0, s_1, s_2, s_3, s_4
 
 
 @_njit
@@ -710,15 +726,8 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         th[kk] = lo + length * x[kk] if toward_hi else hi - length * x[kk]
         wt[kk] = length * w[kk]
     th[n], wt[n] = lo, 0.0
-    _eval_nodes(th, wt, o, n + 1, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
-    s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
-    for kk in range(n):
-        s_0 += o[0, kk]
-        s_1 += o[1, kk]
-        s_2 += o[2, kk]
-        s_3 += o[3, kk]
-        s_4 += o[4, kk]
-    sums[0], sums[1], sums[2], sums[3], sums[4] = s_0, s_1, s_2, s_3, s_4
+    sums[0], sums[1], sums[2], sums[3], sums[4] = _eval_nodes(th, wt, o, n + 1, fast, toward_hi, radius, t0, tm, tr,
+                                                              slip, tan_a, cap, step, sin_t0, p)
     n_k = 0
     lo_jx, lo_cap = o[5, n], o[6, n]
     prev_jx, prev_cap, prev_theta = lo_jx, lo_cap, lo
@@ -830,12 +839,10 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
                 u_a = u_b
         if scale > 0.0:
             _sinh_map(th, wt, m_nodes, end, -length * scale if toward_hi else length * scale)
-        _eval_nodes(th, wt, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        piece_sums = _eval_nodes(th, wt, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step,
+                                 sin_t0, p)
         for k in range(5):
-            total = 0.0
-            for i in range(m_nodes):
-                total += o[k, i]
-            sums[k] += total
+            sums[k] += piece_sums[k]
         j = j_end + 1
     return lo_jx, lo_cap
 
