@@ -246,6 +246,13 @@ def test_vector_node_pass_equals_the_scalar_node(soil_name):
                     rtol = 1e-13 if row < 5 else 1e-11
                     assert np.max(np.abs(o_fast[row, :m - 2] - o_slow[row, :m - 2])) <= rtol * scale, \
                         (row, slip, front)
+                # kernel8: the kink search's scalar switch takes the vector pass's polynomial formulas where the
+                # interval admits them: the same switches as the scalar node's (1e-11 of the row's largest value)
+                if fast[0] and cap >= 0.0:
+                    for row, kind in ((5, 0), (6, 1)):
+                        scale = np.max(np.abs(o_slow[row, :m - 2])) + 1e-300
+                        poly = [C._switch(kind, t, *args, fast) for t in th[:m - 2:3]]
+                        assert np.max(np.abs(np.array(poly) - o_slow[row, :m - 2:3])) <= 1e-11 * scale, (kind, slip)
                 ends = m - 1 if front else m  # θ0 is not sampled (both switches vanish there)
                 assert np.array_equal(np.sign(o_fast[5:, m - 2:ends]), np.sign(o_slow[5:, m - 2:ends]))
     assert admitted >= 6  # the thesis wheel and soils take the vector pass (one high-slip case may not)

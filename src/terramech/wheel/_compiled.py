@@ -324,8 +324,19 @@ def _sign(v):
 
 
 @_inline
-def _switch(kind, theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
-    """Kink switch ``kind`` at θ: 0 the shear displacement jx (one sine), 1 τ_soil − μσ (a whole node)."""
+def _switch(kind, theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, fast):
+    """Kink switch ``kind`` at θ: 0 the shear displacement jx (one sine), 1 τ_soil − μσ (a whole node).  Where
+    ``fast`` (:func:`_fast_constants` of the interval) admits the vector pass, by its polynomial formulas
+    (:func:`_fast_stresses`: no libm call, and the same function as the scan's samples; kernel8), else by the
+    scalar :func:`_node`."""
+    if fast[0]:
+        if kind == 0:
+            return radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - poly_sin(theta)))
+        span = tm - tr
+        sigma, tau, _, _, _, _, _, _ = _fast_stresses(
+            theta, theta >= tm, radius, t0, tr, (t0 - tm) / (span if span > 0.0 else 1.0), slip, tan_a, step[0],
+            step[1], sin_t0, fast[1], fast[2], _fast_params(p))
+        return tau - cap * sigma
     if kind == 0:
         return radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - math.sin(theta)))
     return _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[4]
@@ -460,6 +471,49 @@ def _fast_constants(lo, hi, radius, t0, z, sin_half_step, p):
     return ok, math.log(p[P_WIDTH] / (radius * sin_half_step * c_mid)), 1.0 / c_mid
 
 
+@_inline
+def _fast_params(p):
+    """The soil constants :func:`_fast_stresses` takes: (k_c, k_cr, k_z, k_zr, k_b, 1/k_el, H, A0 of the LSA law,
+    1/width, 1/K_x, 1/K_y, c, tan φ)."""
+    k = P_LAWPAR
+    return (p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], 1.0 / p[k + 5], p[k + 6], p[k + 7], 1.0 / p[P_WIDTH],
+            1.0 / p[P_KX], 1.0 / p[P_KY], p[P_C], p[P_TANPHI])
+
+
+@_inline
+def _fast_stresses(theta, front, radius, t0, tr, rear_q, slip, tan_a, sin_half_step, s0, sin_t0, ln_const,
+                   inv_cmid, c):
+    """σ, the soil's shear strength τ_soil (before the friction cap), ux, uy, u = |(ux, uy)|, jx, sin θ, cos θ at θ
+    by :func:`_node`'s formulas with polynomial sin, cos, ln, expm1 and atan (no libm call, no branch): the
+    vector pass's node (:func:`_nodes_fast`) and its scalar switch (:func:`_switch`, kernel8).  ``front``: θ in
+    [θM, θ0]; ``rear_q`` = (θ0 − θM)/(θM − θr); ``c``: :func:`_fast_params`."""
+    k_c, k_cr, k_z, k_zr, k_b, inv_kel, h, a0, inv_width, inv_kx, inv_ky, c_soil, tan_phi = c
+    two_r = 2.0 * radius
+    sin_th, cos_th = poly_sin(theta), poly_cos(theta)
+    if front:
+        half = sin_th * sin_th / (2.0 * (1.0 + cos_th))
+    else:
+        sh = poly_sin(0.5 * (t0 - (theta - tr) * rear_q))
+        half = sh * sh
+    z = max(two_r * (s0 - half), 0.0)
+    b = two_r * cos_th * sin_half_step  # segment_plate: B < L = width (checked)
+    ratio = b * inv_width
+    bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * b
+    y = b / (h - z)  # 1/depth ratio
+    a1, a2 = poly_atan_large(y * (1.0 / _HALF_PI)), poly_atan_large(y * a0)
+    r2 = ratio * ratio  # rigid_plate_factor's series, ln(2/r) = ln(L/(R sin(Δ/2) c)) − ln(cos θ/c)
+    factor = 1.0 + (ln_const - poly_log(cos_th * inv_cmid)) + r2 * (1.0 / 12.0 - r2 * (3.0 / 160.0 - r2 * (
+        5.0 / 672.0)))
+    ez = z * inv_kel
+    sigma = _HALF_PI * ez * bi / (a1 * ez + a2 * (factor * b) * bi)
+    jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
+    jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
+    ux, uy = jx * inv_kx, jy * inv_ky
+    u = math.sqrt(ux * ux + uy * uy)
+    tau = (c_soil + sigma * tan_phi) * -poly_expm1_neg(u)
+    return sigma, tau, ux, uy, u, jx, sin_th, cos_th
+
+
 @_njit_vector
 def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_half_step, s0, sin_t0, ln_const,
                 inv_cmid, p):
@@ -467,40 +521,14 @@ def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_h
     :func:`_node`'s formulas with polynomial sin, cos, ln and expm1 and no branch per node, so that the loop is
     vectorised.  ``front``: the interval [θM, θ0] (else [θr, θM]).  Returns the sums of the five weighted
     integrands over the m nodes (kernel8: accumulated in the vectorised loop, a reduction LLVM may reorder)."""
-    k = P_LAWPAR
-    k_c, k_cr, k_z, k_zr, k_b, k_el, h, a0 = p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], p[k + 5], p[k + 6], \
-        p[k + 7]
-    inv_width, inv_kel = 1.0 / p[P_WIDTH], 1.0 / k_el
-    inv_kx, inv_ky, c_soil, tan_phi = 1.0 / p[P_KX], 1.0 / p[P_KY], p[P_C], p[P_TANPHI]
+    c = _fast_params(p)
     span = tm - tr
     rear_q = (t0 - tm) / (span if span > 0.0 else 1.0)
-    two_r = 2.0 * radius
     capped = cap >= 0.0
     s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
     for j in range(m):
-        theta = th[j]
-        sin_th, cos_th = poly_sin(theta), poly_cos(theta)
-        if front:
-            half = sin_th * sin_th / (2.0 * (1.0 + cos_th))
-        else:
-            sh = poly_sin(0.5 * (t0 - (theta - tr) * rear_q))
-            half = sh * sh
-        z = max(two_r * (s0 - half), 0.0)
-        b = two_r * cos_th * sin_half_step  # segment_plate: B < L = width (checked)
-        ratio = b * inv_width
-        bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * b
-        y = b / (h - z)  # 1/depth ratio
-        a1, a2 = poly_atan_large(y * (1.0 / _HALF_PI)), poly_atan_large(y * a0)
-        r2 = ratio * ratio  # rigid_plate_factor's series, ln(2/r) = ln(L/(R sin(Δ/2) c)) − ln(cos θ/c)
-        factor = 1.0 + (ln_const - poly_log(cos_th * inv_cmid)) + r2 * (1.0 / 12.0 - r2 * (3.0 / 160.0 - r2 * (
-            5.0 / 672.0)))
-        ez = z * inv_kel
-        sigma = _HALF_PI * ez * bi / (a1 * ez + a2 * (factor * b) * bi)
-        jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
-        jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
-        ux, uy = jx * inv_kx, jy * inv_ky
-        u = math.sqrt(ux * ux + uy * uy)
-        tau = (c_soil + sigma * tan_phi) * -poly_expm1_neg(u)
+        sigma, tau, ux, uy, u, jx, sin_th, cos_th = _fast_stresses(th[j], front, radius, t0, tr, rear_q, slip, tan_a,
+                                                                   sin_half_step, s0, sin_t0, ln_const, inv_cmid, c)
         limit = cap * sigma
         sw_cap = tau - limit if capped else 1.0
         tau = min(tau, limit) if capped else tau
@@ -611,7 +639,8 @@ KINK_SECANT_SAFETY = 0.1  # a secant iterate is taken when its estimated error i
 
 
 @_inline
-def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p,
+                 fast):
     """Kink (sign change of switch ``kind``) in [a, b] from a predicted position c: secant iterations from c and
     a probe KINK_HINT_STEP·|c − end| beyond it, kept inside the shrinking bracket (a regula falsi step where the
     secant leaves it); converged when a step is below KINK_RTOL·|θ − end| (superlinear: the error is then far
@@ -619,7 +648,7 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
     Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
     b_given = b
     x0 = c
-    f0 = _switch(kind, x0, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+    f0 = _switch(kind, x0, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, fast)
     if f0 == 0.0:
         return x0, True
     if _sign(f0) == _sign(fa):
@@ -631,7 +660,7 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
     x1 = min(max(x1, a), b)
     xm = math.nan  # the iterate before x0 (none yet)
     for _ in range(KINK_HINT_ITER):
-        f1 = _switch(kind, x1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        f1 = _switch(kind, x1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, fast)
         if f1 == 0.0:
             return x1, True
         if _sign(f1) == _sign(fa):
@@ -758,10 +787,10 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             c = lo + length * hint
             if hint >= 0.0 and a < c < b:
                 b, located = _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a,
-                                          cap, step, sin_t0, p)
+                                          cap, step, sin_t0, p, fast)
         for _ in range(0 if located else KINK_ITER):  # (a hinted search that did not converge: from its bracket)
             c = b - fb * (b - a) / (fb - fa)
-            fc = _switch(kind, c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+            fc = _switch(kind, c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, fast)
             if _sign(fc) == _sign(fb):
                 fa = 0.5 * fa
             else:
