@@ -902,9 +902,12 @@ def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch, part=0):
         acc[k] = 0.0
     if z <= 0.0:
         return t0, tm, tr
-    sin_t0, tan_a = math.sin(t0), math.tan(alpha)
+    # kernel8: sin²(θ0/2) = q and sin θ0 = 2·√(q(1 − q)) for θ0 = 2·asin(√q) (contact_angle's q), no tan(0): three
+    # libm calls fewer per surface
+    q = min(max(z / (2.0 * radius), 0.0), 0.5)
+    sin_t0, tan_a = 2.0 * math.sqrt(q * (1.0 - q)), (0.0 if alpha == 0.0 else math.tan(alpha))
     patch = 0.0 if p[P_PLATE] == 0.0 else radius * (sin_t0 - math.sin(tr))  # (segment plates need no patch)
-    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2, patch)
+    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), q, patch)
     sums = scratch[2 * KINK_MAX + 1]
     work = scratch[:2 * KINK_MAX + 1]
     contrib = scratch[SCRATCH_ROWS:]
