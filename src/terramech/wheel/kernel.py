@@ -893,6 +893,12 @@ def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backen
     static_table : ndarray, optional
         :func:`static_table` of this problem: the loads inside its range take the table's static sinkage (within
         its 1e-12 relative) instead of a root search; ``static_vertical_force`` is then the load.
+
+    Notes
+    -----
+    A scalar load and slip angle with a 1-D float array of slips (a drawbar-pull curve) on a slick wheel or a tyre
+    take a compiled fast path with ~5 µs of Python per call (:func:`_evaluate_curve`, kernel8; the same result
+    bitwise); everything else, and any input it refuses, takes the generic path.
     """
     if warm_start is None and type(slip) is np.ndarray and (backend == "auto" or backend == "numba"):
         res = _evaluate_curve(pb, load, slip, slip_angle, static_table)
