@@ -429,6 +429,13 @@ def test_curve_fast_path_gives_the_generic_path_result_bitwise(wheel, soil_name,
     assert fast.tyre_deflection == (load / wheel.stiffness if isinstance(wheel, PneumaticTyre) else 0.0)
     # the result does not alias the caller's array
     assert not np.shares_memory(fast.slip, slips)
+    # integer load / slip angle (converted to float, as the generic path does) and read-only slips (generic path)
+    _same_result(K.evaluate(pb, int(load), slips, int(slip_angle) if slip_angle == 0.0 else slip_angle,
+                            static_table=table), generic)
+    monkeypatch.undo()
+    read_only = slips.copy()
+    read_only.setflags(write=False)
+    _same_result(K.evaluate(pb, load, read_only, slip_angle, static_table=table), generic)
 
 
 @pytest.mark.parametrize("load, slips, slip_angle, kwargs, error, match", [

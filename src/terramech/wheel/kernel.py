@@ -918,13 +918,15 @@ def evaluate(pb: Problem, load: Any, slip: Any, slip_angle: Any = 0.0, *, backen
 def _evaluate_curve(pb: Problem, load: Any, slip: np.ndarray, slip_angle: Any,
                     static_table: np.ndarray | None) -> WheelResult | None:
     """:func:`evaluate`'s common case by the compiled :func:`_compiled.curve` (kernel8): one scalar load and slip
-    angle, a 1-D contiguous float array of slips, a slick rigid wheel or a tyre, no warm start, numba installed.
+    angle, a 1-D contiguous writeable float64 array of slips, a slick rigid wheel or a tyre, no warm start, numba
+    installed.
     The range checks run in the compiled function, the derived columns (drawbar pull, lateral force, slip, slip
     angle) are written there, and every result array is a read-only column view of its one output array: ~5 µs
     of Python per call instead of ~35.  None where the case does not apply, an operating point is outside the
     accepted ranges or the compiled loop fails: the generic path then gives the result or raises its error."""
+    # (a read-only array would compile another specialisation of the compiled loop: the generic path copies it)
     if not (isinstance(load, (float, int)) and isinstance(slip_angle, (float, int)) and slip.ndim == 1
-            and slip.dtype == np.float64 and slip.flags.c_contiguous and slip.shape[0]):
+            and slip.dtype == np.float64 and slip.flags.c_contiguous and slip.flags.writeable and slip.shape[0]):
         return None
     fast = _curve_inputs(pb)
     if fast is None:
@@ -932,6 +934,7 @@ def _evaluate_curve(pb: Problem, load: Any, slip: np.ndarray, slip_angle: Any,
     c, p, x, w, panels, guess_table, constant, stiffness = fast
     n = slip.shape[0]
     out = np.empty((n, c.N_CURVE))
+    load, slip_angle = float(load), float(slip_angle)  # (one compiled specialisation: float arguments)
     if c.curve(load, slip, slip_angle, p, x, w, panels, guess_table, c.NO_TABLE if static_table is None
                else static_table, out) != -1:
         return None
@@ -939,8 +942,8 @@ def _evaluate_curve(pb: Problem, load: Any, slip: np.ndarray, slip_angle: Any,
     state = dict(zip(c.CURVE_OUT, out.T))
     del state["status"]
     state.update(constant)
-    state["load"] = float(load)
-    state["tyre_deflection"] = 0.0 if stiffness is None else float(load) / stiffness
+    state["load"] = load
+    state["tyre_deflection"] = 0.0 if stiffness is None else load / stiffness
     state["voids_filled"] = _all_true(n)
     res = object.__new__(WheelResult)
     res.__dict__.update(state)
