@@ -92,8 +92,12 @@ def _inline(fn):
 
 
 def _njit_vector(fn):
-    """:func:`_njit` with fused multiply-adds allowed (the vector node pass, :func:`_nodes_fast`)."""
-    return numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, **_NO_NRT)(fn) if AVAILABLE else fn
+    """:func:`_njit` with fastmath (the vector node pass, :func:`_nodes_fast`, and :func:`_sinh_map`): fused
+    multiply-adds (kernel5), and since kernel8 all of LLVM's fast-math flags (reassociation, reciprocals,
+    approximate reciprocals and functions, no NaN/inf: its inputs are finite, and the one division that can
+    be 0/0, τ/u at u = 0, is selected away) — wheel_forces x1.02-1.04 in a one-process A/B, the curves within
+    ~1e-13 of the contract-only build (tests: the vector pass against the scalar node, back-ends to 1e-12)."""
+    return numba.njit(cache=True, error_model="numpy", fastmath=True, **_NO_NRT)(fn) if AVAILABLE else fn
 
 
 # ---------------------------------------------------------------------------- compiled copies of stress.py
@@ -320,8 +324,19 @@ def _sign(v):
 
 
 @_inline
-def _switch(kind, theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
-    """Kink switch ``kind`` at θ: 0 the shear displacement jx (one sine), 1 τ_soil − μσ (a whole node)."""
+def _switch(kind, theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, fast):
+    """Kink switch ``kind`` at θ: 0 the shear displacement jx (one sine), 1 τ_soil − μσ (a whole node).  Where
+    ``fast`` (:func:`_fast_constants` of the interval) admits the vector pass, by its polynomial formulas
+    (:func:`_fast_stresses`: no libm call, and the same function as the scan's samples; kernel8), else by the
+    scalar :func:`_node`."""
+    if fast[0]:
+        if kind == 0:
+            return radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - poly_sin(theta)))
+        span = tm - tr
+        sigma, tau, _, _, _, _, _, _ = _fast_stresses(
+            theta, theta >= tm, radius, t0, tr, (t0 - tm) / (span if span > 0.0 else 1.0), slip, tan_a, step[0],
+            step[1], sin_t0, fast[1], fast[2], _fast_params(p))
+        return tau - cap * sigma
     if kind == 0:
         return radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - math.sin(theta)))
     return _node(theta, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)[4]
@@ -456,52 +471,77 @@ def _fast_constants(lo, hi, radius, t0, z, sin_half_step, p):
     return ok, math.log(p[P_WIDTH] / (radius * sin_half_step * c_mid)), 1.0 / c_mid
 
 
+@_inline
+def _fast_params(p):
+    """The soil constants :func:`_fast_stresses` takes: (k_c, k_cr, k_z, k_zr, k_b, 1/k_el, H, A0 of the LSA law,
+    1/width, 1/K_x, 1/K_y, c, tan φ)."""
+    k = P_LAWPAR
+    return (p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], 1.0 / p[k + 5], p[k + 6], p[k + 7], 1.0 / p[P_WIDTH],
+            1.0 / p[P_KX], 1.0 / p[P_KY], p[P_C], p[P_TANPHI])
+
+
+@_inline
+def _fast_stresses(theta, front, radius, t0, tr, rear_q, slip, tan_a, sin_half_step, s0, sin_t0, ln_const,
+                   inv_cmid, c):
+    """σ, the soil's shear strength τ_soil (before the friction cap), ux, uy, u = |(ux, uy)|, jx, sin θ, cos θ at θ
+    by :func:`_node`'s formulas with polynomial sin, cos, ln, expm1 and atan (no libm call, no branch): the
+    vector pass's node (:func:`_nodes_fast`) and its scalar switch (:func:`_switch`, kernel8).  ``front``: θ in
+    [θM, θ0]; ``rear_q`` = (θ0 − θM)/(θM − θr); ``c``: :func:`_fast_params`."""
+    k_c, k_cr, k_z, k_zr, k_b, inv_kel, h, a0, inv_width, inv_kx, inv_ky, c_soil, tan_phi = c
+    two_r = 2.0 * radius
+    sin_th, cos_th = poly_sin(theta), poly_cos(theta)
+    if front:
+        half = sin_th * sin_th / (2.0 * (1.0 + cos_th))
+    else:
+        sh = poly_sin(0.5 * (t0 - (theta - tr) * rear_q))
+        half = sh * sh
+    z = max(two_r * (s0 - half), 0.0)
+    b = two_r * cos_th * sin_half_step  # segment_plate: B < L = width (checked)
+    ratio = b * inv_width
+    bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * b
+    y = b / (h - z)  # 1/depth ratio
+    a1, a2 = poly_atan_large(y * (1.0 / _HALF_PI)), poly_atan_large(y * a0)
+    r2 = ratio * ratio  # rigid_plate_factor's series, ln(2/r) = ln(L/(R sin(Δ/2) c)) − ln(cos θ/c)
+    factor = 1.0 + (ln_const - poly_log(cos_th * inv_cmid)) + r2 * (1.0 / 12.0 - r2 * (3.0 / 160.0 - r2 * (
+        5.0 / 672.0)))
+    ez = z * inv_kel
+    sigma = _HALF_PI * ez * bi / (a1 * ez + a2 * (factor * b) * bi)
+    jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
+    jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
+    ux, uy = jx * inv_kx, jy * inv_ky
+    u = math.sqrt(ux * ux + uy * uy)
+    tau = (c_soil + sigma * tan_phi) * -poly_expm1_neg(u)
+    return sigma, tau, ux, uy, u, jx, sin_th, cos_th
+
+
 @_njit_vector
 def _nodes_fast(th, wt, o, m, front, radius, t0, tm, tr, slip, tan_a, cap, sin_half_step, s0, sin_t0, ln_const,
                 inv_cmid, p):
     """:func:`_eval_nodes` for the LSA law with ``segment`` plates (where :func:`_fast_constants` admits it):
     :func:`_node`'s formulas with polynomial sin, cos, ln and expm1 and no branch per node, so that the loop is
-    vectorised.  ``front``: the interval [θM, θ0] (else [θr, θM])."""
-    k = P_LAWPAR
-    k_c, k_cr, k_z, k_zr, k_b, k_el, h, a0 = p[k], p[k + 1], p[k + 2], p[k + 3], p[k + 4], p[k + 5], p[k + 6], \
-        p[k + 7]
-    inv_width, inv_kel = 1.0 / p[P_WIDTH], 1.0 / k_el
-    inv_kx, inv_ky, c_soil, tan_phi = 1.0 / p[P_KX], 1.0 / p[P_KY], p[P_C], p[P_TANPHI]
+    vectorised.  ``front``: the interval [θM, θ0] (else [θr, θM]).  Returns the sums of the five weighted
+    integrands over the m nodes (kernel8: accumulated in the vectorised loop, a reduction LLVM may reorder)."""
+    c = _fast_params(p)
     span = tm - tr
     rear_q = (t0 - tm) / (span if span > 0.0 else 1.0)
-    two_r = 2.0 * radius
     capped = cap >= 0.0
+    s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
     for j in range(m):
-        theta = th[j]
-        sin_th, cos_th = poly_sin(theta), poly_cos(theta)
-        if front:
-            half = sin_th * sin_th / (2.0 * (1.0 + cos_th))
-        else:
-            sh = poly_sin(0.5 * (t0 - (theta - tr) * rear_q))
-            half = sh * sh
-        z = max(two_r * (s0 - half), 0.0)
-        b = two_r * cos_th * sin_half_step  # segment_plate: B < L = width (checked)
-        ratio = b * inv_width
-        bi = (k_c + k_cr * ratio) + (k_z + k_zr * ratio) * z + (k_b - 0.4 * k_b * ratio) * b
-        y = b / (h - z)  # 1/depth ratio
-        a1, a2 = poly_atan_large(y * (1.0 / _HALF_PI)), poly_atan_large(y * a0)
-        r2 = ratio * ratio  # rigid_plate_factor's series, ln(2/r) = ln(L/(R sin(Δ/2) c)) − ln(cos θ/c)
-        factor = 1.0 + (ln_const - poly_log(cos_th * inv_cmid)) + r2 * (1.0 / 12.0 - r2 * (3.0 / 160.0 - r2 * (
-            5.0 / 672.0)))
-        ez = z * inv_kel
-        sigma = _HALF_PI * ez * bi / (a1 * ez + a2 * (factor * b) * bi)
-        jx = radius * ((t0 - theta) - (1.0 - slip) * (sin_t0 - sin_th))
-        jy = radius * (1.0 - slip) * (t0 - theta) * tan_a
-        ux, uy = jx * inv_kx, jy * inv_ky
-        u = math.sqrt(ux * ux + uy * uy)
-        tau = (c_soil + sigma * tan_phi) * -poly_expm1_neg(u)
+        sigma, tau, ux, uy, u, jx, sin_th, cos_th = _fast_stresses(th[j], front, radius, t0, tr, rear_q, slip, tan_a,
+                                                                   sin_half_step, s0, sin_t0, ln_const, inv_cmid, c)
         limit = cap * sigma
         sw_cap = tau - limit if capped else 1.0
         tau = min(tau, limit) if capped else tau
         per_u = tau / u if u > 0.0 else 0.0
-        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = _integrands(wt[j], sigma, per_u * ux, per_u * uy, sin_th,
-                                                                  cos_th)
+        f_0, f_1, f_2, f_3, f_4 = _integrands(wt[j], sigma, per_u * ux, per_u * uy, sin_th, cos_th)
+        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = f_0, f_1, f_2, f_3, f_4
+        s_0 += f_0
+        s_1 += f_1
+        s_2 += f_2
+        s_3 += f_3
+        s_4 += f_4
         o[5, j], o[6, j] = jx, sw_cap
+    return s_0, s_1, s_2, s_3, s_4
 
 
 @_inline
@@ -509,19 +549,27 @@ def _eval_nodes(th, wt, o, m, fast, front, radius, t0, tm, tr, slip, tan_a, cap,
     """The nodes θ = th[0:m] with weights wt[0:m] into the node buffer ``o``: rows 0–4 the weighted force
     integrands (:func:`_integrands` of :func:`_node`), 5 and 6 the kink switches jx and τ_soil − μσ.  The vector
     pass where ``fast`` = (admitted, ln constant, 1/c) of :func:`_fast_constants` admits it (th, wt padded to a
-    multiple of LANES), else the scalar node."""
+    multiple of LANES), else the scalar node.  Returns the sums of the five weighted integrands over the nodes
+    (kernel8: summed in the node loop; the padding and the end samples have weight 0)."""
     if fast[0]:
         m_pad = (m + LANES - 1) // LANES * LANES
         for j in range(m, m_pad):
             th[j], wt[j] = th[m - 1], 0.0
-        _nodes_fast(th, wt, o, m_pad, front, radius, t0, tm, tr, slip, tan_a, cap, step[0], step[1], sin_t0,
-                    fast[1], fast[2], p)
-        return
+        return _nodes_fast(th, wt, o, m_pad, front, radius, t0, tm, tr, slip, tan_a, cap, step[0], step[1], sin_t0,
+                           fast[1], fast[2], p)
+    s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
     for j in range(m):
         sigma, tx, ty, jx, sw_cap, sin_th, cos_th = _node(th[j], radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0,
                                                           p)
-        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = _integrands(wt[j], sigma, tx, ty, sin_th, cos_th)
+        f_0, f_1, f_2, f_3, f_4 = _integrands(wt[j], sigma, tx, ty, sin_th, cos_th)
+        o[0, j], o[1, j], o[2, j], o[3, j], o[4, j] = f_0, f_1, f_2, f_3, f_4
+        s_0 += f_0
+        s_1 += f_1
+        s_2 += f_2
+        s_3 += f_3
+        s_4 += f_4
         o[5, j], o[6, j] = jx, sw_cap
+    return s_0, s_1, s_2, s_3, s_4
 
 
 @_njit
@@ -591,7 +639,8 @@ KINK_SECANT_SAFETY = 0.1  # a secant iterate is taken when its estimated error i
 
 
 @_inline
-def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p):
+def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p,
+                 fast):
     """Kink (sign change of switch ``kind``) in [a, b] from a predicted position c: secant iterations from c and
     a probe KINK_HINT_STEP·|c − end| beyond it, kept inside the shrinking bracket (a regula falsi step where the
     secant leaves it); converged when a step is below KINK_RTOL·|θ − end| (superlinear: the error is then far
@@ -599,7 +648,7 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
     Returns (θ, True), or (b, False) if it did not converge (the caller runs Illinois on [a, b])."""
     b_given = b
     x0 = c
-    f0 = _switch(kind, x0, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+    f0 = _switch(kind, x0, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, fast)
     if f0 == 0.0:
         return x0, True
     if _sign(f0) == _sign(fa):
@@ -611,7 +660,7 @@ def _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip
     x1 = min(max(x1, a), b)
     xm = math.nan  # the iterate before x0 (none yet)
     for _ in range(KINK_HINT_ITER):
-        f1 = _switch(kind, x1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        f1 = _switch(kind, x1, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, fast)
         if f1 == 0.0:
             return x1, True
         if _sign(f1) == _sign(fa):
@@ -706,15 +755,8 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
         th[kk] = lo + length * x[kk] if toward_hi else hi - length * x[kk]
         wt[kk] = length * w[kk]
     th[n], wt[n] = lo, 0.0
-    _eval_nodes(th, wt, o, n + 1, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
-    s_0 = s_1 = s_2 = s_3 = s_4 = 0.0
-    for kk in range(n):
-        s_0 += o[0, kk]
-        s_1 += o[1, kk]
-        s_2 += o[2, kk]
-        s_3 += o[3, kk]
-        s_4 += o[4, kk]
-    sums[0], sums[1], sums[2], sums[3], sums[4] = s_0, s_1, s_2, s_3, s_4
+    sums[0], sums[1], sums[2], sums[3], sums[4] = _eval_nodes(th, wt, o, n + 1, fast, toward_hi, radius, t0, tm, tr,
+                                                              slip, tan_a, cap, step, sin_t0, p)
     n_k = 0
     lo_jx, lo_cap = o[5, n], o[6, n]
     prev_jx, prev_cap, prev_theta = lo_jx, lo_cap, lo
@@ -745,10 +787,10 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
             c = lo + length * hint
             if hint >= 0.0 and a < c < b:
                 b, located = _hinted_kink(kind, c, a, fa, b, fb, end, tol_floor, radius, t0, tm, tr, slip, tan_a,
-                                          cap, step, sin_t0, p)
+                                          cap, step, sin_t0, p, fast)
         for _ in range(0 if located else KINK_ITER):  # (a hinted search that did not converge: from its bracket)
             c = b - fb * (b - a) / (fb - fa)
-            fc = _switch(kind, c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+            fc = _switch(kind, c, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p, fast)
             if _sign(fc) == _sign(fb):
                 fa = 0.5 * fa
             else:
@@ -826,12 +868,10 @@ def _interval(lo, hi, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin
                 u_a = u_b
         if scale > 0.0:
             _sinh_map(th, wt, m_nodes, end, -length * scale if toward_hi else length * scale)
-        _eval_nodes(th, wt, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step, sin_t0, p)
+        piece_sums = _eval_nodes(th, wt, o, m_nodes, fast, toward_hi, radius, t0, tm, tr, slip, tan_a, cap, step,
+                                 sin_t0, p)
         for k in range(5):
-            total = 0.0
-            for i in range(m_nodes):
-                total += o[k, i]
-            sums[k] += total
+            sums[k] += piece_sums[k]
         j = j_end + 1
     return lo_jx, lo_cap
 
@@ -862,9 +902,12 @@ def surface(radius, z, slip, alpha, cap, p, x, w, panels, acc, scratch, part=0):
         acc[k] = 0.0
     if z <= 0.0:
         return t0, tm, tr
-    sin_t0, tan_a = math.sin(t0), math.tan(alpha)
+    # kernel8: sin²(θ0/2) = q and sin θ0 = 2·√(q(1 − q)) for θ0 = 2·asin(√q) (contact_angle's q), no tan(0): three
+    # libm calls fewer per surface
+    q = min(max(z / (2.0 * radius), 0.0), 0.5)
+    sin_t0, tan_a = 2.0 * math.sqrt(q * (1.0 - q)), (0.0 if alpha == 0.0 else math.tan(alpha))
     patch = 0.0 if p[P_PLATE] == 0.0 else radius * (sin_t0 - math.sin(tr))  # (segment plates need no patch)
-    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), math.sin(0.5 * t0) ** 2, patch)
+    step = (math.sin(0.5 * (t0 - tr) / p[P_SEGMENTS]), q, patch)
     sums = scratch[2 * KINK_MAX + 1]
     work = scratch[:2 * KINK_MAX + 1]
     contrib = scratch[SCRATCH_ROWS:]
@@ -1153,6 +1196,43 @@ def _batch_loop(load, slip, alpha, guess, p, x, w, panels, table, ztab, out, acc
 O_STATUS, O_T0, O_TM, O_TR = O["status"], O["entry_angle"], O["max_stress_angle"], O["exit_angle"]
 O_ZDYN, O_ZS, O_RADIUS, O_BULL, O_FZS = (O["dynamic_sinkage"], O["static_sinkage"], O["substitute_radius"],
                                          O["lateral_force_bulldozing"], O["static_vertical_force"])
+
+#: Columns of :func:`curve`'s output: :data:`OUT` (status included, where :func:`point` writes it), then the
+#: WheelResult columns the Python side used to compute (kernel8), so that every result array is a view of one
+#: compiled output.
+CURVE_OUT = OUT + ("drawbar_pull", "lateral_force", "slip", "slip_angle")
+N_CURVE = len(CURVE_OUT)
+O_DP, O_LF, O_SLIP, O_ALPHA = N_OUT, N_OUT + 1, N_OUT + 2, N_OUT + 3
+INVALID = -2  # curve(): an operating point outside the ranges kernel._points accepts
+
+
+@_njit_nrt
+def curve(load, slip, alpha, p, x, w, panels, table, ztab, out):
+    """:func:`batch` for one load W [N] > 0 and one slip angle α [rad] over the slips i [-] of a 1-D array
+    (kernel8: ``kernel.evaluate``'s common case without its Python).  Checks the ranges ``kernel._points``
+    accepts first (W finite and > 0, |α| < π/2, −1 <= i < 1, 0 <= a0 + a1·i <= 1; NaN fails them) and returns
+    INVALID without evaluating anything if one fails (the caller then takes the generic path, which raises the
+    error naming it); else :func:`batch`'s return value.  ``out`` (points × N_CURVE) receives :func:`point`'s
+    columns and drawbar pull (thrust − compaction resistance), the lateral force (soil + bulldozing), slip and
+    slip angle: the same operations as ``kernel._result``, so the same numbers bitwise."""
+    n = slip.shape[0]
+    if not (load > 0.0 and load < math.inf and -_HALF_PI < alpha < _HALF_PI):
+        return INVALID
+    a0, a1 = p[P_A0], p[P_A1]
+    for k in range(n):
+        r = a0 + a1 * slip[k]
+        if not (-1.0 <= slip[k] < 1.0 and 0.0 <= r <= 1.0):
+            return INVALID
+    n_panel = (panels.shape[1] - 5) // 2
+    scratch = np.zeros((scratch_rows(x.shape[0], n_panel), scratch_width(x.shape[0], n_panel)))
+    bad = _batch_loop(np.full(n, load), slip, np.full(n, alpha), np.zeros(0), p, x, w, panels, table, ztab, out,
+                      np.zeros(5), scratch)
+    if bad < 0:
+        for k in range(n):
+            out[k, O_DP] = out[k, 0] - out[k, 1]
+            out[k, O_LF] = out[k, 4] + out[k, O_BULL]
+            out[k, O_SLIP], out[k, O_ALPHA] = slip[k], alpha
+    return bad
 
 
 # ----------------------------------------------------------------------------------------------- Python side
