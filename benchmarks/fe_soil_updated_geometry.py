@@ -11,7 +11,11 @@ integration weight) and prints the curve up to there.  The wheel, contact and lo
 ``benchmarks/fe_soil_explicit.py`` (level 0, 20 increments, 2000 steps per increment).
 
 Usage: ``PYTHONPATH=src python benchmarks/fe_soil_updated_geometry.py LAW FRICTION [every=50] [dilation=DEG]
-[match=NAME]``, e.g. ``mohr-coulomb 0.5``; prints one JSON line (Q/(ρgbd²) at each recorded s/d, the element
+[match=NAME] [kind=frictional|cohesive] [level=0] [steps=2000]``, e.g. ``mohr-coulomb 0.5`` (the frictional
+thesis soil of docs/fe-soil.md) or ``mohr-coulomb 0.5 kind=cohesive`` (design note case 5, the soil of the MPM
+indentation comparison, docs/fe_roll.md); ``every=0`` never updates the geometry: the same explicit run on the
+small-strain soil, the like-for-like baseline of an updated run.  Prints one JSON line (Q/(ρgbd²) at each
+recorded s/d, the window means over s/d 0.01–0.05 and 0.05–0.1 when the curve reaches them, the element
 inversion if any, wall and CPU time, load average).
 """
 
@@ -63,7 +67,7 @@ def main(argv: list[str]) -> dict:
         def accept(self) -> None:
             super().accept()
             self._accepted += 1
-            if self._accepted % every == 0:
+            if every and self._accepted % every == 0:
                 dhdx, dv = current_geometry(self._region, self._reference + self.u)
                 if np.any(dv <= 0):
                     raise _Inverted(f"an element inverted after {self._accepted} steps")
@@ -73,13 +77,15 @@ def main(argv: list[str]) -> dict:
 
     saved = ex.ExplicitHistory, indentation.ExplicitSolid
     ex.ExplicitHistory, indentation.ExplicitSolid = History, Solid
-    soil = thesis_soil("frictional")
+    soil = thesis_soil(options.get("kind", "frictional"))
     if "dilation" in options:
         soil = replace(soil, dilation_angle=math.radians(float(options["dilation"])))
     if law == "drucker-prager":
         soil = soil.drucker_prager(options.get("match", "thesis"))
-    inp = IndentationInput(soil, max_sinkage_ratio=0.1, increments=20, refinement=0, solver="explicit",
-                           friction=float(friction), explicit=ExplicitSettings(strict=False))
+    inp = IndentationInput(soil, max_sinkage_ratio=0.1, increments=20, refinement=int(options.get("level", 0)),
+                           solver="explicit", friction=float(friction),
+                           explicit=ExplicitSettings(steps_per_increment=int(options.get("steps", 2000)),
+                                                     strict=False))
     out: dict = dict(law=law, friction=float(friction), every=every, options=options,
                      load_before=os.getloadavg()[0])
     wall, cpu = time.perf_counter(), time.process_time()
@@ -95,7 +101,17 @@ def main(argv: list[str]) -> dict:
                load_ratio=[round(2 * inp.width * f / scale, 3) for f in hist.forces], steps=hist.steps,
                wall_s=round(time.perf_counter() - wall, 1), cpu_s=round(time.process_time() - cpu, 1),
                load_after=os.getloadavg()[0])
+    for low, high in ((0.01, 0.05), (0.05, 0.1)):
+        if out["sinkage_ratio"] and max(out["sinkage_ratio"]) >= high - 1e-9:
+            out[f"mean_{low:g}_{high:g}"] = round(window_mean(out["sinkage_ratio"], out["load_ratio"], low, high), 4)
     return out
+
+
+def window_mean(sinkage_ratio, load_ratio, low: float, high: float) -> float:
+    """Mean of the curve Q/(ρgbd²)(s/d) over the window [low, high], interpolated linearly from zero load at zero
+    sinkage at 401 points: the measure of ``terramech.fe.roll.cases.window_ratio``."""
+    grid = np.linspace(low, high, 401)
+    return float(np.mean(np.interp(grid, np.r_[0.0, sinkage_ratio], np.r_[0.0, load_ratio])))
 
 
 if __name__ == "__main__":
