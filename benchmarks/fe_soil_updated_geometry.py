@@ -30,6 +30,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from terramech.fe.roll.cases import window_mean
 from terramech.fe.soil import explicit as ex
 from terramech.fe.soil.explicit import ExplicitSettings
 from terramech.fe.soil.indentation import IndentationInput, run_indentation, thesis_soil
@@ -105,13 +106,6 @@ def main(argv: list[str]) -> dict:
         if out["sinkage_ratio"] and max(out["sinkage_ratio"]) >= high - 1e-9:
             out[f"mean_{low:g}_{high:g}"] = round(window_mean(out["sinkage_ratio"], out["load_ratio"], low, high), 4)
     return out
-
-
-def window_mean(sinkage_ratio, load_ratio, low: float, high: float) -> float:
-    """Mean of the curve Q/(ρgbd²)(s/d) over the window [low, high], interpolated linearly from zero load at zero
-    sinkage at 401 points: the measure of ``terramech.fe.roll.cases.window_ratio``."""
-    grid = np.linspace(low, high, 401)
-    return float(np.mean(np.interp(grid, np.r_[0.0, sinkage_ratio], np.r_[0.0, load_ratio])))
 
 
 if __name__ == "__main__":

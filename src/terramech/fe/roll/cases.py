@@ -437,12 +437,14 @@ def window_ratio(s_a: np.ndarray, q_a: np.ndarray, s_b: np.ndarray, q_b: np.ndar
     if not 0.0 <= low < high <= end * (1.0 + 1e-9):
         raise ParameterError("window", (low, high), f"0 <= low < high <= the shorter curve's end ({end:.4g})",
                              "window_ratio")
+    return window_mean(s_a, q_a, low, high) / window_mean(s_b, q_b, low, high)
+
+
+def window_mean(s: np.ndarray, q: np.ndarray, low: float, high: float) -> float:
+    """Mean of the curve q(s) over the sinkage window [low, high] (same unit as ``s``), linearly interpolated from
+    zero load at zero sinkage at 401 equally spaced sinkages; the measure of :func:`window_ratio` (q's unit)."""
     grid = np.linspace(low, high, 401)
-
-    def mean(s, q):
-        return float(np.mean(np.interp(grid, np.r_[0.0, s], np.r_[0.0, q])))
-
-    return mean(s_a, q_a) / mean(s_b, q_b)
+    return float(np.mean(np.interp(grid, np.r_[0.0, np.asarray(s, float)], np.r_[0.0, np.asarray(q, float)])))
 
 
 def _wheel_grid(length: float, depth: float, diameter: float, cells_per_diameter: int, side: str = "roller") -> Grid:
