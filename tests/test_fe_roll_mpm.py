@@ -270,8 +270,10 @@ def felupe_cohesive_curve():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("cells", [12, pytest.param(16, marks=pytest.mark.xfail(
-    reason="measured 1.081 (1.063 at half the speed; 24 cells per diameter 1.078): the MPM is 6-8 % above "
-           "felupe in this window at 16 and 24 cells per diameter, docs/fe_roll.md", raises=AssertionError,
+    reason="measured 1.081 (1.063 at half the speed; 24 cells per diameter 1.078; the non-creeping cell smoothing "
+           "1.13 / 1.11 / 1.10 at 16 / 24 / 32 cells per diameter, converging at first order to ~1.06): the MPM is "
+           "6-8 % above the small-strain felupe curve at 16 and 24 cells per diameter, of which ~4 % is felupe's "
+           "missing geometry update (docs/fe_roll.md, 'Refined grids')", raises=AssertionError,
     strict=False))])
 def test_indentation_matches_the_felupe_curve_within_5_percent_at_small_sinkage(felupe_cohesive_curve, cells):
     """Design note validation step 3: the MPM indentation curve against felupe's for the same soil (Tresca,
@@ -280,9 +282,11 @@ def test_indentation_matches_the_felupe_curve_within_5_percent_at_small_sinkage(
     s/d = 0.01–0.05 within 5 %.  The felupe window mean moves by 0.6 % from mesh level 0 to 2, so level 1 is a
     converged reference.  A window mean, not pointwise ratios: both curves step where a particle row or a node
     enters the contact, at discretisation-dependent sinkages (pointwise MPM/felupe 0.89–1.20).  Measured:
-    1.036 at 12 cells per diameter, 1.081 at 16 (xfail).  Beyond
-    s/d = 0.05 the MPM is 16–23 % above the small-strain felupe curve at every grid tried (docs/fe_roll.md);
-    that window is not asserted."""
+    1.036 at 12 cells per diameter, 1.081 at 16 (xfail; no push speed or smoothing brings 16 and 24 cells per
+    diameter within 5 % quasi-statically, docs/fe_roll.md "Refined grids").  felupe is small strain: with its
+    geometry updated (benchmarks/fe_soil_updated_geometry.py) its window mean rises by 3.8–4.0 %.  Beyond
+    s/d = 0.05 the MPM is 16–23 % above the small-strain felupe curve at every grid tried, about half of it
+    felupe's small-strain error (docs/fe_roll.md); that window is not asserted."""
     d = 0.53
     res = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), length=4 * d, depth=d,
                                           cells_per_diameter=cells, records=200))
