@@ -270,8 +270,9 @@ def felupe_cohesive_curve():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("cells", [12, pytest.param(16, marks=pytest.mark.xfail(
-    reason="measured 1.081 (1.063 at half the speed; 24 cells per diameter 1.078; the non-creeping cell smoothing "
-           "1.13 / 1.11 / 1.10 at 16 / 24 / 32 cells per diameter, converging at first order to ~1.06): the MPM is "
+    reason="measured 1.081 (1.063 / 1.051 at half / a quarter of the speed; 24 cells per diameter 1.078; the "
+           "less-creeping cell smoothing 1.13 / 1.11 / 1.10 at 16 / 24 / 32 cells per diameter (half model), "
+           "converging at first order to ~1.06): the MPM is "
            "6-8 % above the small-strain felupe curve at 16 and 24 cells per diameter, of which ~4 % is felupe's "
            "missing geometry update (docs/fe_roll.md, 'Refined grids')", raises=AssertionError,
     strict=False))])
