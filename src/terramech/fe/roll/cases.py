@@ -368,7 +368,8 @@ class IndentationCase:
     0.3–0.5 s at 12 cells per diameter, FLIP 0.95 keeps it within 2 % (docs/fe_roll.md, "Indentation").
     That holds at s/d = 0.02 on 12 cells per diameter, not deeper on finer grids: held at s/d = 0.055 on 16
     cells per diameter the load falls by 17 % in 0.3 s with the default block smoothing and by 5 % with
-    ``smoothing="cell"`` (which locks: its curve is 13 / 11 / 10 % above felupe's at 16 / 24 / 32 cells per
+    ``smoothing="cell"`` (at 24 cells per diameter the cell smoothing holds within 0.3 %, the block loses 12 %;
+    but the cell smoothing locks: its curve is 13 / 11 / 10 % above felupe's at 16 / 24 / 32 cells per
     diameter), so a slower push lowers the block curve partly by creep; docs/fe_roll.md, "Refined grids".
     """
 
