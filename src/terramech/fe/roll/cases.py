@@ -366,6 +366,11 @@ class IndentationCase:
     done, ~100× the physical ½mV²) and a wheel held at s/d = 0.02 loses all its load within 0.25 s, which made
     the curve 12 % low at every grid; FLIP 0.99 and APIC still let the held load creep down by 20–30 % in
     0.3–0.5 s at 12 cells per diameter, FLIP 0.95 keeps it within 2 % (docs/fe_roll.md, "Indentation").
+    That holds at s/d = 0.02 on 12 cells per diameter, not deeper on finer grids: held at s/d = 0.055 on 16
+    cells per diameter the load falls by 17 % in 0.3 s with the default block smoothing and by 5 % with
+    ``smoothing="cell"`` (at 24 cells per diameter the cell smoothing holds within 0.3 %, the block loses 12 %;
+    but the cell smoothing locks: its curve is 13 / 11 / 10 % above felupe's at 16 / 24 / 32 cells per
+    diameter), so a slower push lowers the block curve partly by creep; docs/fe_roll.md, "Refined grids".
     """
 
     wheel: WheelGeometry = WheelGeometry()
@@ -437,12 +442,14 @@ def window_ratio(s_a: np.ndarray, q_a: np.ndarray, s_b: np.ndarray, q_b: np.ndar
     if not 0.0 <= low < high <= end * (1.0 + 1e-9):
         raise ParameterError("window", (low, high), f"0 <= low < high <= the shorter curve's end ({end:.4g})",
                              "window_ratio")
+    return window_mean(s_a, q_a, low, high) / window_mean(s_b, q_b, low, high)
+
+
+def window_mean(s: np.ndarray, q: np.ndarray, low: float, high: float) -> float:
+    """Mean of the curve q(s) over the sinkage window [low, high] (same unit as ``s``), linearly interpolated from
+    zero load at zero sinkage at 401 equally spaced sinkages; the measure of :func:`window_ratio` (q's unit)."""
     grid = np.linspace(low, high, 401)
-
-    def mean(s, q):
-        return float(np.mean(np.interp(grid, np.r_[0.0, s], np.r_[0.0, q])))
-
-    return mean(s_a, q_a) / mean(s_b, q_b)
+    return float(np.mean(np.interp(grid, np.r_[0.0, np.asarray(s, float)], np.r_[0.0, np.asarray(q, float)])))
 
 
 def _wheel_grid(length: float, depth: float, diameter: float, cells_per_diameter: int, side: str = "roller") -> Grid:
