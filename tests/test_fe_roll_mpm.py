@@ -20,6 +20,7 @@ from terramech.fe.roll.cases import (ColumnCase, IndentationCase, PunchCase, Pun
                                      run_column, run_indentation, run_punch, run_rolling, thesis_soil,
                                      window_ratio)
 from terramech.fe.roll.contact import ContactLaw  # noqa: E402
+from terramech.fe.roll import kernels  # noqa: E402
 from terramech.fe.roll.grid import Grid  # noqa: E402
 from terramech.fe.roll.kernels import SHAPE_CIRCLE, body_sdf  # noqa: E402
 from terramech.fe.roll.material import MpmSoil  # noqa: E402
@@ -30,10 +31,11 @@ PRANDTL = 2.0 + math.pi
 
 
 def _wheel_model(backend: str, model: str, smoothing: str = "block", contact: str = "particle",
-                 dilation_deg: float = 5.0, transfer: str = "flip") -> MpmModel:
+                 dilation_deg: float = 5.0, transfer: str = "flip", cohesion: float = 5e3,
+                 friction_deg: float = 30.0) -> MpmModel:
     grid = Grid(length=0.8, depth=0.3, cell=0.05, clearance=0.4)
-    soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
-                   friction_angle=math.radians(30.0), dilation_angle=math.radians(dilation_deg), model=model)
+    soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=cohesion,
+                   friction_angle=math.radians(friction_deg), dilation_angle=math.radians(dilation_deg), model=model)
     body = RigidBody(SHAPE_CIRCLE, np.array([0.2, 0.0, 0.0, 0.0]), np.array([0.4, 0.3 + 0.2 - 0.002]), mass=50.0,
                      inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
     return MpmModel(grid, soil, Controls(backend=backend, smoothing=smoothing, transfer=transfer), body=body,
@@ -46,7 +48,8 @@ def _wheel_model(backend: str, model: str, smoothing: str = "block", contact: st
     ("drucker-prager", "coarse", "particle", "flip"), ("drucker-prager", "none", "particle", "flip"),
     ("drucker-prager", "block-elastic", "particle", "flip"), ("mohr-coulomb", "block-elastic", "particle", "flip"),
     ("drucker-prager", "block-elastic", "grid", "flip"), ("mohr-coulomb", "block", "particle", "apic"),
-    ("drucker-prager", "block-elastic", "grid", "apic")])
+    ("drucker-prager", "block-elastic", "grid", "apic"),
+    ("drucker-prager", "block-elastic-apex", "particle", "flip")])
 def test_numba_and_numpy_backends_give_the_same_run(model, smoothing, contact, transfer):
     """The compiled kernels and the NumPy fallback run the same operations: states agree to round-off
     (1e-9 relative after 40 steps of a loaded, rolling, yielding model; only summation round-off may differ),
@@ -91,6 +94,71 @@ def test_block_elastic_smoothing_differs_from_the_total_block_only_through_plast
     else:
         assert diff > 1e-6
         assert np.max(b.plastic_dilation_rate) > 0.0
+
+
+def _apex_model(backend: str, model: str, smoothing: str) -> MpmModel:
+    """The small rolling model on a weak frictional soil (c = 200 Pa, φ = 45°, ψ = 0) whose surface particles reach
+    the tension apex p_apex = c cot φ (DP: d / tan β) within 40 steps."""
+    return _wheel_model(backend, model, smoothing, dilation_deg=0.0, cohesion=200.0, friction_deg=45.0)
+
+
+def _run_counting_apex(m: MpmModel, steps: int = 40) -> int:
+    """Advance ``m`` by ``steps`` steps; the number of (particle, step) pairs that end a step on the apex."""
+    has_apex, p_apex = kernels.apex_mean_stress(m.kind, m.mp)
+    assert has_apex
+    count = 0
+    for _ in range(steps):
+        m.step()
+        count += int(np.sum(kernels._at_apex(has_apex, p_apex, m.sig[:, 0], m.sig[:, 1], m.sig[:, 2])))
+    return count
+
+
+@pytest.mark.parametrize("model", ["drucker-prager", "mohr-coulomb"])
+def test_block_elastic_apex_backends_agree_through_apex_returns(model):
+    """``"block-elastic-apex"`` takes an apex particle out of its block's elastic mean and gives it its own
+    ``tr L``: the compiled and NumPy kernels run the same operations (including the apex test on the mean stress),
+    so their states agree to round-off (1e-9 relative, as the other back-end test) on a run where particles do
+    return to the apex (asserted, with both cones: MC's apex stress comes back through an eigenvector rotation)."""
+    runs = [_apex_model(backend, model, "block-elastic-apex") for backend in ("numba", "numpy")]
+    counts = [_run_counting_apex(m) for m in runs]
+    assert counts[0] > 0 and counts[0] == counts[1]
+    a, b = runs
+    for name in ("x", "v", "sig", "vol", "plastic", "plastic_dilation_rate"):
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-9,
+                                   atol=1e-9 * np.max(np.abs(getattr(a, name))), err_msg=name)
+
+
+@pytest.mark.parametrize("reaches_apex", [False, True])
+def test_block_elastic_apex_differs_from_block_elastic_only_at_the_apex(reaches_apex):
+    """The apex variant changes only the particles whose stress sits on the tension apex: on the default small
+    model (c = 5 kPa, ψ = 5°: plastic dilation, no apex) it is block-elastic to round-off (1e-9 relative on the
+    stress); on the weak soil where particles reach the apex the stresses differ (> 1e-6 relative)."""
+    make = _apex_model if reaches_apex else (lambda be, model, sm: _wheel_model(be, model, sm))
+    runs = [make("numba", "drucker-prager", smoothing) for smoothing in ("block-elastic", "block-elastic-apex")]
+    counts = [_run_counting_apex(m) for m in runs]
+    a, b = runs
+    assert np.max(a.plastic) > 0.0
+    diff = np.max(np.abs(a.sig - b.sig)) / np.max(np.abs(a.sig))
+    if reaches_apex:
+        assert min(counts) > 0
+        assert diff > 1e-6
+    else:
+        assert counts == [0, 0]
+        assert diff < 1e-9
+
+
+def test_block_elastic_apex_smoothing_is_accepted_in_2d_and_refused_in_3d_and_misspelt():
+    """The new name is a 2D option like the others; the 3D kernels have no such scheme and say so (their
+    ψ = 0 "block-elastic" is the total-strain block); a misspelt name lists the valid ones."""
+    from terramech.fe.roll.grid3d import Grid3D
+    from terramech.fe.roll.mpm3d import MpmModel3D
+
+    assert Controls(smoothing="block-elastic-apex").smoothing == "block-elastic-apex"
+    with pytest.raises(ParameterError, match="block-elastic-apex"):
+        Controls(smoothing="block-elastic-apx")
+    grid = Grid3D(length=0.4, depth=0.2, half_width=0.2, cell=0.1, clearance=0.1)
+    with pytest.raises(ParameterError, match="smoothing.*in 3D"):
+        MpmModel3D(grid, thesis_soil(), Controls(smoothing="block-elastic-apex"))
 
 
 @pytest.mark.parametrize("backend", ["numba", "numpy"])

@@ -68,7 +68,8 @@ def _protocol_options(func):
                      help="Side walls (thesis §3.4: fixed)."),
         click.option("--gravity-time", type=float, default=0.0, show_default=True,
                      help="Gravity ramp before rolling in d sqrt(rho/E) (thesis 60; 0: geostatic start)."),
-        click.option("--smoothing", type=click.Choice(["block-elastic", "block", "nodal", "cell", "coarse", "none"]),
+        click.option("--smoothing", type=click.Choice(["block-elastic", "block-elastic-apex", "block", "nodal", "cell",
+                                                          "coarse", "none"]),
                      default="block-elastic", show_default=True,
                      help="Volumetric strain smoothing (see docs/fe_roll.md)."),
     ]):

@@ -22,6 +22,12 @@ One time step (modified update-stress-last, MUSL; Sulsky, Zhou & Schreyer 1995; 
    yields; ``SMOOTH_BLOCK`` the volume-weighted mean of the total ``tr L`` over the block (the same for ψ = 0
    flow; with dilation it hands a yielding particle's dilation to the elastic particles of its block, which
    lose confinement — a ψ = 10° rolling run heaved without bound),
+   ``SMOOTH_BLOCK_ELASTIC_APEX`` block-elastic except for a particle whose stress is on the tension apex
+   (:func:`_at_apex`: its last return mapping put it there, the same one-step lag as ``evp``): it takes its own
+   ``tr L`` and stays out of its block's elastic mean (at the apex the stress does not change, so the particle
+   has no elastic rate to share; in block-elastic its ``evp = ε̄v`` makes ``tr L − evp`` a spurious elastic
+   rate and its next ``ε̄v`` the block's mean plus its own previous rate, so an apex particle can take up the
+   dilatation of its whole block — roll8, docs/fe_roll.md "Block-elastic at the apex"),
    ``SMOOTH_CELL`` the same per cell, ``SMOOTH_NODAL`` the B-spline projection
    ``ε̄v_p = Σi N_ip (Σq N_iq V_q tr L_q)/(Σq N_iq V_q)`` (Mast et al. 2012; as many dilatations as velocity nodes,
    and it still locks: Prandtl +9 % at 10 cells against +4 % for the block); then the Jaumann rotation
@@ -42,7 +48,7 @@ import math
 
 import numpy as np
 
-from .material import stress_update
+from .material import MATERIAL_DP, MATERIAL_MC, stress_update
 
 try:
     import numba as _numba
@@ -59,8 +65,15 @@ SMOOTH_CELL = 2
 SMOOTH_BLOCK = 3
 SMOOTH_COARSE = 4
 SMOOTH_BLOCK_ELASTIC = 5
+SMOOTH_BLOCK_ELASTIC_APEX = 6
 SMOOTHING_CODES = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK,
-                   "coarse": SMOOTH_COARSE, "block-elastic": SMOOTH_BLOCK_ELASTIC}
+                   "coarse": SMOOTH_COARSE, "block-elastic": SMOOTH_BLOCK_ELASTIC,
+                   "block-elastic-apex": SMOOTH_BLOCK_ELASTIC_APEX}
+
+#: Relative tolerance on the mean stress of :func:`_at_apex` (the apex return sets the stress to p_apex·I to
+#: round-off, ~1e-16 relative after the Mohr-Coulomb eigenvector rotation; 1e-9 leaves room for that and for the
+#: Jaumann rotation of a round-off shear, and no admissible non-apex state lies that close to p_apex in practice).
+APEX_RTOL = 1e-9
 
 
 SHAPE_CIRCLE = 0  # params: (R, n_lugs, lug_height, lug_width)
@@ -84,9 +97,35 @@ def block_size(smooth):
     """Cells per side of the averaging block of a cell/block smoothing code (0: not a block code)."""
     if smooth == SMOOTH_CELL:
         return 1
-    if smooth == SMOOTH_BLOCK or smooth == SMOOTH_BLOCK_ELASTIC:
+    if smooth == SMOOTH_BLOCK or smooth == SMOOTH_BLOCK_ELASTIC or smooth == SMOOTH_BLOCK_ELASTIC_APEX:
         return 2
     return 0
+
+
+@_jitable
+def elastic_block(smooth):
+    """True for the block codes that average the *elastic* volumetric rate ``tr L − evp`` (block-elastic and its
+    apex variant)."""
+    return smooth == SMOOTH_BLOCK_ELASTIC or smooth == SMOOTH_BLOCK_ELASTIC_APEX
+
+
+@_jitable
+def apex_mean_stress(kind, mp):
+    """Mean stress p_apex [Pa] (tension positive) of the tension apex of material ``kind`` with parameters ``mp``
+    (see :mod:`.material`): Drucker-Prager ``d / tan β``, Mohr-Coulomb ``c cos φ / sin φ``.  Returns
+    ``(has_apex, p_apex)``; elastic soil and the apex-free cones (tan β = 0, sin φ = 0) give ``(False, 0)``."""
+    if kind == MATERIAL_DP and mp[2] > 0.0:
+        return True, mp[3] / mp[2]
+    if kind == MATERIAL_MC and mp[2] > 0.0:
+        return True, mp[3] * math.sqrt(1.0 - mp[2] * mp[2]) / mp[2]
+    return False, 0.0
+
+
+@_jitable
+def _at_apex(has_apex, p_apex, s0, s1, s2):
+    """True when the mean stress ``(s0 + s1 + s2)/3`` [Pa] is at the tension apex ``p_apex`` (within
+    :data:`APEX_RTOL`): the particle's last return mapping put it on the apex (p cannot exceed p_apex)."""
+    return has_apex and (s0 + s1 + s2) / 3.0 >= p_apex - APEX_RTOL * abs(p_apex)
 
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -487,6 +526,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
         gf[n, 0] = 0.0
         gf[n, 1] = 0.0
     bsize = block_size(smooth)
+    has_apex, p_apex = apex_mean_stress(kind, mp)
     if smooth == SMOOTH_NODAL:
         for p in range(n_p):
             bx, by, wx, wy, dx, dy = _stencil(x, p, origin, inv_h)
@@ -510,9 +550,11 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
             gf[c3, 1] += w3 * vol[p]
     elif bsize > 0:
         for p in range(n_p):
+            if smooth == SMOOTH_BLOCK_ELASTIC_APEX and _at_apex(has_apex, p_apex, sig[p, 0], sig[p, 1], sig[p, 2]):
+                continue  # an apex particle has no elastic rate to share
             n = _block(x, p, origin, inv_h, nny, bsize)
             tr = lp[p, 0] + lp[p, 3]
-            if smooth == SMOOTH_BLOCK_ELASTIC:
+            if elastic_block(smooth):
                 tr -= evp[p]
             gf[n, 0] += vol[p] * tr
             gf[n, 1] += vol[p]
@@ -547,10 +589,12 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
                 ev += w2 * gf[c2, 0] / gf[c2, 1]
             if gf[c3, 1] > 0.0:
                 ev += w3 * gf[c3, 0] / gf[c3, 1]
+        elif smooth == SMOOTH_BLOCK_ELASTIC_APEX and _at_apex(has_apex, p_apex, sig[p, 0], sig[p, 1], sig[p, 2]):
+            ev = l00 + l11  # at the apex: its own kinematic rate
         elif bsize > 0:
             n = _block(x, p, origin, inv_h, nny, bsize)
             ev = gf[n, 0] / gf[n, 1]
-            if smooth == SMOOTH_BLOCK_ELASTIC:
+            if elastic_block(smooth):
                 ev += evp[p]
         corr = 0.5 * (ev - (l00 + l11))
         x[p, 0] += dt * vx
@@ -703,6 +747,8 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
         l10 += gp[nk, 1] * gxw[:, k]
         l11 += gp[nk, 1] * gyw[:, k]
     gf[:] = 0.0
+    has_apex, p_apex = apex_mean_stress(kind, mp)
+    apex = np.zeros(x.shape[0], dtype=bool) | _at_apex(has_apex, p_apex, sig[:, 0], sig[:, 1], sig[:, 2])
     if smooth == SMOOTH_NODAL:
         wv = w * vol[:, None]
         np.add.at(gf[:, 0], flat, (wv * (l00 + l11)[:, None]).ravel())
@@ -716,10 +762,11 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
     elif block_size(smooth) > 0:
         blk = _block_np(x, origin, h, nny, block_size(smooth))
         tr = l00 + l11
-        if smooth == SMOOTH_BLOCK_ELASTIC:
+        if elastic_block(smooth):
             tr = tr - evp
-        np.add.at(gf[:, 0], blk, vol * tr)
-        np.add.at(gf[:, 1], blk, vol)
+        share = ~apex if smooth == SMOOTH_BLOCK_ELASTIC_APEX else np.ones(n_p, dtype=bool)
+        np.add.at(gf[:, 0], blk[share], (vol * tr)[share])
+        np.add.at(gf[:, 1], blk[share], vol[share])
     node_ev = np.where(gf[:, 1] > 0.0, gf[:, 0] / np.where(gf[:, 1] > 0.0, gf[:, 1], 1.0), 0.0)
     vx = np.zeros(n_p)
     vy = np.zeros(n_p)
@@ -738,8 +785,10 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, evp, fpart, origin, h, nny, fix,
             ev += np.where(gf[cn[:, k], 1] > 0.0, cw[:, k] * node_ev[cn[:, k]], 0.0)
     elif block_size(smooth) > 0:
         ev = node_ev[blk]
-        if smooth == SMOOTH_BLOCK_ELASTIC:
+        if elastic_block(smooth):
             ev = ev + evp
+        if smooth == SMOOTH_BLOCK_ELASTIC_APEX:
+            ev = np.where(apex, l00 + l11, ev)
     corr = 0.5 * (ev - (l00 + l11))
     x[:, 0] += dt * vx
     x[:, 1] += dt * vy

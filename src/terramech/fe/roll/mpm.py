@@ -60,7 +60,9 @@ class Controls:
         block, the P0 pressure of a mixed element), ``"block"`` (the total volumetric strain rate averaged over
         the block, a B-bar; identical for ψ = 0 flow, but it spreads a particle's plastic dilation over the
         elastic particles of its block, which lose their confinement, yield and dilate in turn: a φ = 45°,
-        ψ = 10° rolling run heaved without bound, docs/fe_roll.md), ``"cell"`` (one per cell), ``"nodal"``
+        ψ = 10° rolling run heaved without bound, docs/fe_roll.md), ``"block-elastic-apex"`` (block-elastic, but
+        a particle on the tension apex takes its own volumetric rate and stays out of its block's elastic mean;
+        docs/fe_roll.md, "Block-elastic at the apex"), ``"cell"`` (one per cell), ``"nodal"``
         (projected on the velocity nodes) or ``"none"``.  Only the blocks remove the locking: Prandtl plateau at
         10 cells 5.34 / 5.62 / 5.60 / 5.87 for block / cell / nodal / none.  But the blocks creep in yielded
         soil at rest: a held footing (FLIP 0.9, 10 cells) loses 5 % of its load in 0.5 s with the blocks, 1 %
