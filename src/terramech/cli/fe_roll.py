@@ -323,17 +323,15 @@ def indent_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_
     --cells-per-diameter 12 (docs/fe_roll.md, "Frictional indentation to s/d 0.1").
     """
     import dataclasses
-    import math
 
     from ..errors import TerramechError
-    from ..fe.roll.cases import IndentationCase, WheelGeometry, run_indentation
-    from ..fe.soil.frictional import linearity, mpm_soil
+    from ..fe.roll.cases import INDENTATION_CONTROLS, IndentationCase, WheelGeometry, run_indentation
+    from ..fe.soil.frictional import linearity, mpm_soil, soil_summary
 
     try:
         soil = mpm_soil(model, dp_match, cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
                         stiffness_ratio=stiffness_ratio)
-        controls = dataclasses.replace(IndentationCase.__dataclass_fields__["controls"].default,
-                                       mass_scaling=mass_scaling)
+        controls = dataclasses.replace(INDENTATION_CONTROLS, mass_scaling=mass_scaling)
         res = run_indentation(IndentationCase(wheel=WheelGeometry(diameter), soil=soil,
                                               cells_per_diameter=cells_per_diameter, max_sinkage_ratio=sinkage,
                                               length=3.0 * diameter, controls=controls, speed=speed,
@@ -350,9 +348,7 @@ def indent_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_
                 "chord estimate [N/m]": res.chord_estimate}, csv_path=csv_path, as_json=as_json,
                meta={"particles": res.n_particles, "steps": res.n_steps, "wall_time_s": res.wall_time,
                      "controls": dataclasses.asdict(controls),
-                     "soil": {"model": soil.model, "dp_match": dp_match if model == "drucker-prager" else None,
-                              "cohesion_pa": soil.cohesion, "friction_angle_deg": math.degrees(soil.friction_angle),
-                              "dilation_angle_deg": math.degrees(soil.dilation_angle)},
+                     "soil": {**soil_summary(soil), "dp_match": dp_match if model == "drucker-prager" else None},
                      **straight})
 
 

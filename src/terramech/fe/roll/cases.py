@@ -346,6 +346,11 @@ class WheelGeometry:
         return np.array([self.radius, float(self.lugs), self.lug_height, self.lug_width])
 
 
+#: The numerical controls of :class:`IndentationCase` (FLIP 0.95, local damping 0.05, no mass scaling, block-elastic
+#: smoothing; why: its docstring).  Callers that change one control start from it: ``replace(INDENTATION_CONTROLS, ...)``.
+INDENTATION_CONTROLS = Controls(damping=0.05, flip=0.95)
+
+
 @dataclass(frozen=True)
 class IndentationCase:
     """A rigid wheel pressed vertically (no rotation) into the soil to ``max_sinkage_ratio`` (design note case 5).
@@ -381,7 +386,7 @@ class IndentationCase:
     max_sinkage_ratio: float = 0.1
     speed: float = 0.05
     friction: float = 0.5
-    controls: Controls = Controls(damping=0.05, flip=0.95)
+    controls: Controls = INDENTATION_CONTROLS
     records: int = 60
     grid_offset: float = 0.0
     contact: ContactLaw | None = None

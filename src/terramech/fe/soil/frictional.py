@@ -29,7 +29,7 @@ from ...errors import ParameterError, check_range
 from ...soil.matching import MATCHES, dp_to_mc, mc_to_dp
 
 __all__ = ["FrictionalIndentation", "FrictionalIndentationResult", "Linearity", "linearity", "mpm_soil",
-           "run_frictional_indentation"]
+           "run_frictional_indentation", "soil_summary"]
 
 #: The thesis's frictional indentation soil (thesis §3.3, Fig 3.9; design note case 5).
 FRICTION_ANGLE = math.radians(45.0)
@@ -84,6 +84,15 @@ def mpm_soil(model: str = "mohr-coulomb", match: str = "plane_strain", cohesion_
                              f"tanβ = {math.tan(dp.beta):.4g} at φ = {math.degrees(friction_angle):g} deg, above "
                              "the plane-strain match's limit (tanβ < √3 at ψ = 0)", "mpm_soil") from None
     return replace(soil, cohesion=mc.cohesion, friction_angle=mc.friction_angle, dilation_angle=mc.dilation_angle)
+
+
+def soil_summary(soil) -> dict:
+    """The soil actually run, JSON-ready: ``model``, ``cohesion_pa`` [Pa], ``friction_angle_deg`` and
+    ``dilation_angle_deg`` [deg] of an :class:`~terramech.fe.roll.material.MpmSoil` (for a non-plane-strain DP
+    match, the equivalent Mohr-Coulomb parameters of :func:`mpm_soil`)."""
+    return {"model": soil.model, "cohesion_pa": soil.cohesion,
+            "friction_angle_deg": math.degrees(soil.friction_angle),
+            "dilation_angle_deg": math.degrees(soil.dilation_angle)}
 
 
 @dataclass(frozen=True)
@@ -251,11 +260,11 @@ def run_frictional_indentation(case: FrictionalIndentation, progress=None) -> Fr
     -------
     FrictionalIndentationResult
     """
-    from ..roll.cases import IndentationCase, WheelGeometry, run_indentation
+    from ..roll.cases import INDENTATION_CONTROLS, IndentationCase, WheelGeometry, run_indentation
 
     soil = mpm_soil(case.model, case.match, case.cohesion_ratio, case.friction_angle, case.dilation_angle,
                     case.diameter)
-    controls = replace(IndentationCase.__dataclass_fields__["controls"].default, smoothing=case.smoothing)
+    controls = replace(INDENTATION_CONTROLS, smoothing=case.smoothing)
     load0 = os.getloadavg()[0]
     cpu0 = time.process_time()
     res = run_indentation(IndentationCase(wheel=WheelGeometry(case.diameter), soil=soil,
@@ -269,7 +278,4 @@ def run_frictional_indentation(case: FrictionalIndentation, progress=None) -> Fr
                     min(case.max_sinkage_ratio, float(res.sinkage_ratio[-1])))
     return FrictionalIndentationResult(res.sinkage_ratio, res.load_ratio, res.kinetic_energy, lin,
                                        res.n_particles, res.n_steps,
-                                       res.wall_time, cpu, (load0, os.getloadavg()[0]),
-                                       {"model": soil.model, "cohesion_pa": soil.cohesion,
-                                        "friction_angle_deg": math.degrees(soil.friction_angle),
-                                        "dilation_angle_deg": math.degrees(soil.dilation_angle)}, case)
+                                       res.wall_time, cpu, (load0, os.getloadavg()[0]), soil_summary(soil), case)
