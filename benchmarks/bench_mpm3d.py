@@ -19,7 +19,7 @@ import numpy as np
 
 from terramech.constants import GRAVITY
 from terramech.fe.roll.cases import RollingCase
-from terramech.fe.roll.cases3d import RollingCase3D, _grid3d
+from terramech.fe.roll.cases3d import RollingCase3D, _grid3d, rolling_controls_3d
 from terramech.fe.roll.contact import ContactLaw
 from terramech.fe.roll.kernels import SHAPE_CIRCLE
 from terramech.fe.roll.mpm3d import MpmModel3D
@@ -47,7 +47,8 @@ def main() -> None:
     body = RigidBody(SHAPE_CIRCLE, np.array([r, 0.0, 0.0, 0.0]), np.array([pc.start, grid.depth + r - 0.01]),
                      mass=0.5 * case.load / GRAVITY * 10, inertia=1.0, vx=lambda t: pc.velocity, vy=None,
                      omega=None, fy=lambda t: -0.5 * case.load)
-    model = MpmModel3D(grid, pc.soil, pc.controls, body=body, wheel=geo.shape_params(), contact=ContactLaw(0.5))
+    model = MpmModel3D(grid, pc.soil, rolling_controls_3d(pc.controls), body=body, wheel=geo.shape_params(),
+                       contact=ContactLaw(0.5))
     for _ in range(3):
         model.step()
     c0, w0 = time.process_time(), time.perf_counter()

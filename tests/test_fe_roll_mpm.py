@@ -161,6 +161,36 @@ def test_block_elastic_apex_smoothing_is_accepted_in_2d_and_refused_in_3d_and_mi
         MpmModel3D(grid, thesis_soil(), Controls(smoothing="block-elastic-apex"))
 
 
+def test_rolling_default_is_block_elastic_apex_in_2d_and_block_elastic_in_3d():
+    """The 2D rolling runs (``RollingCase``, ``fe roll run`` / ``compare``) default to the apex variant, which
+    removes block-elastic's apex ratchet (docs/fe_roll.md, roll8/roll9); the 3D rolling run (``RollingCase3D``,
+    ``fe roll run3d``) has no such scheme and runs the same protocol as ``"block-elastic"`` (ψ = 0: the total-strain
+    block, accepted by the 3D model), while ``run3d --smoothing block-elastic-apex`` is refused as a usage error."""
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+    from terramech.cli.fe_roll import roll
+    from terramech.fe.roll.cases import ROLLING_SMOOTHING, ROLLING_SMOOTHING_3D
+    from terramech.fe.roll.cases3d import rolling_controls_3d
+    from terramech.fe.roll.grid3d import Grid3D
+    from terramech.fe.roll.mpm3d import MpmModel3D
+
+    assert ROLLING_SMOOTHING == "block-elastic-apex" and ROLLING_SMOOTHING_3D == "block-elastic"
+    assert RollingCase().controls.smoothing == ROLLING_SMOOTHING
+    options = {name: next(p for p in roll.commands[name].params if p.name == "smoothing")
+               for name in ("run", "compare", "run3d")}
+    assert {name: opt.default for name, opt in options.items()} == {
+        "run": ROLLING_SMOOTHING, "compare": ROLLING_SMOOTHING, "run3d": ROLLING_SMOOTHING_3D}
+    assert ROLLING_SMOOTHING not in options["run3d"].type.choices  # so the call below cannot start a 3D run
+    ctrl3d = rolling_controls_3d(RollingCase().controls)
+    assert ctrl3d.smoothing == ROLLING_SMOOTHING_3D and ctrl3d.flip == RollingCase().controls.flip
+    grid = Grid3D(length=0.4, depth=0.2, half_width=0.2, cell=0.1, clearance=0.1)
+    assert MpmModel3D(grid, thesis_soil(0.25, math.radians(45.0)), ctrl3d).smooth == \
+        MpmModel3D(grid, thesis_soil(0.25, math.radians(45.0)), Controls(smoothing="block")).smooth
+    res = CliRunner().invoke(main, ["fe", "roll", "run3d", "--smoothing", "block-elastic-apex"])
+    assert res.exit_code == 2 and "block-elastic-apex" in res.output
+
+
 @pytest.mark.parametrize("backend", ["numba", "numpy"])
 def test_a_particle_outside_the_grid_stops_the_run_with_a_convergence_error(backend):
     """A particle beyond the ghost layers (or a NaN position) raises instead of writing outside the grid."""

@@ -8,6 +8,7 @@ beside the semi-analytical model, thesis Fig 6.14).  Quantities may carry units 
 
 from __future__ import annotations
 
+import functools
 import json
 from pathlib import Path
 
@@ -47,8 +48,16 @@ def roll() -> None:
     """Rolling rigid wheel on elastoplastic soil: plane-strain explicit MPM (column, punch, indent, run, compare)."""
 
 
-def _protocol_options(func):
-    """The rolling protocol options shared by ``run`` and ``compare`` (thesis §3.4 defaults)."""
+#: ``--smoothing`` choices of the rolling commands, the default first: 2D ``run`` / ``compare`` (default
+#: ``fe.roll.cases.ROLLING_SMOOTHING``) and 3D ``run3d`` (default ``fe.roll.cases.ROLLING_SMOOTHING_3D``; the 3D
+#: model has no apex variant, so ``run3d`` refuses that name).
+_SMOOTHINGS = ("block-elastic-apex", "block-elastic", "block", "nodal", "cell", "coarse", "none")
+_SMOOTHINGS_3D = _SMOOTHINGS[1:]
+
+
+def _protocol_options(func, smoothings=_SMOOTHINGS):
+    """The rolling protocol options shared by ``run``, ``compare`` and ``run3d`` (thesis §3.4 defaults);
+    ``smoothings``: the ``--smoothing`` choices, the default first."""
     for opt in reversed([
         click.option("--mode", type=click.Choice(["towed", "driven"]), default="towed", show_default=True),
         click.option("--slip", type=float, default=0.2, show_default=True,
@@ -68,9 +77,7 @@ def _protocol_options(func):
                      help="Side walls (thesis §3.4: fixed)."),
         click.option("--gravity-time", type=float, default=0.0, show_default=True,
                      help="Gravity ramp before rolling in d sqrt(rho/E) (thesis 60; 0: geostatic start)."),
-        click.option("--smoothing", type=click.Choice(["block-elastic", "block-elastic-apex", "block", "nodal", "cell",
-                                                          "coarse", "none"]),
-                     default="block-elastic", show_default=True,
+        click.option("--smoothing", type=click.Choice(list(smoothings)), default=smoothings[0], show_default=True,
                      help="Volumetric strain smoothing (see docs/fe_roll.md)."),
     ]):
         func = opt(func)
@@ -354,7 +361,7 @@ def indent_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_
 
 @roll.command("run3d")
 @_soil_options
-@_protocol_options
+@functools.partial(_protocol_options, smoothings=_SMOOTHINGS_3D)
 @click.option("--load-ratio", type=float, default=1.9, show_default=True, help="Q/(rho g b d^2), b the full width.")
 @click.option("--width", type=Quantity("length", "m"), default="16cm", show_default=True, help="Wheel width b.")
 @click.option("--fillet-ratio", type=float, default=0.05, show_default=True, help="Edge-fillet radius / d.")

@@ -46,11 +46,27 @@ def thesis_soil(cohesion_ratio: float = 1.25, friction_angle: float = 0.0, dilat
                    model=model)
 
 
-def rolling_controls(mass_scaling: float = 10.0, smoothing: str = "block-elastic") -> Controls:
+#: Volumetric smoothing of the 2D rolling runs (:func:`rolling_controls`, ``terramech fe roll run`` / ``compare``):
+#: block-elastic, except that a particle on the tension apex keeps its own volumetric rate (docs/fe_roll.md,
+#: "Block-elastic at the apex").  The 3D model has no such scheme; its rolling runs map this name to
+#: :data:`ROLLING_SMOOTHING_3D` (:func:`terramech.fe.roll.cases3d.run_rolling_3d`).
+ROLLING_SMOOTHING = "block-elastic-apex"
+#: Volumetric smoothing of the 3D rolling runs: ``"block-elastic"``, which the 3D model runs as the total-strain block
+#: for ψ = 0 (no apex ratchet there) and refuses for a dilatant soil (:mod:`terramech.fe.roll.mpm3d`).
+ROLLING_SMOOTHING_3D = "block-elastic"
+
+
+def rolling_controls(mass_scaling: float = 10.0, smoothing: str = ROLLING_SMOOTHING) -> Controls:
     """Numerical controls of the rolling runs: local damping 0.05, ``mass_scaling`` (default 10), FLIP 0.95 and
-    the volumetric ``smoothing`` (default ``"block-elastic"``, the validation default; the total-strain
-    ``"block"`` made a φ = 45°, ψ = 10° soil heave without bound, see :class:`~terramech.fe.roll.mpm.Controls`
-    and docs/fe_roll.md).
+    the volumetric ``smoothing`` (default :data:`ROLLING_SMOOTHING`, ``"block-elastic-apex"``).
+
+    Why this smoothing (docs/fe_roll.md): the total-strain ``"block"`` made a φ = 45°, ψ = 10° soil heave without
+    bound (dilation handed to the elastic particles of a block); ``"block-elastic"`` fixed that but ratchets at the
+    tension apex (a particle that stays on the apex adds its block's mean volumetric rate to its own every step):
+    on the frictional soil (φ = 45°, c/(ρgd) = 0.25) it sprayed particles behind the wheel at 16 and 24 cells per
+    diameter and its F/Q 0.112 / 0.131 / 0.102 over 12 / 16 / 24 cells/d had no trend.  The apex variant is
+    block-elastic everywhere but at the apex (identical for a soil without apex, e.g. the cohesive φ = 0 soil):
+    no spray, F/Q 0.125 / 0.105 / 0.095, monotonic.
 
     Pure FLIP (the validation default, no numerical viscosity) is unstable over the ~10⁴-step rolling runs:
     the particle velocity noise grows (8 cells per diameter: the kinetic energy rose from 1 to 100 J/m and the

@@ -17,14 +17,14 @@ from __future__ import annotations
 
 import math
 import time as _time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
 from ...constants import GRAVITY
 from ...errors import ParameterError, check_range
-from .cases import (ColumnCase, ColumnResult, Progress, RollingCase, RollingResult, WheelGeometry, press, roll,
-                    thesis_soil)
+from .cases import (ROLLING_SMOOTHING, ROLLING_SMOOTHING_3D, ColumnCase, ColumnResult, Progress, RollingCase,
+                    RollingResult, WheelGeometry, press, roll, thesis_soil)
 from .contact import ContactLaw
 from .grid3d import Grid3D
 from .kernels import SHAPE_CIRCLE
@@ -236,7 +236,9 @@ class RollingCase3D:
         velocity, soil block length and depth, start, load ramp and run time [T*], grid ``cells_per_diameter``
         (h along x and y), friction, rotary inertia and vertical damping ratios, numerical controls, steady-state
         window and tolerance, records, frames, side walls, gravity time; its ``wheel.diameter`` is d and its
-        ``soil`` the soil.
+        ``soil`` the soil.  The 2D rolling default smoothing :data:`~terramech.fe.roll.cases.ROLLING_SMOOTHING`
+        (``"block-elastic-apex"``, which the 3D model does not have) runs as
+        :data:`~terramech.fe.roll.cases.ROLLING_SMOOTHING_3D` (:func:`rolling_controls_3d`).
     width : float
         Wheel width b [m].
     fillet_ratio : float
@@ -322,6 +324,16 @@ class RollingResult3D(RollingResult):
         return out
 
 
+def rolling_controls_3d(controls: Controls) -> Controls:
+    """The numerical controls a 3D rolling run uses for the protocol's ``controls``: the same, except that the 2D
+    rolling default smoothing ``"block-elastic-apex"`` becomes ``"block-elastic"`` (for ψ = 0 the 3D total-strain
+    block, which has no apex ratchet to remove; docs/fe_roll.md "Block-elastic at the apex").  A 3D model given
+    ``"block-elastic-apex"`` directly still refuses it (:class:`~terramech.fe.roll.mpm3d.MpmModel3D`)."""
+    if controls.smoothing == ROLLING_SMOOTHING:
+        return replace(controls, smoothing=ROLLING_SMOOTHING_3D)
+    return controls
+
+
 def run_rolling_3d(case: RollingCase3D, progress: Progress | None = None) -> RollingResult3D:
     """Roll the 3D wheel (thesis §3.4, half model) and return histories, steady state and the deformed surface.
 
@@ -336,7 +348,7 @@ def run_rolling_3d(case: RollingCase3D, progress: Progress | None = None) -> Rol
     d, r = geo.diameter, geo.radius
     grid = _grid3d(pc.length, pc.depth, case.soil_half_width, d, pc.cells_per_diameter, case.lateral_refinement,
                    pc.side)
-    ctrl = pc.controls
+    ctrl = rolling_controls_3d(pc.controls)
     tu = pc.time_unit
     t_grav = pc.gravity_time * tu
     t_load = t_grav + pc.load_ramp * tu
