@@ -53,8 +53,9 @@ def main(argv: list[str]) -> None:
         vals = [r[1][key] for r in runs]
         cells = [r[0] for r in runs]
         print(f"\n{label}: " + " / ".join(f"{v:.4f}" for v in vals))
-        print("  changes: " + ", ".join(f"{cells[k]}->{cells[k + 1]} {100 * (vals[k + 1] - vals[k]) / abs(vals[k]):+.1f} %"
-                                        for k in range(len(vals) - 1)))
+        steps = (f"{cells[k]}->{cells[k + 1]} {100 * (vals[k + 1] - vals[k]) / abs(vals[k]):+.1f} %"
+                 for k in range(len(vals) - 1))
+        print("  changes: " + ", ".join(steps))
         for k in range(len(vals) - 2):
             h = tuple(1.0 / c for c in reversed(cells[k:k + 3]))  # fine to coarse: h1 < h2 < h3
             f = tuple(reversed(vals[k:k + 3]))
