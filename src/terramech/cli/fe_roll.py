@@ -410,3 +410,76 @@ def run3d_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_r
         click.echo(json.dumps(to_jsonable(summary)))
         return
     emit_table(cols, csv_path=None, meta=summary, max_rows=20)
+
+
+@roll.command("indent3d")
+@click.option("--model", type=click.Choice(["mohr-coulomb", "drucker-prager"]), default="mohr-coulomb",
+              show_default=True, help="Yield criterion.")
+@click.option("--dp-match", default="thesis", show_default=True,
+              help="Drucker-Prager match to MC: thesis (Eq 3.12-3.13) or plane_strain, or any "
+                   "terramech.soil.matching match.")
+@click.option("--friction-angle", type=Quantity("angle", "deg"), default="45deg", show_default=True,
+              help="Friction angle phi.")
+@click.option("--cohesion-ratio", type=float, default=0.0125, show_default=True, help="c/(rho g d).")
+@click.option("--dilation-angle", type=Quantity("angle", "deg"), default="0deg", show_default=True,
+              help="Dilation angle psi (the 3D kernels take psi = 0 only with the default smoothing).")
+@click.option("--stiffness-ratio", type=float, default=1e3, show_default=True, help="E/(rho g d).")
+@click.option("--diameter", type=Quantity("length", "m"), default="0.53m", show_default=True,
+              help="Wheel diameter d.")
+@click.option("--width", type=Quantity("length", "m"), default="16cm", show_default=True, help="Wheel width b.")
+@click.option("--cells-per-diameter", type=int, default=8, show_default=True, help="Grid h = d / N (x and y).")
+@click.option("--lateral-refinement", type=int, default=2, show_default=True, help="Grid spacing along the axle h/k.")
+@click.option("--half-length", type=Quantity("length", "m"), default="1.06m", show_default=True,
+              help="Soil block from the axle plane (quarter model).")
+@click.option("--depth", type=Quantity("length", "m"), default="0.53m", show_default=True, help="Soil depth.")
+@click.option("--half-width", type=Quantity("length", "m"), default="0.53m", show_default=True,
+              help="Soil block from the wheel's mid-plane.")
+@click.option("--sinkage", type=float, default=0.1, show_default=True, help="Final s/d.")
+@click.option("--speed", type=float, default=0.05, show_default=True, help="Wheel speed [m/s].")
+@click.option("--records", type=int, default=40, show_default=True, help="Records over the push.")
+@click.option("--friction", type=float, default=0.5, show_default=True, help="Wheel-soil friction.")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--json", "as_json", is_flag=True)
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False, path_type=Path),
+              help="Q/(rho g b d^2) against s/d.")
+def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle, stiffness_ratio, diameter, width,
+                 cells_per_diameter, lateral_refinement, half_length, depth, half_width, sinkage, speed, records,
+                 friction, csv_path, as_json, plot_path) -> None:
+    """Rigid wheel of width b pressed into the soil in 3D (quarter model, explicit MPM; design note case 5).
+
+    Defaults: the thesis's frictional soil (Fig 3.9: phi 45deg, psi 0, c/(rho g d) 0.0125), b/d 0.3, to s/d 0.1,
+    with the plane-strain indentation controls (FLIP 0.95, damping 0.05, no mass scaling).  Measured curves, costs
+    and what holds: docs/fe_roll_3d.md, "Frictional indentation in 3D (MC against DP, thesis match)".
+    """
+    from ..errors import TerramechError
+    from ..fe.soil.frictional import FrictionalIndentation3D, run_frictional_indentation_3d
+
+    try:
+        case = FrictionalIndentation3D(model=model, match=dp_match, cells_per_diameter=cells_per_diameter,
+                                       lateral_refinement=lateral_refinement, speed=speed,
+                                       max_sinkage_ratio=sinkage, records=records, cohesion_ratio=cohesion_ratio,
+                                       friction_angle=friction_angle, dilation_angle=dilation_angle,
+                                       diameter=diameter, stiffness_ratio=stiffness_ratio, width=width,
+                                       friction=friction, half_length=half_length, depth=depth,
+                                       half_width=half_width)
+        res = run_frictional_indentation_3d(case, progress=_progress("indent3d"))
+    except TerramechError as exc:
+        fail(exc)
+    summary = res.to_dict()
+    meta = {k: summary[k] for k in ("soil", "n_particles", "n_steps", "cell_m", "wall_s", "cpu_s", "load_average",
+                                    "window_means", "r_squared", "slope_ratio", "extent")}
+    if plot_path is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots()
+        label = model if model == "mohr-coulomb" else f"{model} ({dp_match} match)"
+        ax.plot(res.sinkage_ratio, res.load_ratio, "o-", ms=3, label=label)
+        ax.set_xlabel("s/d [-]")
+        ax.set_ylabel("Q/(rho g b d^2) [-]")
+        ax.legend()
+        save_figure(fig, plot_path)
+    emit_table({"s/d [-]": res.sinkage_ratio, "Q/(rho g b d^2) [-]": res.load_ratio}, csv_path=csv_path,
+               as_json=as_json, meta=meta)

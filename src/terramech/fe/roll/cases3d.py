@@ -191,7 +191,8 @@ class IndentationResult3D:
 
     Attributes: ``sinkage_ratio`` s/d [-], ``load`` Q [N] of the whole wheel (mean over each record interval),
     ``load_ratio`` Q/(ρ·g·b·d²) [-], ``n_particles``, ``n_steps``, ``wall_time``, ``cpu_time`` [s], ``cell``
-    (hx, hz) [m].
+    (hx, hz) [m], ``extent`` (:func:`mechanism_extent` of the final state: how far the moved and the yielded
+    soil reach, against the block, a check that the block does not confine the mechanism).
     """
 
     sinkage_ratio: np.ndarray
@@ -202,6 +203,33 @@ class IndentationResult3D:
     wall_time: float
     cpu_time: float
     cell: tuple[float, float]
+    extent: dict = field(default_factory=dict)
+
+
+def mechanism_extent(model: MpmModel3D, sinkage: float, displacement_fractions=(0.02, 0.05, 0.1),
+                     plastic_thresholds=(1e-4, 1e-3, 1e-2)) -> dict:
+    """How far the indentation mechanism reaches in a 3D quarter model [m], to judge whether the block confines it.
+
+    For each fraction f of ``displacement_fractions``, the particles that moved by more than f × ``sinkage`` (the
+    wheel's sinkage [m]); for each threshold of ``plastic_thresholds``, those whose accumulated plastic
+    multiplier (:attr:`MpmModel3D.plastic`, strain-like [-]) exceeds it.  Each set gives the largest initial x
+    (from the axle plane x = 0), depth below the surface and z (from the mid-plane z = 0) [m] (zeros for an
+    empty set).  ``block_m`` is the block's length, depth and half width [m]: a set that reaches a wall (within
+    a cell) is confined by it.
+    """
+    g = model.grid
+    x0 = model.x0
+    moved = np.linalg.norm(model.x - x0, axis=1)
+
+    def reach(sel):
+        if not np.any(sel):
+            return [0.0, 0.0, 0.0]
+        p = x0[sel]
+        return [float(p[:, 0].max()), float(g.depth - p[:, 1].min()), float(p[:, 2].max())]
+
+    return {"block_m": [g.length, g.depth, g.half_width],
+            "moved_m": {f"{f:g}": reach(moved > f * sinkage) for f in displacement_fractions},
+            "yielded_m": {f"{t:g}": reach(model.plastic > t) for t in plastic_thresholds}}
 
 
 def run_indentation_3d(case: IndentationCase3D, progress: Progress | None = None) -> IndentationResult3D:
@@ -219,7 +247,8 @@ def run_indentation_3d(case: IndentationCase3D, progress: Progress | None = None
     s, q, n_steps = press(model, body, case.max_sinkage_ratio * d, case.speed, case.records, 4.0, progress)
     scale = case.soil.density * GRAVITY * wheel.width * d * d
     return IndentationResult3D(s / d, q, q / scale, model.n_particles, n_steps, _time.perf_counter() - t0,
-                               _time.process_time() - c0, (grid.cell, grid.hz))
+                               _time.process_time() - c0, (grid.cell, grid.hz),
+                               mechanism_extent(model, float(s[-1]) if s.size else 0.0))
 
 
 # ----------------------------------------------------------------------------------------------------------------

@@ -11,9 +11,13 @@ curve to s/d = 0.1 is computed with the plane-strain material point method of :m
 - :class:`FrictionalIndentation` / :func:`run_frictional_indentation` — one curve, a pure function of a frozen
   input (a process pool can run several);
 - :func:`linearity` — the thesis's "quasi-linear" trend as two numbers (R² of a straight line, slope ratio of
-  the two halves).
+  the two halves);
+- :class:`FrictionalIndentation3D` / :func:`run_frictional_indentation_3d` — the same curve for the thesis's 3D
+  wheel of width b (quarter model of :func:`terramech.fe.roll.cases3d.run_indentation_3d`), where the 3D model
+  builds the Drucker-Prager cone of any match itself (docs/fe_roll_3d.md, "Frictional indentation in 3D").
 
-Forces are per metre of width (plane strain), so ``Q/(ρ·g·b·d²) = Q'/(ρ·g·d²)``.
+Plane-strain forces are per metre of width, so ``Q/(ρ·g·b·d²) = Q'/(ρ·g·d²)``; the 3D forces are those of the
+whole wheel of width b.
 """
 
 from __future__ import annotations
@@ -28,8 +32,9 @@ import numpy as np
 from ...errors import ParameterError, check_range
 from ...soil.matching import MATCHES, dp_to_mc, mc_to_dp
 
-__all__ = ["FrictionalIndentation", "FrictionalIndentationResult", "Linearity", "linearity", "mpm_soil",
-           "run_frictional_indentation", "soil_summary"]
+__all__ = ["FrictionalIndentation", "FrictionalIndentation3D", "FrictionalIndentationResult",
+           "FrictionalIndentationResult3D", "Linearity", "linearity", "mpm_soil", "run_frictional_indentation",
+           "run_frictional_indentation_3d", "soil_summary", "window_means"]
 
 #: The thesis's frictional indentation soil (thesis §3.3, Fig 3.9; design note case 5).
 FRICTION_ANGLE = math.radians(45.0)
@@ -279,3 +284,197 @@ def run_frictional_indentation(case: FrictionalIndentation, progress=None) -> Fr
     return FrictionalIndentationResult(res.sinkage_ratio, res.load_ratio, res.kinetic_energy, lin,
                                        res.n_particles, res.n_steps,
                                        res.wall_time, cpu, (load0, os.getloadavg()[0]), soil_summary(soil), case)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# 3D: the thesis's wheel of width b (quarter model)
+# ----------------------------------------------------------------------------------------------------------------
+#: The sinkage windows [s/d] of the MC/DP comparison (docs/fe_roll.md and docs/fe_roll_3d.md).
+WINDOWS = ((0.0, 0.02), (0.01, 0.04), (0.05, 0.1))
+
+
+def window_means(sinkage_ratio, load_ratio, windows=WINDOWS) -> dict[str, float]:
+    """Mean Q/(ρgbd²) [-] of a curve over each s/d window (:func:`terramech.fe.roll.cases.window_mean`: linear
+    interpolation from Q(0) = 0), keyed ``"low-high"``.  Windows reaching past the last record (by more than
+    0.1 %, the record spacing's rounding) are left out; the others end at most at the last record."""
+    from ..roll.cases import window_mean
+
+    s = np.asarray(sinkage_ratio, dtype=float)
+    end = float(s.max())
+    return {f"{lo:g}-{hi:g}": window_mean(s, load_ratio, lo, min(hi, end)) for lo, hi in windows
+            if hi <= end * 1.001}
+
+
+@dataclass(frozen=True)
+class FrictionalIndentation3D:
+    """Input of one frictional 3D MPM indentation curve: the thesis's wheel of width b (thesis §3.3, Fig 3.9).
+
+    Quarter model (:class:`terramech.fe.roll.cases3d.IndentationCase3D`): the axle plane x = 0 and the mid-plane
+    z = 0 are symmetry planes; the soil is ``half_length`` × ``depth`` × ``half_width`` [m].
+
+    Parameters
+    ----------
+    model : str
+        ``"mohr-coulomb"`` or ``"drucker-prager"``.
+    match : str
+        Drucker-Prager match (:func:`terramech.fe.roll.material3d.material_vector_3d`, any of
+        :data:`~terramech.soil.matching.MATCHES`): ``"thesis"`` (default; thesis Eq 3.12–3.13, tanβ = 2 sinφ,
+        d = 2c cosφ: in triaxial compression the MC of φ = 34.9° at φ = 45°) or ``"plane_strain"``.  Ignored for
+        Mohr-Coulomb.
+    cells_per_diameter : int
+        h = d/N along x and y.
+    lateral_refinement : int
+        z spacing h/k (k = 2: b/2 = 0.08 m is 2.4 cells at 8 cells/d).
+    speed, max_sinkage_ratio, records : float, float, int
+        Push speed [m/s], final s/d [-], records over the push.
+    cohesion_ratio, friction_angle, dilation_angle, diameter, stiffness_ratio : float
+        c/(ρgd) [-], φ, ψ [rad], d [m], E/(ρgd) [-] (thesis: 1.25·10⁻², 45°, 0, 0.53 m, 10³).
+    width, fillet_ratio : float
+        Wheel width b [m] (0.16: b/d = 0.3) and edge-fillet radius / d [-].
+    friction : float
+        Wheel–soil Coulomb friction [-] (0.5).
+    half_length, depth, half_width : float
+        Soil block of the quarter model [m] (each rounded to whole cells).
+    smoothing : str
+        Volumetric smoothing (``"block-elastic"``, taken as ``"block"`` in 3D for ψ = 0; or ``"block"``,
+        ``"cell"``, ``"none"``).  The other controls are :data:`terramech.fe.roll.cases.INDENTATION_CONTROLS`
+        (FLIP 0.95, damping 0.05, no mass scaling), those the plane-strain frictional runs use.
+    """
+
+    model: str = "mohr-coulomb"
+    match: str = "thesis"
+    cells_per_diameter: int = 8
+    lateral_refinement: int = 2
+    speed: float = 0.05
+    max_sinkage_ratio: float = 0.1
+    records: int = 40
+    cohesion_ratio: float = COHESION_RATIO
+    friction_angle: float = FRICTION_ANGLE
+    dilation_angle: float = 0.0
+    diameter: float = 0.53
+    stiffness_ratio: float = 1e3
+    width: float = 0.16
+    fillet_ratio: float = 0.05
+    friction: float = 0.5
+    half_length: float = 1.06
+    depth: float = 0.53
+    half_width: float = 0.53
+    smoothing: str = "block-elastic"
+
+    def __post_init__(self) -> None:
+        ctx = "FrictionalIndentation3D"
+        check_range("cells_per_diameter", self.cells_per_diameter, 2, 32, high_inclusive=True, context=ctx)
+        check_range("lateral_refinement", self.lateral_refinement, 1, 4, high_inclusive=True, context=ctx)
+        check_range("speed", self.speed, 0.0, None, low_inclusive=False, unit="m/s", context=ctx)
+        check_range("max_sinkage_ratio", self.max_sinkage_ratio, 0.0, 0.5, low_inclusive=False, context=ctx)
+        check_range("records", self.records, 3, None, context=ctx)
+        if self.match not in MATCHES:
+            raise ParameterError("match", self.match, "one of " + ", ".join(map(repr, MATCHES)), ctx)
+        for name in ("half_length", "depth"):
+            check_range(name, getattr(self, name), 0.5 * self.diameter, None, unit="m", context=ctx)
+        check_range("half_width", self.half_width, 0.5 * self.width + 0.5 * self.diameter, None, unit="m",
+                    context=ctx)
+        self.wheel  # validates width and fillet
+        self.soil  # validates the soil and the model
+
+    @property
+    def wheel(self):
+        """The :class:`~terramech.fe.roll.cases3d.WheelGeometry3D`."""
+        from ..roll.cases3d import WheelGeometry3D
+
+        return WheelGeometry3D(self.diameter, self.width, self.fillet_ratio)
+
+    @property
+    def soil(self):
+        """The Mohr-Coulomb soil (c, φ, ψ as given) with the yield criterion ``model``; the 3D model builds the
+        DP cone of ``match`` from it."""
+        return mpm_soil(self.model, "plane_strain", self.cohesion_ratio, self.friction_angle, self.dilation_angle,
+                        self.diameter, self.stiffness_ratio)
+
+    def soil_summary(self) -> dict:
+        """:func:`soil_summary` plus, for Drucker-Prager, the match, tanβ, d [Pa] and the Mohr-Coulomb φ [deg] and
+        c [Pa] whose triaxial-compression cone (tanβ = 6 sinφ/(3 − sinφ)) it is (for the thesis match at φ = 45°:
+        φ = 34.9°, docs/fe-soil.md)."""
+        soil = self.soil
+        out = soil_summary(soil)
+        if soil.model == "drucker-prager":
+            dp = mc_to_dp(soil.cohesion, soil.friction_angle, self.match, dilation_angle=soil.dilation_angle)
+            tc = dp_to_mc(dp.beta, dp.d, "triaxial_compression")
+            out.update(dp_match=self.match, tan_beta=math.tan(dp.beta), d_pa=dp.d,
+                       triaxial_compression_phi_deg=math.degrees(tc.friction_angle),
+                       triaxial_compression_cohesion_pa=tc.cohesion)
+        return out
+
+
+@dataclass(frozen=True)
+class FrictionalIndentationResult3D:
+    """One frictional 3D curve: ``sinkage_ratio`` s/d [-], ``load_ratio`` Q/(ρgbd²) [-] of the whole wheel,
+    ``linearity`` over s/d 0–``max_sinkage_ratio``, ``window_means`` (:data:`WINDOWS`), ``n_particles``,
+    ``n_steps``, ``wall_time`` / ``cpu_time`` [s], ``load_average`` (1-min, before and after), ``cell`` (h, h_z)
+    [m], ``extent`` (:func:`terramech.fe.roll.cases3d.mechanism_extent`), ``soil``
+    (:meth:`FrictionalIndentation3D.soil_summary`), ``case``."""
+
+    sinkage_ratio: np.ndarray
+    load_ratio: np.ndarray
+    linearity: Linearity
+    window_means: dict
+    n_particles: int
+    n_steps: int
+    wall_time: float
+    cpu_time: float
+    load_average: tuple[float, float]
+    cell: tuple[float, float]
+    extent: dict
+    soil: dict
+    case: FrictionalIndentation3D
+
+    def to_dict(self) -> dict:
+        """A JSON-ready summary (the curve rounded to 4 decimals)."""
+        return {"case": asdict(self.case), "soil": self.soil,
+                "sinkage_ratio": [round(float(v), 5) for v in self.sinkage_ratio],
+                "load_ratio": [round(float(v), 4) for v in self.load_ratio],
+                "window_means": {k: round(m, 4) for k, m in self.window_means.items()},
+                "r_squared": self.linearity.r_squared, "slope_ratio": self.linearity.slope_ratio,
+                "n_particles": self.n_particles, "n_steps": self.n_steps, "cell_m": list(self.cell),
+                "wall_s": round(self.wall_time, 1), "cpu_s": round(self.cpu_time, 1),
+                "load_average": self.load_average, "extent": self.extent}
+
+
+def run_frictional_indentation_3d(case: FrictionalIndentation3D, progress=None) -> FrictionalIndentationResult3D:
+    """Press the 3D wheel of width b into the frictional soil with the 3D MPM and return Q/(ρgbd²)–s/d.
+
+    Controls: :data:`~terramech.fe.roll.cases.INDENTATION_CONTROLS` (FLIP 0.95, damping 0.05, no mass scaling)
+    with ``case.smoothing``.  What was measured with it (block sizes, grids 8/12 cells/d, MC against DP of both
+    matches, against plane strain and the Vesić/De Beer estimate): docs/fe_roll_3d.md, "Frictional indentation
+    in 3D (MC against DP, thesis match)".
+
+    Parameters
+    ----------
+    case : FrictionalIndentation3D
+        The input.
+    progress : callable, optional
+        Called with the fraction done (0…1).
+
+    Returns
+    -------
+    FrictionalIndentationResult3D
+    """
+    from ..roll.cases import INDENTATION_CONTROLS
+    from ..roll.cases3d import IndentationCase3D, run_indentation_3d
+
+    controls = replace(INDENTATION_CONTROLS, smoothing=case.smoothing)
+    load0 = os.getloadavg()[0]
+    res = run_indentation_3d(IndentationCase3D(wheel=case.wheel, soil=case.soil, dp_match=case.match,
+                                               cells_per_diameter=case.cells_per_diameter,
+                                               lateral_refinement=case.lateral_refinement,
+                                               half_length=case.half_length, depth=case.depth,
+                                               half_width=case.half_width, max_sinkage_ratio=case.max_sinkage_ratio,
+                                               speed=case.speed, friction=case.friction, controls=controls,
+                                               records=case.records),
+                             progress=progress)
+    end = min(case.max_sinkage_ratio, float(res.sinkage_ratio[-1]))
+    lin = linearity(res.sinkage_ratio, res.load_ratio, 0.0, end)
+    return FrictionalIndentationResult3D(res.sinkage_ratio, res.load_ratio, lin,
+                                         window_means(res.sinkage_ratio, res.load_ratio), res.n_particles,
+                                         res.n_steps, res.wall_time, res.cpu_time, (load0, os.getloadavg()[0]),
+                                         res.cell, res.extent, case.soil_summary(), case)

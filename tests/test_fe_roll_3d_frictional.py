@@ -1,0 +1,136 @@
+"""Frictional rigid-wheel indentation in 3D by the MPM: Mohr-Coulomb against Drucker-Prager (thesis match)
+(design note soil case 5, issue 6; docs/fe_roll_3d.md, "Frictional indentation in 3D (MC against DP, thesis
+match)").
+
+Soil: φ = 45°, ψ = 0, c/(ρgd) = 1.25·10⁻², E/(ρgd) = 10³ (thesis §3.3, Fig 3.9); wheel d = 0.53 m, b/d = 0.3,
+friction 0.5.  Default tests: why the order of MC and the thesis-match DP flips from plane strain to 3D, at a
+point through the 3D MPM's own stress update; the window measure; input checks; the ``indent3d`` command on a
+tiny grid.  The 3D curves (minutes of CPU) are marked slow.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("numba")
+
+from terramech.errors import ParameterError  # noqa: E402
+from terramech.fe.roll.material3d import material_vector_3d, stress_update_3d  # noqa: E402
+from terramech.fe.soil.frictional import (FrictionalIndentation3D, linearity,  # noqa: E402
+                                          run_frictional_indentation_3d, window_means)
+from terramech.soil.matching import dp_to_mc, mc_to_dp  # noqa: E402
+
+
+def _triaxial_compression(soil, dp_match, steps=400, strain_step=-2e-5):
+    """σyy [Pa] along a triaxial compression (σxx = σzz held at their K0 value, σyy = −1 kPa at the start: the
+    MPM's geostatic state) through the 3D MPM's stress update (Newton on the lateral strain Δεxx = Δεzz)."""
+    kind, mp = material_vector_3d(soil, dp_match)
+    sig = np.array([-1000.0 * soil.k0, -1000.0, -1000.0 * soil.k0, 0.0, 0.0, 0.0])
+
+    def trial(dx):
+        s = sig.copy()
+        stress_update_3d(kind, mp, np.array([dx, strain_step, dx, 0.0, 0.0, 0.0]), s)
+        return s
+
+    for _ in range(steps):
+        dx = 0.0
+        for _ in range(40):
+            s = trial(dx)
+            res = s[0] - sig[0]
+            if abs(res) < 1e-7:
+                break
+            dx -= res / ((trial(dx + 1e-9)[0] - s[0]) / 1e-9)
+        sig = trial(dx)
+    return sig
+
+
+def test_thesis_match_dp_is_weaker_than_mc_in_triaxial_compression_where_3d_stress_states_go():
+    """Why MC can lie above the thesis-match DP in 3D (thesis Fig 3.9: "the MC failure criterion seems to
+    overestimate") while it lies below it in plane strain (docs/fe_roll.md: the thesis cone is the plane-strain MC
+    of φ* = 54.7°).  In triaxial compression (σ2 = σ3, the stress state under a narrow footing's centre line)
+    the thesis cone tanβ = 2 sinφ, d = 2c cosφ is the Mohr-Coulomb of tanβ = 6 sinφ'/(3 − sinφ'): φ' = 34.9°,
+    c' = 0.698 c at φ = 45° (docs/fe-soil.md).  Through the 3D MPM's own stress update, at constant σ3 from the
+    K0 state, both laws reach σ1 = Kp σ3 + 2c√Kp of their own (φ, c) within 0.1 %, so MC/DP = 1.63 here.
+    Also checked: the summary of the 3D case reports that φ'."""
+    case = FrictionalIndentation3D(model="drucker-prager", match="thesis")
+    soil_dp, soil_mc = case.soil, FrictionalIndentation3D().soil
+    dp = mc_to_dp(soil_dp.cohesion, soil_dp.friction_angle, "thesis")
+    tc = dp_to_mc(dp.beta, dp.d, "triaxial_compression")
+    assert math.degrees(tc.friction_angle) == pytest.approx(34.906, abs=1e-3)
+    assert tc.cohesion / soil_dp.cohesion == pytest.approx(0.698, abs=1e-3)
+    assert case.soil_summary()["triaxial_compression_phi_deg"] == pytest.approx(math.degrees(tc.friction_angle))
+    sigma3 = 1000.0 * soil_mc.k0
+
+    def limit(c, phi):
+        kp = (1 + math.sin(phi)) / (1 - math.sin(phi))
+        return kp * sigma3 + 2 * c * math.sqrt(kp)
+
+    mc = -_triaxial_compression(soil_mc, "thesis")
+    th = -_triaxial_compression(soil_dp, "thesis")
+    np.testing.assert_allclose([mc[0], mc[2], th[0], th[2]], sigma3, rtol=1e-6)  # σ3 held
+    assert mc[1] == pytest.approx(limit(soil_mc.cohesion, soil_mc.friction_angle), rel=1e-3)
+    assert th[1] == pytest.approx(limit(tc.cohesion, tc.friction_angle), rel=1e-3)
+    assert mc[1] / th[1] == pytest.approx(1.63, abs=0.01)
+
+
+def test_window_means_of_a_straight_line_are_its_midpoint_values():
+    """:func:`window_means` on a closed form: Q = k·s has the mean k·(low + high)/2 over [low, high] (exact
+    for linear interpolation); windows past the last record are left out, not extrapolated."""
+    s = np.linspace(0.0025, 0.1, 40)
+    means = window_means(s, 7.0 * s)
+    assert list(means) == ["0-0.02", "0.01-0.04", "0.05-0.1"]
+    np.testing.assert_allclose(list(means.values()), [0.07, 0.175, 0.525], rtol=1e-9)
+    assert list(window_means(s[:15], 7.0 * s[:15])) == ["0-0.02"]
+
+
+def test_frictional_3d_indentation_input_rejects_bad_values():
+    """Bad input is refused with the name of the parameter and what is allowed."""
+    with pytest.raises(ParameterError, match="match"):
+        FrictionalIndentation3D(match="no-such-match")
+    with pytest.raises(ParameterError, match="half_width"):
+        FrictionalIndentation3D(half_width=0.3)  # < b/2 + d/2: no room for the soil pushed sideways
+    with pytest.raises(ParameterError, match="lateral_refinement"):
+        FrictionalIndentation3D(lateral_refinement=5)
+    with pytest.raises(ParameterError, match="model"):
+        FrictionalIndentation3D(model="tresca")
+
+
+def _cli(*args):
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    return CliRunner().invoke(main, ["fe", "roll", "indent3d", "--cells-per-diameter", "4", "--lateral-refinement",
+                                     "1", "--sinkage", "0.02", "--records", "8", *args])
+
+
+def test_cli_roll_indent3d_runs_the_thesis_match_dp_on_a_tiny_grid(tmp_path):
+    """``terramech fe roll indent3d`` (4 cells/d, 1 024 particles, s/d 0 … 0.02, about 1 s CPU once compiled):
+    the load of the whole wheel rises with the sinkage (last quarter of the records above the first), the
+    summary reports the soil run (thesis match: the triaxial-compression MC φ' = 34.9°), the window mean of
+    the printed curve, the counts and the mechanism's extent inside the block; the CSV holds the same curve;
+    a plot is written; a bad match is a usage error (exit code 2)."""
+    csv = tmp_path / "curve.csv"
+    res = _cli("--model", "drucker-prager", "--json", "--csv", str(csv), "--plot", str(tmp_path / "q.png"))
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.stdout.strip().splitlines()[-1])
+    s, q = np.array(out["s/d [-]"]), np.array(out["Q/(rho g b d^2) [-]"])
+    assert s[-1] == pytest.approx(0.02, rel=0.01)
+    assert np.mean(q[-2:]) > np.mean(q[:2]) >= 0.0
+    meta = out["meta"]
+    assert meta["soil"]["dp_match"] == "thesis"
+    assert meta["soil"]["triaxial_compression_phi_deg"] == pytest.approx(34.906, abs=1e-3)
+    assert meta["window_means"]["0-0.02"] == pytest.approx(window_means(s, q)["0-0.02"], rel=1e-3)
+    assert meta["n_particles"] == 16 * 8 * 8  # 1.06 × 0.53 × 0.53 m at h = h_z = d/4, 2³ per cell
+    for reach in meta["extent"]["moved_m"].values():
+        assert all(0.0 <= r <= b for r, b in zip(reach, meta["extent"]["block_m"]))
+    table = np.genfromtxt(csv, delimiter=",", names=True)
+    np.testing.assert_allclose(table[table.dtype.names[1]], q, rtol=1e-4, atol=1e-4)
+    assert (tmp_path / "q.png").exists()
+    bad = _cli("--model", "drucker-prager", "--dp-match", "nope")
+    assert bad.exit_code == 2
+    assert "thesis" in bad.output
