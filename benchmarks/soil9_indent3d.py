@@ -30,6 +30,65 @@ def _summarise(path: str) -> None:
               f"{r['r_squared']:.3f}, {r['slope_ratio']:.2f} | {mv} |")
 
 
+def _plot(path: str, out: str) -> None:
+    """Q/(ρgbd²)–s/d of every run in ``path`` (one line each), to ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for line in open(path):
+        if not line.strip():
+            continue
+        r = json.loads(line)
+        c = r["case"]
+        name = "MC" if c["model"] == "mohr-coulomb" else f"DP ({c['match']})"
+        blk = "" if c["half_length"] == 1.06 else f", block {c['half_length']}×{c['depth']}×{c['half_width']} m"
+        style = "-" if c["model"] == "mohr-coulomb" else "--"
+        ax.plot(r["sinkage_ratio"], r["load_ratio"], style,
+                label=f"{name}, {c['cells_per_diameter']} cells/d, k={c['lateral_refinement']}{blk}")
+    ax.set_xlabel("s/d [-]")
+    ax.set_ylabel("Q/(ρ g b d²) [-]")
+    ax.set_title("3D MPM, frictional soil (φ 45°, ψ 0, c/(ρgd) 0.0125), b/d 0.3")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+
+
+def shape_ratio(sinkage_ratio, diameter: float = 0.53, width: float = 0.16):
+    """Q_3D / (b · Q'_ps) of the De Beer / Vesić shape estimate in docs/fe-soil.md ("3D frictional: an estimate"):
+    sγ·B²·L / (c_l²·b) with c_l = 2√(s(d − s)) the chord, B = min(c_l, b), L = max(c_l, b), sγ = 1 − 0.4 B/L [-]."""
+    import numpy as np
+
+    s = np.asarray(sinkage_ratio, float) * diameter
+    cl = 2.0 * np.sqrt(s * (diameter - s))
+    lo, hi = np.minimum(cl, width), np.maximum(cl, width)
+    return (1.0 - 0.4 * lo / hi) * lo**2 * hi / (cl**2 * width)
+
+
+def _plane_strain(path: str) -> None:
+    """The plane-strain large-block curves (3.2 m × 1.0 m) of ``path`` (docs/fe_roll.md): window means, Q at
+    the last record, and the same times the shape estimate :func:`shape_ratio` (what a 3D wheel of b/d 0.3
+    would carry by the shape alone)."""
+    import numpy as np
+
+    from terramech.fe.soil.frictional import window_means
+
+    print("| plane strain run | cells/d | window means | Q at s/d 0.1 | × shape estimate: window means | at 0.1 |")
+    for line in open(path):
+        r = json.loads(line)
+        c = r.get("case")
+        if c is None or c["length"] != 3.2 or c.get("speed") != 0.05:
+            continue
+        sd, q = np.array(r["sinkage_ratio"]), np.array(r["load_ratio"])
+        est = q * shape_ratio(sd, c["diameter"])
+        name = "MC" if c["model"] == "mohr-coulomb" else f"DP ({c['match']})"
+        w = " / ".join(f"{v:.3f}" for v in window_means(sd, q).values())
+        we = " / ".join(f"{v:.3f}" for v in window_means(sd, est).values())
+        print(f"| {name} | {c['cells_per_diameter']} | {w} | {q[-1]:.2f} | {we} | {est[-1]:.2f} |")
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("model", nargs="?", choices=["mohr-coulomb", "drucker-prager"])
@@ -44,9 +103,17 @@ def main(argv=None) -> None:
     ap.add_argument("--speed", type=float, default=0.05)
     ap.add_argument("--json-out")
     ap.add_argument("--summarise")
+    ap.add_argument("--plot", help="with --summarise: draw every curve of the file to this PNG")
+    ap.add_argument("--plane-strain", help="print the plane-strain large-block curves of this JSONL file with the "
+                                           "shape estimate")
     a = ap.parse_args(argv)
+    if a.plane_strain:
+        _plane_strain(a.plane_strain)
+        return
     if a.summarise:
         _summarise(a.summarise)
+        if a.plot:
+            _plot(a.summarise, a.plot)
         return
     if a.model is None:
         ap.error("model required")

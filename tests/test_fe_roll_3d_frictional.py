@@ -134,3 +134,14 @@ def test_cli_roll_indent3d_runs_the_thesis_match_dp_on_a_tiny_grid(tmp_path):
     bad = _cli("--model", "drucker-prager", "--dp-match", "nope")
     assert bad.exit_code == 2
     assert "thesis" in bad.output
+
+
+# ------------------------------------------------------------------------------------------------ the 3D curves
+@pytest.fixture(scope="module")
+def curves_3d():
+    """MC and the thesis-match DP at the cheapest setting that shows the trends: 8 cells/d, h_z = h (lateral
+    refinement 1), the 1.06 × 0.53 × 0.53 m quarter block, s/d 0 … 0.1, 40 records (8 192 particles, 4 462 steps;
+    measured 149 s CPU for MC, 66 s for DP)."""
+    return {key: run_frictional_indentation_3d(FrictionalIndentation3D(model=model, match="thesis",
+                                                                       cells_per_diameter=8, lateral_refinement=1))
+            for key, model in (("mc", "mohr-coulomb"), ("dp_thesis", "drucker-prager"))}
