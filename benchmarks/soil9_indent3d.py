@@ -20,6 +20,9 @@ def _summarise(path: str) -> None:
     for r in rows:
         c = r["case"]
         name = c["model"] + ("" if c["model"] == "mohr-coulomb" else f" ({c['match']})")
+        for key, default in (("cfl", 0.3), ("flip", 0.95)):
+            if c.get(key, default) != default:
+                name += f", {key} {c[key]}"
         w = " / ".join(f"{v:.3f}" for v in r["window_means"].values())
         mv = ", ".join(f"{v:.2f}" for v in r["extent"]["moved_m"]["0.05"])
         blk = " × ".join(f"{v:.2f}" for v in r["extent"]["block_m"])
@@ -101,6 +104,8 @@ def main(argv=None) -> None:
     ap.add_argument("--sinkage", type=float, default=0.1)
     ap.add_argument("--records", type=int, default=40)
     ap.add_argument("--speed", type=float, default=0.05)
+    ap.add_argument("--cfl", type=float, default=0.3)
+    ap.add_argument("--flip", type=float, default=0.95)
     ap.add_argument("--json-out")
     ap.add_argument("--summarise")
     ap.add_argument("--plot", help="with --summarise: draw every curve of the file to this PNG")
@@ -122,7 +127,7 @@ def main(argv=None) -> None:
     case = FrictionalIndentation3D(model=a.model, match=a.match, cells_per_diameter=a.cells,
                                    lateral_refinement=a.lateral, half_length=a.half_length, depth=a.depth,
                                    half_width=a.half_width, max_sinkage_ratio=a.sinkage, records=a.records,
-                                   speed=a.speed)
+                                   speed=a.speed, cfl=a.cfl, flip=a.flip)
     last = [-1]
 
     def progress(frac):

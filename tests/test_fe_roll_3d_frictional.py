@@ -137,11 +137,54 @@ def test_cli_roll_indent3d_runs_the_thesis_match_dp_on_a_tiny_grid(tmp_path):
 
 
 # ------------------------------------------------------------------------------------------------ the 3D curves
+def _ratio(a, b, low, high):
+    from terramech.fe.roll.cases import window_ratio
+
+    return window_ratio(a.sinkage_ratio, a.load_ratio, b.sinkage_ratio, b.load_ratio, low, high)
+
+
 @pytest.fixture(scope="module")
-def curves_3d():
-    """MC and the thesis-match DP at the cheapest setting that shows the trends: 8 cells/d, h_z = h (lateral
-    refinement 1), the 1.06 × 0.53 × 0.53 m quarter block, s/d 0 … 0.1, 40 records (8 192 particles, 4 462 steps;
-    measured 149 s CPU for MC, 66 s for DP)."""
+def curves_k1():
+    """MC and the thesis-match DP at the cheapest setting that shows the MC/DP order: 8 cells/d, h_z = h
+    (lateral refinement 1), the 1.06 × 0.53 × 0.53 m quarter block, s/d 0 … 0.1, 40 records (8 192 particles,
+    4 462 steps; measured 149 s CPU for MC, 66 s for DP)."""
     return {key: run_frictional_indentation_3d(FrictionalIndentation3D(model=model, match="thesis",
                                                                        cells_per_diameter=8, lateral_refinement=1))
             for key, model in (("mc", "mohr-coulomb"), ("dp_thesis", "drucker-prager"))}
+
+
+@pytest.mark.slow
+def test_in_3d_mc_lies_above_the_thesis_match_dp_and_close_to_it_at_small_sinkage(curves_k1):
+    """Thesis §3.3 (Fig 3.9, 3D wheel b/d 0.3, frictional soil): "the MC failure criterion seems to overestimate
+    the expected results", and "for small values of vertical displacements there is good agreement" between MC
+    and DP.  In plane strain the thesis-match DP is the far stronger law (MC/DP 0.79–0.92 on the large block,
+    docs/fe_roll.md); in 3D the order is the thesis's (the point test above: in triaxial compression the thesis
+    cone is the MC of φ' = 34.9°).
+
+    Window means (:func:`~terramech.fe.roll.cases.window_ratio`), measured MC/DP at 8 cells/d:
+    h_z = h: 1.10 / 1.10 / 1.08 over s/d 0–0.02 / 0.01–0.04 / 0.05–0.1; h_z = h/2: 1.19 / 1.25 / 1.60.
+    Asserted on the cheap grid: MC above DP in every window (> 1.0: the order, which both grids show; the size of
+    the excess is not converged, it grew by 0.5 from h_z = h to h/2 over 0.05–0.1) and, at small sinkage
+    (0–0.02), within 1.3: the h/2 value (1.19) plus the change that refinement made (+0.09) again."""
+    mc, dp = curves_k1["mc"], curves_k1["dp_thesis"]
+    for low, high in ((0.0, 0.02), (0.01, 0.04), (0.05, 0.0999)):
+        assert _ratio(mc, dp, low, high) > 1.0
+    assert _ratio(mc, dp, 0.0, 0.02) < 1.3
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured: on the resolved lateral grids the 3D curve steepens (slope "
+                   "ratio 1.94 at h_z = h/2, 1.90 at h/3), beyond the 1.83 of a surcharge-dominated s^1.5; "
+                   "quasi-linear (0.88) only at h_z = h, where b/2 is 1.2 cells (docs/fe_roll_3d.md)")
+def test_3d_thesis_match_dp_rises_quasi_linearly_on_a_lateral_grid_that_resolves_the_wheel():
+    """Thesis §3.3: on the frictional soil "the vertical force varies in a quasi-linear way with sinkage".  The
+    criterion of tests/test_fe_frictional_indent.py: slope ratio of the two halves of s/d 0 … 0.1
+    (:func:`linearity`) in (0.75, 1.83) — a straight line's 1 less a quarter for the contact staircase, up to
+    the s^1.5 of a pure surcharge term — R² > 0.95 against scatter.  Run at 8 cells/d with h_z = h/2 (b/2 = 2.4
+    cells; 16 384 particles, 8 924 steps, 265 s CPU).  Measured: slope ratio 1.94, R² 0.973 (h_z = h/3: 1.90;
+    h_z = h: 0.88, but that grid does not resolve the wheel's half width and its load over s/d 0.05–0.1 is 44 %
+    below the h/2 one)."""
+    res = run_frictional_indentation_3d(FrictionalIndentation3D(model="drucker-prager", match="thesis",
+                                                                cells_per_diameter=8, lateral_refinement=2))
+    assert res.linearity.r_squared > 0.95
+    assert 0.75 < res.linearity.slope_ratio < 1.83

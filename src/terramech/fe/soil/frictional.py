@@ -338,7 +338,11 @@ class FrictionalIndentation3D:
     smoothing : str
         Volumetric smoothing (``"block-elastic"``, taken as ``"block"`` in 3D for ψ = 0; or ``"block"``,
         ``"cell"``, ``"none"``).  The other controls are :data:`terramech.fe.roll.cases.INDENTATION_CONTROLS`
-        (FLIP 0.95, damping 0.05, no mass scaling), those the plane-strain frictional runs use.
+        (FLIP 0.95, damping 0.05, no mass scaling), those the plane-strain frictional runs use, with
+    cfl, flip : float
+        Courant number (Δt = cfl·min(h, h_z)/c_p) and FLIP fraction [-] (defaults: those of
+        ``INDENTATION_CONTROLS``, 0.3 and 0.95; others for diagnosis: the PIC part is a viscosity that acts every
+        step, so a smaller Δt — a finer h_z — makes it larger, docs/fe_roll_3d.md).
     """
 
     model: str = "mohr-coulomb"
@@ -360,6 +364,8 @@ class FrictionalIndentation3D:
     depth: float = 0.53
     half_width: float = 0.53
     smoothing: str = "block-elastic"
+    cfl: float = 0.3
+    flip: float = 0.95
 
     def __post_init__(self) -> None:
         ctx = "FrictionalIndentation3D"
@@ -462,7 +468,7 @@ def run_frictional_indentation_3d(case: FrictionalIndentation3D, progress=None) 
     from ..roll.cases import INDENTATION_CONTROLS
     from ..roll.cases3d import IndentationCase3D, run_indentation_3d
 
-    controls = replace(INDENTATION_CONTROLS, smoothing=case.smoothing)
+    controls = replace(INDENTATION_CONTROLS, smoothing=case.smoothing, cfl=case.cfl, flip=case.flip)
     load0 = os.getloadavg()[0]
     res = run_indentation_3d(IndentationCase3D(wheel=case.wheel, soil=case.soil, dp_match=case.match,
                                                cells_per_diameter=case.cells_per_diameter,
