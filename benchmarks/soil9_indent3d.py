@@ -20,7 +20,7 @@ def _summarise(path: str) -> None:
     for r in rows:
         c = r["case"]
         name = c["model"] + ("" if c["model"] == "mohr-coulomb" else f" ({c['match']})")
-        for key, default in (("cfl", 0.3), ("flip", 0.95)):
+        for key, default in (("cfl", 0.3), ("flip", 0.95), ("speed", 0.05)):
             if c.get(key, default) != default:
                 name += f", {key} {c[key]}"
         w = " / ".join(f"{v:.3f}" for v in r["window_means"].values())
@@ -41,6 +41,7 @@ def _plot(path: str, out: str) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
+    count = 0
     for line in open(path):
         if not line.strip():
             continue
@@ -49,8 +50,12 @@ def _plot(path: str, out: str) -> None:
         name = "MC" if c["model"] == "mohr-coulomb" else f"DP ({c['match']})"
         blk = "" if c["half_length"] == 1.06 else f", block {c['half_length']}×{c['depth']}×{c['half_width']} m"
         style = "-" if c["model"] == "mohr-coulomb" else "--"
-        ax.plot(r["sinkage_ratio"], r["load_ratio"], style,
+        for key, default in (("cfl", 0.3), ("flip", 0.95), ("speed", 0.05)):
+            if c.get(key, default) != default:
+                blk += f", {key} {c[key]}"
+        ax.plot(r["sinkage_ratio"], r["load_ratio"], style, color=plt.cm.tab20(count % 20),
                 label=f"{name}, {c['cells_per_diameter']} cells/d, k={c['lateral_refinement']}{blk}")
+        count += 1
     ax.set_xlabel("s/d [-]")
     ax.set_ylabel("Q/(ρ g b d²) [-]")
     ax.set_title("3D MPM, frictional soil (φ 45°, ψ 0, c/(ρgd) 0.0125), b/d 0.3")

@@ -182,8 +182,10 @@ def test_3d_thesis_match_dp_rises_quasi_linearly_on_a_lateral_grid_that_resolves
     (:func:`linearity`) in (0.75, 1.83) — a straight line's 1 less a quarter for the contact staircase, up to
     the s^1.5 of a pure surcharge term — R² > 0.95 against scatter.  Run at 8 cells/d with h_z = h/2 (b/2 = 2.4
     cells; 16 384 particles, 8 924 steps, 265 s CPU).  Measured: slope ratio 1.94, R² 0.973 (h_z = h/3: 1.90;
-    h_z = h: 0.88, but that grid does not resolve the wheel's half width and its load over s/d 0.05–0.1 is 44 %
-    below the h/2 one)."""
+    on a 1.59 × 0.8 × 0.8 m block at h/2: 1.81, inside the band by 0.02; h_z = h: 0.88, but that grid does not
+    resolve the wheel's half width and its load over s/d 0.05–0.1 is 44 % below the h/2 one).  So the 3D curve
+    is convex, at or beyond the surcharge bound: the thesis's "quasi-linear" is not shown.  Note also that the
+    load level depends on the FLIP fraction and Δt by factors of 2–3 (docs/fe_roll_3d.md)."""
     res = run_frictional_indentation_3d(FrictionalIndentation3D(model="drucker-prager", match="thesis",
                                                                 cells_per_diameter=8, lateral_refinement=2))
     assert res.linearity.r_squared > 0.95
