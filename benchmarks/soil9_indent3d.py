@@ -16,7 +16,8 @@ import sys
 def _summarise(path: str) -> None:
     rows = [json.loads(line) for line in open(path) if line.strip()]
     print("| run | block [m] | cells/d, k | particles / steps | CPU / wall [s] | load avg | window means "
-          "0-0.02 / 0.01-0.04 / 0.05-0.1 | Q at the last record | R², slope ratio | moved > 5 % of s to (x, depth, z) [m] |")
+          "0-0.02 / 0.01-0.04 / 0.05-0.1 | Q at the last record | R², slope ratio | "
+          "moved > 5 % of s to (x, depth, z) [m] |")
     for r in rows:
         c = r["case"]
         name = c["model"] + ("" if c["model"] == "mohr-coulomb" else f" ({c['match']})")
@@ -83,7 +84,8 @@ def _plane_strain(path: str) -> None:
 
     from terramech.fe.soil.frictional import window_means
 
-    print("| plane strain run | cells/d | window means | Q at s/d 0.1 | × shape estimate: window means | at 0.1 |")
+    print("| plane strain run | cells/d | window means | Q at s/d 0.1 | × shape estimate: window means "
+          "| at 0.1 |")
     for line in open(path):
         r = json.loads(line)
         c = r.get("case")

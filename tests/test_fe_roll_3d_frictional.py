@@ -20,8 +20,8 @@ pytest.importorskip("numba")
 
 from terramech.errors import ParameterError  # noqa: E402
 from terramech.fe.roll.material3d import material_vector_3d, stress_update_3d  # noqa: E402
-from terramech.fe.soil.frictional import (FrictionalIndentation3D, linearity,  # noqa: E402
-                                          run_frictional_indentation_3d, window_means)
+from terramech.fe.soil.frictional import (FrictionalIndentation3D, run_frictional_indentation_3d,  # noqa: E402
+                                          window_means)
 from terramech.soil.matching import dp_to_mc, mc_to_dp  # noqa: E402
 
 
@@ -163,9 +163,12 @@ def test_in_3d_mc_lies_above_the_thesis_match_dp_and_close_to_it_at_small_sinkag
 
     Window means (:func:`~terramech.fe.roll.cases.window_ratio`), measured MC/DP at 8 cells/d:
     h_z = h: 1.10 / 1.10 / 1.08 over s/d 0–0.02 / 0.01–0.04 / 0.05–0.1; h_z = h/2: 1.19 / 1.25 / 1.60.
-    Asserted on the cheap grid: MC above DP in every window (> 1.0: the order, which both grids show; the size of
-    the excess is not converged, it grew by 0.5 from h_z = h to h/2 over 0.05–0.1) and, at small sinkage
-    (0–0.02), within 1.3: the h/2 value (1.19) plus the change that refinement made (+0.09) again."""
+    h_z = h with half the time step (cfl 0.15): 1.10 / 1.14 / 1.08.
+    Asserted on the cheap grid: MC above DP in every window (> 1.0: the order, which both grids and both time
+    steps show; the size of the excess is not converged, it grew by 0.5 from h_z = h to h/2 over 0.05–0.1) and,
+    at small sinkage (0–0.02), within 1.3: the h/2 value (1.19) plus the change that refinement made (+0.09)
+    again.  The load level itself depends on the FLIP fraction and Δt (docs/fe_roll_3d.md); this test is about
+    the order of the two laws under the same numerics."""
     mc, dp = curves_k1["mc"], curves_k1["dp_thesis"]
     for low, high in ((0.0, 0.02), (0.01, 0.04), (0.05, 0.0999)):
         assert _ratio(mc, dp, low, high) > 1.0
