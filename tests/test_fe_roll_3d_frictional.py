@@ -163,7 +163,8 @@ def test_in_3d_mc_lies_above_the_thesis_match_dp_and_close_to_it_at_small_sinkag
 
     Window means (:func:`~terramech.fe.roll.cases.window_ratio`), measured MC/DP at 8 cells/d:
     h_z = h: 1.10 / 1.10 / 1.08 over s/d 0–0.02 / 0.01–0.04 / 0.05–0.1; h_z = h/2: 1.19 / 1.25 / 1.60.
-    h_z = h with half the time step (cfl 0.15): 1.10 / 1.14 / 1.08.
+    h_z = h with half the time step (cfl 0.15): 1.10 / 1.14 / 1.08; but with pure FLIP (FLIP 1.0, where both
+    curves lose load between s/d 0.015 and 0.04) 1.03 / 0.90 / 1.25: the order is that of the FLIP 0.95 controls.
     Asserted on the cheap grid: MC above DP in every window (> 1.0: the order, which both grids and both time
     steps show; the size of the excess is not converged, it grew by 0.5 from h_z = h to h/2 over 0.05–0.1) and,
     at small sinkage (0–0.02), within 1.3: the h/2 value (1.19) plus the change that refinement made (+0.09)
