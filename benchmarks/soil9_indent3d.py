@@ -1,0 +1,158 @@
+"""Frictional 3D indentation runs of docs/fe_roll_3d.md, "Frictional indentation in 3D (MC against DP, thesis
+match)": one curve per call, appended as one JSON line (curve, window means, linearity, mechanism extent,
+particles, steps, CPU / wall time, load average) to ``--json-out``; ``--summarise FILE`` prints the table.
+
+    OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 nice -n 5 env PYTHONPATH=src python benchmarks/soil9_indent3d.py \\
+        mohr-coulomb 8 --lateral 2 --json-out benchmarks/results/soil9_indent3d_2026-12-14.jsonl
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+
+def _summarise(path: str) -> None:
+    rows = [json.loads(line) for line in open(path) if line.strip()]
+    print("| run | block [m] | cells/d, k | particles / steps | CPU / wall [s] | load avg | window means "
+          "0-0.02 / 0.01-0.04 / 0.05-0.1 | Q at the last record | R², slope ratio | "
+          "moved > 5 % of s to (x, depth, z) [m] |")
+    for r in rows:
+        c = r["case"]
+        name = c["model"] + ("" if c["model"] == "mohr-coulomb" else f" ({c['match']})")
+        for key, default in (("cfl", 0.3), ("flip", 0.95), ("speed", 0.05)):
+            if c.get(key, default) != default:
+                name += f", {key} {c[key]}"
+        w = " / ".join(f"{v:.3f}" for v in r["window_means"].values())
+        mv = ", ".join(f"{v:.2f}" for v in r["extent"]["moved_m"]["0.05"])
+        blk = " × ".join(f"{v:.2f}" for v in r["extent"]["block_m"])
+        print(f"| {name} | {blk} | {c['cells_per_diameter']}, {c['lateral_refinement']} | "
+              f"{r['n_particles']} / {r['n_steps']} | {r['cpu_s']} / {r['wall_s']} | "
+              f"{r['load_average'][0]:.1f}–{r['load_average'][1]:.1f} | {w} | "
+              f"{r['load_ratio'][-1]:.3f} (s/d {r['sinkage_ratio'][-1]:.4f}) | "
+              f"{r['r_squared']:.3f}, {r['slope_ratio']:.2f} | {mv} |")
+
+
+def _plot(path: str, out: str) -> None:
+    """Q/(ρgbd²)–s/d of every run in ``path`` (one line each), to ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    count = 0
+    for line in open(path):
+        if not line.strip():
+            continue
+        r = json.loads(line)
+        c = r["case"]
+        name = "MC" if c["model"] == "mohr-coulomb" else f"DP ({c['match']})"
+        blk = "" if c["half_length"] == 1.06 else f", block {c['half_length']}×{c['depth']}×{c['half_width']} m"
+        style = "-" if c["model"] == "mohr-coulomb" else "--"
+        for key, default in (("cfl", 0.3), ("flip", 0.95), ("speed", 0.05)):
+            if c.get(key, default) != default:
+                blk += f", {key} {c[key]}"
+        ax.plot(r["sinkage_ratio"], r["load_ratio"], style, color=plt.cm.tab20(count % 20),
+                label=f"{name}, {c['cells_per_diameter']} cells/d, k={c['lateral_refinement']}{blk}")
+        count += 1
+    ax.set_xlabel("s/d [-]")
+    ax.set_ylabel("Q/(ρ g b d²) [-]")
+    ax.set_title("3D MPM, frictional soil (φ 45°, ψ 0, c/(ρgd) 0.0125), b/d 0.3")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+
+
+def shape_ratio(sinkage_ratio, diameter: float = 0.53, width: float = 0.16):
+    """Q_3D / (b · Q'_ps) of the De Beer / Vesić shape estimate in docs/fe-soil.md ("3D frictional: an estimate"):
+    sγ·B²·L / (c_l²·b) with c_l = 2√(s(d − s)) the chord, B = min(c_l, b), L = max(c_l, b), sγ = 1 − 0.4 B/L [-]."""
+    import numpy as np
+
+    s = np.asarray(sinkage_ratio, float) * diameter
+    cl = 2.0 * np.sqrt(s * (diameter - s))
+    lo, hi = np.minimum(cl, width), np.maximum(cl, width)
+    return (1.0 - 0.4 * lo / hi) * lo**2 * hi / (cl**2 * width)
+
+
+def _plane_strain(path: str) -> None:
+    """The plane-strain large-block curves (3.2 m × 1.0 m) of ``path`` (docs/fe_roll.md): window means, Q at
+    the last record, and the same times the shape estimate :func:`shape_ratio` (what a 3D wheel of b/d 0.3
+    would carry by the shape alone)."""
+    import numpy as np
+
+    from terramech.fe.soil.frictional import window_means
+
+    print("| plane strain run | cells/d | window means | Q at s/d 0.1 | × shape estimate: window means "
+          "| at 0.1 |")
+    for line in open(path):
+        r = json.loads(line)
+        c = r.get("case")
+        if c is None or c["length"] != 3.2 or c.get("speed") != 0.05:
+            continue
+        sd, q = np.array(r["sinkage_ratio"]), np.array(r["load_ratio"])
+        est = q * shape_ratio(sd, c["diameter"])
+        name = "MC" if c["model"] == "mohr-coulomb" else f"DP ({c['match']})"
+        w = " / ".join(f"{v:.3f}" for v in window_means(sd, q).values())
+        we = " / ".join(f"{v:.3f}" for v in window_means(sd, est).values())
+        print(f"| {name} | {c['cells_per_diameter']} | {w} | {q[-1]:.2f} | {we} | {est[-1]:.2f} |")
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("model", nargs="?", choices=["mohr-coulomb", "drucker-prager"])
+    ap.add_argument("cells", nargs="?", type=int, default=8)
+    ap.add_argument("--lateral", type=int, default=2)
+    ap.add_argument("--match", default="thesis")
+    ap.add_argument("--half-length", type=float, default=1.06)
+    ap.add_argument("--depth", type=float, default=0.53)
+    ap.add_argument("--half-width", type=float, default=0.53)
+    ap.add_argument("--sinkage", type=float, default=0.1)
+    ap.add_argument("--records", type=int, default=40)
+    ap.add_argument("--speed", type=float, default=0.05)
+    ap.add_argument("--cfl", type=float, default=0.3)
+    ap.add_argument("--flip", type=float, default=0.95)
+    ap.add_argument("--json-out")
+    ap.add_argument("--summarise")
+    ap.add_argument("--plot", help="with --summarise: draw every curve of the file to this PNG")
+    ap.add_argument("--plane-strain", help="print the plane-strain large-block curves of this JSONL file with the "
+                                           "shape estimate")
+    a = ap.parse_args(argv)
+    if a.plane_strain:
+        _plane_strain(a.plane_strain)
+        return
+    if a.summarise:
+        _summarise(a.summarise)
+        if a.plot:
+            _plot(a.summarise, a.plot)
+        return
+    if a.model is None:
+        ap.error("model required")
+    from terramech.fe.soil.frictional import FrictionalIndentation3D, run_frictional_indentation_3d
+
+    case = FrictionalIndentation3D(model=a.model, match=a.match, cells_per_diameter=a.cells,
+                                   lateral_refinement=a.lateral, half_length=a.half_length, depth=a.depth,
+                                   half_width=a.half_width, max_sinkage_ratio=a.sinkage, records=a.records,
+                                   speed=a.speed, cfl=a.cfl, flip=a.flip)
+    last = [-1]
+
+    def progress(frac):
+        pct = int(100 * frac)
+        if pct // 10 != last[0]:
+            last[0] = pct // 10
+            print(f"{pct}%", file=sys.stderr, flush=True)
+
+    res = run_frictional_indentation_3d(case, progress=progress)
+    out = res.to_dict()
+    line = json.dumps(out)
+    if a.json_out:
+        with open(a.json_out, "a") as fh:
+            fh.write(line + "\n")
+    print(json.dumps({k: out[k] for k in ("window_means", "r_squared", "slope_ratio", "n_particles", "n_steps",
+                                          "cpu_s", "wall_s", "load_average", "extent")}))
+    print("Q:", out["load_ratio"])
+
+
+if __name__ == "__main__":
+    main()
