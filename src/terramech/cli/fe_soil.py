@@ -21,6 +21,9 @@ _MATCH = click.option("--match", default="thesis", show_default=True,
                       help="MC → DP match of terramech.soil.matching (thesis, triaxial_compression, plane_strain…).")
 _REFINE = click.option("--refinement", type=click.IntRange(0, 5), default=0, show_default=True,
                        help="Mesh level (each level halves the element size near the load).")
+_STRAIN = click.option("--strain", type=click.Choice(["small", "finite"]), default="small", show_default=True,
+                       help="Small strain, or finite strain (felupe's total-Lagrange framework: Green-Lagrange "
+                            "strain, 2nd Piola-Kirchhoff stress; the soil's geometry follows the deformation).")
 _INCS = click.option("--increments", type=click.IntRange(1, 10000), default=20, show_default=True,
                      help="Load increments (each may be cut back automatically).")
 
@@ -90,9 +93,10 @@ def _soil_options(func):
 @click.option("--settlement-ratio", type=float, default=0.03, show_default=True, help="Final s/B.")
 @_INCS
 @_REFINE
+@_STRAIN
 @output_options
 def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio, density, law,
-            match, width, settlement_ratio, increments, refinement, csv_path, plot_path, as_json):
+            match, width, settlement_ratio, increments, refinement, strain, csv_path, plot_path, as_json):
     """Rigid rough strip footing (plane strain): pressure against settlement, with Nc·c + ½γBNγ."""
     try:
         from ..fe.soil.footing import FootingInput, reference_pressure, run_footing
@@ -100,7 +104,7 @@ def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus,
         soil = _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio,
                            density, law, match)
         inp = FootingInput(soil, width=width, max_settlement_ratio=settlement_ratio, increments=increments,
-                           refinement=refinement)
+                           refinement=refinement, strain=strain)
         res = run_footing(inp, progress=stderr_progress(increments, "footing increments"))
         mc = _soil_model(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio,
                          density, "mc", match)
@@ -109,7 +113,8 @@ def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus,
         fail(exc)
     cols = {"settlement_m": res.settlement, "settlement_ratio": res.settlement / width,
             "pressure_Pa": res.pressure, "pressure_over_reference": res.pressure / ref}
-    meta = {"law": _law_name(law), "elements": res.elements, "nodes": res.nodes, "wall_time_s": res.wall_time,
+    meta = {"law": _law_name(law), "strain": strain, "elements": res.elements, "nodes": res.nodes,
+            "wall_time_s": res.wall_time,
             "cpu_time_s": res.cpu_time, "reference_pressure_Pa (Nc c + 0.5 gamma B Ngamma)": ref,
             "cutbacks": res.cutbacks, "stalled_solves": res.stalled_solves}
     emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta)
@@ -137,10 +142,11 @@ def footing(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus,
               help="Element size ratio beyond the plate's edge zone (larger: coarser far field, faster).")
 @_INCS
 @_REFINE
+@_STRAIN
 @output_options
 def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, poisson_ratio, density, law, match,
-          width, length, max_sinkage, geometry, stiffness, block_depth, mesh_growth, increments, refinement, csv_path,
-          plot_path, as_json):
+          width, length, max_sinkage, geometry, stiffness, block_depth, mesh_growth, increments, refinement, strain,
+          csv_path, plot_path, as_json):
     """Virtual bevameter: rigid plate pressure–sinkage curve (CSV in the format 'terramech fit lsa' reads)."""
     try:
         from ..fe.soil.bevameter import BevameterInput, run_bevameter, write_bevameter_csv
@@ -151,6 +157,9 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
         if block_depth is not None and not block_depth > length:
             raise ParameterError("block_depth", block_depth, f"> the plate length {length:g} m", "terramech fe plate")
         domain = None if block_depth is None else block_depth / length
+        if stiffness and strain != "small":
+            raise ParameterError("--strain", strain, "small with --stiffness (the elastic plate stiffness is a "
+                                 "small-strain quantity)", "terramech fe plate")
         if stiffness:
             st = plate_stiffness(PlateInput(soil, width=width, length=length, geometry=geometry,
                                             refinement=refinement, domain=domain or 14.0, growth=mesh_growth))
@@ -159,11 +168,12 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
                        meta={"elements": st.plate.elements, "wall_time_s": st.plate.wall_time})
             return
         inp = BevameterInput(soil, width=width, length=length, max_sinkage=max_sinkage, increments=increments,
-                             refinement=refinement, geometry=geometry, domain=domain or 4.0, growth=mesh_growth)
+                             refinement=refinement, geometry=geometry, domain=domain or 4.0, growth=mesh_growth,
+                             strain=strain)
         res = run_bevameter(inp, progress=stderr_progress(increments, "plate increments"))
     except TerramechError as exc:
         fail(exc)
-    meta = {"soil": soil.name or "custom", "law": _law_name(law), "geometry": geometry,
+    meta = {"soil": soil.name or "custom", "law": _law_name(law), "geometry": geometry, "strain": strain,
             **_soil_meta(soil), "block_depth_m (rigid base: LSA hardpan H)": inp.domain * length,
             "refinement": refinement, "mesh_growth": mesh_growth, "increments": increments,
             "elements": res.plate.elements, "nodes": res.plate.nodes, "dofs": res.plate.dofs,
@@ -208,9 +218,10 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
                    "1995; terramech.fe.soil.rounded); explicit solver only.")
 @_INCS
 @_REFINE
+@_STRAIN
 @output_options
 def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geometry, contact_multiplier, solver,
-           explicit_steps, relax_tol, rounding, increments, refinement, csv_path, plot_path, as_json):
+           explicit_steps, relax_tol, rounding, increments, refinement, strain, csv_path, plot_path, as_json):
     """Rigid wheel indentation (plane strain or 3D): Q/(ρ g b d²) against s/d."""
     try:
         from dataclasses import replace
@@ -233,7 +244,8 @@ def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geome
             settings = replace(settings, relax_tol=relax_tol)
         inp = IndentationInput(soil, diameter=diameter, width=width, max_sinkage_ratio=max_sinkage_ratio,
                                increments=increments, friction=friction, refinement=refinement,
-                               contact_multiplier=contact_multiplier, solver=solver, explicit=settings)
+                               contact_multiplier=contact_multiplier, solver=solver, explicit=settings,
+                               strain=strain)
         run = run_indentation_3d if geometry == "3d" else run_indentation
         res = run(inp, progress=stderr_progress(increments, "indentation increments"))
     except TerramechError as exc:
@@ -242,7 +254,7 @@ def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geome
             "force_N": res.force}
     meta = {"soil": soil.name, "law": _law_name(law), "geometry": geometry, "elements": res.elements,
             "nodes": res.nodes, "dofs": res.dofs, "wall_time_s": res.wall_time, "cpu_time_s": res.cpu_time,
-            "cutbacks": res.cutbacks, "stalled_solves": res.stalled_solves, "solver": solver,
+            "cutbacks": res.cutbacks, "stalled_solves": res.stalled_solves, "solver": solver, "strain": strain,
             "rounding_deg": None if rounding is None else math.degrees(rounding)}
     if res.explicit is not None:
         e = res.explicit

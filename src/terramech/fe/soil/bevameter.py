@@ -60,6 +60,8 @@ class BevameterInput:
         base, which plays the part of LSA's hardpan: its depth ``domain·L`` is the H a fit should find.
     growth : float
         Element growth ratio of the far field (:class:`PlateInput`).
+    strain : str
+        ``"small"`` (default) or ``"finite"`` (:class:`PlateInput`).
     """
 
     soil: SoilModel
@@ -71,6 +73,7 @@ class BevameterInput:
     geometry: str = "3d"
     domain: float = 4.0
     growth: float = 1.3
+    strain: str = "small"
 
     @property
     def block_depth(self) -> float:
@@ -80,7 +83,7 @@ class BevameterInput:
     def plate_input(self) -> PlateInput:
         return PlateInput(self.soil, width=self.width, length=self.length, max_sinkage=self.max_sinkage,
                           increments=self.increments, geometry=self.geometry, refinement=self.refinement,
-                          domain=self.domain, growth=self.growth)
+                          domain=self.domain, growth=self.growth, strain=self.strain)
 
 
 @dataclass

@@ -15,7 +15,7 @@ import numpy as np
 
 from ...errors import ParameterError, check_range
 from . import _model
-from .material import SoilModel, felupe_material
+from .material import SoilModel, check_strain, felupe_material
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,8 @@ class FootingInput:
     integration : str
         ``"reduced"`` (2×2 Gauss points per 8-node quadrilateral, default) or ``"full"`` (3×3; locks under
         plastic flow: collapse loads several per cent higher), see :func:`_model.solid_field`.
+    strain : str
+        ``"small"`` (default) or ``"finite"`` (total-Lagrange finite strain, :func:`.material.felupe_material`).
     """
 
     soil: SoilModel
@@ -49,8 +51,10 @@ class FootingInput:
     domain_width: float = 4.0
     domain_depth: float = 3.0
     integration: str = "reduced"
+    strain: str = "small"
 
     def __post_init__(self) -> None:
+        check_strain(self.strain, "FootingInput")
         check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m")
         check_range("max_settlement_ratio", self.max_settlement_ratio, 0.0, 0.5, low_inclusive=False)
         check_range("increments", self.increments, 1, 10000, high_inclusive=True)
@@ -123,7 +127,7 @@ def run_footing(inp: FootingInput, progress=None) -> FootingResult:
         mesh = footing_mesh(inp)
         region, fieldc = _model.solid_field(mesh, "plane-strain", inp.integration)
         u = fieldc[0]
-        items = _model.soil_items(fieldc, inp.soil, felupe_material(inp.soil), 1)
+        items = _model.soil_items(fieldc, inp.soil, felupe_material(inp.soil, strain=inp.strain), 1)
         x, y = mesh.points.T
         tol_x = 1e-9 * inp.width
         b2 = inp.width / 2

@@ -26,7 +26,7 @@ from ...constants import GRAVITY
 from ...errors import ParameterError, check_range
 from . import _model
 from .explicit import ExplicitHistory, ExplicitSettings, ExplicitSolid, explicit_push
-from .material import SoilModel, felupe_material, geostatic_stress, quadrature_points
+from .material import SoilModel, check_strain, felupe_material, geostatic_stress, quadrature_points
 
 #: Solvers of :func:`run_indentation`: Newton on the consistent tangent, or explicit dynamic relaxation.
 SOLVERS = ("implicit", "explicit")
@@ -95,6 +95,11 @@ class IndentationInput:
     integration : str
         ``"reduced"`` (2×2 / 2×2×2 Gauss points, default) or ``"full"`` (3×3 / 3×3×3), see
         :func:`._model.solid_field`.
+    strain : str
+        Implicit solver only: ``"small"`` (default) or ``"finite"`` (total-Lagrange finite strain: the soil's
+        stiffness and yield state follow the deformed geometry and rotate with the material;
+        :func:`.material.felupe_material`, docs/fe-soil.md "Finite strain").  The wheel force is the reaction
+        at the wheel centre in both (a force, the Cauchy load on the wheel).
     """
 
     soil: SoilModel
@@ -112,8 +117,14 @@ class IndentationInput:
     solver: str = "implicit"
     explicit: ExplicitSettings = ExplicitSettings()
     integration: str = "reduced"
+    strain: str = "small"
 
     def __post_init__(self) -> None:
+        check_strain(self.strain, "IndentationInput")
+        if self.solver == "explicit" and self.strain != "small":
+            raise ParameterError("strain", self.strain, "'small' with solver='explicit' (the explicit solver's "
+                                 "internal-force kernel is small strain; use solver='implicit' for finite strain)",
+                                 "IndentationInput")
         if self.solver not in SOLVERS:
             raise ParameterError("solver", self.solver, " or ".join(map(repr, SOLVERS)), "IndentationInput")
         if self.solver == "explicit" and self.viscous_ratio > 0:
@@ -200,7 +211,8 @@ def run_indentation(inp: IndentationInput, progress=None) -> IndentationResult:
         u = fieldc[0]
         soil = inp.soil
         items = _model.soil_items(fieldc, soil, felupe_material(_implicit_soil(soil),
-                                                                viscous_ratio=inp.viscous_ratio), 1)
+                                                                viscous_ratio=inp.viscous_ratio,
+                                                                strain=inp.strain), 1)
         solid = items[0]
         contact = fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
                                            friction=inp.friction, multiplier=inp.contact_multiplier,
@@ -364,7 +376,7 @@ def run_indentation_3d(inp: IndentationInput, progress=None, *,
         centre = mesh.npoints - 1
         region, fieldc = _model.solid_field(mesh, "3d", inp.integration)
         soil = inp.soil
-        items = _model.soil_items(fieldc, soil, felupe_material(_implicit_soil(soil)), 2)
+        items = _model.soil_items(fieldc, soil, felupe_material(_implicit_soil(soil), strain=inp.strain), 2)
         solid = items[0]
         items.append(fem.ContactRigidCylinder(fieldc, points=top, centerpoint=centre, radius=radius,
                                               axis=[0.0, 1.0, 0.0], friction=inp.friction,

@@ -2,7 +2,8 @@
 
 :class:`SoilModel` holds E, ν, ρ and the strength of one law: Mohr-Coulomb (c, φ, ψ) or Drucker-Prager
 (tan β, d, tan ψ_DP).  :func:`felupe_material` wraps the return mappings of :mod:`.plasticity` in a
-``felupe.MaterialStrain`` (small strain).  :func:`set_geostatic_stress` writes the gravity (K0) initial stress
+``felupe.MaterialStrain``, small strain (default) or finite strain (felupe's total-Lagrange framework:
+:data:`STRAINS`).  :func:`set_geostatic_stress` writes the gravity (K0) initial stress
 into a solid body's state so that the first increment starts in equilibrium.
 
 Tension positive throughout (see :mod:`.plasticity`).
@@ -21,6 +22,21 @@ from . import plasticity
 from .rounded import MCRounding
 
 LAWS = ("mohr-coulomb", "drucker-prager")
+
+#: Strain measures of :func:`felupe_material` and the felupe ``MaterialStrain`` framework that carries each:
+#: ``"small"`` (linearised strain sym ∇u and Cauchy stress on the fixed reference geometry) and ``"finite"``
+#: (felupe's total-Lagrange framework: Green-Lagrange strain E in, second Piola-Kirchhoff stress S out, converted
+#: by felupe to P = F S and its tangent; inside, the return mapping works on the rotated Kirchhoff stress with
+#: logarithmic strain increments, :func:`_soil_function_finite`; docs/fe-soil.md "Finite strain").
+STRAINS = {"small": "small-strain", "finite": "total-lagrange"}
+
+
+def check_strain(strain: str, context: str = "") -> str:
+    """Validate a strain option (a key of :data:`STRAINS`); return it."""
+    if strain not in STRAINS:
+        raise ParameterError("strain", strain, " or ".join(map(repr, STRAINS)) + " (small strain or the "
+                             "total-Lagrange finite strain)", context)
+    return strain
 
 
 @dataclass(frozen=True)
@@ -191,14 +207,121 @@ def _soil_function(de, en, sn, zn, bulk, shear, kind, a, b, c, apex_stiffness=1e
     return dsde, stress, state
 
 
-def felupe_material(model: SoilModel, apex_stiffness: float = 1e-3, viscous_ratio: float = 0.0):
-    """A ``felupe.MaterialStrain`` (small strain) of the soil ``model``.
+def _spectral(sym: np.ndarray):
+    """Eigenvalues (..., 3) and eigenvectors (..., 3, 3) (columns) of symmetric matrices (..., 3, 3)."""
+    return np.linalg.eigh(sym)
 
-    ``apex_stiffness``: fraction of the elastic tangent used at apex returns; ``viscous_ratio``: Δt/η of the
-    optional Duvaut-Lions regularisation, 0 = inviscid (see ``_soil_function``).
 
+def _isotropic(vecs: np.ndarray, vals: np.ndarray, fun) -> np.ndarray:
+    """The isotropic matrix function Q diag(fun(λ)) Qᵀ (..., 3, 3) of a spectral decomposition."""
+    return np.einsum("...ia,...a,...ja->...ij", vecs, fun(vals), vecs)
+
+
+def _isotropic_derivative(vecs: np.ndarray, vals: np.ndarray, fun, dfun) -> np.ndarray:
+    """Derivative d f(C) / dC (..., 3, 3, 3, 3) of the isotropic matrix function f of symmetric C = Q Λ Qᵀ
+    (Daleckii-Krein: in the eigenbasis, component ab of df is (f(λa) - f(λb))/(λa - λb) · dC_ab, with f'(λa)
+    for equal eigenvalues); symmetric in the last pair of indices."""
+    la, lb = vals[..., :, None], vals[..., None, :]
+    close = np.abs(la - lb) <= 1e-7 * np.maximum(np.abs(la), np.abs(lb))
+    diff = np.where(close, 1.0, la - lb)
+    g = np.where(close, dfun(0.5 * (la + lb)), (fun(la) - fun(lb)) / diff)
+    m = np.einsum("...ia,...ka->...ika", vecs, vecs)  # Q_ia Q_ka for each eigenvector a
+    d = np.einsum("...ika,...ab,...jlb->...ijkl", m, g, m)
+    return 0.5 * (d + np.swapaxes(d, -1, -2))
+
+
+def _half_log(x):
+    return 0.5 * np.log(x)
+
+
+def _half_log_prime(x):
+    return 0.5 / x
+
+
+def _inv_sqrt(x):
+    return x**-0.5
+
+
+def _inv_sqrt_prime(x):
+    return -0.5 * x**-1.5
+
+
+def _soil_function_finite(de, en, sn, zn, tangent=True, **params):
+    """felupe ``MaterialStrain`` function for the total-Lagrange framework (``strain="finite"``).
+
+    felupe passes the Green-Lagrange strain increment ΔE, the old E_n and the old second Piola-Kirchhoff stress
+    S_n and expects the new S and dS/dE.  The soil law itself is not written in S (a yield function of S drifts
+    from the Cauchy one by the mean stress times the strain, docs/fe-soil.md "Finite strain"), but in the
+    rotated Kirchhoff stress τ̄ = Rᵀ τ R = U S U (τ = J σ, F = R U, U = √C, C = 1 + 2E) with the Hencky strain
+    h = ln U of the same frame:
+
+    τ̄_trial = τ̄_n + ℂ : (h - h_n),  τ̄ = return mapping of :func:`_soil_function` (same law, same ``params``),
+    S = U⁻¹ τ̄ U⁻¹,
+
+    so that a rigid rotation (U unchanged) changes nothing but the orientation of σ, and at small strain
+    (U ≈ 1 + E, h ≈ E) the law is the small-strain one.  Additive Hencky increments in the rotated frame are
+    exact for coaxial (proportional) stretching and the usual approximation of the logarithmic-rate
+    formulations otherwise (Simo & Hughes 1998, ch. 8–9; Abaqus's co-rotational log-strain update works the
+    same way).  Tangent: dS/dE = dU⁻¹/dE τ̄ U⁻¹ + U⁻¹ τ̄ dU⁻¹/dE + U⁻¹ (dτ̄/dh : dh/dE) U⁻¹, with the
+    consistent dτ̄/dh of the return mapping and the isotropic-function derivatives of U⁻¹(C) and h(C).
+
+    Arrays are felupe's (3, 3, nq, ncells); state variables as :func:`_soil_function`.
+    """
+    eye = np.eye(3)
+    last = (-2, -1)
+    c_old = eye + 2.0 * np.moveaxis(en, (0, 1), last)
+    c_new = eye + 2.0 * np.moveaxis(en + de, (0, 1), last)
+    vals_o, vecs_o = _spectral(c_old)
+    vals, vecs = _spectral(c_new)
+    u_old = _isotropic(vecs_o, vals_o, np.sqrt)
+    tau_old = u_old @ np.moveaxis(sn, (0, 1), last) @ u_old
+    dh = _isotropic(vecs, vals, _half_log) - _isotropic(vecs_o, vals_o, _half_log)
+    dtau, tau, state = _soil_function(np.moveaxis(dh, last, (0, 1)), None, np.moveaxis(tau_old, last, (0, 1)), zn,
+                                      tangent=tangent, **params)
+    tau = np.moveaxis(tau, (0, 1), last)
+    u_inv = _isotropic(vecs, vals, _inv_sqrt)
+    stress = np.moveaxis(u_inv @ tau @ u_inv, last, (0, 1))
+    dsde = None
+    if tangent:
+        # d/dE = 2 d/dC
+        dh_de = 2.0 * _isotropic_derivative(vecs, vals, _half_log, _half_log_prime)
+        du_de = 2.0 * _isotropic_derivative(vecs, vals, _inv_sqrt, _inv_sqrt_prime)
+        dtau_dh = np.moveaxis(dtau, (0, 1, 2, 3), (-4, -3, -2, -1))
+        dtau_de = np.einsum("...mnpq,...pqkl->...mnkl", dtau_dh, dh_de)
+        tu = tau @ u_inv
+        ut = u_inv @ tau
+        ds = (np.einsum("...imkl,...mj->...ijkl", du_de, tu) + np.einsum("...im,...mjkl->...ijkl", ut, du_de)
+              + np.einsum("...im,...mnkl,...nj->...ijkl", u_inv, dtau_de, u_inv))
+        dsde = np.moveaxis(ds, (-4, -3, -2, -1), (0, 1, 2, 3))
+    return dsde, stress, state
+
+
+def felupe_material(model: SoilModel, apex_stiffness: float = 1e-3, viscous_ratio: float = 0.0,
+                    strain: str = "small"):
+    """A ``felupe.MaterialStrain`` of the soil ``model``, small or finite strain.
+
+    Parameters
+    ----------
+    model : SoilModel
+        The soil (not rounded: the rounded Mohr-Coulomb has no consistent tangent).
+    apex_stiffness : float
+        Fraction of the elastic tangent used at apex returns [-] (see ``_soil_function``).
+    viscous_ratio : float
+        Δt/η of the optional Duvaut-Lions regularisation [-], 0 = inviscid (see ``_soil_function``).
+    strain : str
+        ``"small"`` (default; felupe ``framework="small-strain"``: the return mapping works on the linearised
+        strain and the Cauchy stress) or ``"finite"`` (``framework="total-lagrange"`` with
+        :func:`_soil_function_finite`: the same return mapping on the rotated Kirchhoff stress U S U with
+        logarithmic strain increments, so that a rigid rotation leaves the yield state unchanged and the yield
+        function is the Cauchy one (times J) at any strain; felupe returns P = F S and the consistent tangent
+        F F : dS/dE + 1 ⊗ S).  At F = 1, S is the Cauchy stress, so the geostatic initial stress of
+        :func:`set_geostatic_stress` is the same in both.
+
+    Notes
+    -----
     State variables per quadrature point: accumulated plastic multiplier Σ Δγ [-] and the region code of the last
-    return (``plasticity.REGION_*``).  felupe keeps the strain and stress of the last converged increment itself.
+    return (``plasticity.REGION_*``).  felupe keeps the strain and stress of the last converged increment itself
+    (ε and σ, or E and S).
     """
     import felupe as fem
 
@@ -206,8 +329,10 @@ def felupe_material(model: SoilModel, apex_stiffness: float = 1e-3, viscous_rati
         raise ParameterError("rounding", model.rounding, "None for the implicit (Newton) solver: the rounded "
                              "Mohr-Coulomb has no consistent tangent; use the explicit solver "
                              "(IndentationInput(solver='explicit'))", f"SoilModel {model.name!r}")
+    framework = STRAINS[check_strain(strain, "felupe_material")]
+    function = _soil_function if strain == "small" else _soil_function_finite
     kind, a, b, c = model.strength()
-    return fem.MaterialStrain(material=_soil_function, dim=3, statevars=((1,), (1,)), framework="small-strain",
+    return fem.MaterialStrain(material=function, dim=3, statevars=((1,), (1,)), framework=framework,
                               bulk=model.bulk_modulus, shear=model.shear_modulus, kind=kind, a=a, b=b, c=c,
                               apex_stiffness=apex_stiffness, viscous_ratio=viscous_ratio)
 
@@ -234,7 +359,10 @@ def geostatic_stress(model: SoilModel, depth: np.ndarray, vertical_axis: int) ->
 
 
 def set_geostatic_stress(solid, model: SoilModel, surface: float, vertical_axis: int) -> None:
-    """Write the geostatic stress of the soil below the level ``surface`` [m] into ``solid``'s state variables."""
+    """Write the geostatic stress of the soil below the level ``surface`` [m] into ``solid``'s state variables.
+
+    The stored stress is the old stress of the material: Cauchy with ``strain="small"``, second Piola-Kirchhoff
+    with ``"finite"``; the model starts undeformed (F = 1), where the two are equal."""
     x = quadrature_points(solid.field[0])
     depth = np.maximum(surface - x[vertical_axis], 0.0)
     stress = geostatic_stress(model, depth, vertical_axis)

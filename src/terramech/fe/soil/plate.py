@@ -19,7 +19,7 @@ import numpy as np
 
 from ...errors import ParameterError, check_range
 from . import _model
-from .material import SoilModel, felupe_material
+from .material import SoilModel, check_strain, felupe_material
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,9 @@ class PlateInput:
     growth : float
         Ratio of successive element sizes beyond the plate's edge zone [-] (1.3; larger: a coarser far field,
         fewer unknowns: 1.7 gives 490 instead of 1 200 hex20 for the thesis plate on a 0.58 m block).
+    strain : str
+        Plastic soil only: ``"small"`` (default) or ``"finite"`` (total-Lagrange finite strain,
+        :func:`.material.felupe_material`).  The elastic stiffness check is small strain.
     """
 
     soil: SoilModel
@@ -62,8 +65,13 @@ class PlateInput:
     elastic: bool = False
     rough: bool = True
     growth: float = 1.3
+    strain: str = "small"
 
     def __post_init__(self) -> None:
+        check_strain(self.strain, "PlateInput")
+        if self.elastic and self.strain != "small":
+            raise ParameterError("strain", self.strain, "'small' with elastic=True (the plate stiffness is a "
+                                 "small-strain quantity)", "PlateInput")
         check_range("width", self.width, 0.0, None, low_inclusive=False, unit="m")
         check_range("length", self.length, self.width, None, unit="m", context="plate (B <= L)")
         check_range("max_sinkage", self.max_sinkage, 0.0, None, low_inclusive=False, unit="m")
@@ -157,7 +165,7 @@ def run_plate(inp: PlateInput, progress=None) -> PlateResult:
         if inp.elastic:
             umat = fem.LinearElastic(E=soil.youngs_modulus, nu=soil.poisson_ratio)
         else:
-            umat = felupe_material(soil)
+            umat = felupe_material(soil, strain=inp.strain)
         items = _model.soil_items(fieldc, soil, umat, vert, gravity=not inp.elastic)
         pts = mesh.points
         tol = 1e-9 * inp.length
