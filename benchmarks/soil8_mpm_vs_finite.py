@@ -9,8 +9,8 @@ Reads the MPM curves of the earlier sessions, copied to ``benchmarks/results/soi
   cells/d, FLIP 0.95 / 0.99 / APIC, speeds; columns s/d, Q/(ρgbd²)),
 
 and the felupe curves of ``benchmarks/results/soil8_indent_2026-12-14.jsonl`` (this session's runs, finite and
-small strain by level) and ``felupe_cohesive_level2_2026-12-14.txt`` (small strain level 2 of the earlier
-session).  Prints one table line per MPM run: the window means over s/d 0.01–0.05 and 0.05–0.1 (where the run
+small strain by level) and, for small strain level 2 (not rerun), ``felupe_cohesive_level2_2026-12-14.txt`` of
+the earlier session.  Prints one table line per MPM run: the window means over s/d 0.01–0.05 and 0.05–0.1 (where the run
 reaches them) ÷ the felupe means, and as a check of the reading the refined runs' ``w1`` of the jsonl
 (MPM ÷ small-strain level 2 over 0.01–0.05).  ``--json FILE`` also writes all ratios.
 
@@ -38,9 +38,8 @@ def felupe_curves() -> dict:
         r = json.loads(line)
         if r["kind"] == "cohesive" and r["law"] == "mohr-coulomb" and r.get("ok") and r["smax"] >= 0.1 - 1e-9:
             out[(r["strain"], r["level"])] = (np.asarray(r["sinkage_ratio"]), np.asarray(r["load_ratio"]))
-    f = np.loadtxt(HERE / "felupe_cohesive_level2_2026-12-14.txt")
+    f = np.loadtxt(HERE / "felupe_cohesive_level2_2026-12-14.txt")  # small strain level 2, not rerun here
     out.setdefault(("small", 2), (f[:, 0], f[:, 1]))
-    out[("small-earlier", 2)] = (f[:, 0], f[:, 1])
     return out
 
 
@@ -66,7 +65,7 @@ def main() -> None:
     fel = felupe_curves()
     refined = {json.loads(x)["tag"]: json.loads(x) for x in
                (HERE / "fe_roll_indent_refined_2026-12-14.jsonl").read_text().splitlines()}
-    refs = [k for k in (("finite", a.level), ("small", a.level), ("small-earlier", 2)) if k in fel]
+    refs = [k for k in (("finite", a.level), ("small", a.level)) if k in fel]
     means = {k: [window_mean(*fel[k], lo, hi) for lo, hi in WINDOWS] for k in refs}
     print("felupe window means (s/d 0.01-0.05, 0.05-0.1):",
           {f"{k[0]} L{k[1]}": [round(v, 4) for v in m] for k, m in means.items()})

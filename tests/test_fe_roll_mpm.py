@@ -341,8 +341,11 @@ def felupe_cohesive_curve():
     reason="measured 1.081 (1.063 / 1.051 at half / a quarter of the speed; 24 cells per diameter 1.078; the "
            "less-creeping cell smoothing 1.13 / 1.11 / 1.10 at 16 / 24 / 32 cells per diameter (half model), "
            "converging at first order to ~1.06): the MPM is "
-           "6-8 % above the small-strain felupe curve at 16 and 24 cells per diameter, of which ~4 % is felupe's "
-           "missing geometry update (docs/fe_roll.md, 'Refined grids')", raises=AssertionError,
+           "6-8 % above the small-strain felupe curve at 16 and 24 cells per diameter, of which 4.2 % is felupe's "
+           "small strain: against the finite-strain felupe curve (level 2, soil8) the same runs are 0.994 / 1.037 / "
+           "1.034 at 12 / 16 / 24 cells per diameter, asserted by "
+           "test_indentation_matches_the_finite_strain_felupe_curve_within_5_percent (docs/fe_roll.md, "
+           "'Refined grids' and 'Against the finite-strain felupe curve')", raises=AssertionError,
     strict=False))])
 def test_indentation_matches_the_felupe_curve_within_5_percent_at_small_sinkage(felupe_cohesive_curve, cells):
     """Design note validation step 3: the MPM indentation curve against felupe's for the same soil (Tresca,
@@ -360,6 +363,46 @@ def test_indentation_matches_the_felupe_curve_within_5_percent_at_small_sinkage(
     res = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), length=4 * d, depth=d,
                                           cells_per_diameter=cells, records=200))
     ratio = window_ratio(res.sinkage_ratio, res.load_ratio, *felupe_cohesive_curve, 0.01, 0.05)
+    assert ratio == pytest.approx(1.0, abs=0.05)
+
+
+@pytest.fixture(scope="module")
+def felupe_finite_strain_curve():
+    """felupe's plane-strain indentation curve with the finite-strain soil (``strain="finite"``: total Lagrange,
+    rotated Kirchhoff stress, Hencky strain; level 1, 20 increments to s/d 0.1; about 80 s CPU): (s/d, Q/(ρgbd²)).
+    Its window means (2.298 / 3.799 over s/d 0.01–0.05 / 0.05–0.1) are within 0.5 % of level 2's (2.287 / 3.789;
+    docs/fe-soil.md "Finite strain")."""
+    pytest.importorskip("felupe")
+    from terramech.fe.soil.indentation import IndentationInput
+    from terramech.fe.soil.indentation import run_indentation as felupe_indentation
+    from terramech.fe.soil.indentation import thesis_soil as felupe_soil
+
+    res = felupe_indentation(IndentationInput(felupe_soil("cohesive"), max_sinkage_ratio=0.1, increments=20,
+                                              refinement=1, strain="finite"))
+    return res.sinkage_ratio, res.load_ratio
+
+
+@functools.lru_cache(maxsize=None)
+def _full_block_indentation(cells: int):
+    """The MPM indentation of test_indentation_matches_the_felupe_curve_within_5_percent_at_small_sinkage (full
+    4d × d block, default controls and speed, to s/d 0.1): (s/d, Q/(ρgbd²))."""
+    d = 0.53
+    res = run_indentation(IndentationCase(soil=thesis_soil(model="mohr-coulomb"), length=4 * d, depth=d,
+                                          cells_per_diameter=cells, records=200))
+    return res.sinkage_ratio, res.load_ratio
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("cells, window", [(16, (0.01, 0.05)), (24, (0.01, 0.05)), (24, (0.05, 0.1))])
+def test_indentation_matches_the_finite_strain_felupe_curve_within_5_percent(felupe_finite_strain_curve, cells,
+                                                                              window):
+    """Design note validation step 3 against the large-deformation reference: the MPM (a large-deformation
+    method) against felupe with the finite-strain soil, same soil, wheel and block as the small-strain test
+    above; window means within 5 % (the design note's criterion).  Measured against finite-strain level 2
+    (level 1: about 0.5 % lower ratios): over s/d 0.01–0.05 0.994 / 1.037 / 1.034 at 12 / 16 / 24 cells per
+    diameter (small strain: 1.036 / 1.081 / 1.078); over s/d 0.05–0.1 1.086 / 1.055 / 1.040 (small strain:
+    1.230 / 1.195 / 1.178), so the wider window is asserted at 24 cells per diameter only (16: 5.5 % above)."""
+    ratio = window_ratio(*_full_block_indentation(cells), *felupe_finite_strain_curve, *window)
     assert ratio == pytest.approx(1.0, abs=0.05)
 
 

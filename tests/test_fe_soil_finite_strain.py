@@ -25,7 +25,7 @@ from terramech.fe.soil import _model  # noqa: E402
 from terramech.fe.soil import points as Pt  # noqa: E402
 from terramech.fe.soil.footing import FootingInput, run_footing  # noqa: E402
 from terramech.fe.soil.indentation import IndentationInput, thesis_soil  # noqa: E402
-from terramech.fe.soil.material import SoilModel, felupe_material, set_geostatic_stress  # noqa: E402
+from terramech.fe.soil.material import SoilModel, felupe_material  # noqa: E402
 
 E, NU = 20e6, 0.3
 PHI = math.radians(30.0)
@@ -68,8 +68,6 @@ def test_bad_strain_value_is_refused_with_the_allowed_values():
         felupe_material(MC, strain="large")
     with pytest.raises(ParameterError, match="strain"):
         IndentationInput(thesis_soil("cohesive"), strain="total-lagrange")
-    with pytest.raises(ParameterError, match="solver='implicit' for finite strain"):
-        IndentationInput(thesis_soil("cohesive"), solver="explicit", strain="finite")
 
 
 def test_finite_strain_maps_to_felupes_total_lagrange_framework():
@@ -288,9 +286,9 @@ def test_footing_newton_converges_quadratically_in_finite_strain():
 
 
 # ------------------------------------------------------------------------------------------------ the CLI
-def test_cli_indent_strain_option_runs_finite_strain_and_refuses_it_for_the_explicit_solver():
+def test_cli_indent_strain_option_runs_finite_strain_and_refuses_a_bad_value():
     """``terramech fe indent --strain finite``: at s/d = 0.002 (small deformation) the load is the small-strain
-    load within 1 %; with ``--solver explicit`` a clear error names the implicit solver."""
+    load within 1 %; a bad value is refused naming the allowed ones."""
     import json
 
     from click.testing import CliRunner
@@ -306,7 +304,67 @@ def test_cli_indent_strain_option_runs_finite_strain_and_refuses_it_for_the_expl
     small = json.loads(runner.invoke(main, args).stdout)
     assert small["meta"]["strain"] == "small"
     assert out["load_ratio"][0] == pytest.approx(small["load_ratio"][0], rel=0.01)
-    explicit = runner.invoke(main, args + ["--strain", "finite", "--solver", "explicit"])
-    assert explicit.exit_code != 0 and "solver='implicit'" in explicit.output
     bad = runner.invoke(main, args + ["--strain", "large"])
     assert bad.exit_code != 0 and "finite" in bad.output
+
+
+# ----------------------------------------------------------------------------------- the explicit solver
+def _explicit_block(strain: str = "finite"):
+    """A 3 × 3 quad8 block of the cohesive thesis soil with its geostatic stress, for the explicit solid."""
+    from terramech.fe.soil.explicit import ExplicitSolid
+    from terramech.fe.soil.material import geostatic_stress, quadrature_points
+
+    soil = thesis_soil("cohesive")
+    mesh = _model.quad8_mesh(np.linspace(0.0, 1.0, 4), np.linspace(-1.0, 0.0, 4))
+    region, fieldc = _model.solid_field(mesh, "plane-strain")
+    stress0 = geostatic_stress(soil, np.maximum(-quadrature_points(fieldc[0])[1], 0.0), 1)
+    return soil, mesh, region, fieldc, stress0, ExplicitSolid(region, soil, stress0, strain=strain)
+
+
+def test_explicit_finite_strain_force_is_felupes_finite_strain_solid_force_compiled_and_numpy():
+    """The explicit solver's finite-strain internal force (numba kernel and NumPy path) equals the assembled
+    force of felupe's total-Lagrange solid of the same law, for a random deformation of 2 % that makes most
+    points plastic: 1e-12 relative (round-off)."""
+    from terramech.fe.soil.explicit import ExplicitSolid
+
+    soil, mesh, region, fieldc, stress0, solid = _explicit_block()
+    u = 2e-2 * np.random.default_rng(1).normal(size=(mesh.npoints, 2))
+    compiled = solid.force(u)
+    assert solid.plastic_points > 0.5 * stress0[0, 0].size
+    numpy_path = ExplicitSolid(region, soil, stress0, strain="finite").force(u, compiled=False)
+    items = _model.soil_items(fieldc, soil, felupe_material(soil, strain="finite"), 1, gravity=False)
+    items[0].results.statevars[-9:] = stress0.reshape(9, *stress0.shape[2:])
+    fieldc[0].values[...] = u
+    reference = items[0].assemble.vector(field=fieldc).toarray().ravel()
+    scale = np.abs(reference).max()
+    assert np.abs(compiled - reference).max() < 1e-12 * scale
+    assert np.abs(numpy_path - reference).max() < 1e-12 * scale
+
+
+def test_explicit_finite_strain_forces_rotate_with_a_rigid_rotation_of_the_prestressed_block():
+    soil, mesh, region, fieldc, stress0, solid = _explicit_block()
+    f0 = solid.force(np.zeros((mesh.npoints, 2))).reshape(-1, 2)
+    R = _rotation(math.radians(30.0))[:2, :2]
+    X = mesh.points
+    f1 = solid.force(X @ R.T - X).reshape(-1, 2)
+    assert np.abs(f1 - f0 @ R.T).max() < 1e-9 * np.abs(f0).max()
+
+
+def test_explicit_finite_strain_stops_with_a_clear_error_when_an_element_inverts():
+    from terramech.errors import ConvergenceError
+
+    soil, mesh, region, fieldc, stress0, solid = _explicit_block()
+    u = np.zeros((mesh.npoints, 2))
+    u[:, 1] = -2.5 * (mesh.points[:, 1] + 1.0)  # the block squashed to -1.5 times its height: det F < 0
+    for compiled in (True, False):
+        with pytest.raises(ConvergenceError, match="inverted"):
+            solid.force(u, compiled=compiled)
+
+
+def test_explicit_finite_strain_is_refused_in_3d():
+    from terramech.fe.soil.explicit import ExplicitSolid
+
+    mesh = _model.hex20_mesh(*(np.linspace(0.0, 1.0, 2),) * 3)
+    region, fieldc = _model.solid_field(mesh, "3d")
+    with pytest.raises(ParameterError, match="plane strain"):
+        ExplicitSolid(region, MC, np.zeros((3, 3, *region.dV.shape)), strain="finite")

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...errors import ConvergenceError, check_range
+from ...errors import ConvergenceError, ParameterError, check_range
 from . import plasticity
 from .plasticity import _dp_core, _jitable, _mc_core, _mc_principal
 from .rounded import rounded_return, rounded_return_many, rounded_return_principal
@@ -172,14 +172,28 @@ def _elastic(kind, dim, trial, a, b, c):
 
 
 @_jitable
+def _plane_stretch(defgrad):
+    """Inverse right stretch U⁻¹ and Hencky strain h = ln U (3×3) of a plane-strain deformation gradient
+    (F_zz = 1, no out-of-plane shear), from the closed-form eigen decomposition of C = FᵀF."""
+    cmat = defgrad.T @ defgrad
+    vals, vecs, order = _plane_principal(cmat)
+    return _from_principal(vals**-0.5, vecs, order), _from_principal(0.5 * np.log(vals), vecs, order)
+
+
+@_jitable
 def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a, b, c, theta_t, apex, stress_out,
-                    force):
+                    force, finite, h_acc, h_out):
     """Trial stress (into ``stress_out``) and internal nodal force (into ``force``, flat) of the displacement
     ``u`` from the accepted state (``u_acc``, ``stress_acc``); returns the number of plastic points.
 
     ``kind`` 0: Drucker-Prager (a, b, c = tanβ, d, tanψ); 1: Mohr-Coulomb (sinφ, c, sinψ), in plane strain with
     the closed-form in-plane principal stresses; 2: rounded Mohr-Coulomb (:mod:`.rounded`; sinφ, c, sinψ and the
-    Lode transition angle ``theta_t`` [rad] and apex rounding ``apex`` [Pa], unused by kinds 0 and 1)."""
+    Lode transition angle ``theta_t`` [rad] and apex rounding ``apex`` [Pa], unused by kinds 0 and 1).
+
+    ``finite`` (plane strain only): the stresses are the rotated Kirchhoff stress τ̄ = U S U and the strain
+    increment is the Hencky one, h(u) - ``h_acc`` (h into ``h_out``), as :func:`.material._soil_function_finite`;
+    the nodal force is ∫ F U⁻¹ τ̄ U⁻¹ : ∇N dV₀ (first Piola-Kirchhoff stress on the reference geometry).  An
+    element with det F <= 0 at a quadrature point (inverted) stops the evaluation: returns -1 - its index."""
     nc, nb = cells.shape
     dim = dhdX.shape[1]
     nq = dhdX.shape[2]
@@ -188,15 +202,32 @@ def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a,
     plastic = 0
     grad = np.zeros((3, 3))
     trial = np.zeros((3, 3))
+    defgrad = np.eye(3)
+    u_inv = np.eye(3)
     for e in range(nc):
         for q in range(nq):
             grad[:, :] = 0.0
-            for n in range(nb):
-                node = cells[e, n]
-                for i in range(dim):
-                    du = u[node, i] - u_acc[node, i]
-                    for j in range(dim):
-                        grad[i, j] += du * dhdX[n, j, q, e]
+            if finite:
+                for n in range(nb):
+                    node = cells[e, n]
+                    for i in range(dim):
+                        for j in range(dim):
+                            grad[i, j] += u[node, i] * dhdX[n, j, q, e]
+                defgrad = np.eye(3) + grad
+                if defgrad[0, 0] * defgrad[1, 1] - defgrad[0, 1] * defgrad[1, 0] <= 0.0:
+                    return -1 - e  # an inverted element: no stretch, no stress
+                u_inv, hencky = _plane_stretch(defgrad)
+                for i in range(3):
+                    for j in range(3):
+                        h_out[i, j, q, e] = hencky[i, j]
+                        grad[i, j] = hencky[i, j] - h_acc[i, j, q, e]
+            else:
+                for n in range(nb):
+                    node = cells[e, n]
+                    for i in range(dim):
+                        du = u[node, i] - u_acc[node, i]
+                        for j in range(dim):
+                            grad[i, j] += du * dhdX[n, j, q, e]
             tr = grad[0, 0] + grad[1, 1] + grad[2, 2]
             for i in range(3):
                 for j in range(3):
@@ -222,6 +253,8 @@ def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a,
             for i in range(3):
                 for j in range(3):
                     stress_out[i, j, q, e] = stress[i, j]
+            if finite:
+                stress = defgrad @ u_inv @ stress @ u_inv  # first Piola-Kirchhoff P = F S, S = U⁻¹ τ̄ U⁻¹
             w = dV[q, e]
             for n in range(nb):
                 node = cells[e, n]
@@ -249,7 +282,8 @@ class ExplicitSolid:
 
     Holds the accepted displacement and stress at the quadrature points; :meth:`force` evaluates the trial state
     of a displacement (strain increment from the accepted one, return mapping), :meth:`accept` makes it the
-    accepted state.  Small strain, as ``felupe.MaterialStrain`` in the implicit model.
+    accepted state.  Small strain, as ``felupe.MaterialStrain`` in the implicit model, or (``strain="finite"``,
+    plane strain) the finite-strain law of :func:`.material._soil_function_finite`.
 
     Parameters
     ----------
@@ -260,13 +294,25 @@ class ExplicitSolid:
         Elastic constants and strength (:meth:`SoilModel.strength`).
     stress : ndarray, shape (3, 3, nq, ncells)
         Initial stress [Pa] (e.g. :func:`.material.geostatic_stress` at the quadrature points), tension positive.
+    strain : str
+        ``"small"`` (default) or ``"finite"`` (plane strain only): the law of
+        :func:`.material._soil_function_finite` (rotated Kirchhoff stress, Hencky strain increments, forces from
+        the first Piola-Kirchhoff stress); :attr:`stress` then holds the rotated Kirchhoff stress τ̄ = Rᵀ J σ R
+        (the Cauchy stress at F = 1, so the initial stress is the same).
     """
 
-    def __init__(self, region, soil, stress: np.ndarray) -> None:
+    def __init__(self, region, soil, stress: np.ndarray, strain: str = "small") -> None:
+        from .material import check_strain
+
+        self.finite = check_strain(strain, "ExplicitSolid") == "finite"
         self.dhdX = np.ascontiguousarray(region.dhdX)
         self.dV = np.ascontiguousarray(region.dV)
         self.cells = np.asarray(region.mesh.cells)
         self.dim = self.dhdX.shape[1]
+        if self.finite and self.dim != 2:
+            raise ParameterError("strain", strain, "'small' for a 3D model with the explicit solver (its finite-strain "
+                                 "kernel is plane strain; use solver='implicit' for a 3D finite-strain run)",
+                                 "ExplicitSolid")
         self.npoints = region.mesh.npoints
         self.bulk, self.shear = soil.bulk_modulus, soil.shear_modulus
         self.strength = soil.strength()
@@ -276,6 +322,9 @@ class ExplicitSolid:
         self.trial_stress = self.stress.copy()
         self.u = np.zeros((self.npoints, self.dim))
         self.u_trial = self.u.copy()
+        #: Hencky strain ln U of the accepted and the trial state (finite strain; zeros otherwise)
+        self.hencky = np.zeros_like(self.stress)
+        self.hencky_trial = self.hencky.copy()
         self.plastic_points = 0
         self.cells = np.ascontiguousarray(self.cells, dtype=np.int64)
         self._force = np.zeros(self.npoints * self.dim)
@@ -299,11 +348,19 @@ class ExplicitSolid:
         if kernel is not None:
             kind, a, b, c, theta_t, apex = self.kernel_strength
             self.trial_stress = np.empty_like(self.stress)
+            self.hencky_trial = np.empty_like(self.hencky) if self.finite else self.hencky
             self.plastic_points = kernel(kind, u, self.u, self.cells, self.dhdX, self.dV, self.stress, self.bulk,
                                          self.shear, float(a), float(b), float(c), float(theta_t), float(apex),
-                                         self.trial_stress, self._force)
+                                         self.trial_stress, self._force, self.finite, self.hencky,
+                                         self.hencky_trial)
+            if self.plastic_points < 0:
+                self._inverted(-1 - self.plastic_points)
             return self._force.copy()
-        de = self.strain_increment(u - self.u)
+        if self.finite:
+            defgrad, u_inv, self.hencky_trial = self._finite_kinematics(u)
+            de = self.hencky_trial - self.hencky
+        else:
+            de = self.strain_increment(u - self.u)
         tr = de[0, 0] + de[1, 1] + de[2, 2]
         trial = self.stress + 2.0 * self.shear * de
         for i in range(3):
@@ -317,13 +374,39 @@ class ExplicitSolid:
         self.plastic_points = int(np.count_nonzero(dgamma))
         self.trial_stress = np.moveaxis(stress, (-2, -1), (0, 1))
         d = self.dim
-        fe = np.einsum("ijqc,ajqc,qc->cai", self.trial_stress[:d, :d], self.dhdX, self.dV)
+        first = self.trial_stress
+        if self.finite:  # P = F U⁻¹ τ̄ U⁻¹
+            pk1 = defgrad @ u_inv @ stress @ u_inv
+            first = np.moveaxis(pk1, (-2, -1), (0, 1))
+        fe = np.einsum("ijqc,ajqc,qc->cai", first[:d, :d], self.dhdX, self.dV)
         return np.bincount(self._index, weights=fe.ravel(), minlength=self.npoints * d)
+
+    def _finite_kinematics(self, u: np.ndarray):
+        """Deformation gradient F, inverse right stretch U⁻¹ (both (nq, ncells, 3, 3)) and Hencky strain ln U
+        (3, 3, nq, ncells) of the displacement ``u`` (NumPy path of the finite-strain kernel)."""
+        from .material import _half_log, _inv_sqrt, _isotropic, _spectral
+
+        grad = np.einsum("cai,ajqc->qcij", u[self.cells], self.dhdX)
+        defgrad = np.broadcast_to(np.eye(3), grad.shape[:2] + (3, 3)).copy()
+        defgrad[..., : self.dim, : self.dim] += grad
+        inverted = np.flatnonzero((np.linalg.det(defgrad) <= 0.0).any(axis=0))
+        if inverted.size:
+            self._inverted(int(inverted[0]))
+        vals, vecs = _spectral(np.swapaxes(defgrad, -1, -2) @ defgrad)
+        hencky = np.moveaxis(_isotropic(vecs, vals, _half_log), (-2, -1), (0, 1))
+        return defgrad, _isotropic(vecs, vals, _inv_sqrt), hencky
+
+    @staticmethod
+    def _inverted(cell: int) -> None:
+        raise ConvergenceError(f"finite strain: element {cell} inverted (det F <= 0 at a quadrature point): the "
+                               "mesh cannot follow the deformation; stop at a smaller sinkage, refine the mesh, or "
+                               "use the material point method (terramech fe roll)")
 
     def accept(self) -> None:
         """Make the last trial state the accepted one."""
         self.u = self.u_trial.copy()
         self.stress = self.trial_stress
+        self.hencky = self.hencky_trial
 
     def gershgorin_mass(self) -> np.ndarray:
         """Row sums Σ_j |K_ij| [N/m] (flat) of the assembled elastic stiffness, an upper bound of its spectrum."""

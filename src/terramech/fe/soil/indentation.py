@@ -96,10 +96,11 @@ class IndentationInput:
         ``"reduced"`` (2×2 / 2×2×2 Gauss points, default) or ``"full"`` (3×3 / 3×3×3), see
         :func:`._model.solid_field`.
     strain : str
-        Implicit solver only: ``"small"`` (default) or ``"finite"`` (total-Lagrange finite strain: the soil's
-        stiffness and yield state follow the deformed geometry and rotate with the material;
-        :func:`.material.felupe_material`, docs/fe-soil.md "Finite strain").  The wheel force is the reaction
-        at the wheel centre in both (a force, the Cauchy load on the wheel).
+        ``"small"`` (default) or ``"finite"`` (total-Lagrange finite strain: the soil's stiffness and yield state
+        follow the deformed geometry and rotate with the material; :func:`.material.felupe_material`, and for the
+        explicit solver the same law in its plane-strain kernel, :class:`.explicit.ExplicitSolid`; the 3D
+        explicit model refuses it; docs/fe-soil.md "Finite strain").  The wheel force is the reaction at the
+        wheel centre in both (a force, the Cauchy load on the wheel).
     """
 
     soil: SoilModel
@@ -121,10 +122,6 @@ class IndentationInput:
 
     def __post_init__(self) -> None:
         check_strain(self.strain, "IndentationInput")
-        if self.solver == "explicit" and self.strain != "small":
-            raise ParameterError("strain", self.strain, "'small' with solver='explicit' (the explicit solver's "
-                                 "internal-force kernel is small strain; use solver='implicit' for finite strain)",
-                                 "IndentationInput")
         if self.solver not in SOLVERS:
             raise ParameterError("solver", self.solver, " or ".join(map(repr, SOLVERS)), "IndentationInput")
         if self.solver == "explicit" and self.viscous_ratio > 0:
@@ -272,7 +269,7 @@ def _explicit_indentation(inp: IndentationInput, region, fieldc, items, boundari
     soil = inp.soil
     vertical = fieldc[0].dim - 1
     depth = np.maximum(-quadrature_points(fieldc[0])[vertical], 0.0)
-    solid = ExplicitSolid(region, soil, geostatic_stress(soil, depth, vertical))
+    solid = ExplicitSolid(region, soil, geostatic_stress(soil, depth, vertical), strain=inp.strain)
     size = fieldc[0].values.size
     external = np.zeros(size)
     if soil.density > 0:  # the body-force item's vector is its part of the residual f_int - f_ext
