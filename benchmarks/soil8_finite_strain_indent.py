@@ -14,7 +14,7 @@ Usage (one run at a time, nice, one thread)::
 
     OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 MKL_NUM_THREADS=1 PYTHONPATH=src nice -n 5 python \
         benchmarks/soil8_finite_strain_indent.py kind=cohesive law=mohr-coulomb level=1 strain=finite \
-        [match=thesis] [increments=20] [smax=0.1] [solver=explicit] [steps=2000] \
+        [match=thesis] [increments=20] [smax=0.1] [solver=explicit] [steps=2000] [mass_safety=1.25] \
         >> benchmarks/results/soil8_indent_2026-12-14.jsonl
 """
 
@@ -43,9 +43,10 @@ def main(argv: list[str]) -> dict:
     match, level, strain = a.get("match", "thesis"), int(a.get("level", 0)), a.get("strain", "finite")
     increments, smax = int(a.get("increments", 20)), float(a.get("smax", 0.1))
     solver, steps = a.get("solver", "implicit"), int(a.get("steps", 2000))
+    mass = float(a.get("mass_safety", ExplicitSettings().mass_safety))
     inp = IndentationInput(thesis_soil(kind, law=law, match=match), max_sinkage_ratio=smax, increments=increments,
                            refinement=level, strain=strain, solver=solver,
-                           explicit=ExplicitSettings(steps_per_increment=steps, strict=False))
+                           explicit=ExplicitSettings(steps_per_increment=steps, strict=False, mass_safety=mass))
     # the force of each converged increment, also for a run that stops early: push_down records 2·b·reaction
     reactions: list = []
     original = _model.reaction
@@ -65,7 +66,8 @@ def main(argv: list[str]) -> dict:
 
     explicit.ExplicitHistory = History
     out = dict(kind=kind, law=law, match=match if law == "drucker-prager" else None, level=level, strain=strain,
-               solver=solver, steps_per_increment=steps if solver == "explicit" else None, increments=increments, smax=smax, load_before=round(os.getloadavg()[0], 2))
+               solver=solver, steps_per_increment=steps if solver == "explicit" else None,
+               mass_safety=mass if solver == "explicit" else None, increments=increments, smax=smax, load_before=round(os.getloadavg()[0], 2))
     mesh = indentation_mesh(inp)
     out.update(elements=mesh.ncells, nodes=mesh.npoints + 1, dofs=2 * (mesh.npoints + 1))
     t0, w0 = time.process_time(), time.perf_counter()

@@ -70,6 +70,18 @@ def test_bad_strain_value_is_refused_with_the_allowed_values():
         IndentationInput(thesis_soil("cohesive"), strain="total-lagrange")
 
 
+def test_strain_option_is_carried_by_the_plate_and_bevameter_inputs_and_refused_for_the_elastic_stiffness():
+    from terramech.fe.soil.bevameter import BevameterInput
+    from terramech.fe.soil.plate import PlateInput
+
+    assert BevameterInput(MC, strain="finite").plate_input().strain == "finite"
+    assert FootingInput(MC, strain="finite").strain == "finite"
+    with pytest.raises(ParameterError, match="small-strain quantity"):
+        PlateInput(MC, elastic=True, strain="finite")
+    with pytest.raises(ParameterError, match="strain"):
+        FootingInput(MC, strain="big")
+
+
 def test_finite_strain_maps_to_felupes_total_lagrange_framework():
     assert felupe_material(MC).framework == "small-strain"
     assert felupe_material(MC, strain="finite").framework == "total-lagrange"
