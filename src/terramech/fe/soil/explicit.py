@@ -52,6 +52,9 @@ class ExplicitSettings:
         fewer steps, measured in docs/fe-soil.md).
     mass_safety : float
         Factor f ``> 1`` on Gershgorin's stable fictitious mass (1 + α)/4·Σ_j |K_ij| (the mass-scaling factor).
+        The bound is computed once on the reference mesh: with ``strain="finite"`` the elements compressed at a
+        contact edge grow stiffer than it, and the cohesive indentation (level 0) went unstable at s/d 0.075 with
+        1.25; 3 reached s/d 0.1 on the Newton curve within 0.7 % (docs/fe-soil.md "Finite strain").
     relax_tol : float
         Out-of-balance ratio ‖F_free‖ / ‖R_prescribed‖ at which a held increment counts as in equilibrium.
     force_tol, force_window : float, int
