@@ -32,11 +32,12 @@ WINDOWS = ((0.01, 0.05), (0.05, 0.1))
 
 
 def felupe_curves() -> dict:
-    """{(strain, level): (s/d, Q/(ρgbd²))} of the cohesive Mohr-Coulomb runs (the last run of each wins)."""
+    """{(strain, level): (s/d, Q/(ρgbd²))} of the cohesive Mohr-Coulomb Newton runs (the last of each wins)."""
     out = {}
     for line in (HERE / "soil8_indent_2026-12-14.jsonl").read_text().splitlines():
         r = json.loads(line)
-        if r["kind"] == "cohesive" and r["law"] == "mohr-coulomb" and r.get("ok") and r["smax"] >= 0.1 - 1e-9:
+        if (r["kind"] == "cohesive" and r["law"] == "mohr-coulomb" and r.get("ok") and r["smax"] >= 0.1 - 1e-9
+                and r.get("solver", "implicit") == "implicit"):
             out[(r["strain"], r["level"])] = (np.asarray(r["sinkage_ratio"]), np.asarray(r["load_ratio"]))
     f = np.loadtxt(HERE / "felupe_cohesive_level2_2026-12-14.txt")  # small strain level 2, not rerun here
     out.setdefault(("small", 2), (f[:, 0], f[:, 1]))

@@ -393,7 +393,7 @@ def _full_block_indentation(cells: int):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("cells, window", [(16, (0.01, 0.05)), (24, (0.01, 0.05)), (24, (0.05, 0.1))])
+@pytest.mark.parametrize("cells, window", [(16, (0.01, 0.05)), (24, (0.01, 0.05)), (24, (0.05, 0.099))])
 def test_indentation_matches_the_finite_strain_felupe_curve_within_5_percent(felupe_finite_strain_curve, cells,
                                                                               window):
     """Design note validation step 3 against the large-deformation reference: the MPM (a large-deformation
@@ -401,7 +401,10 @@ def test_indentation_matches_the_finite_strain_felupe_curve_within_5_percent(fel
     above; window means within 5 % (the design note's criterion).  Measured against finite-strain level 2
     (level 1: about 0.5 % lower ratios): over s/d 0.01–0.05 0.994 / 1.037 / 1.034 at 12 / 16 / 24 cells per
     diameter (small strain: 1.036 / 1.081 / 1.078); over s/d 0.05–0.1 1.086 / 1.055 / 1.040 (small strain:
-    1.230 / 1.195 / 1.178), so the wider window is asserted at 24 cells per diameter only (16: 5.5 % above)."""
+    1.230 / 1.195 / 1.178), so the wider window is asserted at 24 cells per diameter only (16: 5.5 % above); it
+    ends at s/d 0.099 because the MPM's last record at 24 cells per diameter falls just short of 0.1 (0.099995)
+    and ``window_ratio`` refuses a window past a curve's end.  Measured with the stored runs against level 1:
+    1.032 / 1.029 (0.01–0.05, 16 / 24) and 1.037 (0.05–0.099, 24)."""
     ratio = window_ratio(*_full_block_indentation(cells), *felupe_finite_strain_curve, *window)
     assert ratio == pytest.approx(1.0, abs=0.05)
 
