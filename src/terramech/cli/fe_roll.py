@@ -214,6 +214,21 @@ def _case_dict(case) -> dict:
     return asdict(case)
 
 
+def curve_figure(x, y, xlabel: str, ylabel: str, label: str, style: str = "-"):
+    """One labelled curve ``y(x)`` on new axes (with legend): ``(fig, ax)`` for callers to add to and save."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots()
+    ax.plot(x, y, style, ms=3, label=label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend()
+    return fig, ax
+
+
 def history_figure(res):
     """Sinkage, horizontal force and the final surface profile of a rolling run."""
     import matplotlib
@@ -279,16 +294,8 @@ def punch_cmd(cells, settlement, model, csv_path, as_json, plot_path) -> None:
     meta = {"plateau q/c": res.plateau, "2+pi": res.prandtl, "error": res.plateau / res.prandtl - 1.0,
             "particles": res.n_particles, "steps": res.n_steps, "wall_time_s": res.wall_time}
     if plot_path is not None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots()
-        ax.plot(res.settlement_ratio, res.bearing_ratio, label="MPM")
+        fig, ax = curve_figure(res.settlement_ratio, res.bearing_ratio, "s/B [-]", "q/c [-]", "MPM")
         ax.axhline(res.prandtl, color="k", ls="--", label="2 + pi")
-        ax.set_xlabel("s/B [-]")
-        ax.set_ylabel("q/c [-]")
         ax.legend()
         save_figure(fig, plot_path)
     emit_table({"s/B [-]": res.settlement_ratio, "q/c [-]": res.bearing_ratio}, csv_path=csv_path,
@@ -476,17 +483,8 @@ def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle
     meta = {k: summary[k] for k in ("soil", "n_particles", "n_steps", "cell_m", "wall_s", "cpu_s", "load_average",
                                     "window_means", "r_squared", "slope_ratio", "extent")}
     if plot_path is not None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots()
         label = model if model == "mohr-coulomb" else f"{model} ({dp_match} match)"
-        ax.plot(res.sinkage_ratio, res.load_ratio, "o-", ms=3, label=label)
-        ax.set_xlabel("s/d [-]")
-        ax.set_ylabel("Q/(rho g b d^2) [-]")
-        ax.legend()
+        fig, _ = curve_figure(res.sinkage_ratio, res.load_ratio, "s/d [-]", "Q/(rho g b d^2) [-]", label, "o-")
         save_figure(fig, plot_path)
     emit_table({"s/d [-]": res.sinkage_ratio, "Q/(rho g b d^2) [-]": res.load_ratio}, csv_path=csv_path,
                as_json=as_json, meta=meta)
