@@ -1,0 +1,9 @@
+#!/bin/bash
+# Cohesive thesis case (c/(rho g d) 1.25, Q/(rho g b d^2) 1.9, towed, 4.5 m block, 2500 T*) at N cells/d,
+# the default rolling controls; one thread, nice 5.  Usage: run.sh N
+N=$1
+D=benchmarks/results/s6_cohesive_levels/coh_c$N
+mkdir -p $D
+OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 MKL_NUM_THREADS=1 nice -n 5 /usr/bin/time -v -o $D/time.txt \
+  .venv/bin/terramech fe roll run --cells-per-diameter $N --length 4.5m --run-time 2500 --frames 1 --out $D --json \
+  > $D/stdout.json 2> $D/stderr.txt
