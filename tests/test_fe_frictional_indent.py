@@ -21,6 +21,8 @@ from terramech.fe.roll.material import stress_update  # noqa: E402
 from terramech.fe.soil.frictional import (FrictionalIndentation, linearity, mpm_soil,  # noqa: E402
                                           run_frictional_indentation)
 
+from _stress_paths import hold_lateral_stress  # noqa: E402
+
 PHI = math.radians(45.0)
 
 
@@ -59,14 +61,7 @@ def _plane_strain_compression(soil, steps: int = 120, strain_step: float = -5e-5
             stress_update(kind, mp, np.array([dx, strain_step, 0.0, 0.0]), s)
             return s
 
-        dx = 0.0
-        for _ in range(40):  # Newton on Δεxx for Δσxx = 0 (finite-difference slope)
-            s = trial(dx)
-            res = s[0] - sig[0]
-            if abs(res) < 1e-7:
-                break
-            dx -= res / ((trial(dx + 1e-9)[0] - s[0]) / 1e-9)
-        sig = trial(dx)
+        sig = hold_lateral_stress(trial, sig[0])  # Δσxx = 0
         out.append(sig[1])
     return np.array(out)
 

@@ -24,6 +24,8 @@ from terramech.fe.soil.frictional import (FrictionalIndentation3D, run_frictiona
                                           window_means)
 from terramech.soil.matching import dp_to_mc, mc_to_dp  # noqa: E402
 
+from _stress_paths import hold_lateral_stress  # noqa: E402
+
 
 def _triaxial_compression(soil, dp_match, steps=400, strain_step=-2e-5):
     """σyy [Pa] along a triaxial compression (σxx = σzz held at their K0 value, σyy = −1 kPa at the start: the
@@ -37,14 +39,7 @@ def _triaxial_compression(soil, dp_match, steps=400, strain_step=-2e-5):
         return s
 
     for _ in range(steps):
-        dx = 0.0
-        for _ in range(40):
-            s = trial(dx)
-            res = s[0] - sig[0]
-            if abs(res) < 1e-7:
-                break
-            dx -= res / ((trial(dx + 1e-9)[0] - s[0]) / 1e-9)
-        sig = trial(dx)
+        sig = hold_lateral_stress(trial, sig[0])
     return sig
 
 
