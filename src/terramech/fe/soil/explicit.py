@@ -185,7 +185,7 @@ def _plane_stretch(defgrad):
 
 @_jitable
 def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a, b, c, theta_t, apex, stress_out,
-                    force, finite, h_acc, h_out):
+                    force, h_acc, h_out):
     """Trial stress (into ``stress_out``) and internal nodal force (into ``force``, flat) of the displacement
     ``u`` from the accepted state (``u_acc``, ``stress_acc``); returns the number of plastic points.
 
@@ -193,8 +193,9 @@ def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a,
     the closed-form in-plane principal stresses; 2: rounded Mohr-Coulomb (:mod:`.rounded`; sinφ, c, sinψ and the
     Lode transition angle ``theta_t`` [rad] and apex rounding ``apex`` [Pa], unused by kinds 0 and 1).
 
-    ``finite`` (plane strain only): the stresses are the rotated Kirchhoff stress τ̄ = U S U and the strain
-    increment is the Hencky one, h(u) - ``h_acc`` (h into ``h_out``), as :func:`.material._soil_function_finite`;
+    ``h_acc`` / ``h_out`` None: small strain.  Arrays (plane strain only): finite strain; the stresses are the
+    rotated Kirchhoff stress τ̄ = U S U and the strain increment is the Hencky one, h(u) - ``h_acc`` (h into
+    ``h_out``), as :func:`.material._soil_function_finite`;
     the nodal force is ∫ F U⁻¹ τ̄ U⁻¹ : ∇N dV₀ (first Piola-Kirchhoff stress on the reference geometry).  An
     element with det F <= 0 at a quadrature point (inverted) stops the evaluation: returns -1 - its index."""
     nc, nb = cells.shape
@@ -210,8 +211,8 @@ def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a,
     for e in range(nc):
         for q in range(nq):
             grad[:, :] = 0.0
-            if finite:
-                for n in range(nb):
+            if h_acc is not None:  # an `is None` test on an argument: numba compiles the small-strain case
+                for n in range(nb):  # without this branch (dead-branch pruning), so it runs at its old speed
                     node = cells[e, n]
                     for i in range(dim):
                         for j in range(dim):
@@ -256,7 +257,7 @@ def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a,
             for i in range(3):
                 for j in range(3):
                     stress_out[i, j, q, e] = stress[i, j]
-            if finite:
+            if h_acc is not None:
                 stress = defgrad @ u_inv @ stress @ u_inv  # first Piola-Kirchhoff P = F S, S = U⁻¹ τ̄ U⁻¹
             w = dV[q, e]
             for n in range(nb):
@@ -354,8 +355,9 @@ class ExplicitSolid:
             self.hencky_trial = np.empty_like(self.hencky) if self.finite else self.hencky
             self.plastic_points = kernel(kind, u, self.u, self.cells, self.dhdX, self.dV, self.stress, self.bulk,
                                          self.shear, float(a), float(b), float(c), float(theta_t), float(apex),
-                                         self.trial_stress, self._force, self.finite, self.hencky,
-                                         self.hencky_trial)
+                                         self.trial_stress, self._force,
+                                         self.hencky if self.finite else None,
+                                         self.hencky_trial if self.finite else None)
             if self.plastic_points < 0:
                 self._inverted(-1 - self.plastic_points)
             return self._force.copy()
