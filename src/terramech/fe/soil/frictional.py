@@ -151,6 +151,13 @@ def linearity(sinkage_ratio, load_ratio, low: float = 0.0, high: float = 0.1) ->
     return Linearity(r2, float((q1 - qm) / (qm - q0)))
 
 
+def _check_push(case, ctx: str) -> None:
+    """The push controls shared by the 2D and 3D inputs: speed > 0 [m/s], 0 < s/d ≤ 0.5, at least 3 records."""
+    check_range("speed", case.speed, 0.0, None, low_inclusive=False, unit="m/s", context=ctx)
+    check_range("max_sinkage_ratio", case.max_sinkage_ratio, 0.0, 0.5, low_inclusive=False, context=ctx)
+    check_range("records", case.records, 3, None, context=ctx)
+
+
 @dataclass(frozen=True)
 class FrictionalIndentation:
     """Input of one frictional MPM indentation curve (SI units; the soil in the thesis's groups).
@@ -201,9 +208,7 @@ class FrictionalIndentation:
     def __post_init__(self) -> None:
         ctx = "FrictionalIndentation"
         check_range("cells_per_diameter", self.cells_per_diameter, 4, 64, high_inclusive=True, context=ctx)
-        check_range("speed", self.speed, 0.0, None, low_inclusive=False, unit="m/s", context=ctx)
-        check_range("max_sinkage_ratio", self.max_sinkage_ratio, 0.0, 0.5, low_inclusive=False, context=ctx)
-        check_range("records", self.records, 3, None, context=ctx)
+        _check_push(self, ctx)
         from ..roll.kernels import SMOOTHING_CODES
 
         if self.smoothing not in SMOOTHING_CODES:
@@ -371,9 +376,7 @@ class FrictionalIndentation3D:
         ctx = "FrictionalIndentation3D"
         check_range("cells_per_diameter", self.cells_per_diameter, 2, 32, high_inclusive=True, context=ctx)
         check_range("lateral_refinement", self.lateral_refinement, 1, 4, high_inclusive=True, context=ctx)
-        check_range("speed", self.speed, 0.0, None, low_inclusive=False, unit="m/s", context=ctx)
-        check_range("max_sinkage_ratio", self.max_sinkage_ratio, 0.0, 0.5, low_inclusive=False, context=ctx)
-        check_range("records", self.records, 3, None, context=ctx)
+        _check_push(self, ctx)
         if self.match not in MATCHES:
             raise ParameterError("match", self.match, "one of " + ", ".join(map(repr, MATCHES)), ctx)
         for name in ("half_length", "depth"):
