@@ -131,6 +131,8 @@ def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_rat
     except TerramechError as exc:
         fail(exc)
     summary = res.summary()
+    if summary["resolution_warning"]:
+        click.echo(f"warning: {summary['resolution_warning']}", err=True)
     cols = res.histories()
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)

@@ -746,14 +746,48 @@ class RollingResult:
                 "kinetic_energy [J/m]": self.kinetic_energy}
 
     def summary(self) -> dict:
-        """Steady state, counts and timings as a JSON-able dict."""
+        """Steady state, counts and timings as a JSON-able dict, with the steady sinkage in cells and particle
+        spacings and a warning when it is below one spacing (:func:`sinkage_resolution`)."""
         out = {k: v for k, v in asdict(self.steady).items()}
         out.update(n_particles=self.n_particles, n_steps=self.n_steps, wall_time_s=self.wall_time,
                    cell_m=self.cell, heap_front_m=self.heap_front, inertia_ratio=self.inertia_ratio,
                    time_unit_s=self.time_unit, peak_sinkage_ratio=self.peak_sinkage / self.case.wheel.diameter,
                    mean_sinkage_ratio=self.mean_sinkage / self.case.wheel.diameter,
                    mean_force_ratio=self.mean_force / self.case.load)
+        controls = getattr(self.case, "protocol", self.case).controls  # a 3D case carries its 2D protocol
+        out.update(sinkage_resolution(self.steady.sinkage, self.cell, controls.per_cell))
         return out
+
+
+def sinkage_resolution(sinkage: float, cell: float, per_cell: int) -> dict:
+    """The steady sinkage measured against the discretisation (docs/fe_roll.md, "Steady sinkage resolved by the
+    grid").
+
+    Parameters
+    ----------
+    sinkage : float
+        Steady sinkage s [m].
+    cell : float
+        Grid spacing h [m].
+    per_cell : int
+        Particles per cell and direction: the particle spacing is h / per_cell.
+
+    Returns
+    -------
+    dict
+        ``sinkage_cells`` s/h [-], ``sinkage_spacings`` s/(h/per_cell) [-] and ``resolution_warning``: None, or a
+        message when s is below one particle spacing.  The wheel rests on particle discs of that spacing and a
+        yielded surface is rough at that scale, so such a sinkage is not resolved and need not converge with the
+        grid (issue 8: the thesis's cohesive and frictional cases sink 0.1–0.26 h at 12–32 cells/d).
+    """
+    spacing = cell / per_cell
+    ratio = sinkage / spacing
+    warning = None
+    if ratio < 1.0:
+        warning = (f"steady sinkage {sinkage * 1e3:.3g} mm is {ratio:.2f} particle spacings ({sinkage / cell:.2f} "
+                   f"cells): below one particle spacing ({spacing * 1e3:.3g} mm) it is not resolved by the grid "
+                   f"and need not converge with refinement; compare forces, not this sinkage, or refine")
+    return {"sinkage_cells": sinkage / cell, "sinkage_spacings": ratio, "resolution_warning": warning}
 
 
 def steady_state(time: np.ndarray, sinkage: np.ndarray, force: np.ndarray, torque: np.ndarray,
