@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from terramech.errors import ParameterError
 from terramech.fe.roll.cases import RollingCase, run_rolling, sinkage_resolution, thesis_soil
 
 #: The small towed run of the default rolling tests (tests/test_fe_roll_mpm.py: 8 cells/d, 480 T*), thesis soil.
@@ -58,3 +59,32 @@ def test_rut_area_of_isochoric_plane_strain_rolling_stands_in_the_heap():
     heap, rut = np.sum(dy[dy > 0]) * width, np.sum(dy[dy < 0]) * width
     assert rut < 0.0 < heap
     assert abs(heap + rut) < 0.15 * abs(rut)
+
+
+def test_rolling_case_rejects_a_contact_penalty_outside_the_stable_range():
+    """The contact penalty factor must be in (0, 10] (``ContactLaw``; stable under the soil's Courant limit)."""
+    for bad in (0.0, -1.0, 20.0):
+        with pytest.raises(ParameterError, match="penalty"):
+            RollingCase(contact_penalty=bad)
+
+
+#: The resolved case of the slow test (docs/fe_roll.md, "Steady sinkage resolved by the grid"): the thesis's cohesive
+#: soil and load on a soft soil E/(ρgd) = 50, 5 m block, 680 T* (3.06 m of travel; steady from ~330 T*).
+SOFT = dict(length=5.0, run_time=680.0, frames=0, soil=thesis_soil(stiffness_ratio=50.0))
+
+
+@pytest.mark.slow
+def test_resolved_steady_sinkage_and_towing_force_converge_at_two_grid_levels():
+    """Issue 8 "results converge with mesh refinement (two levels)" for a case whose steady sinkage is resolved
+    (1.5 / 1.9 particle spacings at 12 / 16 cells/d): both runs meet the steady criterion, and s/d agrees within
+    5 % and F/Q within 10 %.  Measured (roll10): s/d 0.0610 / 0.0595 (−2.4 %; 24 cells/d 0.0571, −4.1 %), F/Q
+    0.162 / 0.150 (−8.0 %; 24 cells/d 0.143, −4.3 %), both steady (window changes 0.5 % / 0.4 %); 112 s CPU.
+    The bars: 5 % is the steady-state tolerance and twice the measured 12/16 change of s/d; for F/Q the change
+    halves from 12→16 to 16→24, so 10 % bounds the 12/16 step with 25 % margin."""
+    coarse = _run("soft12", cells_per_diameter=12, **SOFT)
+    fine = _run("soft16", cells_per_diameter=16, **SOFT)
+    for res in (coarse, fine):
+        assert res.steady.reached
+        assert res.summary()["sinkage_spacings"] > 1.0
+    assert fine.steady.sinkage_ratio == pytest.approx(coarse.steady.sinkage_ratio, rel=0.05)
+    assert fine.steady.force_ratio == pytest.approx(coarse.steady.force_ratio, rel=0.10)

@@ -87,7 +87,7 @@ def _protocol_options(func, smoothings=_SMOOTHINGS):
 def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                   cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp,
                   side, gravity_time, smoothing, load_ratio=1.9, lugs=0, lug_height=0.0, lug_width=0.0,
-                  frames=6):
+                  frames=6, contact_penalty=1.0):
     from ..fe.roll.cases import RollingCase, WheelGeometry, rolling_controls, thesis_soil
 
     soil = thesis_soil(cohesion_ratio, friction_angle, dilation_angle, diameter=diameter,
@@ -97,7 +97,7 @@ def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesi
                        velocity=velocity, length=length, depth=depth, start=start, load_ramp=load_ramp,
                        run_time=run_time, cells_per_diameter=cells_per_diameter,
                        controls=rolling_controls(mass_scaling, smoothing), frames=frames, side=side,
-                       gravity_time=gravity_time)
+                       gravity_time=gravity_time, contact_penalty=contact_penalty)
 
 
 @roll.command("run")
@@ -108,6 +108,8 @@ def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesi
 @click.option("--lug-height", type=Quantity("length", "m"), default="0m", help="Tread height e.")
 @click.option("--lug-width", type=Quantity("length", "m"), default="0m", help="Tread width t.")
 @click.option("--frames", type=int, default=6, show_default=True, help="Deformed-soil snapshots to draw.")
+@click.option("--contact-penalty", type=float, default=1.0, show_default=True,
+              help="Normal contact penalty factor (penetration q h / (penalty M); 0 < penalty <= 10).")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Folder for histories.csv, summary.json, figures and frames.")
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path), help="Histories as CSV.")
@@ -116,8 +118,8 @@ def _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesi
               help="Sinkage / force / profile figure.")
 def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter, cells_per_diameter,
             mass_scaling, mode, slip, velocity, length, depth, start, run_time, load_ramp, side, gravity_time,
-            smoothing, load_ratio, lugs, lug_height, lug_width, frames, out_dir, csv_path, as_json,
-            plot_path) -> None:
+            smoothing, load_ratio, lugs, lug_height, lug_width, frames, contact_penalty, out_dir, csv_path,
+            as_json, plot_path) -> None:
     """Roll a rigid wheel under a constant load (design note soil case 6); towed or driven."""
     from ..errors import TerramechError
     from ..fe.roll.cases import run_rolling
@@ -126,7 +128,7 @@ def run_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_rat
         case = _rolling_case(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_ratio, diameter,
                              cells_per_diameter, mass_scaling, mode, slip, velocity, length, depth, start, run_time,
                              load_ramp, side, gravity_time, smoothing, load_ratio, lugs, lug_height, lug_width,
-                             frames)
+                             frames, contact_penalty)
         res = run_rolling(case, progress=_progress("roll"))
     except TerramechError as exc:
         fail(exc)

@@ -587,6 +587,11 @@ class RollingCase:
         0: the soil starts in its geostatic (K0) state.  > 0: thesis §3.4's first step — gravity ramped from zero
         over ``gravity_time`` T* (thesis 60) with the wheel resting unloaded on the soil; velocity and load ramp
         start after it, and every time above (load ramp, run time, steady window) counts from its end.
+    contact_penalty : float
+        Normal penalty factor of the wheel–soil contact (:class:`~terramech.fe.roll.contact.ContactLaw`
+        ``penalty``, default 1): the particles penetrate the wheel by q·h/(penalty·M) under a contact pressure q,
+        a first-order grid error of the sinkage (docs/fe_roll.md, "Steady sinkage resolved by the grid").  Used by
+        the 2D :func:`run_rolling`; the 3D half model (``cases3d.run_rolling_3d``) keeps penalty 1.
     """
 
     wheel: WheelGeometry = WheelGeometry()
@@ -611,10 +616,12 @@ class RollingCase:
     frames: int = 6
     side: str = "roller"
     gravity_time: float = 0.0
+    contact_penalty: float = 1.0
 
     def __post_init__(self) -> None:
         ctx = "RollingCase"
         check_range("gravity_time", self.gravity_time, 0.0, None, context=ctx)
+        ContactLaw(self.friction, self.contact_penalty)  # checks friction >= 0 and 0 < penalty <= 10
         check_range("load_ratio", self.load_ratio, 0.0, None, low_inclusive=False, context=ctx)
         if self.mode not in ("towed", "driven"):
             raise ParameterError("mode", self.mode, "'towed' or 'driven'", ctx)
@@ -834,7 +841,7 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     body = RigidBody(SHAPE_CIRCLE, wheel.shape_params(), np.array([case.start, grid.depth + r]), mass=mass,
                      inertia=inertia, vx=step_on(case.velocity, t_grav), vy=None, omega=omega,
                      fy=ramp(-q, t_grav, t_load - t_grav), damping_y=damp)
-    model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(case.friction),
+    model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(case.friction, case.contact_penalty),
                      initial_stress="zero" if t_grav > 0.0 else "geostatic")
     fields = roll(model, body, case, grid.depth + r, t_grav, t_load, q, 1.0, progress)
     return RollingResult(*fields[:14], tu, model.n_particles, fields[14], _time.perf_counter() - t0, grid.cell,
