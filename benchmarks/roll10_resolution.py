@@ -14,9 +14,13 @@ and the soil area balance of the surface: ∫Δy dx ahead of and behind the fina
 is small, so in plane strain the area the rut misses must stand in the heap: a steady state (no growing heap)
 leaves no rut, whatever the grid.
 
+With ``--runs`` it prints instead, per run, the particles, steps, the steady criterion (last-window change),
+s/d, F/Q, slip (last window), peak s/d, CPU (user + system) and wall time of the ``/usr/bin/time -v`` log
+``time.txt`` and the load averages of ``uptime.txt`` (before / after; ``benchmarks/roll10_run.sh`` writes both).
+
 Usage::
 
-    python benchmarks/roll10_resolution.py DIR [DIR ...]          # a Markdown table on stdout
+    python benchmarks/roll10_resolution.py [--runs] DIR [DIR ...]          # a Markdown table on stdout
 """
 from __future__ import annotations
 
@@ -86,7 +90,40 @@ def resolution(folder: Path) -> dict:
             "n_rut": int(rut.sum())}
 
 
+def time_log(folder: Path) -> tuple[float, str, str]:
+    """CPU time (user + system) [s] and wall time of ``time.txt`` (``/usr/bin/time -v``), and the 1-minute load
+    averages of ``uptime.txt`` ("before / after"); NaN / "?" where a file is missing."""
+    cpu, wall, load = math.nan, "?", "?"
+    if (folder / "time.txt").exists():
+        lines = (folder / "time.txt").read_text().splitlines()
+        get = {ln.split(": ")[0].strip(): ln.split(": ")[-1].strip() for ln in lines if ": " in ln}
+        cpu = float(get["User time (seconds)"]) + float(get["System time (seconds)"])
+        wall = get["Elapsed (wall clock) time (h:mm:ss or m:ss)"]
+    if (folder / "uptime.txt").exists():
+        load = " / ".join(ln.split("load average:")[1].split(",")[0].strip()
+                          for ln in (folder / "uptime.txt").read_text().splitlines() if "load average:" in ln)
+    return cpu, wall, load
+
+
+def runs_table(argv: list[str]) -> None:
+    """The ``--runs`` table (module docstring)."""
+    print("| run | cells/d | particles | steps | steady (change) | s/d | F/Q | slip | peak s/d | CPU [s] | wall | "
+          "load average before / after |")
+    print("|" + "---|" * 12)
+    for name in argv:
+        _, data = read_run(Path(name))
+        sm, case = data["summary"], data["case"]
+        cpu, wall, load = time_log(Path(name))
+        print(f"| {Path(name).name} | {case['cells_per_diameter']} | {sm['n_particles']} | {sm['n_steps']} | "
+              f"{'yes' if sm['reached'] else 'no'} ({100 * sm['relative_change']:.1f} %) | {sm['sinkage_ratio']:.4f} | "
+              f"{sm['force_ratio']:.4f} | {sm['slip']:.3f} | {sm['peak_sinkage_ratio']:.4f} | {cpu:.0f} | {wall} | "
+              f"{load} |")
+
+
 def main(argv: list[str]) -> None:
+    if argv and argv[0] == "--runs":
+        runs_table(argv[1:])
+        return
     print("| run | cells/d | c/(ρgd) | φ | Q/(ρgd²) | steady | s/d | s/h | s/(h/2) | front chord/h | q over chord "
           "[kPa] | penalty penetration/h | s std in last window /h | undisturbed Δy/h: median, std, range (bins) "
           "| rut Δy/h: median, std, range (bins) | ∫Δy dx/(h d) ahead, behind |")

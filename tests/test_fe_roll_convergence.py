@@ -76,15 +76,17 @@ SOFT = dict(length=5.0, run_time=680.0, frames=0, soil=thesis_soil(stiffness_rat
 @pytest.mark.slow
 def test_resolved_steady_sinkage_and_towing_force_converge_at_two_grid_levels():
     """Issue 8 "results converge with mesh refinement (two levels)" for a case whose steady sinkage is resolved
-    (1.5 / 1.9 particle spacings at 12 / 16 cells/d): both runs meet the steady criterion, and s/d agrees within
-    5 % and F/Q within 10 %.  Measured (roll10): s/d 0.0610 / 0.0595 (−2.4 %; 24 cells/d 0.0571, −4.1 %), F/Q
-    0.162 / 0.150 (−8.0 %; 24 cells/d 0.143, −4.3 %), both steady (window changes 0.5 % / 0.4 %); 112 s CPU.
-    The bars: 5 % is the steady-state tolerance and twice the measured 12/16 change of s/d; for F/Q the change
-    halves from 12→16 to 16→24, so 10 % bounds the 12/16 step with 25 % margin."""
+    (1.5 / 1.9 particle spacings at 12 / 16 cells/d): both runs meet the steady criterion and sink more than one
+    particle spacing, s/d agrees within 5 % and F/Q within 15 %.  Measured (roll10, four levels 12 / 16 / 24 / 32
+    cells/d): s/d 0.0610 / 0.0595 / 0.0571 / 0.0584 (−2.4, −4.1, +2.3 %), F/Q 0.162 / 0.150 / 0.143 / 0.163
+    (−8.0, −4.3, +14 %), all steady (window changes 0.2–0.5 %); 12 + 16 cells/d 113 s CPU.  The bars: 5 % is the
+    steady-state tolerance, twice the measured 12/16 change of s/d and above every step between neighbouring
+    levels (largest 4.1 %); F/Q is not monotonic and its four values span 14 % (0.143–0.163), so 15 % is the bar
+    that every pair of levels meets, not a convergence order."""
     coarse = _run("soft12", cells_per_diameter=12, **SOFT)
     fine = _run("soft16", cells_per_diameter=16, **SOFT)
     for res in (coarse, fine):
         assert res.steady.reached
         assert res.summary()["sinkage_spacings"] > 1.0
     assert fine.steady.sinkage_ratio == pytest.approx(coarse.steady.sinkage_ratio, rel=0.05)
-    assert fine.steady.force_ratio == pytest.approx(coarse.steady.force_ratio, rel=0.10)
+    assert fine.steady.force_ratio == pytest.approx(coarse.steady.force_ratio, rel=0.15)
