@@ -61,6 +61,28 @@ def test_rut_area_of_isochoric_plane_strain_rolling_stands_in_the_heap():
     assert abs(heap + rut) < 0.15 * abs(rut)
 
 
+
+def test_cli_run_reports_the_sinkage_in_cells_and_prints_the_warning_to_stderr(tmp_path):
+    """``terramech fe roll run --json --out DIR`` on the small thesis run: the JSON summary carries s/h and the
+    warning (measured 0.52 particle spacings), the warning goes to stderr (not into the JSON on stdout), and
+    ``--contact-penalty`` reaches the case written to summary.json."""
+    import json
+
+    from click.testing import CliRunner
+
+    from terramech.cli import main
+
+    args = ["fe", "roll", "run", "--cells-per-diameter", "8", "--length", "1.8m", "--run-time", "480",
+            "--frames", "0", "--contact-penalty", "4", "--out", str(tmp_path), "--json"]
+    res = CliRunner().invoke(main, args)
+    assert res.exit_code == 0, res.output
+    summary = json.loads(res.stdout.strip().splitlines()[-1])
+    assert summary["sinkage_cells"] == pytest.approx(summary["sinkage"] / summary["cell_m"], rel=1e-12)
+    assert summary["sinkage_spacings"] < 1.0 and summary["resolution_warning"]
+    assert "warning: steady sinkage" in res.stderr and "warning: steady sinkage" not in res.stdout
+    assert json.loads((tmp_path / "summary.json").read_text())["case"]["contact_penalty"] == 4.0
+
+
 def test_rolling_case_rejects_a_contact_penalty_outside_the_stable_range():
     """The contact penalty factor must be in (0, 10] (``ContactLaw``; stable under the soil's Courant limit)."""
     for bad in (0.0, -1.0, 20.0):
