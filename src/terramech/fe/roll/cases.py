@@ -589,9 +589,10 @@ class RollingCase:
         start after it, and every time above (load ramp, run time, steady window) counts from its end.
     contact_penalty : float
         Normal penalty factor of the wheel–soil contact (:class:`~terramech.fe.roll.contact.ContactLaw`
-        ``penalty``, default 1): the particles penetrate the wheel by q·h/(penalty·M) under a contact pressure q,
-        a first-order grid error of the sinkage (docs/fe_roll.md, "Steady sinkage resolved by the grid").  Used by
-        the 2D :func:`run_rolling`; the 3D half model (``cases3d.run_rolling_3d``) keeps penalty 1.
+        ``penalty``, default 1): the particles penetrate the wheel by q·h/(penalty·M) under a contact pressure q;
+        the tangential stick spring scales with it too (docs/fe_roll.md, "Steady sinkage resolved by the grid":
+        4 lowered the soft-soil sinkage by ~6 % at each grid and changed slip and F/Q).  Used by the 2D
+        :func:`run_rolling`; the 3D half model (``cases3d.run_rolling_3d``) keeps penalty 1.
     """
 
     wheel: WheelGeometry = WheelGeometry()
@@ -783,9 +784,10 @@ def sinkage_resolution(sinkage: float, cell: float, per_cell: int) -> dict:
     -------
     dict
         ``sinkage_cells`` s/h [-], ``sinkage_spacings`` s/(h/per_cell) [-] and ``resolution_warning``: None, or a
-        message when s is below one particle spacing.  The wheel rests on particle discs of that spacing and a
-        yielded surface is rough at that scale, so such a sinkage is not resolved and need not converge with the
-        grid (issue 8: the thesis's cohesive and frictional cases sink 0.1–0.26 h at 12–32 cells/d).
+        message when s is below one particle spacing.  The wheel rests on particle discs of that spacing and its
+        contact then spans one to three cells, so such a sinkage is not resolved and need not converge with the
+        grid (issue 8: the thesis's cohesive and frictional cases sink 0.10–0.26 h at 12–32 cells/d and change
+        by 11–47 % between levels; a soft-soil case sinking 1.5–3.7 spacings changes by 2–4 %).
     """
     spacing = cell / per_cell
     ratio = sinkage / spacing
