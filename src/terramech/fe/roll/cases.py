@@ -587,6 +587,12 @@ class RollingCase:
         0: the soil starts in its geostatic (K0) state.  > 0: thesis §3.4's first step — gravity ramped from zero
         over ``gravity_time`` T* (thesis 60) with the wheel resting unloaded on the soil; velocity and load ramp
         start after it, and every time above (load ramp, run time, steady window) counts from its end.
+    contact_penalty : float
+        Normal penalty factor of the wheel–soil contact (:class:`~terramech.fe.roll.contact.ContactLaw`
+        ``penalty``, default 1): the particles penetrate the wheel by q·h/(penalty·M) under a contact pressure q;
+        the tangential stick spring scales with it too (docs/fe_roll.md, "Steady sinkage resolved by the grid":
+        4 lowered the soft-soil sinkage by ~6 % at each grid and changed slip and F/Q).  Used by the 2D
+        :func:`run_rolling`; the 3D half model (``cases3d.run_rolling_3d``) keeps penalty 1.
     """
 
     wheel: WheelGeometry = WheelGeometry()
@@ -611,10 +617,12 @@ class RollingCase:
     frames: int = 6
     side: str = "roller"
     gravity_time: float = 0.0
+    contact_penalty: float = 1.0
 
     def __post_init__(self) -> None:
         ctx = "RollingCase"
         check_range("gravity_time", self.gravity_time, 0.0, None, context=ctx)
+        ContactLaw(self.friction, self.contact_penalty)  # checks friction >= 0 and 0 < penalty <= 10
         check_range("load_ratio", self.load_ratio, 0.0, None, low_inclusive=False, context=ctx)
         if self.mode not in ("towed", "driven"):
             raise ParameterError("mode", self.mode, "'towed' or 'driven'", ctx)
@@ -746,14 +754,49 @@ class RollingResult:
                 "kinetic_energy [J/m]": self.kinetic_energy}
 
     def summary(self) -> dict:
-        """Steady state, counts and timings as a JSON-able dict."""
+        """Steady state, counts and timings as a JSON-able dict, with the steady sinkage in cells and particle
+        spacings and a warning when it is below one spacing (:func:`sinkage_resolution`)."""
         out = {k: v for k, v in asdict(self.steady).items()}
         out.update(n_particles=self.n_particles, n_steps=self.n_steps, wall_time_s=self.wall_time,
                    cell_m=self.cell, heap_front_m=self.heap_front, inertia_ratio=self.inertia_ratio,
                    time_unit_s=self.time_unit, peak_sinkage_ratio=self.peak_sinkage / self.case.wheel.diameter,
                    mean_sinkage_ratio=self.mean_sinkage / self.case.wheel.diameter,
                    mean_force_ratio=self.mean_force / self.case.load)
+        controls = getattr(self.case, "protocol", self.case).controls  # a 3D case carries its 2D protocol
+        out.update(sinkage_resolution(self.steady.sinkage, self.cell, controls.per_cell))
         return out
+
+
+def sinkage_resolution(sinkage: float, cell: float, per_cell: int) -> dict:
+    """The steady sinkage measured against the discretisation (docs/fe_roll.md, "Steady sinkage resolved by the
+    grid").
+
+    Parameters
+    ----------
+    sinkage : float
+        Steady sinkage s [m].
+    cell : float
+        Grid spacing h [m].
+    per_cell : int
+        Particles per cell and direction: the particle spacing is h / per_cell.
+
+    Returns
+    -------
+    dict
+        ``sinkage_cells`` s/h [-], ``sinkage_spacings`` s/(h/per_cell) [-] and ``resolution_warning``: None, or a
+        message when s is below one particle spacing.  The wheel rests on particle discs of that spacing and its
+        contact then spans one to three cells, so such a sinkage is not resolved and need not converge with the
+        grid (issue 8: the thesis's cohesive and frictional cases sink 0.10–0.26 h at 12–32 cells/d and change
+        by 11–47 % between levels; a soft-soil case sinking 1.5–3.7 spacings changes by 2–4 %).
+    """
+    spacing = cell / per_cell
+    ratio = sinkage / spacing
+    warning = None
+    if ratio < 1.0:
+        warning = (f"steady sinkage {sinkage * 1e3:.3g} mm is {ratio:.2f} particle spacings ({sinkage / cell:.2f} "
+                   f"cells): below one particle spacing ({spacing * 1e3:.3g} mm) it is not resolved by the grid "
+                   f"and need not converge with refinement; compare forces, not this sinkage, or refine")
+    return {"sinkage_cells": sinkage / cell, "sinkage_spacings": ratio, "resolution_warning": warning}
 
 
 def steady_state(time: np.ndarray, sinkage: np.ndarray, force: np.ndarray, torque: np.ndarray,
@@ -800,7 +843,7 @@ def run_rolling(case: RollingCase, progress: Progress | None = None) -> RollingR
     body = RigidBody(SHAPE_CIRCLE, wheel.shape_params(), np.array([case.start, grid.depth + r]), mass=mass,
                      inertia=inertia, vx=step_on(case.velocity, t_grav), vy=None, omega=omega,
                      fy=ramp(-q, t_grav, t_load - t_grav), damping_y=damp)
-    model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(case.friction),
+    model = MpmModel(grid, soil, ctrl, body=body, contact=ContactLaw(case.friction, case.contact_penalty),
                      initial_stress="zero" if t_grav > 0.0 else "geostatic")
     fields = roll(model, body, case, grid.depth + r, t_grav, t_load, q, 1.0, progress)
     return RollingResult(*fields[:14], tu, model.n_particles, fields[14], _time.perf_counter() - t0, grid.cell,
