@@ -5,7 +5,13 @@ their order are the same):
 
 1. particle → grid: mass, momentum, force ``f_i = Σp [−V_p σ_p·∇N_ip + N_ip (W_p g + f_p^c)]``;
 2. grid update: local non-viscous damping (Cundall), ``p_i += Δt f_i``, fixed velocity components zeroed;
-3. grid → particle: FLIP/PIC velocity blend, MUSL re-map of the particle momentum to the grid;
+3. grid → particle: FLIP/PIC velocity blend, or with ``apic`` (affine PIC, Jiang et al. 2015, as in 2D)
+   ``v_p = Σ N v_i`` and the particle's affine velocity matrix ``C_p = Σ N v_i ⊗ (x_i − x_p) D⁻¹`` with
+   ``D⁻¹ = diag(4/hx², 4/hy², 4/hz²)`` (the inertia tensor ``Σ N (x_i − x_p) ⊗ (x_i − x_p)`` of the quadratic
+   B-splines, exact on the rectilinear grid), which both particle → grid transfers then carry as
+   ``m_p N (v_p + C_p (x_i − x_p))``: an affine velocity field survives the round trip exactly and the angular
+   momentum ``Σ m_p (x_p × v_p + ε : (C_p D)ᵀ)`` is conserved, where a PIC blend damps both;
+   MUSL re-map of the particle momentum to the grid;
 4. velocity gradient ``L_p = Σ v_i ⊗ ∇N_ip`` from the re-mapped velocity, the volumetric part ``tr L`` replaced
    by a smoothed ``ε̄v`` (each normal strain gets ``(ε̄v − tr L)Δt/3``), Jaumann rotation ``σ += (Wσ − σW)Δt``,
    the material update (:func:`terramech.fe.roll.material3d.stress_update_3d`), ``V_p *= 1 + ε̄v Δt`` and the
@@ -270,15 +276,27 @@ def _grid_update(gm, gp, gf, gv, ga, fix, dt, damp):
                 ga[n, c] = 0.0
 
 
+@_jitable
+def _affine3(v, cp, p, r0, r1, r2):
+    """APIC velocity ``v_p + C_p r`` a particle carries to a node at ``r`` = x_i − x_p; ``cp[p]`` is C_p row by
+    row (C_xx, C_xy, C_xz, C_yx, …)."""
+    return (v[p, 0] + cp[p, 0] * r0 + cp[p, 1] * r1 + cp[p, 2] * r2,
+            v[p, 1] + cp[p, 3] * r0 + cp[p, 4] * r1 + cp[p, 5] * r2,
+            v[p, 2] + cp[p, 6] * r0 + cp[p, 7] * r1 + cp[p, 8] * r2)
+
+
 def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix, gy, dt, damp, flip, smooth,
-               kind, mp, gm, gp, gf, gv, ga):
-    """One 3D MUSL step on all particles, in place (module docstring).  Returns 1 (changing nothing) when a
-    particle is outside the grid's interior or not finite, else 0."""
+               kind, mp, gm, gp, gf, gv, ga, apic, cp):
+    """One 3D MUSL step on all particles, in place (module docstring).  ``apic``: affine transfer with the
+    particles' affine matrices ``cp`` (n, 9) [1/s] (row by row; in place), else the ``flip`` blend (``cp``
+    unused).  Returns 1 (changing nothing) when a particle is outside the grid's interior or not finite, else 0."""
     n_nodes = gm.shape[0]
     n_p = x.shape[0]
     inv_h = np.empty(3)
+    dinv = np.empty(3)  # D⁻¹ of the quadratic B-splines, 4/h² per direction
     for c in range(3):
         inv_h[c] = 1.0 / h[c]
+        dinv[c] = 4.0 * inv_h[c] * inv_h[c]
     nnx = n_nodes // (nny * nnz)
     for p in range(n_p):
         xi = (x[p, 0] - origin[0]) * inv_h[0]
@@ -304,9 +322,15 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                     g2 = wx[a] * wy[b] * dz[cc] * inv_h[2]
                     wm = w * m_in[p]
                     gm[n] += wm
-                    gp[n, 0] += wm * v[p, 0]
-                    gp[n, 1] += wm * v[p, 1]
-                    gp[n, 2] += wm * v[p, 2]
+                    if apic:
+                        u0, u1, u2 = _affine3(v, cp, p, origin[0] + (bx + a) * h[0] - x[p, 0],
+                                              origin[1] + (by + b) * h[1] - x[p, 1],
+                                              origin[2] + (bz + cc) * h[2] - x[p, 2])
+                    else:
+                        u0, u1, u2 = v[p, 0], v[p, 1], v[p, 2]
+                    gp[n, 0] += wm * u0
+                    gp[n, 1] += wm * u1
+                    gp[n, 2] += wm * u2
                     gf[n, 0] += -vol[p] * (sig[p, 0] * g0 + sig[p, 3] * g1 + sig[p, 5] * g2) + w * fpart[p, 0]
                     gf[n, 1] += (-vol[p] * (sig[p, 3] * g0 + sig[p, 1] * g1 + sig[p, 4] * g2)
                                  + w * (fpart[p, 1] + m_w[p] * gy))
@@ -336,17 +360,43 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                     vel0 += w * gv[n, 0]
                     vel1 += w * gv[n, 1]
                     vel2 += w * gv[n, 2]
-        v[p, 0] = flip * (v[p, 0] + dt * acc0) + (1.0 - flip) * vel0
-        v[p, 1] = flip * (v[p, 1] + dt * acc1) + (1.0 - flip) * vel1
-        v[p, 2] = flip * (v[p, 2] + dt * acc2) + (1.0 - flip) * vel2
+        if apic:
+            for k in range(9):
+                cp[p, k] = 0.0
+            for a in range(3):
+                for b in range(3):
+                    for cc in range(3):
+                        n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
+                        w = wx[a] * wy[b] * wz[cc]
+                        s0 = (origin[0] + (bx + a) * h[0] - x[p, 0]) * dinv[0]
+                        s1 = (origin[1] + (by + b) * h[1] - x[p, 1]) * dinv[1]
+                        s2 = (origin[2] + (bz + cc) * h[2] - x[p, 2]) * dinv[2]
+                        for r in range(3):
+                            wv = w * gv[n, r]
+                            cp[p, 3 * r] += wv * s0
+                            cp[p, 3 * r + 1] += wv * s1
+                            cp[p, 3 * r + 2] += wv * s2
+            v[p, 0] = vel0
+            v[p, 1] = vel1
+            v[p, 2] = vel2
+        else:
+            v[p, 0] = flip * (v[p, 0] + dt * acc0) + (1.0 - flip) * vel0
+            v[p, 1] = flip * (v[p, 1] + dt * acc1) + (1.0 - flip) * vel1
+            v[p, 2] = flip * (v[p, 2] + dt * acc2) + (1.0 - flip) * vel2
         for a in range(3):
             for b in range(3):
                 for cc in range(3):
                     n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
                     wm = wx[a] * wy[b] * wz[cc] * m_in[p]
-                    gp[n, 0] += wm * v[p, 0]
-                    gp[n, 1] += wm * v[p, 1]
-                    gp[n, 2] += wm * v[p, 2]
+                    if apic:
+                        u0, u1, u2 = _affine3(v, cp, p, origin[0] + (bx + a) * h[0] - x[p, 0],
+                                              origin[1] + (by + b) * h[1] - x[p, 1],
+                                              origin[2] + (bz + cc) * h[2] - x[p, 2])
+                    else:
+                        u0, u1, u2 = v[p, 0], v[p, 1], v[p, 2]
+                    gp[n, 0] += wm * u0
+                    gp[n, 1] += wm * u1
+                    gp[n, 2] += wm * u2
     for n in range(n_nodes):
         for c in range(3):
             if gm[n] > 0.0 and not fix[n, c]:
@@ -444,8 +494,20 @@ def _block3_np(x, origin, h, nny, nnz, size):
     return (cx * ((nny - 2) // size + 1) + cy) * ((nnz - 2) // size + 1) + cz
 
 
+def _momentum_np(gp, flat, wm, v, cp, rel):
+    """Particle → grid momentum ``Σ m_p N (v_p [+ C_p r])`` into ``gp`` (zeroed by the caller) in the loops'
+    order; ``rel`` (3, n, 27) the node-minus-particle offsets r for APIC, None for the FLIP/PIC transfer."""
+    for c in range(3):
+        if rel is None:
+            u = v[:, c:c + 1]
+        else:
+            u = v[:, c:c + 1] + cp[:, 3 * c:3 * c + 1] * rel[0] + cp[:, 3 * c + 1:3 * c + 2] * rel[1] \
+                + cp[:, 3 * c + 2:3 * c + 3] * rel[2]
+        np.add.at(gp[:, c], flat, (wm * u).ravel())
+
+
 def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix, gy, dt, damp, flip, smooth,
-               kind, mp, gm, gp, gf, gv, ga):
+               kind, mp, gm, gp, gf, gv, ga, apic, cp):
     """NumPy back-end of :func:`step_numba` (same arguments, results and return value)."""
     nnx = gm.shape[0] // (nny * nnz)
     rel = (x - origin) * (1.0 / h)
@@ -459,8 +521,11 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
     gf[:] = 0.0
     wm = w * m_in[:, None]
     np.add.at(gm, flat, wm.ravel())
-    for c in range(3):
-        np.add.at(gp[:, c], flat, (wm * v[:, c:c + 1]).ravel())
+    rel = None
+    if apic:  # node minus particle position, (3, n, 27)
+        idx = (nodes // (nny * nnz), (nodes // nnz) % nny, nodes % nnz)
+        rel = np.stack([origin[c] + idx[c] * h[c] - x[:, c:c + 1] for c in range(3)])
+    _momentum_np(gp, flat, wm, v, cp, rel)
     g0, g1, g2 = grads
     vc = -vol[:, None]
     s = sig
@@ -482,10 +547,20 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
         nk = nodes[:, k]
         acc += w[:, k:k + 1] * ga[nk]
         vel += w[:, k:k + 1] * gv[nk]
-    v[:] = flip * (v + dt * acc) + (1.0 - flip) * vel
+    if apic:
+        scaled = [rel[c] * (4.0 * (1.0 / h[c]) * (1.0 / h[c])) for c in range(3)]
+        cp[:] = 0.0
+        for k in range(27):
+            nk = nodes[:, k]
+            for r in range(3):
+                wv = w[:, k] * gv[nk, r]
+                for c in range(3):
+                    cp[:, 3 * r + c] += wv * scaled[c][:, k]
+        v[:] = vel
+    else:
+        v[:] = flip * (v + dt * acc) + (1.0 - flip) * vel
     gp[:] = 0.0
-    for c in range(3):
-        np.add.at(gp[:, c], flat, (wm * v[:, c:c + 1]).ravel())
+    _momentum_np(gp, flat, wm, v, cp, rel)
     gp[:] = np.where(has[:, None] & ~fix, gp / safe_m, 0.0)
     lp = np.zeros((n_p, 9))
     for k in range(27):

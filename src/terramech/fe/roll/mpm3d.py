@@ -10,7 +10,9 @@ model with a symmetry plane at the wheel's mid-plane).  :meth:`MpmModel3D.step` 
 
 Forces, torques and masses of the model are those of the **half** model (half the wheel and its load); the cases
 (:mod:`terramech.fe.roll.cases3d`) double them for output.  Numerical controls are the 2D
-:class:`~terramech.fe.roll.mpm.Controls` (``smoothing`` one of :data:`kernels3d.SMOOTHING_CODES_3D`, or the 2D default ``"block-elastic"`` for ψ = 0, where it is ``"block"``).
+:class:`~terramech.fe.roll.mpm.Controls` (``smoothing`` one of :data:`kernels3d.SMOOTHING_CODES_3D`, or the 2D default ``"block-elastic"`` for ψ = 0, where it is ``"block"``;
+``transfer`` ``"flip"`` (the ``flip`` blend) or ``"apic"``, the affine transfer of :mod:`terramech.fe.roll.kernels3d`
+with the particles' affine matrices in :attr:`MpmModel3D.affine`).
 """
 
 from __future__ import annotations
@@ -64,7 +66,7 @@ class MpmModel3D:
         Soil material.
     controls : Controls
         Numerical controls (the 2D ones; ``smoothing`` in ``"block-elastic"`` (ψ = 0 only, where it is
-        ``"block"``), ``"block"``, ``"cell"``, ``"none"``).
+        ``"block"``), ``"block"``, ``"cell"``, ``"none"``; ``transfer`` ``"flip"`` or ``"apic"``).
     body : RigidBody, optional
         The wheel's rigid-body state (x, y, θ and their velocities; per half model).
     wheel : ndarray, optional
@@ -87,9 +89,6 @@ class MpmModel3D:
         if initial_stress not in ("geostatic", "zero"):
             raise ParameterError("initial_stress", initial_stress, "'geostatic' or 'zero'", ctx)
         self.smooth = _smoothing_code_3d(controls.smoothing, soil, ctx)
-        if controls.transfer != "flip":
-            raise ParameterError("controls.transfer", controls.transfer,
-                                 "'flip' (the 3D model has no affine (APIC) transfer yet; the 2D model has)", ctx)
         if body is not None:
             wheel = None if wheel is None else np.asarray(wheel, dtype=float)
             if wheel is not None and wheel.shape == (3,):
@@ -110,6 +109,9 @@ class MpmModel3D:
         self.sig = np.zeros((n, 6))
         self.plastic = np.zeros(n)
         self.ut = np.zeros((n, 3))
+        #: APIC affine velocity matrices C_p (n, 9), row by row (C_xx, C_xy, C_xz, C_yx, …) [1/s]; zero and unused
+        #: with the FLIP/PIC transfer
+        self.affine = np.zeros((n, 9))
         #: (a_0, V_0): contact radius and volume of a particle at the start (kernels3d docstring) [m, m³]
         self.contact_size = np.array([0.5 * grid.cell / controls.per_cell, float(self.vol[0])])
         self.fpart = np.zeros((n, 3))
@@ -166,7 +168,7 @@ class MpmModel3D:
         outside = step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic, self.fpart,
                        self.origin, self.spacing, self.nny, self.nnz, self.fix, -GRAVITY * self.gravity_factor, dt,
                        self.controls.damping, self.controls.flip, smooth, self.kind, self.mp, self.gm, self.gp,
-                       self.gf, self.gv, self.ga)
+                       self.gf, self.gv, self.ga, self.controls.transfer == "apic", self.affine)
         if outside:
             self._fail()
         if self.body is not None:
