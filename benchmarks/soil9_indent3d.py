@@ -1,6 +1,7 @@
 """Frictional 3D indentation runs of docs/fe_roll_3d.md, "Frictional indentation in 3D (MC against DP, thesis
-match)": one curve per call, appended as one JSON line (curve, window means, linearity, mechanism extent,
-particles, steps, CPU / wall time, load average) to ``--json-out``; ``--summarise FILE`` prints the table.
+match)" and "Affine transfer (APIC) in 3D" (``--transfer apic``, ``--cfl``, ``--speed``): one curve per call,
+appended as one JSON line (curve, window means, linearity, mechanism extent, particles, steps, CPU / wall time,
+load average) to ``--json-out``; ``--summarise FILE`` prints the table.
 
     OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 nice -n 5 env PYTHONPATH=src python benchmarks/soil9_indent3d.py \\
         mohr-coulomb 8 --lateral 2 --json-out benchmarks/results/soil9_indent3d_2026-12-14.jsonl
@@ -13,25 +14,40 @@ import json
 import sys
 
 
+def _extras(c: dict) -> str:
+    """The controls of case ``c`` that differ from the soil9 defaults, as ", key value" (the APIC transfer has no
+    FLIP fraction)."""
+    out = ""
+    for key, default in (("transfer", "flip"), ("cfl", 0.3), ("flip", 0.95), ("speed", 0.05)):
+        if key == "flip" and c.get("transfer", "flip") == "apic":
+            continue
+        if c.get(key, default) != default:
+            out += f", {key} {c[key]}"
+    return out
+
+
 def _summarise(path: str) -> None:
     rows = [json.loads(line) for line in open(path) if line.strip()]
     print("| run | block [m] | cells/d, k | particles / steps | CPU / wall [s] | load avg | window means "
           "0-0.02 / 0.01-0.04 / 0.05-0.1 | Q at the last record | R², slope ratio | "
-          "moved > 5 % of s to (x, depth, z) [m] |")
+          "moved > 5 % of s to (x, depth, z) [m] | held: Q after t [s] / Q at the push's end |")
     for r in rows:
         c = r["case"]
-        name = c["model"] + ("" if c["model"] == "mohr-coulomb" else f" ({c['match']})")
-        for key, default in (("cfl", 0.3), ("flip", 0.95), ("speed", 0.05)):
-            if c.get(key, default) != default:
-                name += f", {key} {c[key]}"
+        name = c["model"] + ("" if c["model"] == "mohr-coulomb" else f" ({c['match']})") + _extras(c)
         w = " / ".join(f"{v:.3f}" for v in r["window_means"].values())
         mv = ", ".join(f"{v:.2f}" for v in r["extent"]["moved_m"]["0.05"])
         blk = " × ".join(f"{v:.2f}" for v in r["extent"]["block_m"])
+        held = "–"
+        if "hold" in r:
+            h = r["hold"]
+            n = len(h["time_s"])
+            held = ", ".join(f"{h['time_s'][i]:.2f}: {h['load_ratio'][i] / r['load_ratio'][-1]:.3f}"
+                             for i in sorted({round(j * (n - 1) / 3) for j in range(4)}))
         print(f"| {name} | {blk} | {c['cells_per_diameter']}, {c['lateral_refinement']} | "
               f"{r['n_particles']} / {r['n_steps']} | {r['cpu_s']} / {r['wall_s']} | "
               f"{r['load_average'][0]:.1f}–{r['load_average'][1]:.1f} | {w} | "
               f"{r['load_ratio'][-1]:.3f} (s/d {r['sinkage_ratio'][-1]:.4f}) | "
-              f"{r['r_squared']:.3f}, {r['slope_ratio']:.2f} | {mv} |")
+              f"{r['r_squared']:.3f}, {r['slope_ratio']:.2f} | {mv} | {held} |")
 
 
 def _plot(path: str, out: str) -> None:
@@ -51,9 +67,7 @@ def _plot(path: str, out: str) -> None:
         name = "MC" if c["model"] == "mohr-coulomb" else f"DP ({c['match']})"
         blk = "" if c["half_length"] == 1.06 else f", block {c['half_length']}×{c['depth']}×{c['half_width']} m"
         style = "-" if c["model"] == "mohr-coulomb" else "--"
-        for key, default in (("cfl", 0.3), ("flip", 0.95), ("speed", 0.05)):
-            if c.get(key, default) != default:
-                blk += f", {key} {c[key]}"
+        blk += _extras(c)
         ax.plot(r["sinkage_ratio"], r["load_ratio"], style, color=plt.cm.tab20(count % 20),
                 label=f"{name}, {c['cells_per_diameter']} cells/d, k={c['lateral_refinement']}{blk}")
         count += 1
@@ -113,6 +127,9 @@ def main(argv=None) -> None:
     ap.add_argument("--speed", type=float, default=0.05)
     ap.add_argument("--cfl", type=float, default=0.3)
     ap.add_argument("--flip", type=float, default=0.95)
+    ap.add_argument("--transfer", choices=["flip", "apic"], default="flip",
+                    help="grid -> particle transfer (apic: affine PIC, --flip unused)")
+    ap.add_argument("--hold", type=float, default=0.0, help="hold the wheel this long [s] after the push")
     ap.add_argument("--json-out")
     ap.add_argument("--summarise")
     ap.add_argument("--plot", help="with --summarise: draw every curve of the file to this PNG")
@@ -134,7 +151,8 @@ def main(argv=None) -> None:
     case = FrictionalIndentation3D(model=a.model, match=a.match, cells_per_diameter=a.cells,
                                    lateral_refinement=a.lateral, half_length=a.half_length, depth=a.depth,
                                    half_width=a.half_width, max_sinkage_ratio=a.sinkage, records=a.records,
-                                   speed=a.speed, cfl=a.cfl, flip=a.flip)
+                                   speed=a.speed, cfl=a.cfl, flip=a.flip, transfer=a.transfer,
+                                   hold_time=a.hold)
     last = [-1]
 
     def progress(frac):
@@ -152,6 +170,8 @@ def main(argv=None) -> None:
     print(json.dumps({k: out[k] for k in ("window_means", "r_squared", "slope_ratio", "n_particles", "n_steps",
                                           "cpu_s", "wall_s", "load_average", "extent")}))
     print("Q:", out["load_ratio"])
+    if "hold" in out:
+        print("held Q:", out["hold"]["load_ratio"])
 
 
 if __name__ == "__main__":

@@ -92,6 +92,10 @@ def test_frictional_3d_indentation_input_rejects_bad_values():
         FrictionalIndentation3D(lateral_refinement=5)
     with pytest.raises(ParameterError, match="model"):
         FrictionalIndentation3D(model="tresca")
+    with pytest.raises(ParameterError, match="transfer"):
+        FrictionalIndentation3D(transfer="pic")
+    with pytest.raises(ParameterError, match="hold_time"):
+        FrictionalIndentation3D(hold_time=-0.1)
 
 
 def _cli(*args):
@@ -129,6 +133,38 @@ def test_cli_roll_indent3d_runs_the_thesis_match_dp_on_a_tiny_grid(tmp_path):
     bad = _cli("--model", "drucker-prager", "--dp-match", "nope")
     assert bad.exit_code == 2
     assert "thesis" in bad.output
+
+
+_TINY = dict(model="drucker-prager", cells_per_diameter=4, lateral_refinement=1, max_sinkage_ratio=0.02, records=8)
+
+
+def test_cli_roll_indent3d_transfer_apic_runs_the_affine_transfer():
+    """``--transfer apic`` reaches the model: the command's curve is that of
+    ``FrictionalIndentation3D(transfer="apic")`` on the same tiny grid (to the printed 4 decimals), and the load
+    rises with the sinkage."""
+    res = _cli("--model", "drucker-prager", "--transfer", "apic", "--json")
+    assert res.exit_code == 0, res.output
+    q = np.array(json.loads(res.stdout.strip().splitlines()[-1])["Q/(rho g b d^2) [-]"])
+    api = run_frictional_indentation_3d(FrictionalIndentation3D(transfer="apic", **_TINY))
+    np.testing.assert_allclose(q, api.load_ratio, rtol=0.0, atol=1e-4 + 1e-4 * np.max(np.abs(q)))
+    assert np.mean(q[-2:]) > np.mean(q[:2]) >= 0.0
+
+
+def test_a_hold_leaves_the_push_unchanged_and_records_the_held_wheel():
+    """With ``hold_time`` the wheel stops at the final sinkage: the result's curve, window means and linearity
+    are the push's, bit for bit those of a run without a hold, and the hold's records follow (as many per second
+    as the push's, over the hold time) with a positive load."""
+    push = run_frictional_indentation_3d(FrictionalIndentation3D(**_TINY))
+    held = run_frictional_indentation_3d(FrictionalIndentation3D(hold_time=0.1, **_TINY))
+    np.testing.assert_array_equal(held.sinkage_ratio, push.sinkage_ratio)
+    np.testing.assert_array_equal(held.load_ratio, push.load_ratio)
+    assert held.window_means == push.window_means and held.linearity == push.linearity
+    t = held.hold["time_s"]
+    spacing = 0.02 * 0.53 / 0.05 / 8  # push time / records [s]
+    assert t[-1] == pytest.approx(0.1, rel=0.01)  # to the step (Δt 0.5 ms here)
+    assert t.size >= round(0.1 / spacing) and np.all((np.diff(t) > 0.0) & (np.diff(t) < 1.01 * spacing))
+    assert np.all(held.hold["load_ratio"] > 0.0)
+    assert "hold" in held.to_dict() and "hold" not in push.to_dict()
 
 
 # ------------------------------------------------------------------------------------------------ the 3D curves

@@ -452,18 +452,22 @@ def run3d_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_r
 @click.option("--speed", type=float, default=0.05, show_default=True, help="Wheel speed [m/s].")
 @click.option("--records", type=int, default=40, show_default=True, help="Records over the push.")
 @click.option("--friction", type=float, default=0.5, show_default=True, help="Wheel-soil friction.")
+@click.option("--transfer", type=click.Choice(["flip", "apic"]), default="flip", show_default=True,
+              help="Grid-particle transfer: the FLIP 0.95 blend, or affine PIC (APIC). The load depends on the time "
+                   "step and the speed with both (docs/fe_roll_3d.md).")
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--json", "as_json", is_flag=True)
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False, path_type=Path),
               help="Q/(rho g b d^2) against s/d.")
 def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle, stiffness_ratio, diameter, width,
                  cells_per_diameter, lateral_refinement, half_length, depth, half_width, sinkage, speed, records,
-                 friction, csv_path, as_json, plot_path) -> None:
+                 friction, transfer, csv_path, as_json, plot_path) -> None:
     """Rigid wheel of width b pressed into the soil in 3D (quarter model, explicit MPM; design note case 5).
 
     Defaults: the thesis's frictional soil (Fig 3.9: phi 45deg, psi 0, c/(rho g d) 0.0125), b/d 0.3, to s/d 0.1,
-    with the plane-strain indentation controls (FLIP 0.95, damping 0.05, no mass scaling).  Measured curves, costs
-    and what holds: docs/fe_roll_3d.md, "Frictional indentation in 3D (MC against DP, thesis match)".
+    with the plane-strain indentation controls (FLIP 0.95, damping 0.05, no mass scaling; --transfer apic: the
+    affine transfer instead of the FLIP blend).  Measured curves, costs and what holds: docs/fe_roll_3d.md,
+    "Frictional indentation in 3D (MC against DP, thesis match)" and "Affine transfer (APIC) in 3D".
     """
     from ..errors import TerramechError
     from ..fe.soil.frictional import FrictionalIndentation3D, run_frictional_indentation_3d
@@ -475,7 +479,7 @@ def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle
                                        friction_angle=friction_angle, dilation_angle=dilation_angle,
                                        diameter=diameter, stiffness_ratio=stiffness_ratio, width=width,
                                        friction=friction, half_length=half_length, depth=depth,
-                                       half_width=half_width)
+                                       half_width=half_width, transfer=transfer)
         res = run_frictional_indentation_3d(case, progress=_progress("indent3d"))
     except TerramechError as exc:
         fail(exc)

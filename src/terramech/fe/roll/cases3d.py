@@ -168,6 +168,8 @@ class IndentationCase3D:
     ``half_length`` × ``depth`` × ``half_width`` [m] (felupe defaults 2d × d × d).  ``cells_per_diameter`` sets
     h = d/N along x and y, ``lateral_refinement`` the z spacing h/k.  ``dp_match`` as
     :func:`terramech.fe.roll.material3d.material_vector_3d` (``"thesis"`` = felupe's Drucker-Prager soil).
+    ``hold_time`` [s]: after the push the wheel stops and is held this long, recorded about as often per second
+    as the push (a creep check: a quasi-static soil must keep the load; 0: no hold).
     """
 
     wheel: WheelGeometry3D = WheelGeometry3D()
@@ -183,6 +185,10 @@ class IndentationCase3D:
     friction: float = 0.5
     controls: Controls = Controls(damping=0.05)
     records: int = 40
+    hold_time: float = 0.0
+
+    def __post_init__(self) -> None:
+        check_range("hold_time", self.hold_time, 0.0, None, unit="s", context="IndentationCase3D")
 
 
 @dataclass(frozen=True)
@@ -192,7 +198,9 @@ class IndentationResult3D:
     Attributes: ``sinkage_ratio`` s/d [-], ``load`` Q [N] of the whole wheel (mean over each record interval),
     ``load_ratio`` Q/(ρ·g·b·d²) [-], ``n_particles``, ``n_steps``, ``wall_time``, ``cpu_time`` [s], ``cell``
     (hx, hz) [m], ``extent`` (:func:`mechanism_extent` of the final state: how far the moved and the yielded
-    soil reach, against the block, a check that the block does not confine the mechanism).
+    soil reach, against the block, a check that the block does not confine the mechanism), ``time`` [s] and
+    ``kinetic_energy`` [J] (soil of the quarter model) at each record; with a hold the records after the push
+    (``time`` > ``push_time``, the time [s] at the push's end) are those of the held wheel.
     """
 
     sinkage_ratio: np.ndarray
@@ -204,6 +212,9 @@ class IndentationResult3D:
     cpu_time: float
     cell: tuple[float, float]
     extent: dict = field(default_factory=dict)
+    time: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    kinetic_energy: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    push_time: float = 0.0
 
 
 def mechanism_extent(model: MpmModel3D, sinkage: float, displacement_fractions=(0.02, 0.05, 0.1),
@@ -240,15 +251,27 @@ def run_indentation_3d(case: IndentationCase3D, progress: Progress | None = None
     grid = _grid3d(case.half_length, case.depth, case.half_width, d, case.cells_per_diameter,
                    case.lateral_refinement)
     centre0 = np.array([0.0, grid.depth + wheel.radius])
+    stop = [math.inf]  # time [s] after which the wheel is held (set below, once Δt is known)
     body = RigidBody(SHAPE_CIRCLE, np.array([wheel.radius, 0.0, 0.0, 0.0]), centre0, mass=1.0, inertia=1.0,
-                     vx=lambda t: 0.0, vy=lambda t: -case.speed, omega=lambda t: 0.0)
+                     vx=lambda t: 0.0, vy=lambda t: -case.speed if t <= stop[0] else 0.0, omega=lambda t: 0.0)
     model = MpmModel3D(grid, case.soil, case.controls, body=body, wheel=wheel.shape_params(),
                        contact=ContactLaw(case.friction), initial_stress="geostatic", dp_match=case.dp_match)
-    s, q, n_steps = press(model, body, case.max_sinkage_ratio * d, case.speed, case.records, 4.0, progress)
+    depth = case.max_sinkage_ratio * d
+    extra = {"time": [], "kinetic_energy": []}
+    s, q, n_steps = press(model, body, depth, case.speed, case.records, 4.0, progress, extra=extra)
+    push_time = model.time
+    if case.hold_time > 0.0:
+        # the same push (bit for bit), then the held wheel: press's "push" of speed × hold_time only sets the
+        # hold's step count and, with as many records per second as the push, its record spacing
+        stop[0] = push_time + 0.5 * model.dt
+        n_hold = max(1, round(case.records * case.hold_time / push_time))
+        s_h, q_h, steps_h = press(model, body, case.speed * case.hold_time, case.speed, n_hold, 4.0, extra=extra)
+        s, q, n_steps = np.concatenate([s, s[-1] + s_h]), np.concatenate([q, q_h]), n_steps + steps_h
     scale = case.soil.density * GRAVITY * wheel.width * d * d
     return IndentationResult3D(s / d, q, q / scale, model.n_particles, n_steps, _time.perf_counter() - t0,
                                _time.process_time() - c0, (grid.cell, grid.hz),
-                               mechanism_extent(model, float(s[-1]) if s.size else 0.0))
+                               mechanism_extent(model, float(s[-1]) if s.size else 0.0),
+                               np.array(extra["time"]), np.array(extra["kinetic_energy"]), push_time)
 
 
 # ----------------------------------------------------------------------------------------------------------------

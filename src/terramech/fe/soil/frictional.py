@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import os
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
@@ -348,6 +348,13 @@ class FrictionalIndentation3D:
         Courant number (Δt = cfl·min(h, h_z)/c_p) and FLIP fraction [-] (defaults: those of
         ``INDENTATION_CONTROLS``, 0.3 and 0.95; others for diagnosis: the PIC part is a viscosity that acts every
         step, so a smaller Δt — a finer h_z — makes it larger, docs/fe_roll_3d.md).
+    transfer : str
+        Grid → particle transfer (:class:`terramech.fe.roll.mpm.Controls`): ``"flip"`` (default, the ``flip``
+        blend) or ``"apic"`` (affine PIC; ``flip`` is then unused), docs/fe_roll_3d.md "Affine transfer (APIC)
+        in 3D".
+    hold_time : float
+        After the push, hold the wheel still this long [s] (0: no hold); the result's ``hold`` then has the
+        load while held (:class:`terramech.fe.roll.cases3d.IndentationCase3D`).
     """
 
     model: str = "mohr-coulomb"
@@ -371,12 +378,19 @@ class FrictionalIndentation3D:
     smoothing: str = "block-elastic"
     cfl: float = 0.3
     flip: float = 0.95
+    transfer: str = "flip"
+    hold_time: float = 0.0
 
     def __post_init__(self) -> None:
         ctx = "FrictionalIndentation3D"
+        from ..roll.mpm import TRANSFERS
+
+        if self.transfer not in TRANSFERS:
+            raise ParameterError("transfer", self.transfer, " or ".join(map(repr, TRANSFERS)), ctx)
         check_range("cells_per_diameter", self.cells_per_diameter, 2, 32, high_inclusive=True, context=ctx)
         check_range("lateral_refinement", self.lateral_refinement, 1, 4, high_inclusive=True, context=ctx)
         _check_push(self, ctx)
+        check_range("hold_time", self.hold_time, 0.0, None, unit="s", context=ctx)
         if self.match not in MATCHES:
             raise ParameterError("match", self.match, "one of " + ", ".join(map(repr, MATCHES)), ctx)
         for name in ("half_length", "depth"):
@@ -421,7 +435,9 @@ class FrictionalIndentationResult3D:
     ``linearity`` over s/d 0–``max_sinkage_ratio``, ``window_means`` (:data:`WINDOWS`), ``n_particles``,
     ``n_steps``, ``wall_time`` / ``cpu_time`` [s], ``load_average`` (1-min, before and after), ``cell`` (h, h_z)
     [m], ``extent`` (:func:`terramech.fe.roll.cases3d.mechanism_extent`), ``soil``
-    (:meth:`FrictionalIndentation3D.soil_summary`), ``case``."""
+    (:meth:`FrictionalIndentation3D.soil_summary`), ``case``; the curve, window means and linearity are those
+    of the push, and ``hold`` (with ``case.hold_time`` > 0, else empty) has the held wheel's records: ``time_s``
+    from the push's end [s], ``load_ratio`` [-] and the soil's ``kinetic_energy_j`` (quarter model) [J]."""
 
     sinkage_ratio: np.ndarray
     load_ratio: np.ndarray
@@ -436,6 +452,7 @@ class FrictionalIndentationResult3D:
     extent: dict
     soil: dict
     case: FrictionalIndentation3D
+    hold: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         """A JSON-ready summary (the curve rounded to 4 decimals)."""
@@ -446,7 +463,11 @@ class FrictionalIndentationResult3D:
                 "r_squared": self.linearity.r_squared, "slope_ratio": self.linearity.slope_ratio,
                 "n_particles": self.n_particles, "n_steps": self.n_steps, "cell_m": list(self.cell),
                 "wall_s": round(self.wall_time, 1), "cpu_s": round(self.cpu_time, 1),
-                "load_average": self.load_average, "extent": self.extent}
+                "load_average": self.load_average, "extent": self.extent,
+                **({"hold": {"time_s": [round(float(v), 6) for v in self.hold["time_s"]],
+                             "load_ratio": [round(float(v), 4) for v in self.hold["load_ratio"]],
+                             "kinetic_energy_j": [float(f"{v:.4g}") for v in self.hold["kinetic_energy_j"]]}}
+                   if self.hold else {})}
 
 
 def run_frictional_indentation_3d(case: FrictionalIndentation3D, progress=None) -> FrictionalIndentationResult3D:
@@ -471,7 +492,8 @@ def run_frictional_indentation_3d(case: FrictionalIndentation3D, progress=None) 
     from ..roll.cases import INDENTATION_CONTROLS
     from ..roll.cases3d import IndentationCase3D, run_indentation_3d
 
-    controls = replace(INDENTATION_CONTROLS, smoothing=case.smoothing, cfl=case.cfl, flip=case.flip)
+    controls = replace(INDENTATION_CONTROLS, smoothing=case.smoothing, cfl=case.cfl, flip=case.flip,
+                       transfer=case.transfer)
     load0 = os.getloadavg()[0]
     res = run_indentation_3d(IndentationCase3D(wheel=case.wheel, soil=case.soil, dp_match=case.match,
                                                cells_per_diameter=case.cells_per_diameter,
@@ -479,11 +501,16 @@ def run_frictional_indentation_3d(case: FrictionalIndentation3D, progress=None) 
                                                half_length=case.half_length, depth=case.depth,
                                                half_width=case.half_width, max_sinkage_ratio=case.max_sinkage_ratio,
                                                speed=case.speed, friction=case.friction, controls=controls,
-                                               records=case.records),
+                                               records=case.records, hold_time=case.hold_time),
                              progress=progress)
-    end = min(case.max_sinkage_ratio, float(res.sinkage_ratio[-1]))
-    lin = linearity(res.sinkage_ratio, res.load_ratio, 0.0, end)
-    return FrictionalIndentationResult3D(res.sinkage_ratio, res.load_ratio, lin,
-                                         window_means(res.sinkage_ratio, res.load_ratio), res.n_particles,
-                                         res.n_steps, res.wall_time, res.cpu_time, (load0, os.getloadavg()[0]),
-                                         res.cell, res.extent, case.soil_summary(), case)
+    held = res.time > res.push_time
+    s, q = res.sinkage_ratio[~held], res.load_ratio[~held]
+    end = min(case.max_sinkage_ratio, float(s[-1]))
+    lin = linearity(s, q, 0.0, end)
+    hold = {}
+    if np.any(held):
+        hold = {"time_s": res.time[held] - res.push_time, "load_ratio": res.load_ratio[held],
+                "kinetic_energy_j": res.kinetic_energy[held]}
+    return FrictionalIndentationResult3D(s, q, lin, window_means(s, q), res.n_particles, res.n_steps,
+                                         res.wall_time, res.cpu_time, (load0, os.getloadavg()[0]), res.cell,
+                                         res.extent, case.soil_summary(), case, hold)
