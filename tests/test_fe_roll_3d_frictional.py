@@ -174,13 +174,15 @@ def _ratio(a, b, low, high):
     return window_ratio(a.sinkage_ratio, a.load_ratio, b.sinkage_ratio, b.load_ratio, low, high)
 
 
-@pytest.fixture(scope="module")
-def curves_k1():
+@pytest.fixture(scope="module", params=["flip", "apic"])
+def curves_k1(request):
     """MC and the thesis-match DP at the cheapest setting that shows the MC/DP order: 8 cells/d, h_z = h
     (lateral refinement 1), the 1.06 × 0.53 × 0.53 m quarter block, s/d 0 … 0.1, 40 records (8 192 particles,
-    4 462 steps; measured 149 s CPU for MC, 66 s for DP)."""
+    4 462 steps), with the FLIP 0.95 blend (measured 149 s CPU for MC, 66 s for DP) and with the affine
+    transfer (139 s, 66 s)."""
     return {key: run_frictional_indentation_3d(FrictionalIndentation3D(model=model, match="thesis",
-                                                                       cells_per_diameter=8, lateral_refinement=1))
+                                                                       cells_per_diameter=8, lateral_refinement=1,
+                                                                       transfer=request.param))
             for key, model in (("mc", "mohr-coulomb"), ("dp_thesis", "drucker-prager"))}
 
 
@@ -194,13 +196,15 @@ def test_in_3d_mc_lies_above_the_thesis_match_dp_and_close_to_it_at_small_sinkag
 
     Window means (:func:`~terramech.fe.roll.cases.window_ratio`), measured MC/DP at 8 cells/d:
     h_z = h: 1.10 / 1.10 / 1.08 over s/d 0–0.02 / 0.01–0.04 / 0.05–0.1; h_z = h/2: 1.19 / 1.25 / 1.60.
-    h_z = h with half the time step (cfl 0.15): 1.10 / 1.14 / 1.08; but with pure FLIP (FLIP 1.0, where both
-    curves lose load between s/d 0.015 and 0.04) 1.03 / 0.90 / 1.25: the order is that of the FLIP 0.95 controls.
+    h_z = h with half the time step (cfl 0.15): 1.10 / 1.14 / 1.08; with the affine transfer (APIC, h_z = h):
+    1.12 / 1.10 / 1.12; but with pure FLIP (FLIP 1.0, where both curves lose load between s/d 0.015 and 0.04)
+    1.03 / 0.90 / 1.25: the order is that of the FLIP 0.95 and APIC controls (run with both here).
     Asserted on the cheap grid: MC above DP in every window (> 1.0: the order, which both grids and both time
     steps show; the size of the excess is not converged, it grew by 0.5 from h_z = h to h/2 over 0.05–0.1) and,
     at small sinkage (0–0.02), within 1.3: the h/2 value (1.19) plus the change that refinement made (+0.09)
-    again.  The load level itself depends on the FLIP fraction and Δt (docs/fe_roll_3d.md); this test is about
-    the order of the two laws under the same numerics."""
+    again.  The load level itself depends on the FLIP fraction and, with both transfers, on V/Δt
+    (docs/fe_roll_3d.md, "Affine transfer (APIC) in 3D"); this test is about the order of the two laws under the
+    same numerics."""
     mc, dp = curves_k1["mc"], curves_k1["dp_thesis"]
     for low, high in ((0.0, 0.02), (0.01, 0.04), (0.05, 0.0999)):
         assert _ratio(mc, dp, low, high) > 1.0
@@ -220,8 +224,29 @@ def test_3d_thesis_match_dp_rises_quasi_linearly_on_a_lateral_grid_that_resolves
     on a 1.59 × 0.8 × 0.8 m block at h/2: 1.81, inside the band by 0.02; h_z = h: 0.88, but that grid does not
     resolve the wheel's half width and its load over s/d 0.05–0.1 is 44 % below the h/2 one).  So the 3D curve
     is convex, at or beyond the surcharge bound: the thesis's "quasi-linear" is not shown.  Note also that the
-    load level depends on the FLIP fraction and Δt by factors of 2–3 (docs/fe_roll_3d.md)."""
+    load level depends on the FLIP fraction and Δt by factors of 2–3 (docs/fe_roll_3d.md); the affine transfer
+    (APIC) does not remove that (its curve depends on V/Δt as much) and is convex as well: slope ratio 1.90 at
+    h_z = h, 2.17 at h/2 (docs/fe_roll_3d.md, "Affine transfer (APIC) in 3D")."""
     res = run_frictional_indentation_3d(FrictionalIndentation3D(model="drucker-prager", match="thesis",
                                                                 cells_per_diameter=8, lateral_refinement=2))
     assert res.linearity.r_squared > 0.95
     assert 0.75 < res.linearity.slope_ratio < 1.83
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured: a 3D wheel held at s/d 0.05 keeps 19 % (APIC) / 30 % (FLIP 0.95) "
+                   "of its push load after 0.5 s, still falling (docs/fe_roll_3d.md, 'Affine transfer (APIC) in 3D')")
+def test_3d_wheel_held_at_a_fixed_sinkage_keeps_its_load():
+    """A quasi-static soil holds a wheel that stops: after the push to s/d 0.05 (DP thesis match, k = 1, APIC,
+    the controls' speed) the wheel is held for 0.5 s, and the load over the last tenth of the hold should stay
+    within 10 % of the load at the push's end (the 10 % allows the relaxation of an elastic overshoot; 2D
+    plane-strain runs lost 5 % with the block smoothing, docs/fe_roll.md "Held punch").  Measured (8 192
+    particles, 4 336 steps, 82 s CPU): 0.82 after 0.024 s, 0.42 after 0.1 s, 0.19 after 0.5 s, still falling
+    2.8 % per 0.026 s; with FLIP 0.95 0.78 / 0.49 / 0.30.  So most of the pushed load is rate-borne (it depends
+    on V/Δt as well, the docs' section) and the soil under a still wheel keeps flowing."""
+    res = run_frictional_indentation_3d(FrictionalIndentation3D(model="drucker-prager", match="thesis",
+                                                                cells_per_diameter=8, lateral_refinement=1,
+                                                                max_sinkage_ratio=0.05, records=20, hold_time=0.5,
+                                                                transfer="apic"))
+    t, q = res.hold["time_s"], res.hold["load_ratio"]
+    assert np.mean(q[t >= 0.45]) > 0.9 * res.load_ratio[-1]

@@ -10,9 +10,10 @@ model with a symmetry plane at the wheel's mid-plane).  :meth:`MpmModel3D.step` 
 
 Forces, torques and masses of the model are those of the **half** model (half the wheel and its load); the cases
 (:mod:`terramech.fe.roll.cases3d`) double them for output.  Numerical controls are the 2D
-:class:`~terramech.fe.roll.mpm.Controls` (``smoothing`` one of :data:`kernels3d.SMOOTHING_CODES_3D`, or the 2D default ``"block-elastic"`` for ψ = 0, where it is ``"block"``;
-``transfer`` ``"flip"`` (the ``flip`` blend) or ``"apic"``, the affine transfer of :mod:`terramech.fe.roll.kernels3d`
-with the particles' affine matrices in :attr:`MpmModel3D.affine`).
+:class:`~terramech.fe.roll.mpm.Controls` (``smoothing`` one of :data:`kernels3d.SMOOTHING_CODES_3D`, or the 2D
+default ``"block-elastic"`` for ψ = 0, where it is ``"block"``; ``transfer`` ``"flip"`` (the ``flip`` blend) or
+``"apic"``, the affine transfer of :mod:`terramech.fe.roll.kernels3d` with the particles' affine matrices in
+:attr:`MpmModel3D.affine`).
 """
 
 from __future__ import annotations
