@@ -18,7 +18,7 @@ def _extras(c: dict) -> str:
     """The controls of case ``c`` that differ from the soil9 defaults, as ", key value" (the APIC transfer has no
     FLIP fraction)."""
     out = ""
-    for key, default in (("transfer", "flip"), ("cfl", 0.3), ("flip", 0.95), ("speed", 0.05)):
+    for key, default in (("transfer", "flip"), ("cfl", 0.3), ("flip", 0.95), ("speed", 0.05), ("hold_time", 0.0)):
         if key == "flip" and c.get("transfer", "flip") == "apic":
             continue
         if c.get(key, default) != default:

@@ -277,9 +277,14 @@ def _grid_update(gm, gp, gf, gv, ga, fix, dt, damp):
 
 
 @_jitable
-def _affine3(v, cp, p, r0, r1, r2):
-    """APIC velocity ``v_p + C_p r`` a particle carries to a node at ``r`` = x_i − x_p; ``cp[p]`` is C_p row by
-    row (C_xx, C_xy, C_xz, C_yx, …)."""
+def _carried3(apic, v, cp, p, x, origin, h, i, j, k):
+    """The velocity particle ``p`` carries to node (i, j, k) in a particle → grid transfer: ``v_p``, or with
+    ``apic`` ``v_p + C_p (x_i − x_p)`` (``cp[p]`` is C_p row by row: C_xx, C_xy, C_xz, C_yx, …)."""
+    if not apic:
+        return v[p, 0], v[p, 1], v[p, 2]
+    r0 = origin[0] + i * h[0] - x[p, 0]
+    r1 = origin[1] + j * h[1] - x[p, 1]
+    r2 = origin[2] + k * h[2] - x[p, 2]
     return (v[p, 0] + cp[p, 0] * r0 + cp[p, 1] * r1 + cp[p, 2] * r2,
             v[p, 1] + cp[p, 3] * r0 + cp[p, 4] * r1 + cp[p, 5] * r2,
             v[p, 2] + cp[p, 6] * r0 + cp[p, 7] * r1 + cp[p, 8] * r2)
@@ -322,12 +327,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                     g2 = wx[a] * wy[b] * dz[cc] * inv_h[2]
                     wm = w * m_in[p]
                     gm[n] += wm
-                    if apic:
-                        u0, u1, u2 = _affine3(v, cp, p, origin[0] + (bx + a) * h[0] - x[p, 0],
-                                              origin[1] + (by + b) * h[1] - x[p, 1],
-                                              origin[2] + (bz + cc) * h[2] - x[p, 2])
-                    else:
-                        u0, u1, u2 = v[p, 0], v[p, 1], v[p, 2]
+                    u0, u1, u2 = _carried3(apic, v, cp, p, x, origin, h, bx + a, by + b, bz + cc)
                     gp[n, 0] += wm * u0
                     gp[n, 1] += wm * u1
                     gp[n, 2] += wm * u2
@@ -388,12 +388,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                 for cc in range(3):
                     n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
                     wm = wx[a] * wy[b] * wz[cc] * m_in[p]
-                    if apic:
-                        u0, u1, u2 = _affine3(v, cp, p, origin[0] + (bx + a) * h[0] - x[p, 0],
-                                              origin[1] + (by + b) * h[1] - x[p, 1],
-                                              origin[2] + (bz + cc) * h[2] - x[p, 2])
-                    else:
-                        u0, u1, u2 = v[p, 0], v[p, 1], v[p, 2]
+                    u0, u1, u2 = _carried3(apic, v, cp, p, x, origin, h, bx + a, by + b, bz + cc)
                     gp[n, 0] += wm * u0
                     gp[n, 1] += wm * u1
                     gp[n, 2] += wm * u2
@@ -494,15 +489,16 @@ def _block3_np(x, origin, h, nny, nnz, size):
     return (cx * ((nny - 2) // size + 1) + cy) * ((nnz - 2) // size + 1) + cz
 
 
-def _momentum_np(gp, flat, wm, v, cp, rel):
+def _momentum_np(gp, flat, wm, v, cp, offs):
     """Particle → grid momentum ``Σ m_p N (v_p [+ C_p r])`` into ``gp`` (zeroed by the caller) in the loops'
-    order; ``rel`` (3, n, 27) the node-minus-particle offsets r for APIC, None for the FLIP/PIC transfer."""
+    order (:func:`_carried3`); ``offs`` (3, n, 27) the node-minus-particle offsets r for APIC, None for the
+    FLIP/PIC transfer."""
     for c in range(3):
-        if rel is None:
+        if offs is None:
             u = v[:, c:c + 1]
         else:
-            u = v[:, c:c + 1] + cp[:, 3 * c:3 * c + 1] * rel[0] + cp[:, 3 * c + 1:3 * c + 2] * rel[1] \
-                + cp[:, 3 * c + 2:3 * c + 3] * rel[2]
+            u = v[:, c:c + 1] + cp[:, 3 * c:3 * c + 1] * offs[0] + cp[:, 3 * c + 1:3 * c + 2] * offs[1] \
+                + cp[:, 3 * c + 2:3 * c + 3] * offs[2]
         np.add.at(gp[:, c], flat, (wm * u).ravel())
 
 
@@ -521,11 +517,11 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
     gf[:] = 0.0
     wm = w * m_in[:, None]
     np.add.at(gm, flat, wm.ravel())
-    rel = None
+    offs = None
     if apic:  # node minus particle position, (3, n, 27)
         idx = (nodes // (nny * nnz), (nodes // nnz) % nny, nodes % nnz)
-        rel = np.stack([origin[c] + idx[c] * h[c] - x[:, c:c + 1] for c in range(3)])
-    _momentum_np(gp, flat, wm, v, cp, rel)
+        offs = np.stack([origin[c] + idx[c] * h[c] - x[:, c:c + 1] for c in range(3)])
+    _momentum_np(gp, flat, wm, v, cp, offs)
     g0, g1, g2 = grads
     vc = -vol[:, None]
     s = sig
@@ -548,7 +544,7 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
         acc += w[:, k:k + 1] * ga[nk]
         vel += w[:, k:k + 1] * gv[nk]
     if apic:
-        scaled = [rel[c] * (4.0 * (1.0 / h[c]) * (1.0 / h[c])) for c in range(3)]
+        scaled = [offs[c] * (4.0 * (1.0 / h[c]) * (1.0 / h[c])) for c in range(3)]
         cp[:] = 0.0
         for k in range(27):
             nk = nodes[:, k]
@@ -560,7 +556,7 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
     else:
         v[:] = flip * (v + dt * acc) + (1.0 - flip) * vel
     gp[:] = 0.0
-    _momentum_np(gp, flat, wm, v, cp, rel)
+    _momentum_np(gp, flat, wm, v, cp, offs)
     gp[:] = np.where(has[:, None] & ~fix, gp / safe_m, 0.0)
     lp = np.zeros((n_p, 9))
     for k in range(27):

@@ -150,7 +150,8 @@ class MpmModel3D:
 
     @property
     def kinetic_energy(self) -> float:
-        """Kinetic energy of the soil of the half model with the inertial (scaled) masses [J]."""
+        """Kinetic energy of the soil of the half model with the inertial (scaled) masses [J] (of the particle
+        velocities; with APIC the affine matrices' share, Σ m C D : C / 2, is not included)."""
         return 0.5 * float(np.sum(self.m_inertia * np.sum(self.v * self.v, axis=1)))
 
     def step(self) -> None:
