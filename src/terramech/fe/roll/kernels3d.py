@@ -277,11 +277,9 @@ def _grid_update(gm, gp, gf, gv, ga, fix, dt, damp):
 
 
 @_jitable
-def _carried3(apic, v, cp, p, x, origin, h, i, j, k):
-    """The velocity particle ``p`` carries to node (i, j, k) in a particle → grid transfer: ``v_p``, or with
-    ``apic`` ``v_p + C_p (x_i − x_p)`` (``cp[p]`` is C_p row by row: C_xx, C_xy, C_xz, C_yx, …)."""
-    if not apic:
-        return v[p, 0], v[p, 1], v[p, 2]
+def _carried3(v, cp, p, x, origin, h, i, j, k):
+    """The velocity ``v_p + C_p (x_i − x_p)`` particle ``p`` carries to node (i, j, k) in an APIC particle → grid
+    transfer (``cp[p]`` is C_p row by row: C_xx, C_xy, C_xz, C_yx, …)."""
     r0 = origin[0] + i * h[0] - x[p, 0]
     r1 = origin[1] + j * h[1] - x[p, 1]
     r2 = origin[2] + k * h[2] - x[p, 2]
@@ -327,7 +325,10 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                     g2 = wx[a] * wy[b] * dz[cc] * inv_h[2]
                     wm = w * m_in[p]
                     gm[n] += wm
-                    u0, u1, u2 = _carried3(apic, v, cp, p, x, origin, h, bx + a, by + b, bz + cc)
+                    if apic:
+                        u0, u1, u2 = _carried3(v, cp, p, x, origin, h, bx + a, by + b, bz + cc)
+                    else:
+                        u0, u1, u2 = v[p, 0], v[p, 1], v[p, 2]
                     gp[n, 0] += wm * u0
                     gp[n, 1] += wm * u1
                     gp[n, 2] += wm * u2
@@ -388,7 +389,10 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                 for cc in range(3):
                     n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
                     wm = wx[a] * wy[b] * wz[cc] * m_in[p]
-                    u0, u1, u2 = _carried3(apic, v, cp, p, x, origin, h, bx + a, by + b, bz + cc)
+                    if apic:
+                        u0, u1, u2 = _carried3(v, cp, p, x, origin, h, bx + a, by + b, bz + cc)
+                    else:
+                        u0, u1, u2 = v[p, 0], v[p, 1], v[p, 2]
                     gp[n, 0] += wm * u0
                     gp[n, 1] += wm * u1
                     gp[n, 2] += wm * u2
