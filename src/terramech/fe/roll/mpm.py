@@ -76,7 +76,9 @@ class Controls:
         Pure FLIP keeps particle velocity modes the grid cannot see and does not damp them; with a wheel in
         contact their kinetic energy grew to ~100× the physical one and the soil crept away from a held wheel
         (docs/fe_roll.md, "Indentation"); APIC has no such modes and, unlike a PIC blend, no viscosity on
-        affine (linear) velocity fields.  Plane strain only (the 3D model uses ``flip``).
+        affine (linear) velocity fields.  The 3D model (:mod:`terramech.fe.roll.mpm3d`) has it too (session 7);
+        its frictional indentation load still depends on V/Δt with it, as with FLIP 0.95 (docs/fe_roll_3d.md,
+        "Affine transfer (APIC) in 3D").
     """
 
     per_cell: int = 2
