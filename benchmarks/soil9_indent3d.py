@@ -18,7 +18,8 @@ def _extras(c: dict) -> str:
     """The controls of case ``c`` that differ from the soil9 defaults, as ", key value" (the APIC transfer has no
     FLIP fraction)."""
     out = ""
-    for key, default in (("transfer", "flip"), ("cfl", 0.3), ("flip", 0.95), ("speed", 0.05), ("hold_time", 0.0)):
+    for key, default in (("transfer", "flip"), ("cfl", 0.3), ("flip", 0.95), ("speed", 0.05), ("hold_time", 0.0),
+                         ("smoothing", "block-elastic")):
         if key == "flip" and c.get("transfer", "flip") == "apic":
             continue
         if c.get(key, default) != default:
@@ -130,6 +131,8 @@ def main(argv=None) -> None:
     ap.add_argument("--transfer", choices=["flip", "apic"], default="flip",
                     help="grid -> particle transfer (apic: affine PIC, --flip unused)")
     ap.add_argument("--hold", type=float, default=0.0, help="hold the wheel this long [s] after the push")
+    ap.add_argument("--smoothing", default="block-elastic",
+                    help="volumetric smoothing: block-elastic (= block at psi 0), cell or none")
     ap.add_argument("--json-out")
     ap.add_argument("--summarise")
     ap.add_argument("--plot", help="with --summarise: draw every curve of the file to this PNG")
@@ -152,7 +155,7 @@ def main(argv=None) -> None:
                                    lateral_refinement=a.lateral, half_length=a.half_length, depth=a.depth,
                                    half_width=a.half_width, max_sinkage_ratio=a.sinkage, records=a.records,
                                    speed=a.speed, cfl=a.cfl, flip=a.flip, transfer=a.transfer,
-                                   hold_time=a.hold)
+                                   hold_time=a.hold, smoothing=a.smoothing)
     last = [-1]
 
     def progress(frac):
