@@ -157,7 +157,7 @@ def test_3d_rolling_case_rejects_a_soil_too_narrow_for_the_wheel_and_unknown_smo
         WheelGeometry3D(width=0.16, fillet_ratio=0.2)
     grid = Grid3D(length=0.4, depth=0.2, half_width=0.2, cell=0.1, clearance=0.1)
     with pytest.raises(ParameterError, match="smoothing"):
-        MpmModel3D(grid, thesis_soil(), Controls(smoothing="nodal"))
+        MpmModel3D(grid, thesis_soil(), Controls(smoothing="coarse"))
 
 
 def test_3d_takes_the_2d_default_block_elastic_smoothing_as_block_only_for_isochoric_flow():

@@ -23,8 +23,11 @@ Shape functions: tensor products of the uniform quadratic B-splines of the 2D co
 
 Volumetric smoothing (``smooth``): ``SMOOTH_NONE``; ``SMOOTH_CELL`` / ``SMOOTH_BLOCK`` the volume-weighted mean
 of ``tr L`` over the particles of the same grid cell / 2 × 2 × 2-cell block (the 2D default generalised: one
-dilatation per eight cells' velocity nodes, like a Q2–P0 mixed element).  The 2D ``nodal`` and ``coarse``
-projections are not implemented in 3D.
+dilatation per eight cells' velocity nodes, like a Q2–P0 mixed element); ``SMOOTH_NODAL`` the B-spline
+projection of the 2D code in 3D, ``ε̄v_p = Σi N_ip (Σq N_iq V_q tr L_q)/(Σq N_iq V_q)`` over the 27 nodes of the
+particle's stencil (Mast et al. 2012: one dilatation per velocity node; a uniform ``tr L`` is reproduced exactly,
+since the ``N_ip`` of a particle sum to 1).  The 2D ``coarse`` and ``block-elastic`` schemes are not implemented
+in 3D.
 
 Contact: the particle-penalty Coulomb contact of :mod:`terramech.fe.roll.contact` in 3D.  A particle is a sphere
 of radius ``a_p = a_0 (V_p/V_0)^(1/3)`` with contact area ``V_p/(2 a_p)``, where ``a_0`` is half the initial
@@ -47,12 +50,12 @@ import math
 
 import numpy as np
 
-from .kernels import (HAVE_NUMBA, SHAPE_CIRCLE, SMOOTH_BLOCK, SMOOTH_CELL, SMOOTH_NONE, _bspline, _jit, _jitable,
-                      body_sdf, bspline_np)
+from .kernels import (HAVE_NUMBA, SHAPE_CIRCLE, SMOOTH_BLOCK, SMOOTH_CELL, SMOOTH_NODAL, SMOOTH_NONE, _bspline, _jit,
+                      _jitable, block_size, body_sdf, bspline_np)
 from .material3d import stress_update_3d
 
 #: Volumetric smoothing codes the 3D kernels implement (a subset of :data:`kernels.SMOOTHING_CODES`).
-SMOOTHING_CODES_3D = {"none": SMOOTH_NONE, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK}
+SMOOTHING_CODES_3D = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK}
 
 __all__ = ["HAVE_NUMBA", "SMOOTHING_CODES_3D", "WHEEL_PARAMS", "wheel_params", "wheel_sdf", "contact_numba",
            "contact_numpy", "step_numba", "step_numpy"]
@@ -420,9 +423,21 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
     for n in range(n_nodes):
         gf[n, 0] = 0.0
         gf[n, 1] = 0.0
-    if smooth != SMOOTH_NONE:
+    bsize = block_size(smooth)
+    if smooth == SMOOTH_NODAL:
         for p in range(n_p):
-            n = _block3(x, p, origin, inv_h, nny, nnz, smooth - 1)
+            bx, by, bz, wx, wy, wz, dx, dy, dz = _stencil3(x, p, origin, inv_h)
+            trl = lp[p, 0] + lp[p, 4] + lp[p, 8]
+            for a in range(3):
+                for b in range(3):
+                    for cc in range(3):
+                        n = ((bx + a) * nny + (by + b)) * nnz + (bz + cc)
+                        wv = wx[a] * wy[b] * wz[cc] * vol[p]
+                        gf[n, 0] += wv * trl
+                        gf[n, 1] += wv
+    elif bsize > 0:
+        for p in range(n_p):
+            n = _block3(x, p, origin, inv_h, nny, nnz, bsize)
             gf[n, 0] += vol[p] * (lp[p, 0] + lp[p, 4] + lp[p, 8])
             gf[n, 1] += vol[p]
     deps = np.zeros(6)
@@ -431,6 +446,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
         vel0 = 0.0
         vel1 = 0.0
         vel2 = 0.0
+        ev = 0.0
         for a in range(3):
             for b in range(3):
                 for cc in range(3):
@@ -439,11 +455,13 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                     vel0 += w * gv[n, 0]
                     vel1 += w * gv[n, 1]
                     vel2 += w * gv[n, 2]
+                    if smooth == SMOOTH_NODAL and gf[n, 1] > 0.0:
+                        ev += w * (gf[n, 0] / gf[n, 1])
         trl = lp[p, 0] + lp[p, 4] + lp[p, 8]
         if smooth == SMOOTH_NONE:
             ev = trl
-        else:
-            n = _block3(x, p, origin, inv_h, nny, nnz, smooth - 1)
+        elif bsize > 0:
+            n = _block3(x, p, origin, inv_h, nny, nnz, bsize)
             ev = gf[n, 0] / gf[n, 1]
         corr = (ev - trl) / 3.0
         x[p, 0] += dt * vel0
@@ -569,11 +587,21 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
             for c in range(3):
                 lp[:, 3 * r + c] += gp[nk, r] * grads[c, :, k]
     trl = lp[:, 0] + lp[:, 4] + lp[:, 8]
+    gf[:, :2] = 0.0
     if smooth == SMOOTH_NONE:
         ev = trl
+    elif smooth == SMOOTH_NODAL:
+        wv = w * vol[:, None]
+        np.add.at(gf[:, 0], flat, (wv * trl[:, None]).ravel())
+        np.add.at(gf[:, 1], flat, wv.ravel())
+        held = gf[:, 1] > 0.0
+        node_ev = np.where(held, gf[:, 0] / np.where(held, gf[:, 1], 1.0), 0.0)
+        ev = np.zeros(n_p)
+        for k in range(27):
+            nk = nodes[:, k]
+            ev += np.where(held[nk], w[:, k] * node_ev[nk], 0.0)
     else:
-        blk = _block3_np(x, origin, h, nny, nnz, smooth - 1)
-        gf[:, :2] = 0.0
+        blk = _block3_np(x, origin, h, nny, nnz, block_size(smooth))
         np.add.at(gf[:, 0], blk, vol * trl)
         np.add.at(gf[:, 1], blk, vol)
         ev = gf[blk, 0] / gf[blk, 1]

@@ -47,7 +47,7 @@ def _smoothing_code_3d(smoothing: str, soil: MpmSoil, ctx: str) -> int:
         if soil.dilation_angle == 0.0:
             return kernels3d.SMOOTHING_CODES_3D["block"]
         raise ParameterError("controls.smoothing", smoothing,
-                             "'none' or 'cell' for a dilatant soil (dilation angle > 0) in 3D: the 3D kernels have "
+                             "'none', 'nodal' or 'cell' for a dilatant soil (dilation angle > 0) in 3D: the 3D kernels have "
                              "no block-elastic smoothing yet", ctx)
     if smoothing not in kernels3d.SMOOTHING_CODES_3D:
         raise ParameterError("controls.smoothing", smoothing,
@@ -67,7 +67,7 @@ class MpmModel3D:
         Soil material.
     controls : Controls
         Numerical controls (the 2D ones; ``smoothing`` in ``"block-elastic"`` (ψ = 0 only, where it is
-        ``"block"``), ``"block"``, ``"cell"``, ``"none"``; ``transfer`` ``"flip"`` or ``"apic"``).
+        ``"block"``), ``"block"``, ``"cell"``, ``"nodal"``, ``"none"``; ``transfer`` ``"flip"`` or ``"apic"``).
     body : RigidBody, optional
         The wheel's rigid-body state (x, y, θ and their velocities; per half model).
     wheel : ndarray, optional
