@@ -134,10 +134,11 @@ def test_3d_nodal_on_a_laterally_uniform_block_gives_the_2d_nodal_dilatation():
     value for every particle, so the 3D projection's ``ε̄v`` is the 2D nodal model's: after one step each
     layer's relative volume changes (~1e-4) equal the 2D model's to 1e-9 of their size (round-off of a different
     summation order; measured 2e-12) and the trace of its stresses (elastic: Δtr σ = 3K ε̄v Δt in both, ~500 Pa
-    on ~9 kPa) to 1e-12 of its size (measured 2e-16).  The same run with smoothing "none" must differ from the nodal one by more than 1 % of
-    the volume change, or the check proves nothing.  Only one step: the 3D step spreads ``ε̄v − tr L`` over three
-    normal strains (Δε_zz ≠ 0) and the 2D one over the two in-plane ones, so the deviatoric stresses, and with
-    them later steps, differ by design (the same reason the APIC 3D-vs-2D test uses "none")."""
+    on ~9 kPa) to 1e-12 of its size (measured 2e-16).  The same run with smoothing "none" must differ from the nodal
+    one by more than 1 % of the volume change, or the check proves nothing.  Only one step: the 3D step spreads
+    ``ε̄v − tr L`` over three normal strains (Δε_zz ≠ 0) and the 2D one over the two in-plane ones, so the
+    deviatoric stresses, and with them later steps, differ by design (the same reason the APIC 3D-vs-2D test uses
+    "none")."""
     two, three, dv2, dv3 = _plane_strain_pair("nodal")
     nz = three.n_particles // two.n_particles
     layers = lambda a: a.reshape(two.n_particles, nz)  # noqa: E731 (3D particle (i·ny + j)·nz + k)

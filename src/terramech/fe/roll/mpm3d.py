@@ -47,8 +47,8 @@ def _smoothing_code_3d(smoothing: str, soil: MpmSoil, ctx: str) -> int:
         if soil.dilation_angle == 0.0:
             return kernels3d.SMOOTHING_CODES_3D["block"]
         raise ParameterError("controls.smoothing", smoothing,
-                             "'none', 'nodal' or 'cell' for a dilatant soil (dilation angle > 0) in 3D: the 3D kernels have "
-                             "no block-elastic smoothing yet", ctx)
+                             "'none', 'nodal' or 'cell' for a dilatant soil (dilation angle > 0) in 3D: the 3D "
+                             "kernels have no block-elastic smoothing yet", ctx)
     if smoothing not in kernels3d.SMOOTHING_CODES_3D:
         raise ParameterError("controls.smoothing", smoothing,
                              "one of 'block-elastic' (ψ = 0 only), " + ", ".join(map(repr, kernels3d.SMOOTHING_CODES_3D))
