@@ -19,52 +19,30 @@ from terramech.errors import ParameterError  # noqa: E402
 from terramech.fe.roll.cases import ColumnCase, RollingCase, WheelGeometry, thesis_soil  # noqa: E402
 from terramech.fe.roll.cases3d import (IndentationCase3D, RollingCase3D, WheelGeometry3D,  # noqa: E402
                                        run_column_3d, run_indentation_3d, run_rolling_3d)
-from terramech.fe.roll.contact import ContactLaw  # noqa: E402
 from terramech.fe.roll.grid3d import Grid3D  # noqa: E402
 from terramech.fe.roll.kernels import SHAPE_CIRCLE, body_sdf  # noqa: E402
 from terramech.fe.roll.kernels3d import wheel_params, wheel_sdf  # noqa: E402
 from terramech.fe.roll.material import MpmSoil  # noqa: E402
 from terramech.fe.roll.mpm import Controls  # noqa: E402
 from terramech.fe.roll.mpm3d import MpmModel3D  # noqa: E402
-from terramech.fe.roll.wheel import RigidBody  # noqa: E402
+
+from _mpm3d_twin import PLAIN, assert_backends_agree, wheel_half_model  # noqa: E402
 
 
-_PLAIN = (0.15, 0.08, 0.02)  # (R, b/2, r_f) [m]
 #: the same wheel with 10 lateral lugs (e 25 mm, t 20 mm) and ribs (e 20 mm, t 20 mm, pitch 50 mm)
 _TREADED = tuple(wheel_params(0.15, 0.08, 0.02, 10, 0.025, 0.02, 0.02, 0.02, 0.05))
 
 
-def _wheel_model(backend: str, model: str, smoothing: str, wheel=_PLAIN) -> MpmModel3D:
-    grid = Grid3D(length=0.5, depth=0.2, half_width=0.15, cell=0.05, clearance=0.3)
-    soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
-                   friction_angle=math.radians(30.0), dilation_angle=math.radians(5.0), model=model)
-    body = RigidBody(SHAPE_CIRCLE, np.array([0.15, 0.0, 0.0, 0.0]), np.array([0.25, 0.2 + 0.15 - 0.004]),
-                     mass=50.0, inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
-    return MpmModel3D(grid, soil, Controls(backend=backend, smoothing=smoothing), body=body,
-                      wheel=np.array(wheel), contact=ContactLaw(0.5))
-
-
-@pytest.mark.parametrize("model, smoothing, wheel", [("drucker-prager", "block", _PLAIN),
-                                                     ("mohr-coulomb", "none", _PLAIN),
-                                                     ("drucker-prager", "cell", _PLAIN),
+@pytest.mark.parametrize("model, smoothing, wheel", [("drucker-prager", "block", PLAIN),
+                                                     ("mohr-coulomb", "none", PLAIN),
+                                                     ("drucker-prager", "cell", PLAIN),
                                                      ("drucker-prager", "block", _TREADED)])
 def test_3d_numba_and_numpy_backends_give_the_same_run(model, smoothing, wheel):
     """The compiled 3D kernels and the NumPy fallback run the same operations in the same order: after 20 steps
     of a loaded, rolling, yielding half model (treadless, or with lateral lugs and longitudinal ribs) the states
     agree to 1e-12 (measured: bitwise equal)."""
-    runs = []
-    for backend in ("numba", "numpy"):
-        m = _wheel_model(backend, model, smoothing, wheel)
-        touching = 0.0
-        for _ in range(20):
-            m.step()
-            touching = max(touching, m.contact_resultant[3])
-        runs.append(m)
-    a, b = runs
-    assert np.max(a.plastic) > 0.0 and touching > 0  # covers plastic returns and contact
-    for name in ("x", "v", "sig", "vol", "plastic", "ut"):
-        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-12,
-                                   atol=1e-12 * np.max(np.abs(getattr(a, name))), err_msg=name)
+    a, b = assert_backends_agree(lambda backend: wheel_half_model(Controls(backend=backend, smoothing=smoothing),
+                                                                  model, wheel, math.radians(5.0)))
     np.testing.assert_allclose(a.body.centre, b.body.centre, rtol=1e-12)
 
 

@@ -17,14 +17,13 @@ import pytest
 pytest.importorskip("numba")
 
 from terramech.fe.roll import kernels3d  # noqa: E402
-from terramech.fe.roll.contact import ContactLaw  # noqa: E402
 from terramech.fe.roll.grid import Grid  # noqa: E402
 from terramech.fe.roll.grid3d import Grid3D  # noqa: E402
-from terramech.fe.roll.kernels import SHAPE_CIRCLE  # noqa: E402
 from terramech.fe.roll.material import MATERIAL_ELASTIC, MpmSoil  # noqa: E402
 from terramech.fe.roll.mpm import Controls, MpmModel  # noqa: E402
 from terramech.fe.roll.mpm3d import MpmModel3D  # noqa: E402
-from terramech.fe.roll.wheel import RigidBody  # noqa: E402
+
+from _mpm3d_twin import assert_backends_agree, wheel_half_model  # noqa: E402
 
 _H = np.array([0.1, 0.1, 0.05])  # a rectilinear grid (hz finer, as the lateral refinement of the 3D cases) [m]
 _NODES = (14, 14, 24)  # nodes along x, y, z; the block sits well inside the grid's interior
@@ -79,34 +78,15 @@ def test_nodal_projection_reproduces_a_uniform_volumetric_strain_rate_exactly():
     assert np.max(np.abs(vn - v0)) > 0.01 * np.max(np.abs(v0 - vol0))
 
 
-def _wheel_model(backend: str, model: str) -> MpmModel3D:
-    grid = Grid3D(length=0.5, depth=0.2, half_width=0.15, cell=0.05, clearance=0.3, cell_z=0.025)
-    soil = MpmSoil(density=2000.0, youngs_modulus=1e7, poisson_ratio=0.3, cohesion=5e3,
-                   friction_angle=math.radians(30.0), dilation_angle=0.0, model=model)
-    body = RigidBody(SHAPE_CIRCLE, np.array([0.15, 0.0, 0.0, 0.0]), np.array([0.25, 0.2 + 0.15 - 0.004]),
-                     mass=50.0, inertia=1.0, vx=lambda t: 0.5, vy=None, omega=None, fy=lambda t: -2e4)
-    return MpmModel3D(grid, soil, Controls(backend=backend, smoothing="nodal", damping=0.05), body=body,
-                      wheel=np.array([0.15, 0.08, 0.02]), contact=ContactLaw(0.5))
-
-
 @pytest.mark.parametrize("model", ["drucker-prager", "mohr-coulomb"])
 def test_3d_nodal_numba_and_numpy_backends_give_the_same_run(model):
     """Both back-ends of the nodal smoothing run the same operations in the same order: after 20 steps of a
     loaded, rolling, yielding half model (hz = h/2, FLIP) positions, velocities, stresses, volumes, plastic
     multipliers and contact springs agree to 1e-12 of each field's size."""
-    runs = []
-    for backend in ("numba", "numpy"):
-        m = _wheel_model(backend, model)
-        touching = 0.0
-        for _ in range(20):
-            m.step()
-            touching = max(touching, m.contact_resultant[3])
-        runs.append(m)
-    a, b = runs
-    assert np.max(a.plastic) > 0.0 and touching > 0
-    for name in ("x", "v", "sig", "vol", "plastic", "ut"):
-        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-12,
-                                   atol=1e-12 * np.max(np.abs(getattr(a, name))), err_msg=name)
+    def build(backend):
+        return wheel_half_model(Controls(backend=backend, smoothing="nodal", damping=0.05), model, cell_z=0.025)
+
+    assert_backends_agree(build)
 
 
 def _plane_strain_pair(smoothing: str) -> tuple[MpmModel, MpmModel3D, np.ndarray, np.ndarray]:
