@@ -55,7 +55,7 @@ class _Block:
         self.v = np.zeros((n, 3))
         self.cp = np.zeros((n, 9))
         nn = int(np.prod(_NODES))
-        self.grid = [np.zeros(nn), np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros((nn, 3))]
+        self.grid = [np.zeros(nn), np.zeros((nn, 3)), np.zeros((nn, 4)), np.zeros((nn, 3)), np.zeros((nn, 3))]
         self.fix = np.zeros((nn, 3), dtype=np.bool_)
         self.mp = np.array([1e3, 5e2])  # K, G [Pa]: elastic and soft (c_p ≈ 1 m/s: Δt = 3 ms is stable)
 
@@ -63,7 +63,7 @@ class _Block:
         func = kernels3d.step_numba if backend == "numba" else kernels3d.step_numpy
         out = func(self.x, self.v, self.mass, self.mass, self.vol, self.sig, self.dgam, self.fpart, np.zeros(3), _H,
                    _NODES[1], _NODES[2], self.fix, 0.0, dt, 0.0, flip, kernels3d.SMOOTHING_CODES_3D["none"],
-                   MATERIAL_ELASTIC, self.mp, *self.grid, apic, self.cp)
+                   0.0, MATERIAL_ELASTIC, self.mp, *self.grid, apic, self.cp)
         assert out == 0
 
     def angular_momentum(self) -> np.ndarray:

@@ -50,10 +50,10 @@ def _free_block_step(smooth: str, grad: np.ndarray, nonaffine: float) -> tuple[n
     cp = np.tile(grad.ravel(), (n, 1))
     sig = np.zeros((n, 6))
     nn = int(np.prod(_NODES))
-    grid = [np.zeros(nn), np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros((nn, 3)), np.zeros((nn, 3))]
+    grid = [np.zeros(nn), np.zeros((nn, 3)), np.zeros((nn, 4)), np.zeros((nn, 3)), np.zeros((nn, 3))]
     out = kernels3d.step_numpy(x, v, mass, mass, vol, sig, np.zeros(n), np.zeros((n, 3)), np.zeros(3), _H,
                                _NODES[1], _NODES[2], np.zeros((nn, 3), dtype=np.bool_), 0.0, 1e-3, 0.0, 1.0,
-                               kernels3d.SMOOTHING_CODES_3D[smooth], MATERIAL_ELASTIC, np.array([1e3, 5e2]), *grid,
+                               kernels3d.SMOOTHING_CODES_3D[smooth], 0.0, MATERIAL_ELASTIC, np.array([1e3, 5e2]), *grid,
                                True, cp)
     assert out == 0
     return vol, sig

@@ -66,9 +66,14 @@ SMOOTH_BLOCK = 3
 SMOOTH_COARSE = 4
 SMOOTH_BLOCK_ELASTIC = 5
 SMOOTH_BLOCK_ELASTIC_APEX = 6
+#: 3D only (:mod:`terramech.fe.roll.kernels3d`): the block mean blended with the cell mean (``Controls.cell_weight``)
+SMOOTH_BLOCK_CELL = 7
+#: 3D only: the 2 × 2 × 1-cell block (one cell across the width: the block of a lateral grid h_z = h)
+SMOOTH_BLOCK_XY = 8
 SMOOTHING_CODES = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK,
                    "coarse": SMOOTH_COARSE, "block-elastic": SMOOTH_BLOCK_ELASTIC,
-                   "block-elastic-apex": SMOOTH_BLOCK_ELASTIC_APEX}
+                   "block-elastic-apex": SMOOTH_BLOCK_ELASTIC_APEX, "block-cell": SMOOTH_BLOCK_CELL,
+                   "block-xy": SMOOTH_BLOCK_XY}
 
 #: Relative tolerance on the mean stress of :func:`_at_apex` (the apex return sets the stress to p_apex·I to
 #: round-off, ~1e-16 relative after the Mohr-Coulomb eigenvector rotation; 1e-9 leaves room for that and for the

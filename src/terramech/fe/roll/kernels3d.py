@@ -50,12 +50,15 @@ import math
 
 import numpy as np
 
-from .kernels import (HAVE_NUMBA, SHAPE_CIRCLE, SMOOTH_BLOCK, SMOOTH_CELL, SMOOTH_NODAL, SMOOTH_NONE, _bspline, _jit,
-                      _jitable, block_size, body_sdf, bspline_np)
+from .kernels import (HAVE_NUMBA, SHAPE_CIRCLE, SMOOTH_BLOCK, SMOOTH_BLOCK_CELL, SMOOTH_BLOCK_XY, SMOOTH_CELL,
+                      SMOOTH_NODAL,
+                      SMOOTH_NONE, _bspline, _jit,
+                      _jitable, body_sdf, bspline_np)
 from .material3d import stress_update_3d
 
 #: Volumetric smoothing codes the 3D kernels implement (a subset of :data:`kernels.SMOOTHING_CODES`).
-SMOOTHING_CODES_3D = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK}
+SMOOTHING_CODES_3D = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK,
+                      "block-cell": SMOOTH_BLOCK_CELL, "block-xy": SMOOTH_BLOCK_XY}
 
 __all__ = ["HAVE_NUMBA", "SMOOTHING_CODES_3D", "WHEEL_PARAMS", "wheel_params", "wheel_sdf", "contact_numba",
            "contact_numpy", "step_numba", "step_numpy"]
@@ -228,12 +231,26 @@ def _stencil3(x, p, origin, inv_h):
 
 
 @_jitable
-def _block3(x, p, origin, inv_h, nny, nnz, size):
-    """Flat index of the ``size``³-cell block holding particle ``p`` (below the node count)."""
+def _block3(x, p, origin, inv_h, nny, nnz, size, size_z):
+    """Flat index of the ``size`` × ``size`` × ``size_z``-cell block holding particle ``p`` (below the node
+    count)."""
     cx = int(math.floor((x[p, 0] - origin[0]) * inv_h[0])) // size
     cy = int(math.floor((x[p, 1] - origin[1]) * inv_h[1])) // size
-    cz = int(math.floor((x[p, 2] - origin[2]) * inv_h[2])) // size
-    return (cx * ((nny - 2) // size + 1) + cy) * ((nnz - 2) // size + 1) + cz
+    cz = int(math.floor((x[p, 2] - origin[2]) * inv_h[2])) // size_z
+    return (cx * ((nny - 2) // size + 1) + cy) * ((nnz - 2) // size_z + 1) + cz
+
+
+@_jitable
+def block_dims3(smooth):
+    """Cells per block along x and y, and along z, of a 3D block smoothing code ((0, 0): not a block code; the
+    block of ``SMOOTH_BLOCK_CELL``)."""
+    if smooth == SMOOTH_CELL:
+        return 1, 1
+    if smooth == SMOOTH_BLOCK or smooth == SMOOTH_BLOCK_CELL:
+        return 2, 2
+    if smooth == SMOOTH_BLOCK_XY:
+        return 2, 1
+    return 0, 0
 
 
 @_jitable
@@ -292,7 +309,7 @@ def _carried3(v, cp, p, x, origin, h, i, j, k):
 
 
 def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix, gy, dt, damp, flip, smooth,
-               kind, mp, gm, gp, gf, gv, ga, apic, cp):
+               wcell, kind, mp, gm, gp, gf, gv, ga, apic, cp):
     """One 3D MUSL step on all particles, in place (module docstring).  ``apic``: affine transfer with the
     particles' affine matrices ``cp`` (n, 9) [1/s] (row by row; in place), else the ``flip`` blend (``cp``
     unused).  Returns 1 (changing nothing) when a particle is outside the grid's interior or not finite, else 0."""
@@ -423,7 +440,9 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
     for n in range(n_nodes):
         gf[n, 0] = 0.0
         gf[n, 1] = 0.0
-    bsize = block_size(smooth)
+        gf[n, 2] = 0.0
+        gf[n, 3] = 0.0
+    bsize, bsize_z = block_dims3(smooth)
     if smooth == SMOOTH_NODAL:
         for p in range(n_p):
             bx, by, bz, wx, wy, wz, dx, dy, dz = _stencil3(x, p, origin, inv_h)
@@ -437,9 +456,14 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                         gf[n, 1] += wv
     elif bsize > 0:
         for p in range(n_p):
-            n = _block3(x, p, origin, inv_h, nny, nnz, bsize)
-            gf[n, 0] += vol[p] * (lp[p, 0] + lp[p, 4] + lp[p, 8])
+            tv = vol[p] * (lp[p, 0] + lp[p, 4] + lp[p, 8])
+            n = _block3(x, p, origin, inv_h, nny, nnz, bsize, bsize_z)
+            gf[n, 0] += tv
             gf[n, 1] += vol[p]
+            if smooth == SMOOTH_BLOCK_CELL:
+                n = _block3(x, p, origin, inv_h, nny, nnz, 1, 1)
+                gf[n, 2] += tv
+                gf[n, 3] += vol[p]
     deps = np.zeros(6)
     for p in range(n_p):
         bx, by, bz, wx, wy, wz, dx, dy, dz = _stencil3(x, p, origin, inv_h)
@@ -461,8 +485,11 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
         if smooth == SMOOTH_NONE:
             ev = trl
         elif bsize > 0:
-            n = _block3(x, p, origin, inv_h, nny, nnz, bsize)
+            n = _block3(x, p, origin, inv_h, nny, nnz, bsize, bsize_z)
             ev = gf[n, 0] / gf[n, 1]
+            if smooth == SMOOTH_BLOCK_CELL:
+                n = _block3(x, p, origin, inv_h, nny, nnz, 1, 1)
+                ev += wcell * (gf[n, 2] / gf[n, 3] - ev)
         corr = (ev - trl) / 3.0
         x[p, 0] += dt * vel0
         x[p, 1] += dt * vel1
@@ -505,10 +532,11 @@ def _weights_np(x, origin, h, nny, nnz):
     return nodes, w, grads
 
 
-def _block3_np(x, origin, h, nny, nnz, size):
+def _block3_np(x, origin, h, nny, nnz, size, size_z):
     """Vectorised :func:`_block3`."""
-    cx, cy, cz = (np.floor((x[:, i] - origin[i]) * (1.0 / h[i])).astype(np.int64) // size for i in range(3))
-    return (cx * ((nny - 2) // size + 1) + cy) * ((nnz - 2) // size + 1) + cz
+    cx, cy, cz = (np.floor((x[:, i] - origin[i]) * (1.0 / h[i])).astype(np.int64) // s
+                  for i, s in enumerate((size, size, size_z)))
+    return (cx * ((nny - 2) // size + 1) + cy) * ((nnz - 2) // size_z + 1) + cz
 
 
 def _momentum_np(gp, flat, wm, v, cp, offs):
@@ -525,7 +553,7 @@ def _momentum_np(gp, flat, wm, v, cp, offs):
 
 
 def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix, gy, dt, damp, flip, smooth,
-               kind, mp, gm, gp, gf, gv, ga, apic, cp):
+               wcell, kind, mp, gm, gp, gf, gv, ga, apic, cp):
     """NumPy back-end of :func:`step_numba` (same arguments, results and return value)."""
     nnx = gm.shape[0] // (nny * nnz)
     rel = (x - origin) * (1.0 / h)
@@ -554,7 +582,7 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
         np.add.at(gf[:, c], flat, forces[c].ravel())
     has = gm > 0.0
     safe_m = np.where(has, gm, 1.0)[:, None]
-    f = gf - damp * np.abs(gf) * np.sign(gp / safe_m)
+    f = gf[:, :3] - damp * np.abs(gf[:, :3]) * np.sign(gp / safe_m)
     pnew = np.where(fix, 0.0, gp + dt * f)
     ga[:] = np.where(has[:, None], (pnew - gp) / (dt * safe_m), 0.0)
     gv[:] = np.where(has[:, None], pnew / safe_m, 0.0)
@@ -587,7 +615,7 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
             for c in range(3):
                 lp[:, 3 * r + c] += gp[nk, r] * grads[c, :, k]
     trl = lp[:, 0] + lp[:, 4] + lp[:, 8]
-    gf[:, :2] = 0.0
+    gf[:, :4] = 0.0
     if smooth == SMOOTH_NONE:
         ev = trl
     elif smooth == SMOOTH_NODAL:
@@ -601,10 +629,15 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
             nk = nodes[:, k]
             ev += np.where(held[nk], w[:, k] * node_ev[nk], 0.0)
     else:
-        blk = _block3_np(x, origin, h, nny, nnz, block_size(smooth))
+        blk = _block3_np(x, origin, h, nny, nnz, *block_dims3(smooth))
         np.add.at(gf[:, 0], blk, vol * trl)
         np.add.at(gf[:, 1], blk, vol)
         ev = gf[blk, 0] / gf[blk, 1]
+        if smooth == SMOOTH_BLOCK_CELL:
+            cel = _block3_np(x, origin, h, nny, nnz, 1, 1)
+            np.add.at(gf[:, 2], cel, vol * trl)
+            np.add.at(gf[:, 3], cel, vol)
+            ev = ev + wcell * (gf[cel, 2] / gf[cel, 3] - ev)
     corr = (ev - trl) / 3.0
     x += dt * vel
     deps = np.zeros(6)

@@ -67,7 +67,11 @@ class Controls:
         10 cells 5.34 / 5.62 / 5.60 / 5.87 for block / cell / nodal / none.  But the blocks creep in yielded
         soil at rest: a held footing (FLIP 0.9, 10 cells) loses 5 % of its load in 0.5 s with the blocks, 1 %
         with the cell or nodal smoothing; a held wheel at 8 cells/d 51 % against 3.7 % (docs/fe_roll.md,
-        "Held punch"); the quasi-static punch protocol uses ``"cell"``.
+        "Held punch"); the quasi-static punch protocol uses ``"cell"``.  3D only: ``"block-cell"``, the block
+        mean blended with the cell mean by ``cell_weight`` (:mod:`terramech.fe.roll.kernels3d`).
+    cell_weight : float
+        Weight w of the cell mean in ``"block-cell"``: ε̄v = ε̄v_block + w (ε̄v_cell − ε̄v_block) [-], 0 ≤ w ≤ 1
+        (0: the block, 1: the cell smoothing); must stay 0 with the other smoothings.
     backend : str
         ``"numba"`` (compiled) or ``"numpy"``; ``"auto"`` picks numba when installed.
     transfer : str
@@ -89,6 +93,7 @@ class Controls:
     smoothing: str = "block-elastic"
     backend: str = "auto"
     transfer: str = "flip"
+    cell_weight: float = 0.0
 
     def __post_init__(self) -> None:
         check_range("per_cell", self.per_cell, 1, 4, high_inclusive=True, context="Controls")
@@ -99,6 +104,10 @@ class Controls:
         if self.smoothing not in kernels.SMOOTHING_CODES:
             raise ParameterError("smoothing", self.smoothing, "one of " + ", ".join(map(repr, kernels.SMOOTHING_CODES)),
                                  "Controls")
+        check_range("cell_weight", self.cell_weight, 0.0, 1.0, high_inclusive=True, context="Controls")
+        if self.cell_weight != 0.0 and self.smoothing != "block-cell":
+            raise ParameterError("cell_weight", self.cell_weight, "0 with smoothing=%r (the weight of the cell mean "
+                                 "acts only with smoothing='block-cell')" % self.smoothing, "Controls")
         if self.transfer not in TRANSFERS:
             raise ParameterError("transfer", self.transfer, " or ".join(map(repr, TRANSFERS)), "Controls")
         if self.backend not in ("auto", "numba", "numpy"):
@@ -138,6 +147,10 @@ class MpmModel:
                  contact: ContactLaw | None = None, initial_stress: str = "geostatic") -> None:
         if initial_stress not in ("geostatic", "zero"):
             raise ParameterError("initial_stress", initial_stress, "'geostatic' or 'zero'", "MpmModel")
+        if controls.smoothing in ("block-cell", "block-xy"):
+            raise ParameterError("controls.smoothing", controls.smoothing, "a plane-strain smoothing (e.g. "
+                                 "'block-elastic' or 'cell'): %r is implemented in the 3D kernels only"
+                                 % controls.smoothing, "MpmModel")
         self.grid, self.soil, self.controls, self.body = grid, soil, controls, body
         self.contact = contact if contact is not None else ContactLaw()
         self.backend = controls.resolved_backend()

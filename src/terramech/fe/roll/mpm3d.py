@@ -122,7 +122,7 @@ class MpmModel3D:
         self.fix = grid.fixity()
         self.gm = np.zeros(nn)
         self.gp = np.zeros((nn, 3))
-        self.gf = np.zeros((nn, 3))
+        self.gf = np.zeros((nn, 4))
         self.gv = np.zeros((nn, 3))
         self.ga = np.zeros((nn, 3))
         self.origin = grid.origin
@@ -169,8 +169,8 @@ class MpmModel3D:
         smooth = self.smooth
         outside = step(self.x, self.v, self.m_inertia, self.m_weight, self.vol, self.sig, self.plastic, self.fpart,
                        self.origin, self.spacing, self.nny, self.nnz, self.fix, -GRAVITY * self.gravity_factor, dt,
-                       self.controls.damping, self.controls.flip, smooth, self.kind, self.mp, self.gm, self.gp,
-                       self.gf, self.gv, self.ga, self.controls.transfer == "apic", self.affine)
+                       self.controls.damping, self.controls.flip, smooth, self.controls.cell_weight, self.kind,
+                       self.mp, self.gm, self.gp, self.gf, self.gv, self.ga, self.controls.transfer == "apic", self.affine)
         if outside:
             self._fail()
         if self.body is not None:

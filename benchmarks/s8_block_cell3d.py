@@ -1,0 +1,89 @@
+"""The 3D ``"block-cell"`` smoothing (block mean blended with the cell mean by w = ``Controls.cell_weight``)
+against the two failures of session 7 (issue 6; docs/fe_roll_3d.md, "The held wheel and the volumetric
+smoothing"): the creep of a held wheel on the frictional soil (block smoothing: 30 % of the load kept) and the
+locking on the cohesive soil against felupe's quarter model (cell smoothing: MPM/felupe 1.349).
+
+Usage (one JSON line each, one thread, ``nice``)::
+
+    PYTHONPATH=src python benchmarks/s8_block_cell3d.py held W [CELLS LATERAL]      # DP thesis, push to 0.05, hold 0.5 s
+    PYTHONPATH=src python benchmarks/s8_block_cell3d.py cohesive W [CELLS LATERAL]  # MPM / felupe over s/d 0.02-0.1
+    PYTHONPATH=src python benchmarks/s8_block_cell3d.py curve W [CELLS LATERAL MODEL SPEED]  # push to s/d 0.1
+
+W = 0 runs the block smoothing itself, W = 1 the cell smoothing, W = -1 the 2 × 2 × 1-cell block ``"block-xy"``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from terramech.fe.roll.cases import INDENTATION_CONTROLS
+from terramech.fe.roll.cases3d import IndentationCase3D, run_indentation_3d
+from terramech.fe.soil.frictional import FrictionalIndentation3D, linearity, window_means
+
+sys.path.insert(0, os.path.dirname(__file__))
+from s7_cohesive3d_smoothing import FELUPE, SD  # noqa: E402  (the felupe curve, one place)
+
+
+def _controls(base, w: float):
+    if w < 0.0:  # W = -1: the 2 x 2 x 1-cell block
+        return replace(base, smoothing="block-xy")
+    if w == 0.0:
+        return replace(base, smoothing="block")
+    if w == 1.0:
+        return replace(base, smoothing="cell")
+    return replace(base, smoothing="block-cell", cell_weight=w)
+
+
+def frictional_case(w: float, cells: int, lateral: int, model: str = "drucker-prager", speed: float = 0.05,
+                    sinkage: float = 0.1, records: int = 40, hold: float = 0.0) -> IndentationCase3D:
+    """The frictional 3D indentation of docs/fe_roll_3d.md (thesis soil, thesis DP match, indentation controls)."""
+    f = FrictionalIndentation3D(model=model, match="thesis", cells_per_diameter=cells, lateral_refinement=lateral,
+                                speed=speed, max_sinkage_ratio=sinkage, records=records)
+    return IndentationCase3D(wheel=f.wheel, soil=f.soil, dp_match="thesis", cells_per_diameter=cells,
+                             lateral_refinement=lateral, half_length=f.half_length, depth=f.depth,
+                             half_width=f.half_width, max_sinkage_ratio=sinkage, speed=speed, friction=f.friction,
+                             controls=_controls(INDENTATION_CONTROLS, w), records=records, hold_time=hold)
+
+
+def held(w: float, cells: int = 8, lateral: int = 1) -> dict:
+    res = run_indentation_3d(frictional_case(w, cells, lateral, sinkage=0.05, records=20, hold=0.5))
+    push = res.time <= res.push_time
+    q_end = float(res.load_ratio[push][-1])
+    frac = res.load_ratio[~push] / q_end
+    return {"q_end_of_push": round(q_end, 4), "held_fraction": [round(float(v), 4) for v in frac[::4]]
+            + [round(float(frac[-1]), 4)], "q_held": round(float(res.load_ratio[-1]), 4),
+            "n_particles": res.n_particles, "n_steps": res.n_steps}
+
+
+def cohesive(w: float, cells: int = 8, lateral: int = 1) -> dict:
+    base = IndentationCase3D(cells_per_diameter=cells, lateral_refinement=lateral)  # Validation 2's controls
+    res = run_indentation_3d(replace(base, controls=_controls(base.controls, w)))
+    ratio = np.interp(SD, res.sinkage_ratio, res.load_ratio) / FELUPE
+    return {"ratio": [round(float(v), 3) for v in ratio],
+            "mean_ratio_0.02_0.1": round(float(np.mean(ratio[SD >= 0.02 - 1e-12])), 4),
+            "n_particles": res.n_particles, "n_steps": res.n_steps}
+
+
+def curve(w: float, cells: int = 8, lateral: int = 1, model: str = "drucker-prager", speed: float = 0.05) -> dict:
+    res = run_indentation_3d(frictional_case(w, cells, lateral, model=model, speed=float(speed)))
+    s, q = res.sinkage_ratio, res.load_ratio
+    lin = linearity(s, q, 0.0, 0.1)
+    return {"model": model, "speed": float(speed), "sinkage_ratio": [round(float(v), 5) for v in s],
+            "load_ratio": [round(float(v), 4) for v in q], "window_means": window_means(s, q),
+            "r2": round(lin.r_squared, 4), "slope_ratio": round(lin.slope_ratio, 3),
+            "n_particles": res.n_particles, "n_steps": res.n_steps}
+
+
+if __name__ == "__main__":
+    mode, w, *rest = sys.argv[1:]
+    cpu0, load0 = time.process_time(), os.getloadavg()[0]
+    args = [int(v) for v in rest[:2]] + rest[2:]
+    out = {"held": held, "cohesive": cohesive, "curve": curve}[mode](float(w), *args)
+    print(json.dumps({"mode": mode, "cell_weight": float(w), "cells": args[0] if args else 8,
+                      "lateral": args[1] if len(args) > 1 else 1, **out,
+                      "cpu_s": round(time.process_time() - cpu0, 1), "load": [load0, os.getloadavg()[0]]}))
