@@ -5,11 +5,12 @@ locking on the cohesive soil against felupe's quarter model (cell smoothing: MPM
 
 Usage (one JSON line each, one thread, ``nice``)::
 
-    PYTHONPATH=src python benchmarks/s8_block_cell3d.py held W [CELLS LATERAL]      # DP thesis, push to 0.05, hold 0.5 s
+    PYTHONPATH=src python benchmarks/s8_block_cell3d.py held W [CELLS LATERAL CFL]  # DP thesis, push to 0.05, hold 0.5 s
     PYTHONPATH=src python benchmarks/s8_block_cell3d.py cohesive W [CELLS LATERAL]  # MPM / felupe over s/d 0.02-0.1
     PYTHONPATH=src python benchmarks/s8_block_cell3d.py curve W [CELLS LATERAL MODEL SPEED]  # push to s/d 0.1
 
-W = 0 runs the block smoothing itself, W = 1 the cell smoothing, W = -1 the 2 × 2 × 1-cell block ``"block-xy"``.
+W = 0 runs the block smoothing itself, W = 1 the cell smoothing, W = -1 the 2 × 2 × 1-cell block ``"block-xy"``;
+W may also be a smoothing's name (``linear``, ``coarse``, …).
 """
 from __future__ import annotations
 
@@ -29,7 +30,9 @@ sys.path.insert(0, os.path.dirname(__file__))
 from s7_cohesive3d_smoothing import FELUPE, SD  # noqa: E402  (the felupe curve, one place)
 
 
-def _controls(base, w: float):
+def _controls(base, w):
+    if isinstance(w, str):  # a smoothing's name
+        return replace(base, smoothing=w)
     if w < 0.0:  # W = -1: the 2 x 2 x 1-cell block
         return replace(base, smoothing="block-xy")
     if w == 0.0:
@@ -50,13 +53,16 @@ def frictional_case(w: float, cells: int, lateral: int, model: str = "drucker-pr
                              controls=_controls(INDENTATION_CONTROLS, w), records=records, hold_time=hold)
 
 
-def held(w: float, cells: int = 8, lateral: int = 1) -> dict:
-    res = run_indentation_3d(frictional_case(w, cells, lateral, sinkage=0.05, records=20, hold=0.5))
+def held(w: float, cells: int = 8, lateral: int = 1, cfl: float = 0.3) -> dict:
+    case = frictional_case(w, cells, lateral, sinkage=0.05, records=20, hold=0.5)
+    res = run_indentation_3d(replace(case, controls=replace(case.controls, cfl=float(cfl))))
     push = res.time <= res.push_time
     q_end = float(res.load_ratio[push][-1])
     frac = res.load_ratio[~push] / q_end
     return {"q_end_of_push": round(q_end, 4), "held_fraction": [round(float(v), 4) for v in frac[::4]]
-            + [round(float(frac[-1]), 4)], "q_held": round(float(res.load_ratio[-1]), 4),
+            + [round(float(frac[-1]), 4)], "q_held": round(float(res.load_ratio[-1]), 4), "cfl": float(cfl),
+            "held_time_s": [round(float(t - res.push_time), 4) for t in res.time[~push][::4]]
+            + [round(float(res.time[-1] - res.push_time), 4)],
             "n_particles": res.n_particles, "n_steps": res.n_steps}
 
 
@@ -83,7 +89,11 @@ if __name__ == "__main__":
     mode, w, *rest = sys.argv[1:]
     cpu0, load0 = time.process_time(), os.getloadavg()[0]
     args = [int(v) for v in rest[:2]] + rest[2:]
-    out = {"held": held, "cohesive": cohesive, "curve": curve}[mode](float(w), *args)
-    print(json.dumps({"mode": mode, "cell_weight": float(w), "cells": args[0] if args else 8,
+    try:
+        w = float(w)
+    except ValueError:
+        pass  # a smoothing's name
+    out = {"held": held, "cohesive": cohesive, "curve": curve}[mode](w, *args)
+    print(json.dumps({"mode": mode, "cell_weight": w, "cells": args[0] if args else 8,
                       "lateral": args[1] if len(args) > 1 else 1, **out,
                       "cpu_s": round(time.process_time() - cpu0, 1), "load": [load0, os.getloadavg()[0]]}))

@@ -1,4 +1,5 @@
-"""The nodal (B-spline projected) volumetric smoothing of the 3D MPM (:mod:`terramech.fe.roll.kernels3d`).
+"""The projected volumetric smoothings of the 3D MPM (:mod:`terramech.fe.roll.kernels3d`): nodal (B-spline),
+and, for the uniform-field and back-end checks, the trilinear-hat projections ``"linear"`` and ``"coarse"``.
 
 ``smoothing="nodal"`` replaces a particle's ``tr L`` by ``ε̄v_p = Σi N_ip (Σq N_iq V_q tr L_q)/(Σq N_iq V_q)``
 (Mast et al. 2012; the 2D ``SMOOTH_NODAL``).  Checked here against what defines it: the compiled and NumPy
@@ -59,32 +60,35 @@ def _free_block_step(smooth: str, grad: np.ndarray, nonaffine: float) -> tuple[n
     return vol, sig
 
 
-def test_nodal_projection_reproduces_a_uniform_volumetric_strain_rate_exactly():
-    """A homogeneous compression (with shear) of a jittered block: every particle has the same ``tr L``, and the
-    B-spline projection onto the nodes and back must return it unchanged (the weights of a particle and of a node
-    are normalised), so volumes and stresses after the step equal the unsmoothed step's to round-off (1e-12
+@pytest.mark.parametrize("smooth", ["nodal", "linear", "coarse"])
+def test_projection_smoothing_reproduces_a_uniform_volumetric_strain_rate_exactly(smooth):
+    """A homogeneous compression (with shear) of a jittered block: every particle has the same ``tr L``, and a
+    lumped projection onto the nodes (quadratic B-splines), the cell-centre hats (``"linear"``) or the 2h-grid
+    hats (``"coarse"``) and back must return it unchanged (the weights of a particle and of a node are
+    normalised), so volumes and stresses after the step equal the unsmoothed step's to round-off (1e-12
     relative; measured ~1e-16).  A non-uniform field (a sine added to v_x) must be changed by the projection
     (relative volume-change difference > 1 %), or the first check proves nothing."""
     grad = np.array([[-0.3, 0.05, 0.0], [0.02, -0.5, 0.01], [0.0, -0.04, -0.2]])  # [1/s], tr = −1
     vol0 = float(np.prod(_H / 2.0))
-    vn, sn = _free_block_step("nodal", grad, 0.0)
+    vn, sn = _free_block_step(smooth, grad, 0.0)
     v0, s0 = _free_block_step("none", grad, 0.0)
     np.testing.assert_allclose(vn / vol0 - 1.0, -1e-3, rtol=1e-9)  # ΔV/V = tr(grad)·Δt
     np.testing.assert_allclose(vn, v0, rtol=1e-12, atol=0.0)
     np.testing.assert_allclose(sn, s0, rtol=0.0, atol=1e-12 * np.max(np.abs(s0)))
     assert np.max(np.abs(s0)) > 0.0
-    vn, _ = _free_block_step("nodal", grad, 0.3)
+    vn, _ = _free_block_step(smooth, grad, 0.3)
     v0, _ = _free_block_step("none", grad, 0.3)
     assert np.max(np.abs(vn - v0)) > 0.01 * np.max(np.abs(v0 - vol0))
 
 
-@pytest.mark.parametrize("model", ["drucker-prager", "mohr-coulomb"])
-def test_3d_nodal_numba_and_numpy_backends_give_the_same_run(model):
-    """Both back-ends of the nodal smoothing run the same operations in the same order: after 20 steps of a
-    loaded, rolling, yielding half model (hz = h/2, FLIP) positions, velocities, stresses, volumes, plastic
-    multipliers and contact springs agree to 1e-12 of each field's size."""
+@pytest.mark.parametrize("model, smooth", [("drucker-prager", "nodal"), ("mohr-coulomb", "nodal"),
+                                           ("mohr-coulomb", "linear"), ("drucker-prager", "coarse")])
+def test_3d_projection_numba_and_numpy_backends_give_the_same_run(model, smooth):
+    """Both back-ends of the nodal, linear and coarse projections run the same operations in the same order: after
+    20 steps of a loaded, rolling, yielding half model (hz = h/2, FLIP) positions, velocities, stresses, volumes,
+    plastic multipliers and contact springs agree to 1e-12 of each field's size."""
     def build(backend):
-        return wheel_half_model(Controls(backend=backend, smoothing="nodal", damping=0.05), model, cell_z=0.025)
+        return wheel_half_model(Controls(backend=backend, smoothing=smooth, damping=0.05), model, cell_z=0.025)
 
     assert_backends_agree(build)
 

@@ -70,10 +70,13 @@ SMOOTH_BLOCK_ELASTIC_APEX = 6
 SMOOTH_BLOCK_CELL = 7
 #: 3D only: the 2 × 2 × 1-cell block (one cell across the width: the block of a lateral grid h_z = h)
 SMOOTH_BLOCK_XY = 8
+#: 3D only: the lumped projection on trilinear hats at the cell centres (degree-1 splines on the quadratic
+#: B-splines' knots; Elguedj et al. 2008's B-bar for quadratic splines)
+SMOOTH_LINEAR = 9
 SMOOTHING_CODES = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK,
                    "coarse": SMOOTH_COARSE, "block-elastic": SMOOTH_BLOCK_ELASTIC,
                    "block-elastic-apex": SMOOTH_BLOCK_ELASTIC_APEX, "block-cell": SMOOTH_BLOCK_CELL,
-                   "block-xy": SMOOTH_BLOCK_XY}
+                   "block-xy": SMOOTH_BLOCK_XY, "linear": SMOOTH_LINEAR}
 
 #: Relative tolerance on the mean stress of :func:`_at_apex` (the apex return sets the stress to p_apex·I to
 #: round-off, ~1e-16 relative after the Mohr-Coulomb eigenvector rotation; 1e-9 leaves room for that and for the

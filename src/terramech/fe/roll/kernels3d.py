@@ -26,8 +26,14 @@ of ``tr L`` over the particles of the same grid cell / 2 × 2 × 2-cell block (t
 dilatation per eight cells' velocity nodes, like a Q2–P0 mixed element); ``SMOOTH_NODAL`` the B-spline
 projection of the 2D code in 3D, ``ε̄v_p = Σi N_ip (Σq N_iq V_q tr L_q)/(Σq N_iq V_q)`` over the 27 nodes of the
 particle's stencil (Mast et al. 2012: one dilatation per velocity node; a uniform ``tr L`` is reproduced exactly,
-since the ``N_ip`` of a particle sum to 1).  The 2D ``coarse`` and ``block-elastic`` schemes are not implemented
-in 3D.
+since the ``N_ip`` of a particle sum to 1).  Session 8 (docs/fe_roll_3d.md, "The lock–creep trade-off of the 3D
+smoothings"): ``SMOOTH_BLOCK_XY`` the mean over a 2 × 2 × 1-cell block (one cell across the width);
+``SMOOTH_BLOCK_CELL`` the block mean plus ``wcell`` × (cell mean − block mean) (``Controls.cell_weight``; 0 is the
+block, 1 the cell smoothing); ``SMOOTH_LINEAR`` and ``SMOOTH_COARSE`` the lumped projection of the same form as the
+nodal one on trilinear hats at the cell centres (the degree-1 splines on the quadratic B-splines' knots, the
+B-bar of Elguedj et al. 2008) or at every other node (the 2D ``coarse`` 2h grid in 3D).  Only the blocks do not
+lock, and they let a held wheel's soil creep away; measured, none of the others removes one without the other.
+The 2D ``block-elastic`` scheme is not implemented in 3D.
 
 Contact: the particle-penalty Coulomb contact of :mod:`terramech.fe.roll.contact` in 3D.  A particle is a sphere
 of radius ``a_p = a_0 (V_p/V_0)^(1/3)`` with contact area ``V_p/(2 a_p)``, where ``a_0`` is half the initial
@@ -51,14 +57,15 @@ import math
 import numpy as np
 
 from .kernels import (HAVE_NUMBA, SHAPE_CIRCLE, SMOOTH_BLOCK, SMOOTH_BLOCK_CELL, SMOOTH_BLOCK_XY, SMOOTH_CELL,
-                      SMOOTH_NODAL,
+                      SMOOTH_COARSE, SMOOTH_LINEAR, SMOOTH_NODAL,
                       SMOOTH_NONE, _bspline, _jit,
                       _jitable, body_sdf, bspline_np)
 from .material3d import stress_update_3d
 
 #: Volumetric smoothing codes the 3D kernels implement (a subset of :data:`kernels.SMOOTHING_CODES`).
 SMOOTHING_CODES_3D = {"none": SMOOTH_NONE, "nodal": SMOOTH_NODAL, "cell": SMOOTH_CELL, "block": SMOOTH_BLOCK,
-                      "block-cell": SMOOTH_BLOCK_CELL, "block-xy": SMOOTH_BLOCK_XY}
+                      "block-cell": SMOOTH_BLOCK_CELL, "block-xy": SMOOTH_BLOCK_XY, "linear": SMOOTH_LINEAR,
+                      "coarse": SMOOTH_COARSE}
 
 __all__ = ["HAVE_NUMBA", "SMOOTHING_CODES_3D", "WHEEL_PARAMS", "wheel_params", "wheel_sdf", "contact_numba",
            "contact_numpy", "step_numba", "step_numpy"]
@@ -238,6 +245,32 @@ def _block3(x, p, origin, inv_h, nny, nnz, size, size_z):
     cy = int(math.floor((x[p, 1] - origin[1]) * inv_h[1])) // size
     cz = int(math.floor((x[p, 2] - origin[2]) * inv_h[2])) // size_z
     return (cx * ((nny - 2) // size + 1) + cy) * ((nnz - 2) // size_z + 1) + cz
+
+
+@_jitable
+def hat_grid3(smooth):
+    """Spacing (in cells) and offset (in cells) of the trilinear hat functions of a 3D projection code: the
+    ``"linear"`` hats sit at the cell centres (the knots of the quadratic B-splines: their degree-1 spline space),
+    the ``"coarse"`` ones at every other node (a 2h grid); (0, 0) for the other codes."""
+    if smooth == SMOOTH_LINEAR:
+        return 1.0, 0.5
+    if smooth == SMOOTH_COARSE:
+        return 2.0, 0.0
+    return 0.0, 0.0
+
+
+@_jitable
+def _hat3(x, p, origin, inv_h, spacing, offset):
+    """Lower hat index along x, y, z and the weights of the upper hats (the lower ones weigh 1 − t) of particle
+    ``p`` for the hats of :func:`hat_grid3`; the hat (i, j, k) is stored at the flat node index
+    ``(i·nny + j)·nnz + k`` (fewer hats than nodes along every axis)."""
+    u0 = ((x[p, 0] - origin[0]) * inv_h[0] - offset) / spacing
+    u1 = ((x[p, 1] - origin[1]) * inv_h[1] - offset) / spacing
+    u2 = ((x[p, 2] - origin[2]) * inv_h[2] - offset) / spacing
+    i = int(math.floor(u0))
+    j = int(math.floor(u1))
+    k = int(math.floor(u2))
+    return i, j, k, u0 - i, u1 - j, u2 - k
 
 
 @_jitable
@@ -443,7 +476,19 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
         gf[n, 2] = 0.0
         gf[n, 3] = 0.0
     bsize, bsize_z = block_dims3(smooth)
-    if smooth == SMOOTH_NODAL:
+    hsp, hoff = hat_grid3(smooth)
+    if hsp > 0.0:
+        for p in range(n_p):
+            i, j, k, tx, ty, tz = _hat3(x, p, origin, inv_h, hsp, hoff)
+            tv = vol[p] * (lp[p, 0] + lp[p, 4] + lp[p, 8])
+            for a in range(2):
+                for b in range(2):
+                    for cc in range(2):
+                        wt = (tx if a else 1.0 - tx) * (ty if b else 1.0 - ty) * (tz if cc else 1.0 - tz)
+                        n = ((i + a) * nny + (j + b)) * nnz + (k + cc)
+                        gf[n, 0] += wt * tv
+                        gf[n, 1] += wt * vol[p]
+    elif smooth == SMOOTH_NODAL:
         for p in range(n_p):
             bx, by, bz, wx, wy, wz, dx, dy, dz = _stencil3(x, p, origin, inv_h)
             trl = lp[p, 0] + lp[p, 4] + lp[p, 8]
@@ -484,6 +529,15 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
         trl = lp[p, 0] + lp[p, 4] + lp[p, 8]
         if smooth == SMOOTH_NONE:
             ev = trl
+        elif hsp > 0.0:
+            i, j, k, tx, ty, tz = _hat3(x, p, origin, inv_h, hsp, hoff)
+            for a in range(2):
+                for b in range(2):
+                    for cc in range(2):
+                        n = ((i + a) * nny + (j + b)) * nnz + (k + cc)
+                        if gf[n, 1] > 0.0:
+                            wt = (tx if a else 1.0 - tx) * (ty if b else 1.0 - ty) * (tz if cc else 1.0 - tz)
+                            ev += wt * (gf[n, 0] / gf[n, 1])
         elif bsize > 0:
             n = _block3(x, p, origin, inv_h, nny, nnz, bsize, bsize_z)
             ev = gf[n, 0] / gf[n, 1]
@@ -616,8 +670,27 @@ def step_numpy(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                 lp[:, 3 * r + c] += gp[nk, r] * grads[c, :, k]
     trl = lp[:, 0] + lp[:, 4] + lp[:, 8]
     gf[:, :4] = 0.0
+    hsp, hoff = hat_grid3(smooth)
     if smooth == SMOOTH_NONE:
         ev = trl
+    elif hsp > 0.0:
+        u = ((x - origin) * (1.0 / h) - hoff) / hsp
+        lo = np.floor(u).astype(np.int64)
+        t = u - lo
+        hats, wts = [], []
+        for a in range(2):
+            for b in range(2):
+                for cc in range(2):
+                    hats.append(((lo[:, 0] + a) * nny + (lo[:, 1] + b)) * nnz + (lo[:, 2] + cc))
+                    wts.append(np.where(a, t[:, 0], 1.0 - t[:, 0]) * np.where(b, t[:, 1], 1.0 - t[:, 1])
+                               * np.where(cc, t[:, 2], 1.0 - t[:, 2]))
+        for n, wt in zip(hats, wts):
+            np.add.at(gf[:, 0], n, wt * vol * trl)
+            np.add.at(gf[:, 1], n, wt * vol)
+        ev = np.zeros(n_p)
+        for n, wt in zip(hats, wts):
+            held = gf[n, 1] > 0.0
+            ev = ev + np.where(held, wt * gf[n, 0] / np.where(held, gf[n, 1], 1.0), 0.0)
     elif smooth == SMOOTH_NODAL:
         wv = w * vol[:, None]
         np.add.at(gf[:, 0], flat, (wv * trl[:, None]).ravel())

@@ -67,8 +67,10 @@ class Controls:
         10 cells 5.34 / 5.62 / 5.60 / 5.87 for block / cell / nodal / none.  But the blocks creep in yielded
         soil at rest: a held footing (FLIP 0.9, 10 cells) loses 5 % of its load in 0.5 s with the blocks, 1 %
         with the cell or nodal smoothing; a held wheel at 8 cells/d 51 % against 3.7 % (docs/fe_roll.md,
-        "Held punch"); the quasi-static punch protocol uses ``"cell"``.  3D only: ``"block-cell"``, the block
-        mean blended with the cell mean by ``cell_weight`` (:mod:`terramech.fe.roll.kernels3d`).
+        "Held punch"); the quasi-static punch protocol uses ``"cell"``.  3D only (:mod:`terramech.fe.roll.kernels3d`):
+        ``"block-cell"``, the block mean blended with the cell mean by ``cell_weight``; ``"block-xy"``, a
+        2 × 2 × 1-cell block; ``"linear"``, the projection on trilinear hats at the cell centres; and in 3D
+        ``"coarse"`` is the projection on a 2h grid's trilinear hats.
     cell_weight : float
         Weight w of the cell mean in ``"block-cell"``: ε̄v = ε̄v_block + w (ε̄v_cell − ε̄v_block) [-], 0 ≤ w ≤ 1
         (0: the block, 1: the cell smoothing); must stay 0 with the other smoothings.
@@ -147,7 +149,7 @@ class MpmModel:
                  contact: ContactLaw | None = None, initial_stress: str = "geostatic") -> None:
         if initial_stress not in ("geostatic", "zero"):
             raise ParameterError("initial_stress", initial_stress, "'geostatic' or 'zero'", "MpmModel")
-        if controls.smoothing in ("block-cell", "block-xy"):
+        if controls.smoothing in ("block-cell", "block-xy", "linear"):
             raise ParameterError("controls.smoothing", controls.smoothing, "a plane-strain smoothing (e.g. "
                                  "'block-elastic' or 'cell'): %r is implemented in the 3D kernels only"
                                  % controls.smoothing, "MpmModel")
