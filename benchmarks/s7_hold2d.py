@@ -4,7 +4,8 @@ controls, hold 0.5 s, and report Q/(ρgbd²) along the hold as a fraction of Q a
 The 3D quarter model loses 60-80 % of its load in such a hold (docs/fe_roll_3d.md, "Affine transfer (APIC) in
 3D"); this is the same check on the plane-strain model whose curves docs/fe_roll.md reports.
 
-Usage: ``PYTHONPATH=src python benchmarks/s7_hold2d.py MODEL MATCH CELLS [SPEED] >> FILE.jsonl``
+Usage: ``PYTHONPATH=src python benchmarks/s7_hold2d.py MODEL MATCH CELLS [SPEED [HOLD [DILATION_DEG]]] >> FILE.jsonl``
+(session 8: DILATION_DEG = 45 gives the associated soil, whose held load a stable (Drucker) material keeps)
 """
 from __future__ import annotations
 
@@ -19,8 +20,9 @@ from terramech.fe.roll.cases import INDENTATION_CONTROLS, IndentationCase, run_i
 from terramech.fe.soil.frictional import mpm_soil
 
 
-def main(model: str, match: str, cells: int, speed: float = 0.05, hold: float = 0.5) -> dict:
-    soil = mpm_soil(model, match)
+def main(model: str, match: str, cells: int, speed: float = 0.05, hold: float = 0.5,
+         dilation_deg: float = 0.0) -> dict:
+    soil = mpm_soil(model, match, dilation_angle=np.radians(dilation_deg))
     load0, cpu0 = os.getloadavg()[0], time.process_time()
     res = run_indentation(IndentationCase(soil=soil, cells_per_diameter=cells, max_sinkage_ratio=0.05, speed=speed,
                                           records=20, controls=INDENTATION_CONTROLS, hold_time=hold))
@@ -29,6 +31,7 @@ def main(model: str, match: str, cells: int, speed: float = 0.05, hold: float = 
     push, held = res.time <= cut, res.time > cut
     q_end = float(res.load_ratio[push][-1])
     out = {"model": model, "match": match, "cells_per_diameter": cells, "speed": speed, "hold_s": hold,
+           "dilation_deg": dilation_deg,
            "q_end_of_push": round(q_end, 4),
            "held_time_s": [round(float(t - t_push), 4) for t in res.time[held]],
            "held_fraction": [round(float(q / q_end), 4) for q in res.load_ratio[held]],

@@ -5,12 +5,14 @@ locking on the cohesive soil against felupe's quarter model (cell smoothing: MPM
 
 Usage (one JSON line each, one thread, ``nice``)::
 
-    PYTHONPATH=src python benchmarks/s8_block_cell3d.py held W [CELLS LATERAL CFL]  # DP thesis, push to 0.05, hold 0.5 s
+    PYTHONPATH=src python benchmarks/s8_block_cell3d.py held W [CELLS LATERAL CFL PSI_DEG]  # DP thesis, push to 0.05, hold 0.5 s
     PYTHONPATH=src python benchmarks/s8_block_cell3d.py cohesive W [CELLS LATERAL]  # MPM / felupe over s/d 0.02-0.1
     PYTHONPATH=src python benchmarks/s8_block_cell3d.py curve W [CELLS LATERAL MODEL SPEED]  # push to s/d 0.1
 
 W = 0 runs the block smoothing itself, W = 1 the cell smoothing, W = -1 the 2 × 2 × 1-cell block ``"block-xy"``;
 W may also be a smoothing's name (``linear``, ``coarse``, …).
+``--summarise FILE [FIGURE]`` prints the table (and draws the figure) of docs/fe_roll_3d.md, "The lock–creep
+trade-off of the 3D smoothings".
 """
 from __future__ import annotations
 
@@ -43,24 +45,28 @@ def _controls(base, w):
 
 
 def frictional_case(w: float, cells: int, lateral: int, model: str = "drucker-prager", speed: float = 0.05,
-                    sinkage: float = 0.1, records: int = 40, hold: float = 0.0) -> IndentationCase3D:
-    """The frictional 3D indentation of docs/fe_roll_3d.md (thesis soil, thesis DP match, indentation controls)."""
+                    sinkage: float = 0.1, records: int = 40, hold: float = 0.0,
+                    dilation_deg: float = 0.0) -> IndentationCase3D:
+    """The frictional 3D indentation of docs/fe_roll_3d.md (thesis soil, thesis DP match, indentation controls;
+    ``dilation_deg`` 45 makes it associated)."""
     f = FrictionalIndentation3D(model=model, match="thesis", cells_per_diameter=cells, lateral_refinement=lateral,
-                                speed=speed, max_sinkage_ratio=sinkage, records=records)
+                                speed=speed, max_sinkage_ratio=sinkage, records=records,
+                                dilation_angle=np.radians(dilation_deg), smoothing="cell")
     return IndentationCase3D(wheel=f.wheel, soil=f.soil, dp_match="thesis", cells_per_diameter=cells,
                              lateral_refinement=lateral, half_length=f.half_length, depth=f.depth,
                              half_width=f.half_width, max_sinkage_ratio=sinkage, speed=speed, friction=f.friction,
                              controls=_controls(INDENTATION_CONTROLS, w), records=records, hold_time=hold)
 
 
-def held(w: float, cells: int = 8, lateral: int = 1, cfl: float = 0.3) -> dict:
-    case = frictional_case(w, cells, lateral, sinkage=0.05, records=20, hold=0.5)
+def held(w: float, cells: int = 8, lateral: int = 1, cfl: float = 0.3, dilation_deg: float = 0.0) -> dict:
+    case = frictional_case(w, cells, lateral, sinkage=0.05, records=20, hold=0.5, dilation_deg=float(dilation_deg))
     res = run_indentation_3d(replace(case, controls=replace(case.controls, cfl=float(cfl))))
     push = res.time <= res.push_time
     q_end = float(res.load_ratio[push][-1])
     frac = res.load_ratio[~push] / q_end
     return {"q_end_of_push": round(q_end, 4), "held_fraction": [round(float(v), 4) for v in frac[::4]]
             + [round(float(frac[-1]), 4)], "q_held": round(float(res.load_ratio[-1]), 4), "cfl": float(cfl),
+            "dilation_deg": float(dilation_deg),
             "held_time_s": [round(float(t - res.push_time), 4) for t in res.time[~push][::4]]
             + [round(float(res.time[-1] - res.push_time), 4)],
             "n_particles": res.n_particles, "n_steps": res.n_steps}
@@ -85,7 +91,54 @@ def curve(w: float, cells: int = 8, lateral: int = 1, model: str = "drucker-prag
             "n_particles": res.n_particles, "n_steps": res.n_steps}
 
 
+#: Session 7's runs of the same two checks (docs/fe_roll_3d.md, "The held wheel and the volumetric smoothing"):
+#: smoothing -> (MPM / felupe cohesive mean, held fraction after 0.5 s, held Q/(ρgbd²)); ``None``: not run.
+SESSION7 = {"block": (1.006, 0.30, 0.76), "cell": (1.349, 0.88, 0.88 * 8.14), "nodal": (1.434, 0.839, 0.839 * 7.92)}
+
+
+def summarise(path: str, figure: str | None = None) -> list[tuple]:
+    """One row per smoothing of the 8 cells/d, k = 1 scan in ``path`` (jsonl of this script) plus session 7's:
+    (name, MPM/felupe cohesive mean, held fraction, held Q/(ρgbd²)); printed as a table, and with ``figure`` the
+    held load against the cohesive ratio drawn to that file."""
+    rows = {name: list(v) for name, v in SESSION7.items()}
+    for line in open(path):
+        d = json.loads(line)
+        w = d["cell_weight"]
+        name = w if isinstance(w, str) else ("block-xy" if w < 0 else f"block-cell {w:g}")
+        row = rows.setdefault(name, [None, None, None])
+        if d["mode"] == "cohesive":
+            row[0] = d["mean_ratio_0.02_0.1"]
+        elif d["mode"] == "held":
+            row[1], row[2] = d["held_fraction"][-1], d["q_held"]
+    table = sorted(((k, *v) for k, v in rows.items() if None not in v), key=lambda r: r[1])
+    print("| smoothing | MPM / felupe, cohesive (s/d 0.02-0.1) | held fraction after 0.5 s | held Q/(ρgbd²) |")
+    print("|---|---|---|---|")
+    for name, r, f, q in table:
+        print(f"| {name} | {r:.3f} | {f:.2f} | {q:.2f} |")
+    if figure:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6.0, 4.0))
+        for name, r, f, q in table:
+            ax.plot(r, q, "o", color="C0" if name.startswith("block") else "C1")
+            ax.annotate(name, (r, q), textcoords="offset points", xytext=(4, -10 if name == "coarse" else 3),
+                        fontsize=7)
+        ax.set_xlabel("cohesive indentation: MPM / felupe (locking) [-]")
+        ax.set_ylabel("frictional DP: held Q/(ρgbd²) at s/d 0.05 [-]")
+        ax.set_title("3D smoothings at 8 cells/d, k = 1: the held frictional load follows the locking", fontsize=8)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(figure, dpi=150)
+    return table
+
+
 if __name__ == "__main__":
+    if sys.argv[1] == "--summarise":
+        summarise(sys.argv[2], sys.argv[3] if len(sys.argv) > 3 else None)
+        sys.exit(0)
     mode, w, *rest = sys.argv[1:]
     cpu0, load0 = time.process_time(), os.getloadavg()[0]
     args = [int(v) for v in rest[:2]] + rest[2:]

@@ -128,14 +128,14 @@ def test_3d_gravity_column_reaches_the_k0_stress_state_in_both_lateral_direction
 
 def test_3d_rolling_case_rejects_a_soil_too_narrow_for_the_wheel_and_unknown_smoothing():
     """The soil's half width must leave room beside the wheel; the 2D-only smoothings are refused in 3D (the APIC
-    transfer, once refused too, is implemented in 3D: tests/test_fe_roll_3d_apic.py)."""
+    transfer, once refused too, is implemented in 3D: tests/test_fe_roll_3d_apic.py; "coarse" too, session 8)."""
     with pytest.raises(ParameterError, match="soil_half_width"):
         RollingCase3D(width=0.265, soil_half_width=0.3)
     with pytest.raises(ParameterError, match="fillet_ratio"):
         WheelGeometry3D(width=0.16, fillet_ratio=0.2)
     grid = Grid3D(length=0.4, depth=0.2, half_width=0.2, cell=0.1, clearance=0.1)
     with pytest.raises(ParameterError, match="smoothing"):
-        MpmModel3D(grid, thesis_soil(), Controls(smoothing="coarse"))
+        MpmModel3D(grid, thesis_soil(), Controls(smoothing="block-elastic-apex"))
 
 
 def test_3d_takes_the_2d_default_block_elastic_smoothing_as_block_only_for_isochoric_flow():
