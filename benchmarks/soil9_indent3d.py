@@ -1,7 +1,10 @@
 """Frictional 3D indentation runs of docs/fe_roll_3d.md, "Frictional indentation in 3D (MC against DP, thesis
 match)" and "Affine transfer (APIC) in 3D" (``--transfer apic``, ``--cfl``, ``--speed``): one curve per call,
 appended as one JSON line (curve, window means, linearity, mechanism extent, particles, steps, CPU / wall time,
-load average) to ``--json-out``; ``--summarise FILE`` prints the table.
+load average) to ``--json-out``; ``--summarise FILE`` prints the table.  ``--stops 0.02,0.04,... --hold 0.5``
+runs the push-and-hold staircase (docs/fe_roll_3d.md, "Push-and-hold staircase (session 8)"; each hold ends when
+the mean load of the last ``--level-window`` s changes by less than ``--level-tolerance``) and adds the stops
+(s/d, pushed and held load, fraction kept, hold time, levelled) and the full record history to the row.
 
     OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 nice -n 5 env PYTHONPATH=src python benchmarks/soil9_indent3d.py \\
         mohr-coulomb 8 --lateral 2 --json-out benchmarks/results/soil9_indent3d_2026-12-14.jsonl
@@ -19,12 +22,35 @@ def _extras(c: dict) -> str:
     FLIP fraction)."""
     out = ""
     for key, default in (("transfer", "flip"), ("cfl", 0.3), ("flip", 0.95), ("speed", 0.05), ("hold_time", 0.0),
-                         ("smoothing", "block-elastic")):
+                         ("smoothing", "block-elastic"), ("stops", [])):
         if key == "flip" and c.get("transfer", "flip") == "apic":
             continue
         if c.get(key, default) != default:
             out += f", {key} {c[key]}"
     return out
+
+
+def _stops(text: str) -> tuple[float, ...]:
+    """``--stops 0.02,0.04`` → (0.02, 0.04)."""
+    try:
+        return tuple(float(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"comma-separated sinkage ratios expected, got {text!r}") from None
+
+
+def _print_stops(r: dict) -> None:
+    """The staircase table of one result row (``to_dict()``, with stops)."""
+    print(f"  stops of {_name(r['case'])}, {r['case']['cells_per_diameter']} cells/d, "
+          f"k = {r['case']['lateral_refinement']} (held points: R² {r['held_r_squared']}, slope ratio "
+          f"{r['held_slope_ratio']}):")
+    print("  | s/d | Q pushed (on arrival) | Q held | kept | hold [s] | levelled |")
+    for st in r["stops"]:
+        print(f"  | {st['sinkage_ratio']:.4f} | {st['arrival_load_ratio']:.3f} | {st['held_load_ratio']:.3f} | "
+              f"{st['kept']:.3f} | {st['hold_time_s']:.3f} | {'yes' if st['levelled'] else 'no'} |")
+
+
+def _name(c: dict) -> str:
+    return c["model"] + ("" if c["model"] == "mohr-coulomb" else f" ({c['match']})") + _extras(c)
 
 
 def _summarise(path: str) -> None:
@@ -34,12 +60,12 @@ def _summarise(path: str) -> None:
           "moved > 5 % of s to (x, depth, z) [m] | held: Q after t [s] / Q at the push's end |")
     for r in rows:
         c = r["case"]
-        name = c["model"] + ("" if c["model"] == "mohr-coulomb" else f" ({c['match']})") + _extras(c)
+        name = _name(c)
         w = " / ".join(f"{v:.3f}" for v in r["window_means"].values())
         mv = ", ".join(f"{v:.2f}" for v in r["extent"]["moved_m"]["0.05"])
         blk = " × ".join(f"{v:.2f}" for v in r["extent"]["block_m"])
         held = "–"
-        if "hold" in r:
+        if "hold" in r and "stops" not in r:
             h = r["hold"]
             n = len(h["time_s"])
             held = ", ".join(f"{h['time_s'][i]:.2f}: {h['load_ratio'][i] / r['load_ratio'][-1]:.3f}"
@@ -49,6 +75,9 @@ def _summarise(path: str) -> None:
               f"{r['load_average'][0]:.1f}–{r['load_average'][1]:.1f} | {w} | "
               f"{r['load_ratio'][-1]:.3f} (s/d {r['sinkage_ratio'][-1]:.4f}) | "
               f"{r['r_squared']:.3f}, {r['slope_ratio']:.2f} | {mv} | {held} |")
+    for r in rows:
+        if "stops" in r:
+            _print_stops(r)
 
 
 def _plot(path: str, out: str) -> None:
@@ -130,7 +159,15 @@ def main(argv=None) -> None:
     ap.add_argument("--flip", type=float, default=0.95)
     ap.add_argument("--transfer", choices=["flip", "apic"], default="flip",
                     help="grid -> particle transfer (apic: affine PIC, --flip unused)")
-    ap.add_argument("--hold", type=float, default=0.0, help="hold the wheel this long [s] after the push")
+    ap.add_argument("--hold", type=float, default=0.0,
+                    help="hold the wheel this long [s] after the push; with --stops the longest hold at each stop")
+    ap.add_argument("--stops", type=_stops, default=(),
+                    help="push-and-hold staircase: comma-separated s/d at which the wheel is held (e.g. 0.02,0.04)")
+    ap.add_argument("--level-window", type=float, default=0.1,
+                    help="level-off window [s] of each hold (and the held load's averaging window)")
+    ap.add_argument("--level-tolerance", type=float, default=0.005,
+                    help="a hold ends when the window mean changes by less than this fraction (0: hold the full "
+                         "--hold); used with --stops only")
     ap.add_argument("--smoothing", default="block-elastic",
                     help="volumetric smoothing: block-elastic (= block at psi 0), cell or none")
     ap.add_argument("--json-out")
@@ -155,7 +192,9 @@ def main(argv=None) -> None:
                                    lateral_refinement=a.lateral, half_length=a.half_length, depth=a.depth,
                                    half_width=a.half_width, max_sinkage_ratio=a.sinkage, records=a.records,
                                    speed=a.speed, cfl=a.cfl, flip=a.flip, transfer=a.transfer,
-                                   hold_time=a.hold, smoothing=a.smoothing)
+                                   hold_time=a.hold, smoothing=a.smoothing, stops=a.stops,
+                                   **({"level_window": a.level_window, "level_tolerance": a.level_tolerance}
+                                      if a.stops else {}))
     last = [-1]
 
     def progress(frac):
@@ -175,6 +214,8 @@ def main(argv=None) -> None:
     print("Q:", out["load_ratio"])
     if "hold" in out:
         print("held Q:", out["hold"]["load_ratio"])
+    if "stops" in out:
+        _print_stops(out)
 
 
 if __name__ == "__main__":

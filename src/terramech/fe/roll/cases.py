@@ -510,7 +510,7 @@ def run_indentation(case: IndentationCase, progress: Progress | None = None) -> 
 
 def press(model, body: RigidBody, depth: float, speed: float, records: int, scale: float,
           progress: Progress | None = None, hold_time: float = 0.0,
-          extra: dict | None = None) -> tuple[np.ndarray, np.ndarray, int]:
+          extra: dict | None = None, until=None) -> tuple[np.ndarray, np.ndarray, int]:
     """Drive the wheel ``body`` of a built model down by ``depth`` [m] at ``speed`` [m/s] (indentation).
 
     Shared by :func:`run_indentation` and the 3D ``run_indentation_3d``.  Returns the sinkage [m] and the
@@ -518,7 +518,9 @@ def press(model, body: RigidBody, depth: float, speed: float, records: int, scal
     [N or N/m] at ``records`` records, and the number of steps.  ``hold_time`` [s] of steps follow the push,
     recorded at the same spacing (the body's prescribed velocity must be zero by then).  ``extra``, if given,
     receives the time [s] and the model's soil kinetic energy at each record (lists ``"time"`` and
-    ``"kinetic_energy"``).
+    ``"kinetic_energy"``).  ``until``, if given, is called after each record with the model's time [s] and
+    the record's force (as returned) and ends the run early when it returns True (the returned step count is
+    then the steps done; the 3D staircase's level-off test, ``cases3d.run_indentation_3d``).
     """
     y0 = float(body.centre[1])
     n_push = int(math.ceil(depth / speed / model.dt))
@@ -539,6 +541,8 @@ def press(model, body: RigidBody, depth: float, speed: float, records: int, scal
                 extra["kinetic_energy"].append(model.kinetic_energy)
             if progress is not None:
                 progress((k + 1) / n_steps)
+            if until is not None and until(model.time, f_hist[-1]):
+                return np.array(s_hist), np.array(f_hist), k + 1
     return np.array(s_hist), np.array(f_hist), n_steps
 
 

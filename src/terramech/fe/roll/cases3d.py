@@ -159,6 +159,34 @@ def _grid3d(length: float, depth: float, half_width: float, diameter: float, cel
 # ----------------------------------------------------------------------------------------------------------------
 # 2. indentation (quarter model)
 # ----------------------------------------------------------------------------------------------------------------
+def check_staircase(stops, max_sinkage_ratio: float, hold_time: float, level_window: float,
+                    level_tolerance: float, context: str) -> tuple[float, ...]:
+    """Check the push-and-hold staircase inputs shared by :class:`IndentationCase3D` and
+    :class:`terramech.fe.soil.frictional.FrictionalIndentation3D` and return ``stops`` as a tuple of floats.
+
+    ``stops`` (s/d [-]) must increase strictly and lie in (0, ``max_sinkage_ratio``]; with stops, ``hold_time``
+    [s] (the longest hold at each) must be > 0; ``hold_time``, ``level_window`` [s] and ``level_tolerance`` [-]
+    must be >= 0.
+    """
+    check_range("hold_time", hold_time, 0.0, None, unit="s", context=context)
+    check_range("level_window", level_window, 0.0, None, unit="s", context=context)
+    check_range("level_tolerance", level_tolerance, 0.0, None, context=context)
+    try:
+        out = tuple(float(s) for s in stops)
+    except (TypeError, ValueError):
+        raise ParameterError("stops", stops, "a sequence of sinkage ratios s/d", context) from None
+    if not out:
+        return out
+    if not all(math.isfinite(s) and 0.0 < s <= max_sinkage_ratio * (1.0 + 1e-12) for s in out):
+        raise ParameterError("stops", out, f"sinkage ratios in (0, max_sinkage_ratio = {max_sinkage_ratio:g}]",
+                             context)
+    if any(b <= a for a, b in zip(out, out[1:])):
+        raise ParameterError("stops", out, "strictly increasing sinkage ratios", context)
+    if hold_time <= 0.0:
+        raise ParameterError("hold_time", hold_time, "> 0 s with stops (the longest hold at each stop)", context)
+    return out
+
+
 @dataclass(frozen=True)
 class IndentationCase3D:
     """A rigid wheel of width b pressed vertically (no rotation) into the soil to ``max_sinkage_ratio``.
@@ -168,8 +196,18 @@ class IndentationCase3D:
     ``half_length`` × ``depth`` × ``half_width`` [m] (felupe defaults 2d × d × d).  ``cells_per_diameter`` sets
     h = d/N along x and y, ``lateral_refinement`` the z spacing h/k.  ``dp_match`` as
     :func:`terramech.fe.roll.material3d.material_vector_3d` (``"thesis"`` = felupe's Drucker-Prager soil).
-    ``hold_time`` [s]: after the push the wheel stops and is held this long, recorded about as often per second
-    as the push (a creep check: a quasi-static soil must keep the load; 0: no hold).
+
+    Push-and-hold staircase (docs/fe_roll_3d.md, "Push-and-hold staircase (session 8)"): the wheel is pushed at
+    ``speed`` [m/s] and stops at each sinkage ratio of ``stops`` (s/d [-], strictly increasing, in
+    (0, ``max_sinkage_ratio``]), is held there, then pushed on (to ``max_sinkage_ratio`` after the last stop,
+    unless that is the last stop).  Each hold ends when the load has levelled off — the mean of the records in
+    the last ``level_window`` [s] differs from that of the window before by less than ``level_tolerance`` [-]
+    (relative; tested after each record once 2 windows have passed) — or after ``hold_time`` [s], the longest
+    hold.  ``level_tolerance`` 0 (the default) holds each stop the full ``hold_time``.  Without stops,
+    ``hold_time`` > 0 is one stop at ``max_sinkage_ratio`` (the push, then a hold of ``hold_time``: a creep
+    check, a quasi-static soil must keep the load; 0: no hold).  Each push segment between stops gets
+    ``records`` × its share of ``max_sinkage_ratio`` records (at least 1), each hold about as many records per
+    second as the push before it.
     """
 
     wheel: WheelGeometry3D = WheelGeometry3D()
@@ -186,9 +224,63 @@ class IndentationCase3D:
     controls: Controls = Controls(damping=0.05)
     records: int = 40
     hold_time: float = 0.0
+    stops: tuple = ()
+    level_window: float = 0.1
+    level_tolerance: float = 0.0
 
     def __post_init__(self) -> None:
-        check_range("hold_time", self.hold_time, 0.0, None, unit="s", context="IndentationCase3D")
+        object.__setattr__(self, "stops", check_staircase(self.stops, self.max_sinkage_ratio, self.hold_time,
+                                                          self.level_window, self.level_tolerance,
+                                                          "IndentationCase3D"))
+
+    @property
+    def schedule(self) -> tuple[float, ...]:
+        """The stops the run makes (s/d [-]): ``stops``, or without them ``(max_sinkage_ratio,)`` if
+        ``hold_time`` > 0 (the single hold after the push), else none."""
+        if self.stops:
+            return self.stops
+        return (self.max_sinkage_ratio,) if self.hold_time > 0.0 else ()
+
+
+@dataclass(frozen=True)
+class HoldStop:
+    """One stop of the push-and-hold staircase (:class:`IndentationCase3D` ``stops``).
+
+    Attributes
+    ----------
+    sinkage_ratio : float
+        s/d [-] where the wheel stopped (the push's last step, at most one step of travel past the stop asked).
+    arrival_load_ratio : float
+        Q/(ρ·g·b·d²) [-] on arrival: the last push record (the pushed load).
+    held_load_ratio : float
+        Q/(ρ·g·b·d²) [-] at the end of the hold: the mean of the records in its last ``level_window`` (the last
+        record when the window is 0).
+    kept : float
+        held ÷ arrival load [-].
+    hold_time : float
+        Time held [s] (``hold_time`` unless it levelled off earlier).
+    levelled : bool
+        Whether the load levelled off (the ``level_tolerance`` test passed) before ``hold_time``.
+    start_time, end_time : float
+        Model time [s] at the hold's start and end.
+    """
+
+    sinkage_ratio: float
+    arrival_load_ratio: float
+    held_load_ratio: float
+    kept: float
+    hold_time: float
+    levelled: bool
+    start_time: float
+    end_time: float
+
+    def to_dict(self) -> dict:
+        """JSON-ready (loads rounded to 5 decimals, times to 6)."""
+        return {"sinkage_ratio": round(self.sinkage_ratio, 6),
+                "arrival_load_ratio": round(self.arrival_load_ratio, 5),
+                "held_load_ratio": round(self.held_load_ratio, 5), "kept": round(self.kept, 5),
+                "hold_time_s": round(self.hold_time, 6), "levelled": self.levelled,
+                "start_time_s": round(self.start_time, 6), "end_time_s": round(self.end_time, 6)}
 
 
 @dataclass(frozen=True)
@@ -199,8 +291,9 @@ class IndentationResult3D:
     ``load_ratio`` Q/(ρ·g·b·d²) [-], ``n_particles``, ``n_steps``, ``wall_time``, ``cpu_time`` [s], ``cell``
     (hx, hz) [m], ``extent`` (:func:`mechanism_extent` of the final state: how far the moved and the yielded
     soil reach, against the block, a check that the block does not confine the mechanism), ``time`` [s] and
-    ``kinetic_energy`` [J] (soil of the quarter model) at each record; with a hold the records after the push
-    (``time`` > ``push_time``, the time [s] at the push's end) are those of the held wheel.
+    ``kinetic_energy`` [J] (soil of the quarter model) at each record; ``push_time`` [s]: when the wheel first
+    stops (the push's end without stops); ``stop_index``: for each record the index of the stop (into
+    ``stops``) at which the wheel is held, −1 while it is pushed; ``stops``: the :class:`HoldStop` of each hold.
     """
 
     sinkage_ratio: np.ndarray
@@ -215,6 +308,38 @@ class IndentationResult3D:
     time: np.ndarray = field(default_factory=lambda: np.zeros(0))
     kinetic_energy: np.ndarray = field(default_factory=lambda: np.zeros(0))
     push_time: float = 0.0
+    stop_index: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    stops: tuple = ()
+
+
+class _LevelOff:
+    """The hold's level-off test (:class:`IndentationCase3D`): called with each record's time [s] and load, True
+    once the mean load of the last ``window`` [s] differs from that of the window before by less than
+    ``tolerance`` (relative), with at least 2 windows held since ``start`` [s]."""
+
+    def __init__(self, window: float, tolerance: float, start: float) -> None:
+        self.window, self.tolerance, self.start = window, tolerance, start
+        self.times: list[float] = []
+        self.loads: list[float] = []
+        self.levelled = False
+
+    def last_mean(self) -> float:
+        """Mean load of the records in the last window (the last record for a zero window)."""
+        t, q = np.array(self.times), np.array(self.loads)
+        return float(q[t > t[-1] - self.window].mean()) if self.window > 0.0 else float(q[-1])
+
+    def __call__(self, time: float, load: float) -> bool:
+        self.times.append(time)
+        self.loads.append(load)
+        w = self.window
+        if self.tolerance <= 0.0 or w <= 0.0 or time - self.start < 2.0 * w * (1.0 - 1e-9):
+            return False
+        t, q = np.array(self.times), np.array(self.loads)
+        last, prev = q[t > time - w], q[(t > time - 2.0 * w) & (t <= time - w)]
+        if last.size == 0 or prev.size == 0:
+            return False
+        self.levelled = bool(abs(last.mean() - prev.mean()) < self.tolerance * abs(last.mean()))
+        return self.levelled
 
 
 def mechanism_extent(model: MpmModel3D, sinkage: float, displacement_fractions=(0.02, 0.05, 0.1),
@@ -244,34 +369,81 @@ def mechanism_extent(model: MpmModel3D, sinkage: float, displacement_fractions=(
 
 
 def run_indentation_3d(case: IndentationCase3D, progress: Progress | None = None) -> IndentationResult3D:
-    """Press the 3D wheel into the soil at constant speed and record Q(s) (validation step 3 in 3D)."""
+    """Press the 3D wheel into the soil at constant speed and record Q(s) (validation step 3 in 3D), holding it
+    at each stop of ``case.schedule`` (the push-and-hold staircase of :class:`IndentationCase3D`)."""
     t0, c0 = _time.perf_counter(), _time.process_time()
     wheel = case.wheel
     d = wheel.diameter
     grid = _grid3d(case.half_length, case.depth, case.half_width, d, case.cells_per_diameter,
                    case.lateral_refinement)
     centre0 = np.array([0.0, grid.depth + wheel.radius])
-    stop = [math.inf]  # time [s] after which the wheel is held (set below, once Δt is known)
+    # the wheel is held for held[0] < t <= held[1] [s] (set while it runs, once Δt and the stop times are known)
+    held = [math.inf, math.inf]
     body = RigidBody(SHAPE_CIRCLE, np.array([wheel.radius, 0.0, 0.0, 0.0]), centre0, mass=1.0, inertia=1.0,
-                     vx=lambda t: 0.0, vy=lambda t: -case.speed if t <= stop[0] else 0.0, omega=lambda t: 0.0)
+                     vx=lambda t: 0.0, vy=lambda t: 0.0 if held[0] < t <= held[1] else -case.speed,
+                     omega=lambda t: 0.0)
     model = MpmModel3D(grid, case.soil, case.controls, body=body, wheel=wheel.shape_params(),
                        contact=ContactLaw(case.friction), initial_stress="geostatic", dp_match=case.dp_match)
-    depth = case.max_sinkage_ratio * d
-    extra = {"time": [], "kinetic_energy": []}
-    s, q, n_steps = press(model, body, depth, case.speed, case.records, 4.0, progress, extra=extra)
-    push_time = model.time
-    if case.hold_time > 0.0:
-        # the same push (bit for bit), then the held wheel: press's "push" of speed × hold_time only sets the
-        # hold's step count and, with as many records per second as the push, its record spacing
-        stop[0] = push_time + 0.5 * model.dt
-        n_hold = max(1, round(case.records * case.hold_time / push_time))
-        s_h, q_h, steps_h = press(model, body, case.speed * case.hold_time, case.speed, n_hold, 4.0, extra=extra)
-        s, q, n_steps = np.concatenate([s, s[-1] + s_h]), np.concatenate([q, q_h]), n_steps + steps_h
     scale = case.soil.density * GRAVITY * wheel.width * d * d
+    schedule = case.schedule
+    targets = schedule if schedule and schedule[-1] >= case.max_sinkage_ratio else (*schedule,
+                                                                                      case.max_sinkage_ratio)
+    # progress over the planned steps (every hold at its longest)
+    planned = max(case.max_sinkage_ratio * d / case.speed + len(schedule) * case.hold_time, 1e-30)
+    done = [0.0]
+
+    def part(duration):
+        if progress is None:
+            return None
+        return lambda f: progress(min(1.0, (done[0] + f * duration) / planned))
+
+    extra = {"time": [], "kinetic_energy": []}
+    s_parts, q_parts, idx_parts, stops = [], [], [], []
+    n_steps, push_time, previous = 0, None, 0.0
+    for i, target in enumerate(targets):
+        sunk = float(centre0[1] - body.centre[1])  # [m], 0 at the start
+        records = max(1, round(case.records * (target - previous) / case.max_sinkage_ratio))
+        previous = target
+        t_seg = model.time
+        if target * d > sunk:
+            s, q, steps = press(model, body, target * d - sunk, case.speed, records, 4.0,
+                                part((target * d - sunk) / case.speed), extra=extra)
+            s_parts.append(sunk + s)
+            q_parts.append(q)
+            idx_parts.append(np.full(s.size, -1))
+            n_steps += steps
+        done[0] += (target * d - sunk) / case.speed
+        if i >= len(schedule):
+            break
+        # the hold: press's "push" of speed × hold_time only sets its longest step count and, with as many
+        # records per second as the push before it, its record spacing
+        if push_time is None:
+            push_time = model.time
+        held[0], held[1] = model.time + 0.5 * model.dt, math.inf
+        arrival = float(q_parts[-1][-1]) if q_parts else 0.0
+        seg_time = max(model.time - t_seg, model.dt)
+        n_hold = max(1, round(records * case.hold_time / seg_time))
+        start, sunk = model.time, float(centre0[1] - body.centre[1])
+        level = _LevelOff(case.level_window, case.level_tolerance, start)
+        s, q, steps = press(model, body, case.speed * case.hold_time, case.speed, n_hold, 4.0,
+                            part(case.hold_time), extra=extra, until=level)
+        held[1] = model.time + 0.5 * model.dt
+        done[0] += case.hold_time
+        s_parts.append(sunk + s)
+        q_parts.append(q)
+        idx_parts.append(np.full(s.size, i))
+        n_steps += steps
+        q_held = level.last_mean()
+        stops.append(HoldStop(sunk / d, arrival / scale, q_held / scale, q_held / arrival if arrival > 0 else 0.0,
+                              model.time - start, level.levelled, start, model.time))
+    if push_time is None:
+        push_time = model.time
+    s, q = np.concatenate(s_parts), np.concatenate(q_parts)
     return IndentationResult3D(s / d, q, q / scale, model.n_particles, n_steps, _time.perf_counter() - t0,
                                _time.process_time() - c0, (grid.cell, grid.hz),
                                mechanism_extent(model, float(s[-1]) if s.size else 0.0),
-                               np.array(extra["time"]), np.array(extra["kinetic_energy"]), push_time)
+                               np.array(extra["time"]), np.array(extra["kinetic_energy"]), push_time,
+                               np.concatenate(idx_parts), tuple(stops))
 
 
 # ----------------------------------------------------------------------------------------------------------------

@@ -353,8 +353,18 @@ class FrictionalIndentation3D:
         blend) or ``"apic"`` (affine PIC; ``flip`` is then unused), docs/fe_roll_3d.md "Affine transfer (APIC)
         in 3D".
     hold_time : float
-        After the push, hold the wheel still this long [s] (0: no hold); the result's ``hold`` then has the
-        load while held (:class:`terramech.fe.roll.cases3d.IndentationCase3D`).
+        Without ``stops``: after the push, hold the wheel still this long [s] (0: no hold); the result's ``hold``
+        then has the load while held (:class:`terramech.fe.roll.cases3d.IndentationCase3D`).  With ``stops``:
+        the longest hold at each stop [s].
+    stops : tuple of float
+        Push-and-hold staircase (docs/fe_roll_3d.md, "Push-and-hold staircase (session 8)"): the sinkage ratios
+        s/d [-] (strictly increasing, in (0, ``max_sinkage_ratio``]) at which the wheel stops and is held until
+        the load levels off or ``hold_time`` has passed, then pushed on (:class:`~terramech.fe.roll.cases3d.
+        IndentationCase3D`).  Empty (default): one push, with the single hold above.
+    level_window, level_tolerance : float
+        The level-off test of each hold: the mean load of the records in the last ``level_window`` [s] differs
+        from that of the window before by less than ``level_tolerance`` [-] (relative).  Tolerance 0 (default):
+        every hold lasts ``hold_time``.  ``level_window`` also sets the held load (the mean over the last window).
     """
 
     model: str = "mohr-coulomb"
@@ -380,9 +390,13 @@ class FrictionalIndentation3D:
     flip: float = 0.95
     transfer: str = "flip"
     hold_time: float = 0.0
+    stops: tuple = ()
+    level_window: float = 0.1
+    level_tolerance: float = 0.0
 
     def __post_init__(self) -> None:
         ctx = "FrictionalIndentation3D"
+        from ..roll.cases3d import check_staircase
         from ..roll.mpm import TRANSFERS
 
         if self.transfer not in TRANSFERS:
@@ -390,7 +404,8 @@ class FrictionalIndentation3D:
         check_range("cells_per_diameter", self.cells_per_diameter, 2, 32, high_inclusive=True, context=ctx)
         check_range("lateral_refinement", self.lateral_refinement, 1, 4, high_inclusive=True, context=ctx)
         _check_push(self, ctx)
-        check_range("hold_time", self.hold_time, 0.0, None, unit="s", context=ctx)
+        object.__setattr__(self, "stops", check_staircase(self.stops, self.max_sinkage_ratio, self.hold_time,
+                                                          self.level_window, self.level_tolerance, ctx))
         if self.match not in MATCHES:
             raise ParameterError("match", self.match, "one of " + ", ".join(map(repr, MATCHES)), ctx)
         for name in ("half_length", "depth"):
@@ -436,8 +451,12 @@ class FrictionalIndentationResult3D:
     ``n_steps``, ``wall_time`` / ``cpu_time`` [s], ``load_average`` (1-min, before and after), ``cell`` (h, h_z)
     [m], ``extent`` (:func:`terramech.fe.roll.cases3d.mechanism_extent`), ``soil``
     (:meth:`FrictionalIndentation3D.soil_summary`), ``case``; the curve, window means and linearity are those
-    of the push, and ``hold`` (with ``case.hold_time`` > 0, else empty) has the held wheel's records: ``time_s``
-    from the push's end [s], ``load_ratio`` [-] and the soil's ``kinetic_energy_j`` (quarter model) [J]."""
+    of the push (every record while the wheel moves), and ``hold`` (with ``case.hold_time`` > 0, else empty)
+    has the held wheel's records: ``time_s`` from the start of their hold [s] (without stops: from the push's
+    end), ``load_ratio`` [-], the soil's ``kinetic_energy_j`` (quarter model) [J] and ``stop`` (the index of
+    their stop).  ``stops``: the :class:`~terramech.fe.roll.cases3d.HoldStop` of each hold (the staircase);
+    ``history``: every record in time order (``time_s``, ``sinkage_ratio``, ``load_ratio``,
+    ``kinetic_energy_j``, ``stop``: −1 while pushed)."""
 
     sinkage_ratio: np.ndarray
     load_ratio: np.ndarray
@@ -453,9 +472,28 @@ class FrictionalIndentationResult3D:
     soil: dict
     case: FrictionalIndentation3D
     hold: dict = field(default_factory=dict)
+    stops: tuple = ()
+    history: dict = field(default_factory=dict)
+
+    def held_curve(self) -> tuple[np.ndarray, np.ndarray]:
+        """The staircase's held points: s/d [-] and the held Q/(ρgbd²) [-] of each stop."""
+        return (np.array([st.sinkage_ratio for st in self.stops]),
+                np.array([st.held_load_ratio for st in self.stops]))
+
+    def held_linearity(self) -> Linearity | None:
+        """:func:`linearity` of the held points with Q(0) = 0 over s/d 0 … the last stop (None with fewer than 3
+        stops, or when the held load does not rise over the first half)."""
+        s, q = self.held_curve()
+        if s.size < 3:
+            return None
+        try:
+            return linearity(s, q, 0.0, float(s[-1]))
+        except ParameterError:
+            return None
 
     def to_dict(self) -> dict:
-        """A JSON-ready summary (the curve rounded to 4 decimals)."""
+        """A JSON-ready summary (the curve rounded to 4 decimals; with stops, ``stops``, the held points'
+        ``held_r_squared`` / ``held_slope_ratio`` and the full ``history``)."""
         return {"case": asdict(self.case), "soil": self.soil,
                 "sinkage_ratio": [round(float(v), 5) for v in self.sinkage_ratio],
                 "load_ratio": [round(float(v), 4) for v in self.load_ratio],
@@ -467,7 +505,20 @@ class FrictionalIndentationResult3D:
                 **({"hold": {"time_s": [round(float(v), 6) for v in self.hold["time_s"]],
                              "load_ratio": [round(float(v), 4) for v in self.hold["load_ratio"]],
                              "kinetic_energy_j": [float(f"{v:.4g}") for v in self.hold["kinetic_energy_j"]]}}
-                   if self.hold else {})}
+                   if self.hold else {}),
+                **(self._staircase_dict() if self.case.stops else {})}
+
+    def _staircase_dict(self) -> dict:
+        lin = self.held_linearity()
+        h = self.history
+        return {"stops": [st.to_dict() for st in self.stops],
+                "held_r_squared": None if lin is None else lin.r_squared,
+                "held_slope_ratio": None if lin is None else lin.slope_ratio,
+                "history": {"time_s": [round(float(v), 6) for v in h["time_s"]],
+                            "sinkage_ratio": [round(float(v), 6) for v in h["sinkage_ratio"]],
+                            "load_ratio": [round(float(v), 4) for v in h["load_ratio"]],
+                            "kinetic_energy_j": [float(f"{v:.4g}") for v in h["kinetic_energy_j"]],
+                            "stop": [int(v) for v in h["stop"]]}}
 
 
 def run_frictional_indentation_3d(case: FrictionalIndentation3D, progress=None) -> FrictionalIndentationResult3D:
@@ -501,16 +552,22 @@ def run_frictional_indentation_3d(case: FrictionalIndentation3D, progress=None) 
                                                half_length=case.half_length, depth=case.depth,
                                                half_width=case.half_width, max_sinkage_ratio=case.max_sinkage_ratio,
                                                speed=case.speed, friction=case.friction, controls=controls,
-                                               records=case.records, hold_time=case.hold_time),
+                                               records=case.records, hold_time=case.hold_time,
+                                               stops=case.stops, level_window=case.level_window,
+                                               level_tolerance=case.level_tolerance),
                              progress=progress)
-    held = res.time > res.push_time
+    idx = res.stop_index
+    held = idx >= 0
     s, q = res.sinkage_ratio[~held], res.load_ratio[~held]
     end = min(case.max_sinkage_ratio, float(s[-1]))
     lin = linearity(s, q, 0.0, end)
     hold = {}
     if np.any(held):
-        hold = {"time_s": res.time[held] - res.push_time, "load_ratio": res.load_ratio[held],
-                "kinetic_energy_j": res.kinetic_energy[held]}
+        starts = np.array([st.start_time for st in res.stops])
+        hold = {"time_s": res.time[held] - starts[idx[held]], "load_ratio": res.load_ratio[held],
+                "kinetic_energy_j": res.kinetic_energy[held], "stop": idx[held]}
+    history = {"time_s": res.time, "sinkage_ratio": res.sinkage_ratio, "load_ratio": res.load_ratio,
+               "kinetic_energy_j": res.kinetic_energy, "stop": idx}
     return FrictionalIndentationResult3D(s, q, lin, window_means(s, q), res.n_particles, res.n_steps,
                                          res.wall_time, res.cpu_time, (load0, os.getloadavg()[0]), res.cell,
-                                         res.extent, case.soil_summary(), case, hold)
+                                         res.extent, case.soil_summary(), case, hold, res.stops, history)
