@@ -32,6 +32,8 @@ UNITS: dict[str, tuple[str, float]] = {
     "%": ("ratio", 1e-2), "": ("ratio", 1.0),
     # moment [N m]
     "Nm": ("moment", 1.0), "kNm": ("moment", 1e3),
+    # time [s]
+    "s": ("time", 1.0), "ms": ("time", 1e-3), "min": ("time", 60.0),
 }
 
 _PATTERN = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([^\s\d].*?)?\s*$")

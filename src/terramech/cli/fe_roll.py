@@ -430,6 +430,20 @@ def run3d_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_r
     emit_table(cols, csv_path=None, meta=summary, max_rows=20)
 
 
+class _SinkageList(click.ParamType):
+    """``0.02,0.04,0.06`` → (0.02, 0.04, 0.06) (sinkage ratios s/d; "" → ())."""
+
+    name = "s/d list"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, tuple):
+            return value
+        try:
+            return tuple(float(v) for v in str(value).split(",") if v.strip())
+        except ValueError:
+            self.fail(f"comma-separated sinkage ratios expected, got {value!r}", param, ctx)
+
+
 @roll.command("indent3d")
 @click.option("--model", type=click.Choice(["mohr-coulomb", "drucker-prager"]), default="mohr-coulomb",
               show_default=True, help="Yield criterion.")
@@ -459,19 +473,36 @@ def run3d_cmd(model, stiffness_ratio, dilation_angle, friction_angle, cohesion_r
 @click.option("--transfer", type=click.Choice(["flip", "apic"]), default="flip", show_default=True,
               help="Grid-particle transfer: the FLIP 0.95 blend, or affine PIC (APIC). The load depends on the time "
                    "step and the speed with both (docs/fe_roll_3d.md).")
-@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--stops", type=_SinkageList(), default="",
+              help="Push-and-hold staircase: comma-separated s/d at which the wheel is held (e.g. 0.02,0.04,0.06), "
+                   "increasing, in (0, --sinkage].")
+@click.option("--hold-time", type=Quantity("time", "s"), default="0s", show_default=True,
+              help="Longest hold at each stop (without --stops: one hold after the push).")
+@click.option("--level-window", type=Quantity("time", "s"), default="0.1s", show_default=True,
+              help="Level-off window of a hold (and the window the held load is averaged over).")
+@click.option("--level-tolerance", type=float, default=0.005, show_default=True,
+              help="A hold at a stop ends when the mean load of the last window differs from that of the window "
+                   "before by less than this fraction (0: hold the full --hold-time).")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path),
+              help="The curve (with --stops: every record, time, s/d, load, kinetic energy, stop index).")
 @click.option("--json", "as_json", is_flag=True)
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False, path_type=Path),
-              help="Q/(rho g b d^2) against s/d.")
+              help="Q/(rho g b d^2) against s/d (with --stops: the pushed curve and the held points).")
 def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle, stiffness_ratio, diameter, width,
                  cells_per_diameter, lateral_refinement, half_length, depth, half_width, sinkage, speed, records,
-                 friction, transfer, csv_path, as_json, plot_path) -> None:
+                 friction, transfer, stops, hold_time, level_window, level_tolerance, csv_path, as_json,
+                 plot_path) -> None:
     """Rigid wheel of width b pressed into the soil in 3D (quarter model, explicit MPM; design note case 5).
 
     Defaults: the thesis's frictional soil (Fig 3.9: phi 45deg, psi 0, c/(rho g d) 0.0125), b/d 0.3, to s/d 0.1,
     with the plane-strain indentation controls (FLIP 0.95, damping 0.05, no mass scaling; --transfer apic: the
     affine transfer instead of the FLIP blend).  Measured curves, costs and what holds: docs/fe_roll_3d.md,
     "Frictional indentation in 3D (MC against DP, thesis match)" and "Affine transfer (APIC) in 3D".
+
+    --stops S1,S2,... --hold-time T: the push-and-hold staircase (docs/fe_roll_3d.md, "Push-and-hold staircase
+    (session 8)"): the wheel stops at each s/d, is held until the load levels off (--level-window,
+    --level-tolerance) or for T, then pushed on; the table lists each stop's pushed (arrival) and held load,
+    the fraction kept, the hold time and whether it levelled off.
     """
     from ..errors import TerramechError
     from ..fe.soil.frictional import FrictionalIndentation3D, run_frictional_indentation_3d
@@ -483,7 +514,10 @@ def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle
                                        friction_angle=friction_angle, dilation_angle=dilation_angle,
                                        diameter=diameter, stiffness_ratio=stiffness_ratio, width=width,
                                        friction=friction, half_length=half_length, depth=depth,
-                                       half_width=half_width, transfer=transfer)
+                                       half_width=half_width, transfer=transfer, hold_time=hold_time,
+                                       stops=stops,
+                                       **({"level_window": level_window, "level_tolerance": level_tolerance}
+                                          if stops else {}))
         res = run_frictional_indentation_3d(case, progress=_progress("indent3d"))
     except TerramechError as exc:
         fail(exc)
@@ -492,7 +526,25 @@ def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle
                                     "window_means", "r_squared", "slope_ratio", "extent")}
     if plot_path is not None:
         label = model if model == "mohr-coulomb" else f"{model} ({dp_match} match)"
-        fig, _ = curve_figure(res.sinkage_ratio, res.load_ratio, "s/d [-]", "Q/(rho g b d^2) [-]", label, "o-")
+        fig, ax = curve_figure(res.sinkage_ratio, res.load_ratio, "s/d [-]", "Q/(rho g b d^2) [-]",
+                               f"{label}, pushed", "o-")
+        if res.stops:
+            ax.plot(*res.held_curve(), "s", color="k", label="held (end of each hold)")
+            ax.legend()
         save_figure(fig, plot_path)
-    emit_table({"s/d [-]": res.sinkage_ratio, "Q/(rho g b d^2) [-]": res.load_ratio}, csv_path=csv_path,
+    if not stops:
+        emit_table({"s/d [-]": res.sinkage_ratio, "Q/(rho g b d^2) [-]": res.load_ratio}, csv_path=csv_path,
+                   as_json=as_json, meta=meta)
+        return
+    h = res.history
+    if csv_path is not None:
+        write_csv(csv_path, {"time [s]": h["time_s"], "s/d [-]": h["sinkage_ratio"],
+                             "Q/(rho g b d^2) [-]": h["load_ratio"], "kinetic_energy [J]": h["kinetic_energy_j"],
+                             "stop [-]": h["stop"]})
+    meta.update(held_r_squared=summary["held_r_squared"], held_slope_ratio=summary["held_slope_ratio"],
+                pushed={"s/d [-]": summary["sinkage_ratio"], "Q/(rho g b d^2) [-]": summary["load_ratio"]})
+    st = res.stops
+    emit_table({"s/d [-]": [s.sinkage_ratio for s in st], "Q pushed [-]": [s.arrival_load_ratio for s in st],
+                "Q held [-]": [s.held_load_ratio for s in st], "kept [-]": [s.kept for s in st],
+                "hold [s]": [s.hold_time for s in st], "levelled": np.array([s.levelled for s in st])},
                as_json=as_json, meta=meta)
