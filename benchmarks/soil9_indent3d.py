@@ -98,8 +98,15 @@ def _plot(path: str, out: str) -> None:
         blk = "" if c["half_length"] == 1.06 else f", block {c['half_length']}×{c['depth']}×{c['half_width']} m"
         style = "-" if c["model"] == "mohr-coulomb" else "--"
         blk += _extras(c)
-        ax.plot(r["sinkage_ratio"], r["load_ratio"], style, color=plt.cm.tab20(count % 20),
-                label=f"{name}, {c['cells_per_diameter']} cells/d, k={c['lateral_refinement']}{blk}")
+        label = f"{name}, {c['cells_per_diameter']} cells/d, k={c['lateral_refinement']}{blk}"
+        if "stops" in r:  # the staircase: every record (pushed and held) and the held points
+            h = r["history"]
+            label = label.replace(f", stops {c['stops']}", ", staircase")
+            ax.plot(h["sinkage_ratio"], h["load_ratio"], style, lw=0.8, color=plt.cm.tab20(count % 20), label=label)
+            ax.plot([s["sinkage_ratio"] for s in r["stops"]], [s["held_load_ratio"] for s in r["stops"]], "s",
+                    color=plt.cm.tab20(count % 20), label=f"{label}: held")
+        else:
+            ax.plot(r["sinkage_ratio"], r["load_ratio"], style, color=plt.cm.tab20(count % 20), label=label)
         count += 1
     ax.set_xlabel("s/d [-]")
     ax.set_ylabel("Q/(ρ g b d²) [-]")

@@ -256,7 +256,7 @@ class HoldStop:
         Q/(ρ·g·b·d²) [-] at the end of the hold: the mean of the records in its last ``level_window`` (the last
         record when the window is 0).
     kept : float
-        held ÷ arrival load [-].
+        held ÷ arrival load [-] (0 if the arrival load is not positive: a wheel not yet in contact).
     hold_time : float
         Time held [s] (``hold_time`` unless it levelled off earlier).
     levelled : bool

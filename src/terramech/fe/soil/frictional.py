@@ -14,7 +14,8 @@ curve to s/d = 0.1 is computed with the plane-strain material point method of :m
   the two halves);
 - :class:`FrictionalIndentation3D` / :func:`run_frictional_indentation_3d` — the same curve for the thesis's 3D
   wheel of width b (quarter model of :func:`terramech.fe.roll.cases3d.run_indentation_3d`), where the 3D model
-  builds the Drucker-Prager cone of any match itself (docs/fe_roll_3d.md, "Frictional indentation in 3D").
+  builds the Drucker-Prager cone of any match itself (docs/fe_roll_3d.md, "Frictional indentation in 3D"), with
+  the push-and-hold staircase (``stops``; docs/fe_roll_3d.md, "Push-and-hold staircase (session 8)").
 
 Plane-strain forces are per metre of width, so ``Q/(ρ·g·b·d²) = Q'/(ρ·g·d²)``; the 3D forces are those of the
 whole wheel of width b.
