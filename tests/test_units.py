@@ -13,6 +13,7 @@ from terramech.units import parse_quantity
     ("0.15", "length", 0.15), ("15cm", "length", 0.15), ("150 mm", "length", 0.15), ("12in", "length", 0.3048),
     ("4kN", "force", 4000.0), ("4000", "force", 4000.0), ("200kPa", "pressure", 2e5), ("2bar", "pressure", 2e5),
     ("30deg", "angle", math.pi / 6), ("1e5N/m", "stiffness", 1e5), ("20%", "ratio", 0.2), (0.5, "length", 0.5),
+    ("0.5s", "time", 0.5), ("20 ms", "time", 0.02), ("2min", "time", 120.0),
 ])
 def test_quantities_convert_to_si(text, kind, expected):
     assert parse_quantity(text, kind) == pytest.approx(expected)
