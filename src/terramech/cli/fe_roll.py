@@ -541,8 +541,9 @@ def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle
         write_csv(csv_path, {"time [s]": h["time_s"], "s/d [-]": h["sinkage_ratio"],
                              "Q/(rho g b d^2) [-]": h["load_ratio"], "kinetic_energy [J]": h["kinetic_energy_j"],
                              "stop [-]": h["stop"]})
-    meta.update(held_r_squared=summary["held_r_squared"], held_slope_ratio=summary["held_slope_ratio"],
-                pushed={"s/d [-]": summary["sinkage_ratio"], "Q/(rho g b d^2) [-]": summary["load_ratio"]})
+    meta.update(held_r_squared=summary["held_r_squared"], held_slope_ratio=summary["held_slope_ratio"])
+    if as_json:  # the pushed curve too (in the text table it would be one very long line)
+        meta["pushed"] = {"s/d [-]": summary["sinkage_ratio"], "Q/(rho g b d^2) [-]": summary["load_ratio"]}
     st = res.stops
     emit_table({"s/d [-]": [s.sinkage_ratio for s in st], "Q pushed [-]": [s.arrival_load_ratio for s in st],
                 "Q held [-]": [s.held_load_ratio for s in st], "kept [-]": [s.kept for s in st],
