@@ -40,9 +40,10 @@ def _stops(text: str) -> tuple[float, ...]:
 
 def _print_stops(r: dict) -> None:
     """The staircase table of one result row (``to_dict()``, with stops)."""
+    lin = ("–" if r["held_r_squared"] is None else
+           f"R² {r['held_r_squared']:.3f}, slope ratio {r['held_slope_ratio']:.2f}")
     print(f"  stops of {_name(r['case'])}, {r['case']['cells_per_diameter']} cells/d, "
-          f"k = {r['case']['lateral_refinement']} (held points: R² {r['held_r_squared']}, slope ratio "
-          f"{r['held_slope_ratio']}):")
+          f"k = {r['case']['lateral_refinement']} (held points, Q(0) = 0: {lin}):")
     print("  | s/d | Q pushed (on arrival) | Q held | kept | hold [s] | levelled |")
     for st in r["stops"]:
         print(f"  | {st['sinkage_ratio']:.4f} | {st['arrival_load_ratio']:.3f} | {st['held_load_ratio']:.3f} | "
