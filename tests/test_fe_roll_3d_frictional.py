@@ -150,6 +150,22 @@ def test_cli_roll_indent3d_transfer_apic_runs_the_affine_transfer():
     assert np.mean(q[-2:]) > np.mean(q[:2]) >= 0.0
 
 
+def test_cli_roll_indent3d_smoothing_and_cell_weight_reach_the_model():
+    """``--smoothing block-cell --cell-weight 0.2`` runs the library's ``FrictionalIndentation3D(smoothing=
+    "block-cell", cell_weight=0.2)`` curve (to the printed 4 decimals), which differs from the default block
+    smoothing's (else the options prove nothing); a weight with a smoothing it does not act on is refused when
+    the input is built, naming the smoothing that would take it."""
+    res = _cli("--model", "drucker-prager", "--smoothing", "block-cell", "--cell-weight", "0.2", "--json")
+    assert res.exit_code == 0, res.output
+    q = np.array(json.loads(res.stdout.strip().splitlines()[-1])["Q/(rho g b d^2) [-]"])
+    lib = run_frictional_indentation_3d(FrictionalIndentation3D(smoothing="block-cell", cell_weight=0.2, **_TINY))
+    np.testing.assert_allclose(q, lib.load_ratio, rtol=0.0, atol=1e-4 + 1e-4 * np.max(np.abs(q)))
+    block = run_frictional_indentation_3d(FrictionalIndentation3D(**_TINY))
+    assert np.max(np.abs(lib.load_ratio - block.load_ratio)) > 1e-3 * np.max(np.abs(block.load_ratio))
+    with pytest.raises(ParameterError, match="block-cell"):
+        FrictionalIndentation3D(cell_weight=0.2)
+
+
 def test_a_hold_leaves_the_push_unchanged_and_records_the_held_wheel():
     """With ``hold_time`` the wheel stops at the final sinkage: the result's curve, window means and linearity
     are the push's, bit for bit those of a run without a hold, and the hold's records follow (as many per second

@@ -473,6 +473,12 @@ class _SinkageList(click.ParamType):
 @click.option("--transfer", type=click.Choice(["flip", "apic"]), default="flip", show_default=True,
               help="Grid-particle transfer: the FLIP 0.95 blend, or affine PIC (APIC). The load depends on the time "
                    "step and the speed with both (docs/fe_roll_3d.md).")
+@click.option("--smoothing", type=click.Choice(["block-elastic", "block", "block-xy", "block-cell", "cell", "nodal",
+                                               "linear", "coarse", "none"]), default="block-elastic",
+              show_default=True, help="Volumetric smoothing of the 3D MPM (block-elastic is the block for psi = 0; "
+                                      "the lock-creep trade-off of each: docs/fe_roll_3d.md).")
+@click.option("--cell-weight", type=float, default=0.0, show_default=True,
+              help="Weight of the cell mean in --smoothing block-cell (0 < w <= 1).")
 @click.option("--stops", type=_SinkageList(), default="",
               help="Push-and-hold staircase: comma-separated s/d at which the wheel is held (e.g. 0.02,0.04,0.06), "
                    "increasing, in (0, --sinkage].")
@@ -490,8 +496,8 @@ class _SinkageList(click.ParamType):
               help="Q/(rho g b d^2) against s/d (with --stops: the pushed curve and the held points).")
 def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle, stiffness_ratio, diameter, width,
                  cells_per_diameter, lateral_refinement, half_length, depth, half_width, sinkage, speed, records,
-                 friction, transfer, stops, hold_time, level_window, level_tolerance, csv_path, as_json,
-                 plot_path) -> None:
+                 friction, transfer, smoothing, cell_weight, stops, hold_time, level_window, level_tolerance,
+                 csv_path, as_json, plot_path) -> None:
     """Rigid wheel of width b pressed into the soil in 3D (quarter model, explicit MPM; design note case 5).
 
     Defaults: the thesis's frictional soil (Fig 3.9: phi 45deg, psi 0, c/(rho g d) 0.0125), b/d 0.3, to s/d 0.1,
@@ -515,7 +521,7 @@ def indent3d_cmd(model, dp_match, friction_angle, cohesion_ratio, dilation_angle
                                        diameter=diameter, stiffness_ratio=stiffness_ratio, width=width,
                                        friction=friction, half_length=half_length, depth=depth,
                                        half_width=half_width, transfer=transfer, hold_time=hold_time,
-                                       stops=stops,
+                                       stops=stops, smoothing=smoothing, cell_weight=cell_weight,
                                        **({"level_window": level_window, "level_tolerance": level_tolerance}
                                           if stops else {}))
         res = run_frictional_indentation_3d(case, progress=_progress("indent3d"))

@@ -342,8 +342,10 @@ class FrictionalIndentation3D:
     half_length, depth, half_width : float
         Soil block of the quarter model [m] (each rounded to whole cells).
     smoothing : str
-        Volumetric smoothing (``"block-elastic"``, taken as ``"block"`` in 3D for ψ = 0; or ``"block"``,
-        ``"cell"``, ``"none"``).  The other controls are :data:`terramech.fe.roll.cases.INDENTATION_CONTROLS`
+        Volumetric smoothing (``"block-elastic"``, taken as ``"block"`` in 3D for ψ = 0; or any of
+        :data:`terramech.fe.roll.kernels3d.SMOOTHING_CODES_3D`: ``"block"``, ``"block-xy"``, ``"block-cell"``,
+        ``"cell"``, ``"nodal"``, ``"linear"``, ``"coarse"``, ``"none"``; what each does to the held and the
+        cohesive load: docs/fe_roll_3d.md, "The lock–creep trade-off of the 3D smoothings").  The other controls are :data:`terramech.fe.roll.cases.INDENTATION_CONTROLS`
         (FLIP 0.95, damping 0.05, no mass scaling), those the plane-strain frictional runs use, with
     cfl, flip : float
         Courant number (Δt = cfl·min(h, h_z)/c_p) and FLIP fraction [-] (defaults: those of
@@ -353,6 +355,9 @@ class FrictionalIndentation3D:
         Grid → particle transfer (:class:`terramech.fe.roll.mpm.Controls`): ``"flip"`` (default, the ``flip``
         blend) or ``"apic"`` (affine PIC; ``flip`` is then unused), docs/fe_roll_3d.md "Affine transfer (APIC)
         in 3D".
+    cell_weight : float
+        Weight w [-] of the cell mean in ``smoothing="block-cell"`` (0 < w ≤ 1; :class:`~terramech.fe.roll.mpm.
+        Controls`); 0 with the other smoothings.
     hold_time : float
         Without ``stops``: after the push, hold the wheel still this long [s] (0: no hold); the result's ``hold``
         then has the load while held (:class:`terramech.fe.roll.cases3d.IndentationCase3D`).  With ``stops``:
@@ -392,16 +397,18 @@ class FrictionalIndentation3D:
     transfer: str = "flip"
     hold_time: float = 0.0
     stops: tuple = ()
+    cell_weight: float = 0.0
     level_window: float = 0.1
     level_tolerance: float = 0.0
 
     def __post_init__(self) -> None:
         ctx = "FrictionalIndentation3D"
         from ..roll.cases3d import check_staircase
-        from ..roll.mpm import TRANSFERS
+        from ..roll.mpm import TRANSFERS, Controls
 
         if self.transfer not in TRANSFERS:
             raise ParameterError("transfer", self.transfer, " or ".join(map(repr, TRANSFERS)), ctx)
+        Controls(smoothing=self.smoothing, cell_weight=self.cell_weight)  # checks the name and the weight
         check_range("cells_per_diameter", self.cells_per_diameter, 2, 32, high_inclusive=True, context=ctx)
         check_range("lateral_refinement", self.lateral_refinement, 1, 4, high_inclusive=True, context=ctx)
         _check_push(self, ctx)
@@ -545,7 +552,7 @@ def run_frictional_indentation_3d(case: FrictionalIndentation3D, progress=None) 
     from ..roll.cases3d import IndentationCase3D, run_indentation_3d
 
     controls = replace(INDENTATION_CONTROLS, smoothing=case.smoothing, cfl=case.cfl, flip=case.flip,
-                       transfer=case.transfer)
+                       transfer=case.transfer, cell_weight=case.cell_weight)
     load0 = os.getloadavg()[0]
     res = run_indentation_3d(IndentationCase3D(wheel=case.wheel, soil=case.soil, dp_match=case.match,
                                                cells_per_diameter=case.cells_per_diameter,
