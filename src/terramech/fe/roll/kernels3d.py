@@ -57,9 +57,8 @@ import math
 import numpy as np
 
 from .kernels import (HAVE_NUMBA, SHAPE_CIRCLE, SMOOTH_BLOCK, SMOOTH_BLOCK_CELL, SMOOTH_BLOCK_XY, SMOOTH_CELL,
-                      SMOOTH_COARSE, SMOOTH_LINEAR, SMOOTH_NODAL,
-                      SMOOTH_NONE, _bspline, _jit,
-                      _jitable, body_sdf, bspline_np)
+                      SMOOTH_COARSE, SMOOTH_LINEAR, SMOOTH_NODAL, SMOOTH_NONE, _bspline, _jit, _jitable, body_sdf,
+                      bspline_np)
 from .material3d import stress_update_3d
 
 #: Volumetric smoothing codes the 3D kernels implement (a subset of :data:`kernels.SMOOTHING_CODES`).
@@ -274,6 +273,12 @@ def _hat3(x, p, origin, inv_h, spacing, offset):
 
 
 @_jitable
+def _hat_weight(tx, ty, tz, a, b, c):
+    """Weight of the hat (lower + (a, b, c)) of :func:`_hat3`'s upper weights ``tx, ty, tz``."""
+    return (tx if a else 1.0 - tx) * (ty if b else 1.0 - ty) * (tz if c else 1.0 - tz)
+
+
+@_jitable
 def block_dims3(smooth):
     """Cells per block along x and y, and along z, of a 3D block smoothing code ((0, 0): not a block code; the
     block of ``SMOOTH_BLOCK_CELL``)."""
@@ -484,7 +489,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
             for a in range(2):
                 for b in range(2):
                     for cc in range(2):
-                        wt = (tx if a else 1.0 - tx) * (ty if b else 1.0 - ty) * (tz if cc else 1.0 - tz)
+                        wt = _hat_weight(tx, ty, tz, a, b, cc)
                         n = ((i + a) * nny + (j + b)) * nnz + (k + cc)
                         gf[n, 0] += wt * tv
                         gf[n, 1] += wt * vol[p]
@@ -536,8 +541,7 @@ def _step_loop(x, v, m_in, m_w, vol, sig, dgam, fpart, origin, h, nny, nnz, fix,
                     for cc in range(2):
                         n = ((i + a) * nny + (j + b)) * nnz + (k + cc)
                         if gf[n, 1] > 0.0:
-                            wt = (tx if a else 1.0 - tx) * (ty if b else 1.0 - ty) * (tz if cc else 1.0 - tz)
-                            ev += wt * (gf[n, 0] / gf[n, 1])
+                            ev += _hat_weight(tx, ty, tz, a, b, cc) * (gf[n, 0] / gf[n, 1])
         elif bsize > 0:
             n = _block3(x, p, origin, inv_h, nny, nnz, bsize, bsize_z)
             ev = gf[n, 0] / gf[n, 1]
