@@ -24,7 +24,6 @@ from dataclasses import replace
 
 import numpy as np
 
-from terramech.fe.roll.cases import INDENTATION_CONTROLS
 from terramech.fe.roll.cases3d import IndentationCase3D, run_indentation_3d
 from terramech.fe.soil.frictional import FrictionalIndentation3D, linearity, window_means
 
@@ -32,35 +31,31 @@ sys.path.insert(0, os.path.dirname(__file__))
 from s7_cohesive3d_smoothing import FELUPE, SD  # noqa: E402  (the felupe curve, one place)
 
 
-def _controls(base, w):
+def _smoothing(w) -> dict:
+    """The ``smoothing`` (and ``cell_weight``) of the command line's W."""
     if isinstance(w, str):  # a smoothing's name
-        return replace(base, smoothing=w)
+        return {"smoothing": w}
     if w < 0.0:  # W = -1: the 2 x 2 x 1-cell block
-        return replace(base, smoothing="block-xy")
-    if w == 0.0:
-        return replace(base, smoothing="block")
-    if w == 1.0:
-        return replace(base, smoothing="cell")
-    return replace(base, smoothing="block-cell", cell_weight=w)
+        return {"smoothing": "block-xy"}
+    if w in (0.0, 1.0):
+        return {"smoothing": "block" if w == 0.0 else "cell"}
+    return {"smoothing": "block-cell", "cell_weight": w}
 
 
-def frictional_case(w: float, cells: int, lateral: int, model: str = "drucker-prager", speed: float = 0.05,
-                    sinkage: float = 0.1, records: int = 40, hold: float = 0.0,
-                    dilation_deg: float = 0.0) -> IndentationCase3D:
+def frictional_case(w, cells: int, lateral: int, model: str = "drucker-prager", speed: float = 0.05,
+                    sinkage: float = 0.1, records: int = 40, hold: float = 0.0, dilation_deg: float = 0.0,
+                    cfl: float = 0.3) -> IndentationCase3D:
     """The frictional 3D indentation of docs/fe_roll_3d.md (thesis soil, thesis DP match, indentation controls;
     ``dilation_deg`` 45 makes it associated)."""
-    f = FrictionalIndentation3D(model=model, match="thesis", cells_per_diameter=cells, lateral_refinement=lateral,
-                                speed=speed, max_sinkage_ratio=sinkage, records=records,
-                                dilation_angle=np.radians(dilation_deg), smoothing="cell")
-    return IndentationCase3D(wheel=f.wheel, soil=f.soil, dp_match="thesis", cells_per_diameter=cells,
-                             lateral_refinement=lateral, half_length=f.half_length, depth=f.depth,
-                             half_width=f.half_width, max_sinkage_ratio=sinkage, speed=speed, friction=f.friction,
-                             controls=_controls(INDENTATION_CONTROLS, w), records=records, hold_time=hold)
+    return FrictionalIndentation3D(model=model, match="thesis", cells_per_diameter=cells, lateral_refinement=lateral,
+                                   speed=speed, max_sinkage_ratio=sinkage, records=records, hold_time=hold,
+                                   dilation_angle=np.radians(dilation_deg), cfl=cfl,
+                                   **_smoothing(w)).indentation_case()
 
 
-def held(w: float, cells: int = 8, lateral: int = 1, cfl: float = 0.3, dilation_deg: float = 0.0) -> dict:
-    case = frictional_case(w, cells, lateral, sinkage=0.05, records=20, hold=0.5, dilation_deg=float(dilation_deg))
-    res = run_indentation_3d(replace(case, controls=replace(case.controls, cfl=float(cfl))))
+def held(w, cells: int = 8, lateral: int = 1, cfl: float = 0.3, dilation_deg: float = 0.0) -> dict:
+    res = run_indentation_3d(frictional_case(w, cells, lateral, sinkage=0.05, records=20, hold=0.5,
+                                             dilation_deg=float(dilation_deg), cfl=float(cfl)))
     push = res.time <= res.push_time
     q_end = float(res.load_ratio[push][-1])
     frac = res.load_ratio[~push] / q_end
@@ -74,7 +69,7 @@ def held(w: float, cells: int = 8, lateral: int = 1, cfl: float = 0.3, dilation_
 
 def cohesive(w: float, cells: int = 8, lateral: int = 1) -> dict:
     base = IndentationCase3D(cells_per_diameter=cells, lateral_refinement=lateral)  # Validation 2's controls
-    res = run_indentation_3d(replace(base, controls=_controls(base.controls, w)))
+    res = run_indentation_3d(replace(base, controls=replace(base.controls, **_smoothing(w))))
     ratio = np.interp(SD, res.sinkage_ratio, res.load_ratio) / FELUPE
     return {"ratio": [round(float(v), 3) for v in ratio],
             "mean_ratio_0.02_0.1": round(float(np.mean(ratio[SD >= 0.02 - 1e-12])), 4),

@@ -430,6 +430,23 @@ class FrictionalIndentation3D:
 
         return WheelGeometry3D(self.diameter, self.width, self.fillet_ratio)
 
+    def indentation_case(self):
+        """The :class:`~terramech.fe.roll.cases3d.IndentationCase3D` this input runs: its soil, wheel, grid and
+        protocol, with :data:`~terramech.fe.roll.cases.INDENTATION_CONTROLS` given this input's smoothing, cell
+        weight, Courant number, FLIP fraction and transfer."""
+        from ..roll.cases import INDENTATION_CONTROLS
+        from ..roll.cases3d import IndentationCase3D
+
+        controls = replace(INDENTATION_CONTROLS, smoothing=self.smoothing, cfl=self.cfl, flip=self.flip,
+                           transfer=self.transfer, cell_weight=self.cell_weight)
+        return IndentationCase3D(wheel=self.wheel, soil=self.soil, dp_match=self.match,
+                                 cells_per_diameter=self.cells_per_diameter,
+                                 lateral_refinement=self.lateral_refinement, half_length=self.half_length,
+                                 depth=self.depth, half_width=self.half_width,
+                                 max_sinkage_ratio=self.max_sinkage_ratio, speed=self.speed, friction=self.friction,
+                                 controls=controls, records=self.records, hold_time=self.hold_time, stops=self.stops,
+                                 level_window=self.level_window, level_tolerance=self.level_tolerance)
+
     @property
     def soil(self):
         """The Mohr-Coulomb soil (c, φ, ψ as given) with the yield criterion ``model``; the 3D model builds the
@@ -548,22 +565,10 @@ def run_frictional_indentation_3d(case: FrictionalIndentation3D, progress=None) 
     -------
     FrictionalIndentationResult3D
     """
-    from ..roll.cases import INDENTATION_CONTROLS
-    from ..roll.cases3d import IndentationCase3D, run_indentation_3d
+    from ..roll.cases3d import run_indentation_3d
 
-    controls = replace(INDENTATION_CONTROLS, smoothing=case.smoothing, cfl=case.cfl, flip=case.flip,
-                       transfer=case.transfer, cell_weight=case.cell_weight)
     load0 = os.getloadavg()[0]
-    res = run_indentation_3d(IndentationCase3D(wheel=case.wheel, soil=case.soil, dp_match=case.match,
-                                               cells_per_diameter=case.cells_per_diameter,
-                                               lateral_refinement=case.lateral_refinement,
-                                               half_length=case.half_length, depth=case.depth,
-                                               half_width=case.half_width, max_sinkage_ratio=case.max_sinkage_ratio,
-                                               speed=case.speed, friction=case.friction, controls=controls,
-                                               records=case.records, hold_time=case.hold_time,
-                                               stops=case.stops, level_window=case.level_window,
-                                               level_tolerance=case.level_tolerance),
-                             progress=progress)
+    res = run_indentation_3d(case.indentation_case(), progress=progress)
     idx = res.stop_index
     held = idx >= 0
     s, q = res.sinkage_ratio[~held], res.load_ratio[~held]
