@@ -171,3 +171,75 @@ def test_contact_force_equals_felupe_over_accepted_states(friction):
     assert contact.results.statevars["active"].sum() >= 3
     if friction:
         assert slid > 0  # the Coulomb limit was reached somewhere
+
+
+# ------------------------------------------------------------------------ the kernel's principal-stress helpers
+def test_sorting_network_orders_every_permutation_and_ties_descending():
+    """``explicit._descending`` (the kernel's replacement for argsort): for every order of three values, with
+    and without ties, the values come out descending and ``sorted[k] = v[order[k]]`` with ``order`` a permutation."""
+    from itertools import permutations
+
+    from terramech.fe.soil.explicit import _descending
+
+    for values in ([3.0, -1.0, 2.0], [1.0, 1.0, -4.0], [0.5, 2.0, 2.0], [7.0, 7.0, 7.0]):
+        for v in permutations(values):
+            out, order = _descending(*v)
+            assert sorted(order) == [0, 1, 2]
+            np.testing.assert_array_equal(out, np.asarray(v)[order])
+            assert out[0] >= out[1] >= out[2]
+
+
+@pytest.mark.parametrize("case", ["random", "repeated_major", "repeated_minor", "hydrostatic", "zero"])
+def test_trigonometric_extreme_principal_stresses_equal_the_eigen_solve(case):
+    """``explicit._extreme_principal_3d`` (the 3D Mohr-Coulomb elastic check): σ1 and σ3 equal NumPy's
+    eigenvalues within 10⁻⁸ of the returned scale (|mean stress| + the deviatoric size) where two eigenvalues
+    meet (the acos round-off its docstring states; the check's margin is 100 times that), 10⁻¹² of it for
+    distinct eigenvalues; and the scale is at least a third of the largest |eigenvalue|."""
+    from terramech.fe.soil.explicit import _extreme_principal_3d
+
+    rng = np.random.default_rng(11)
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    a = {"random": (lambda m: 1e4 * (m + m.T))(rng.normal(size=(3, 3))),
+         "repeated_major": q @ np.diag([-2e3, -2e3, -9e3]) @ q.T,
+         "repeated_minor": q @ np.diag([-1e3, -5e3, -5e3]) @ q.T,
+         "hydrostatic": -3e3 * np.eye(3),
+         "zero": np.zeros((3, 3))}[case]
+    s1, s3, scale = _extreme_principal_3d(a)
+    w = np.linalg.eigvalsh(a)
+    tol = (1e-12 if case == "random" else 1e-8) * max(scale, 1.0)
+    assert abs(s1 - w[-1]) <= tol and abs(s3 - w[0]) <= tol
+    assert scale >= abs(w).max() / 3.0
+
+
+def test_3d_mohr_coulomb_elastic_check_never_passes_a_yielding_point_and_passes_clearly_elastic_ones():
+    """The kernel's 3D Mohr-Coulomb check (``explicit._elastic``, kind 1) skips the return for the points it
+    calls elastic, so it must never call a point elastic that the return mapping would change: over 20 000
+    random trial stresses around the frictional soil's yield surface (f from about -1 to +1 times the stress
+    size), none it passes has f > 0 (:func:`.plasticity.mc_yield`), and it passes every point with f below
+    -10⁻⁵ of the stress size (the margin is 10⁻⁶); and points 10⁻⁹ of the stress outside the surface, where the
+    trigonometric round-off is largest relative to f, are not passed."""
+    import math
+
+    from terramech.fe.soil.explicit import _elastic
+    from terramech.fe.soil.plasticity import mc_yield
+
+    soil = thesis_soil("frictional")
+    sin_phi, c = math.sin(soil.friction_angle), soil.cohesion
+    rng = np.random.default_rng(13)
+    passed_yielding = missed_elastic = 0
+    for _ in range(20000):
+        m = rng.normal(size=(3, 3))
+        trial = 2e3 * (m + m.T) - 4e3 * abs(rng.normal()) * np.eye(3)
+        f = mc_yield(trial, sin_phi, c)
+        size = np.abs(np.linalg.eigvalsh(trial)).max() + c
+        ok = _elastic(1, 3, trial, sin_phi, c, 0.0)
+        passed_yielding += bool(ok and f > 0.0)
+        missed_elastic += bool(not ok and f < -1e-5 * size)
+    assert passed_yielding == 0 and missed_elastic == 0
+    # just outside the surface (f = +10⁻⁹ of the stress size, rotated principal stresses, equal σ1 = σ2 too)
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    for s3, s2_share in ((-8e3, 0.3), (-2e4, 1.0), (-5e2, 0.0)):
+        s1 = (2.0 * c * math.cos(soil.friction_angle) + s3 * (1.0 - sin_phi)) / (1.0 + sin_phi) + 1e-9 * abs(s3)
+        trial = q @ np.diag([s1, s3 + s2_share * (s1 - s3), s3]) @ q.T
+        assert mc_yield(trial, sin_phi, c) > 0.0
+        assert not _elastic(1, 3, trial, sin_phi, c, 0.0)

@@ -34,8 +34,8 @@ import numpy as np
 
 from ...errors import ConvergenceError, check_range
 from . import plasticity
-from .plasticity import _dp_core, _jitable, _mc_core, _mc_principal
-from .rounded import rounded_return, rounded_return_many, rounded_return_principal
+from .plasticity import _dp_core, _jitable, _mc_principal
+from .rounded import rounded_return_many, rounded_return_principal
 
 
 @dataclass(frozen=True)
@@ -103,13 +103,26 @@ def _plane_principal(trial):
     rad = math.sqrt(0.25 * (sxx - syy) ** 2 + sxy * sxy)
     theta = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
     cs, sn = math.cos(theta), math.sin(theta)
-    vals = np.array([mean + rad, mean - rad, szz])
-    vecs = np.zeros((3, 3))  # columns: eigenvectors of vals
+    vecs = np.zeros((3, 3))  # columns: eigenvectors of the values mean + rad, mean - rad, szz
     vecs[0, 0], vecs[1, 0] = cs, sn
     vecs[0, 1], vecs[1, 1] = -sn, cs
     vecs[2, 2] = 1.0
-    order = np.argsort(-vals)
-    return vals[order], vecs, order
+    sig, order = _descending(mean + rad, mean - rad, szz)
+    return sig, vecs, order
+
+
+@_jitable
+def _descending(v0, v1, v2):
+    """The three values in descending order and their indices ``(sorted, order)``: ``sorted[k] = v[order[k]]``
+    (a sorting network; numba's argsort costs more than the rest of a point's principal stresses)."""
+    i0, i1, i2 = 0, 1, 2
+    if v1 > v0:
+        v0, v1, i0, i1 = v1, v0, i1, i0
+    if v2 > v1:
+        v1, v2, i1, i2 = v2, v1, i2, i1
+        if v1 > v0:
+            v0, v1, i0, i1 = v1, v0, i1, i0
+    return np.array([v0, v1, v2]), np.array([i0, i1, i2])
 
 
 @_jitable
@@ -125,12 +138,29 @@ def _from_principal(sig, vecs, order):
 
 
 @_jitable
-def _mc_return_plane(trial, bulk, shear, sin_phi, cohesion, sin_psi):
-    """Mohr-Coulomb return of a plane-strain stress (σxz = σyz = 0): the in-plane principal stresses in closed
-    form instead of a 3×3 eigen solve, then the principal-space return of :mod:`.plasticity`.
+def _principal_3d(trial):
+    """Principal stresses of a 3×3 stress by the Jacobi solve :func:`_sym_eig3`, in the form of
+    :func:`_plane_principal`: ``(sig_tr, vecs, order)``."""
+    vals, vecs = _sym_eig3(trial)
+    sig, order = _descending(vals[0], vals[1], vals[2])
+    return sig, vecs, order
+
+
+@_jitable
+def _principal_of(dim, trial):
+    """:func:`_plane_principal` for ``dim`` 2 (plane strain), :func:`_principal_3d` otherwise."""
+    if dim == 2:
+        return _plane_principal(trial)
+    return _principal_3d(trial)
+
+
+@_jitable
+def _mc_return_fast(dim, trial, bulk, shear, sin_phi, cohesion, sin_psi):
+    """Mohr-Coulomb return with the principal stresses of :func:`_principal_of` (closed form in plane strain,
+    Jacobi in 3D) instead of LAPACK's 3×3 eigen solve, then the principal-space return of :mod:`.plasticity`.
 
     Returns ``(stress, dgamma)`` as :func:`.plasticity.mc_return`."""
-    sig_tr, vecs, order = _plane_principal(trial)
+    sig_tr, vecs, order = _principal_of(dim, trial)
     sig, dgamma, region, mmat = _mc_principal(sig_tr, bulk, shear, sin_phi, cohesion, sin_psi)
     if region == plasticity.REGION_ELASTIC:
         return trial.copy(), 0.0
@@ -138,10 +168,10 @@ def _mc_return_plane(trial, bulk, shear, sin_phi, cohesion, sin_psi):
 
 
 @_jitable
-def _rounded_return_plane(trial, bulk, shear, sin_phi, cohesion, sin_psi, theta_t, apex):
-    """Rounded Mohr-Coulomb return (:func:`.rounded.rounded_return`) of a plane-strain stress, with the
-    closed-form in-plane principal stresses.  Returns ``(stress, dlambda)``."""
-    sig_tr, vecs, order = _plane_principal(trial)
+def _rounded_return_fast(dim, trial, bulk, shear, sin_phi, cohesion, sin_psi, theta_t, apex):
+    """Rounded Mohr-Coulomb return (:func:`.rounded.rounded_return`) with the principal stresses of
+    :func:`_principal_of`.  Returns ``(stress, dlambda)``."""
+    sig_tr, vecs, order = _principal_of(dim, trial)
     sig, dlam, it = rounded_return_principal(sig_tr, bulk, shear, sin_phi, cohesion, sin_psi, theta_t, apex)
     if dlam == 0.0:
         return trial.copy(), 0.0
@@ -152,7 +182,10 @@ def _rounded_return_plane(trial, bulk, shear, sin_phi, cohesion, sin_psi, theta_
 def _elastic(kind, dim, trial, a, b, c):
     """Whether the trial stress is inside the yield surface, with the tolerances of the return mappings
     (Drucker-Prager: a, b = tanβ, d; Mohr-Coulomb: a, b = sinφ, c).  Plane-strain Mohr-Coulomb uses the
-    closed-form in-plane principal stresses; 3D Mohr-Coulomb is left to the return mapping (False)."""
+    closed-form in-plane principal stresses.  3D Mohr-Coulomb uses the trigonometric eigenvalues of
+    :func:`_extreme_principal_3d` with a margin of 10⁻⁶ of the stress scale for their round-off, so that a point
+    it calls elastic is elastic for the return mapping too; the points within the margin are left to the return
+    mapping (False), as is the rounded Mohr-Coulomb (kind 2)."""
     if kind == 0:
         p = (trial[0, 0] + trial[1, 1] + trial[2, 2]) / 3.0
         ss = 0.0
@@ -162,16 +195,37 @@ def _elastic(kind, dim, trial, a, b, c):
                 ss += sij * sij
         q = math.sqrt(1.5 * ss)
         return q + a * p - b <= 1e-12 * (abs(b) + q + abs(p) + 1.0)
-    if dim != 2 or kind == 2:
+    if kind == 2:
         return False
+    cos_phi = math.sqrt(max(1.0 - a * a, 0.0))
+    if dim != 2:
+        s1, s3, scale = _extreme_principal_3d(trial)
+        return s1 - s3 + (s1 + s3) * a - 2.0 * b * cos_phi <= -1e-6 * (scale + abs(b))
     sxx, syy, sxy, szz = trial[0, 0], trial[1, 1], 0.5 * (trial[0, 1] + trial[1, 0]), trial[2, 2]
     mean = 0.5 * (sxx + syy)
     rad = math.sqrt(0.25 * (sxx - syy) ** 2 + sxy * sxy)
     s1 = max(mean + rad, szz)
     s3 = min(mean - rad, szz)
-    cos_phi = math.sqrt(max(1.0 - a * a, 0.0))
     f = s1 - s3 + (s1 + s3) * a - 2.0 * b * cos_phi
     return f <= 1e-12 * (abs(b) + abs(s1) + abs(s3) + 1.0)
+
+
+@_jitable
+def _extreme_principal_3d(m):
+    """Largest and smallest principal stress of a 3×3 stress (symmetric part), allocation-free by the
+    trigonometric solution of the characteristic cubic (eigenvalues q + 2p·cos(φ + 2πk/3), q the mean, p the
+    deviatoric size, cos 3φ = det((S - qI)/p)/2), and the scale |q| + p of their round-off: about 10⁻⁸ of it
+    where two eigenvalues meet (acos near ±1).  Returns ``(σ1, σ3, scale)``."""
+    a01, a02, a12 = 0.5 * (m[0, 1] + m[1, 0]), 0.5 * (m[0, 2] + m[2, 0]), 0.5 * (m[1, 2] + m[2, 1])
+    q = (m[0, 0] + m[1, 1] + m[2, 2]) / 3.0
+    b00, b11, b22 = m[0, 0] - q, m[1, 1] - q, m[2, 2] - q
+    p = math.sqrt((b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (a01 * a01 + a02 * a02 + a12 * a12)) / 6.0)
+    if p <= 1e-300:
+        return q, q, abs(q)
+    det = (b00 * (b11 * b22 - a12 * a12) - a01 * (a01 * b22 - a12 * a02) + a02 * (a01 * a12 - b11 * a02))
+    r = min(max(0.5 * det / p**3, -1.0), 1.0)
+    phi = math.acos(r) / 3.0
+    return q + 2.0 * p * math.cos(phi), q + 2.0 * p * math.cos(phi + 2.0 * math.pi / 3.0), abs(q) + p
 
 
 @_jitable
@@ -185,10 +239,13 @@ def _plane_stretch(defgrad):
 
 @_jitable
 def _sym_eig3(a):
-    """Eigenvalues and eigenvectors (the columns of the second result) of a symmetric 3×3 matrix by cyclic Jacobi
-    rotations, to round-off; allocation-light, for the per-point use in the compiled kernel (LAPACK's ``eigh``
-    from numba costs about 20 µs a call, most of it overhead)."""
-    m = a.copy()
+    """Eigenvalues and eigenvectors (the columns of the second result) of the symmetric part of a 3×3 matrix by
+    cyclic Jacobi rotations, to round-off; allocation-light, for the per-point use in the compiled kernel
+    (LAPACK's ``eigh`` from numba costs several µs a call, most of it overhead)."""
+    m = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            m[i, j] = 0.5 * (a[i, j] + a[j, i])
     v = np.eye(3)
     for _ in range(32):
         off = m[0, 1] * m[0, 1] + m[0, 2] * m[0, 2] + m[1, 2] * m[1, 2]
@@ -250,8 +307,8 @@ def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a,
     """Trial stress (into ``stress_out``) and internal nodal force (into ``force``, flat) of the displacement
     ``u`` from the accepted state (``u_acc``, ``stress_acc``); returns the number of plastic points.
 
-    ``kind`` 0: Drucker-Prager (a, b, c = tanβ, d, tanψ); 1: Mohr-Coulomb (sinφ, c, sinψ), in plane strain with
-    the closed-form in-plane principal stresses; 2: rounded Mohr-Coulomb (:mod:`.rounded`; sinφ, c, sinψ and the
+    ``kind`` 0: Drucker-Prager (a, b, c = tanβ, d, tanψ); 1: Mohr-Coulomb (sinφ, c, sinψ), with the principal
+    stresses in closed form in plane strain and by the Jacobi solve in 3D (session 10); 2: rounded Mohr-Coulomb (:mod:`.rounded`; sinφ, c, sinψ and the
     Lode transition angle ``theta_t`` [rad] and apex rounding ``apex`` [Pa], unused by kinds 0 and 1).
 
     ``h_acc`` / ``h_out`` None: small strain.  Arrays: finite strain (plane strain: closed-form stretch; 3D:
@@ -311,14 +368,9 @@ def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a,
                 if kind == 0:
                     stress, dgamma, region, tangent = _dp_core(trial, bulk, shear, a, b, c, False)
                 elif kind == 2:
-                    if dim == 2:
-                        stress, dgamma = _rounded_return_plane(trial, bulk, shear, a, b, c, theta_t, apex)
-                    else:
-                        stress, dgamma = rounded_return(trial, bulk, shear, a, b, c, theta_t, apex)
-                elif dim == 2:
-                    stress, dgamma = _mc_return_plane(trial, bulk, shear, a, b, c)
+                    stress, dgamma = _rounded_return_fast(dim, trial, bulk, shear, a, b, c, theta_t, apex)
                 else:
-                    stress, dgamma, region, tangent = _mc_core(trial, bulk, shear, a, b, c, False)
+                    stress, dgamma = _mc_return_fast(dim, trial, bulk, shear, a, b, c)
                 if dgamma != 0.0:
                     plastic += 1
             for i in range(3):

@@ -251,29 +251,54 @@ def dp_return_tangent(stress_trial, bulk_modulus, shear_modulus, tan_beta, d, ta
 # Mohr-Coulomb
 # ----------------------------------------------------------------------------------------------------------------
 @_jitable
-def _mc_principal(sig_tr, bulk_modulus, shear_modulus, sin_phi, cohesion, sin_psi):
-    """Return in principal stress space.  ``sig_tr`` descending; returns (sig, dgamma, region, M = dσ/dσ_tr)."""
-    cos_phi = math.sqrt(max(1.0 - sin_phi * sin_phi, 0.0))
-    lam = bulk_modulus - 2.0 * shear_modulus / 3.0
-    # principal elasticity matrix D (3×3) and its action
-    dmat = np.full((3, 3), lam)
+def _dot3(a, b):
+    """a·b of two 3-vectors, without numba's BLAS call (whose overhead dominates at this size)."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@_jitable
+def _elastic_action(b, lam, two_g):
+    """D·b of the principal elasticity matrix D = λ·1⊗1 + 2G·I [Pa] on a 3-vector."""
+    trace = lam * (b[0] + b[1] + b[2])
+    out = np.empty(3)
     for i in range(3):
-        dmat[i, i] += 2.0 * shear_modulus
-    ident = np.eye(3)
+        out[i] = trace + two_g * b[i]
+    return out
+
+
+@_jitable
+def _identity_minus(u1, v1, u2, v2):
+    """I - u1⊗v1 - u2⊗v2 (3×3)."""
+    out = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = (1.0 if i == j else 0.0) - u1[i] * v1[j] - u2[i] * v2[j]
+    return out
+
+
+@_jitable
+def _mc_principal(sig_tr, bulk_modulus, shear_modulus, sin_phi, cohesion, sin_psi):
+    """Return in principal stress space.  ``sig_tr`` descending; returns (sig, dgamma, region, M = dσ/dσ_tr).
+
+    Written with 3-vector helpers instead of matrix products: a point's return is called once per quadrature
+    point and explicit step, where numba's allocations and BLAS calls cost more than the arithmetic."""
+    cos_phi = math.sqrt(max(1.0 - sin_phi * sin_phi, 0.0))
     f_tr = sig_tr[0] - sig_tr[2] + (sig_tr[0] + sig_tr[2]) * sin_phi - 2.0 * cohesion * cos_phi
     tol = 1e-12 * (abs(cohesion) + abs(sig_tr[0]) + abs(sig_tr[2]) + 1.0)
     if f_tr <= tol:
-        return sig_tr.copy(), 0.0, REGION_ELASTIC, ident
+        return sig_tr.copy(), 0.0, REGION_ELASTIC, np.eye(3)
+    lam = bulk_modulus - 2.0 * shear_modulus / 3.0
+    two_g = 2.0 * shear_modulus
+    zero = np.zeros(3)
     # main plane
     a1 = np.array([1.0 + sin_phi, 0.0, -1.0 + sin_phi])
     b1 = np.array([1.0 + sin_psi, 0.0, -1.0 + sin_psi])
-    db1 = dmat @ b1
-    den = a1 @ db1
+    db1 = _elastic_action(b1, lam, two_g)
+    den = _dot3(a1, db1)
     dgamma = f_tr / den
     sig = sig_tr - dgamma * db1
     if sig[0] >= sig[1] and sig[1] >= sig[2]:
-        mmat = ident - np.outer(db1, a1) / den
-        return sig, dgamma, REGION_SMOOTH, mmat
+        return sig, dgamma, REGION_SMOOTH, _identity_minus(db1, a1 / den, zero, zero)
     # edge: compression edge (σ1 = σ2) if the intermediate stress came out above σ1, extension edge otherwise
     if sig[1] > sig[0]:
         region = REGION_EDGE_COMPRESSION
@@ -285,25 +310,17 @@ def _mc_principal(sig_tr, bulk_modulus, shear_modulus, sin_phi, cohesion, sin_ps
         a2 = np.array([1.0 + sin_phi, -1.0 + sin_phi, 0.0])
         b2 = np.array([1.0 + sin_psi, -1.0 + sin_psi, 0.0])
         f2 = sig_tr[0] - sig_tr[1] + (sig_tr[0] + sig_tr[1]) * sin_phi - 2.0 * cohesion * cos_phi
-    db2 = dmat @ b2
-    amat = np.empty((2, 2))
-    amat[0, 0] = a1 @ db1
-    amat[0, 1] = a1 @ db2
-    amat[1, 0] = a2 @ db1
-    amat[1, 1] = a2 @ db2
-    det = amat[0, 0] * amat[1, 1] - amat[0, 1] * amat[1, 0]
-    g1 = (amat[1, 1] * f_tr - amat[0, 1] * f2) / det
-    g2 = (-amat[1, 0] * f_tr + amat[0, 0] * f2) / det
+    db2 = _elastic_action(b2, lam, two_g)
+    a00, a01, a10, a11 = _dot3(a1, db1), _dot3(a1, db2), _dot3(a2, db1), _dot3(a2, db2)
+    det = a00 * a11 - a01 * a10
+    g1 = (a11 * f_tr - a01 * f2) / det
+    g2 = (-a10 * f_tr + a00 * f2) / det
     sig = sig_tr - g1 * db1 - g2 * db2
     p = (sig[0] + sig[1] + sig[2]) / 3.0
     beyond_apex = sin_phi > 0.0 and p * sin_phi > cohesion * cos_phi
     if (g1 >= 0.0 and g2 >= 0.0 and not beyond_apex) or sin_phi <= 0.0:  # Tresca (φ = 0) has no apex
         # M = I - [Db1 Db2] A^-1 [a1 a2]^T
-        inv00 = amat[1, 1] / det
-        inv01 = -amat[0, 1] / det
-        inv10 = -amat[1, 0] / det
-        inv11 = amat[0, 0] / det
-        mmat = ident - (np.outer(db1, inv00 * a1 + inv01 * a2) + np.outer(db2, inv10 * a1 + inv11 * a2))
+        mmat = _identity_minus(db1, (a11 * a1 - a01 * a2) / det, db2, (-a10 * a1 + a00 * a2) / det)
         return sig, g1 + g2, region, mmat
     # apex (only reachable for φ > 0)
     p_apex = cohesion * cos_phi / sin_phi
