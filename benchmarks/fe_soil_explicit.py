@@ -1,5 +1,5 @@
 """One plane-strain indentation curve with the explicit quasi-static solver (thesis soils, b/d = 0.3, to s/d = 0.1);
-prints a JSON line: Q/(ρ·g·b·d²) at each increment, the out-of-balance ratio and kinetic-energy fraction reached,
+prints a JSON line (and a progress line per increment on stderr): Q/(ρ·g·b·d²) at each increment, the out-of-balance ratio and kinetic-energy fraction reached,
 steps, element count, wall and CPU time and the load average (docs/fe-soil.md, explicit solver).
 
 Usage: ``PYTHONPATH=src python benchmarks/fe_soil_explicit.py KIND LAW [STEPS_PER_INCREMENT] [INCREMENTS] [LEVEL]
@@ -59,7 +59,11 @@ def main(argv: list[str]) -> dict:
     out: dict = dict(kind=kind, law=law, solver=solver, steps_per_increment=steps, increments=increments,
                      level=level, geometry=geometry, options=options, load_before=os.getloadavg()[0])
     try:
-        res = (run_indentation_3d if geometry == "3d" else run_indentation)(inp)
+        def progress(k: int) -> None:  # one line a finished increment on stderr: long 3D runs show their pace
+            print(f"increment {k}/{increments}: CPU {time.process_time() - cpu:.0f} s, "
+                  f"wall {time.perf_counter() - wall:.0f} s", file=sys.stderr, flush=True)
+
+        res = (run_indentation_3d if geometry == "3d" else run_indentation)(inp, progress=progress)
         out.update(ok=True, sinkage_ratio=res.sinkage_ratio.round(4).tolist(),
                    load_ratio=res.load_ratio.round(4).tolist(), elements=res.elements, dofs=res.dofs)
         if res.explicit is not None:

@@ -1,5 +1,5 @@
-"""The 3D frictional indentation curves of issue 6 side by side (session 9; docs/fe_roll_3d.md, "Bracketing the 3D
-frictional curve"): the MPM quarter model with the creeping ``block`` smoothing and the locking ``cell`` smoothing
+"""The 3D frictional indentation curves of issue 6 side by side (sessions 9 and 10; docs/fe_roll_3d.md, "Bracketing
+the 3D frictional curve" and "The 3D frictional curves with finite strain"): the MPM quarter model with the creeping ``block`` smoothing and the locking ``cell`` smoothing
 at 8, 12 and 16 cells/d, and felupe's quarter model (explicit dynamic relaxation, every increment a static
 equilibrium) on mesh levels 0 and 1.
 
@@ -40,10 +40,20 @@ SOURCES = [
     ("felupe level 1", "s9_16cells/felupe3d.jsonl", dict(level=1, strain="small", steps=4000)),
     ("felupe level 0, finite strain", "s9_16cells/felupe3d.jsonl",
      dict(level=0, strain="finite", steps=2000, mass_safety="3")),
+    # session 10: MC with finite strain (LAPACK kernel, then the session-10 kernel: a check of the speed-up),
+    # DP with finite strain on level 1, and the small-strain mass-safety check of session 9
+    ("felupe level 0, finite strain", "s10/felupe3d_finite.jsonl",
+     dict(level=0, strain="finite", steps=2000, mass_safety="3")),
+    ("felupe level 0, finite strain, new kernel", "s10/felupe3d_finite_kernel.jsonl",
+     dict(level=0, strain="finite", steps=2000, mass_safety="3")),
+    ("felupe level 1, finite strain", "s10/felupe3d_finite.jsonl",
+     dict(level=1, strain="finite", steps=2000, mass_safety="3")),
+    ("felupe level 0, mass safety 3", "s10/felupe3d_small_mass3.jsonl",
+     dict(level=0, strain="small", steps=2000, mass_safety="3")),
 ]
 MODELS = ("drucker-prager", "mohr-coulomb")
 #: rows of the table that are checks of another row (loading rate, mass scaling), left out of the figure
-CHECKS = ("half rate", "mass safety 3")
+CHECKS = ("half rate", "mass safety 3", "new kernel")
 POINTS = (0.02, 0.05, 0.1)
 
 

@@ -109,3 +109,40 @@ def test_explicit_3d_frictional_curve_with_rollers_at_the_wheel_edge_is_the_plan
     assert slope(q3) == pytest.approx(slope(q2), rel=0.10)
     assert q3.load_ratio[-1] == pytest.approx(q2.load_ratio[-1], rel=0.10)
     assert np.all(np.diff(q3.load_ratio) > -0.1 * q3.load_ratio[1:])
+
+
+# ------------------------------------------------------------- frictional soil, finite strain (session 10)
+@pytest.fixture(scope="module")
+def frictional_finite_3d():
+    """The frictional indentation curves of the 3D quarter model (thesis Fig 3.9 soil; level 0, 528 hex20, 8 310
+    dof; contact multiplier 3), explicit dynamic relaxation (2 000 steps an increment, mass safety 3), finite
+    strain, 20 increments to s/d 0.1: DP (thesis match) and MC.  Measured 867 s CPU for DP (session 9) and
+    ... for MC (session 10, docs/fe_roll_3d.md)."""
+    from terramech.fe.soil.explicit import ExplicitSettings
+
+    settings = ExplicitSettings(steps_per_increment=2000, mass_safety=3.0, strict=False)
+    return {law: run_indentation_3d(IndentationInput(thesis_soil("frictional", law=law), refinement=0,
+                                                     contact_multiplier=3.0, solver="explicit", strain="finite",
+                                                     explicit=settings))
+            for law in ("drucker-prager", "mohr-coulomb")}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", ["drucker-prager", "mohr-coulomb"])
+def test_3d_frictional_finite_strain_curve_rises_quasi_linearly_in_equilibrium(frictional_finite_3d, law):
+    """Thesis §3.3 (Fig 3.9): on the frictional soil the wheel load "varies in a quasi-linear way with sinkage".
+    In 3D this holds with finite strain; small strain on the same mesh flattens beyond s/d 0.05 with drops of
+    up to 46 % between increments (docs/fe_roll_3d.md, session 9).  Asserted: every increment ends in
+    equilibrium (out-of-balance ratio below the solver's 10⁻³), no increment loses more than 1 % of the load
+    (measured DP: one dip of 0.2 % at s/d 0.095), the slope ratio of :func:`~terramech.fe.soil.frictional.linearity`
+    in the plane-strain band 0.75–1.83 of tests/test_fe_frictional_indent.py with R² > 0.95 (measured DP 1.21,
+    R² 0.977; MC ...)."""
+    from terramech.fe.soil.frictional import linearity
+
+    res = frictional_finite_3d[law]
+    assert res.sinkage_ratio[-1] == pytest.approx(0.1)
+    assert max(res.explicit.ratios) < 1e-3
+    assert np.all(np.diff(res.load_ratio) > -0.01 * res.load_ratio[1:])
+    lin = linearity(res.sinkage_ratio, res.load_ratio)
+    assert 0.75 < lin.slope_ratio < 1.83
+    assert lin.r_squared > 0.95
