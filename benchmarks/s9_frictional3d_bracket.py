@@ -40,11 +40,9 @@ SOURCES = [
     ("felupe level 1", "s9_16cells/felupe3d.jsonl", dict(level=1, strain="small", steps=4000)),
     ("felupe level 0, finite strain", "s9_16cells/felupe3d.jsonl",
      dict(level=0, strain="finite", steps=2000, mass_safety="3")),
-    # session 10: MC with finite strain (LAPACK kernel, then the session-10 kernel: a check of the speed-up),
-    # DP with finite strain on level 1, and the small-strain mass-safety check of session 9
+    # session 10: MC with finite strain (levels 0 and 1), DP with finite strain on level 1, and the small-strain
+    # mass-safety check left open in session 9
     ("felupe level 0, finite strain", "s10/felupe3d_finite.jsonl",
-     dict(level=0, strain="finite", steps=2000, mass_safety="3")),
-    ("felupe level 0, finite strain, new kernel", "s10/felupe3d_finite_kernel.jsonl",
      dict(level=0, strain="finite", steps=2000, mass_safety="3")),
     ("felupe level 1, finite strain", "s10/felupe3d_finite.jsonl",
      dict(level=1, strain="finite", steps=2000, mass_safety="3")),
@@ -53,7 +51,7 @@ SOURCES = [
 ]
 MODELS = ("drucker-prager", "mohr-coulomb")
 #: rows of the table that are checks of another row (loading rate, mass scaling), left out of the figure
-CHECKS = ("half rate", "mass safety 3", "new kernel")
+CHECKS = ("half rate", "mass safety 3")
 POINTS = (0.02, 0.05, 0.1)
 
 
