@@ -119,7 +119,8 @@ def test_explicit_cohesive_start_matches_implicit():
 
 def test_cli_indent_explicit_reports_the_equilibrium_measures():
     """``terramech fe indent --solver explicit``: one short increment (s/d = 0.002) of the cohesive soil; the JSON
-    carries the curve and the explicit solver's equilibrium measures, and the wheel load is positive."""
+    carries the curve and the explicit solver's equilibrium measures, and the wheel load is positive; the
+    ``--mass-safety`` given reaches the solver's settings, and one at or below 1 (an unstable mass) is refused."""
     import json
 
     from click.testing import CliRunner
@@ -128,12 +129,15 @@ def test_cli_indent_explicit_reports_the_equilibrium_measures():
 
     res = CliRunner().invoke(main, ["fe", "indent", "--soil", "cohesive", "--solver", "explicit",
                                     "--max-sinkage-ratio", "0.002", "--increments", "1", "--explicit-steps",
-                                    "1000", "--json"])
+                                    "1000", "--mass-safety", "2", "--json"])
     assert res.exit_code == 0, res.output
     out = json.loads(res.stdout)
     assert out["meta"]["solver"] == "explicit"
+    assert out["meta"]["mass_safety"] == 2.0
     assert out["meta"]["max_out_of_balance_ratio"] < 1e-3
     assert out["load_ratio"][0] > 0
+    bad = CliRunner().invoke(main, ["fe", "indent", "--solver", "explicit", "--mass-safety", "1"])
+    assert bad.exit_code == 2 and "--mass-safety" in bad.output
 
 
 @pytest.mark.parametrize("friction", [0.0, 0.5])

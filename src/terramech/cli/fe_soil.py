@@ -205,14 +205,17 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
 @click.option("--contact-multiplier", type=float, default=10.0, show_default=True,
               help="Contact penalty scale (times the mean soil stiffness); 3 converges faster in 3D.")
 @click.option("--solver", type=click.Choice(["implicit", "explicit"]), default="implicit", show_default=True,
-              help="Newton with the consistent tangent, or quasi-static explicit dynamic relaxation (plane strain; "
-                   "the one that reaches s/d = 0.1 on the frictional soil).")
+              help="Newton with the consistent tangent, or quasi-static explicit dynamic relaxation (plane strain "
+                   "and 3D; the one that reaches s/d = 0.1 on the frictional soil).")
 @click.option("--explicit-steps", type=click.IntRange(1, 10**7), default=None,
               help="Explicit solver: pseudo-time steps per increment (the loading rate) "
                    "[default: ExplicitSettings].")
 @click.option("--relax-tol", type=click.FloatRange(0.0, 1.0, min_open=True), default=None,
               help="Explicit solver: out-of-balance force ratio at which a held increment is in equilibrium "
                    "[default: ExplicitSettings].")
+@click.option("--mass-safety", type=click.FloatRange(1.0, 100.0, min_open=True), default=None,
+              help="Explicit solver: factor > 1 on the stable fictitious mass; 3 for finite strain, whose "
+                   "compressed elements stiffen beyond the reference-mesh bound [default: ExplicitSettings].")
 @click.option("--rounding", type=Quantity("angle", "deg"), default=None,
               help="Mohr-Coulomb with its edges and apex rounded beyond this Lode angle (e.g. 29deg; Abbo & Sloan "
                    "1995; terramech.fe.soil.rounded); explicit solver only.")
@@ -221,8 +224,13 @@ def plate(soil_name, cohesion, friction_angle, dilation_angle, youngs_modulus, p
 @_STRAIN
 @output_options
 def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geometry, contact_multiplier, solver,
-           explicit_steps, relax_tol, rounding, increments, refinement, strain, csv_path, plot_path, as_json):
-    """Rigid wheel indentation (plane strain or 3D): Q/(ρ g b d²) against s/d."""
+           explicit_steps, relax_tol, mass_safety, rounding, increments, refinement, strain, csv_path, plot_path,
+           as_json):
+    """Rigid wheel indentation (plane strain or 3D): Q/(ρ g b d²) against s/d.
+
+    The 3D frictional curve of docs/fe_roll_3d.md (session 10, about 15 min for DP):
+    ``--soil frictional --law dp --geometry 3d --solver explicit --strain finite --mass-safety 3
+    --contact-multiplier 3 --explicit-steps 2000``."""
     try:
         from dataclasses import replace
 
@@ -242,6 +250,8 @@ def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geome
             settings = replace(settings, steps_per_increment=explicit_steps)
         if relax_tol is not None:
             settings = replace(settings, relax_tol=relax_tol)
+        if mass_safety is not None:
+            settings = replace(settings, mass_safety=mass_safety)
         inp = IndentationInput(soil, diameter=diameter, width=width, max_sinkage_ratio=max_sinkage_ratio,
                                increments=increments, friction=friction, refinement=refinement,
                                contact_multiplier=contact_multiplier, solver=solver, explicit=settings,
@@ -259,6 +269,7 @@ def indent(kind, law, match, diameter, width, max_sinkage_ratio, friction, geome
     if res.explicit is not None:
         e = res.explicit
         meta.update(explicit_steps=e.steps, steps_per_increment=settings.steps_per_increment,
+                    mass_safety=settings.mass_safety,
                     max_out_of_balance_ratio=max(e.ratios), max_kinetic_energy_ratio=max(e.kinetic_ratios))
     emit_table(cols, csv_path=csv_path, as_json=as_json, meta=meta)
     if plot_path:
