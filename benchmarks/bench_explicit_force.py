@@ -1,8 +1,8 @@
 """Cost of one internal-force evaluation of the explicit solver's compiled kernel (terramech.fe.soil.explicit) on
 the 3D quarter model's level-0 mesh (528 hex20, 27 points each; the indentation soil of thesis Fig 3.9), for
 Mohr-Coulomb and rounded Mohr-Coulomb against Drucker-Prager, the baseline measured in the same run, in small and
-finite strain, at two states: a 2 mm random displacement that makes most points plastic, and a 10 µm one that
-leaves nearly all of them elastic (as most of the block is in an indentation run).
+finite strain, at two states: the geostatic start (no displacement: every point elastic, the check alone) and a
+2 mm random displacement that makes most points plastic (the return).
 
 Usage: ``PYTHONPATH=src python benchmarks/bench_explicit_force.py [REPEATS]``; prints per case the median CPU time of
 one evaluation [ms] (process time: the machine's other runs do not count), its ratio to Drucker-Prager in the same
@@ -40,7 +40,7 @@ def main(repeats: int = 15) -> list[dict]:
     soils = {"drucker-prager": mc.drucker_prager("thesis"), "mohr-coulomb": mc,
              "rounded MC (25°)": replace(mc, rounding=MCRounding(math.radians(25.0)))}
     rows = []
-    for strain, amplitude in [(s, a) for s in ("small", "finite") for a in (1e-5, 2e-3)]:
+    for strain, amplitude in [(s, a) for s in ("small", "finite") for a in (0.0, 2e-3)]:
         base = None
         for name, soil in soils.items():
             solid, shape = _solid(soil, strain)
@@ -55,8 +55,8 @@ def main(repeats: int = 15) -> list[dict]:
             base = base if base is not None else ms
             rows.append(dict(strain=strain, amplitude_m=amplitude, law=name, ms=ms, ratio=ms / base,
                              plastic=solid.plastic_points / solid.stress[0, 0].size))
-            print(f"{strain:6s}  u {amplitude:5.0e} m  {name:18s}  {ms:8.1f} ms  x{ms / base:5.2f} of DP  plastic {rows[-1]['plastic']:.0%}",
-                  flush=True)
+            print(f"{strain:6s}  u {amplitude:5.0e} m  {name:18s}  {ms:8.1f} ms  x{ms / base:5.2f} of DP  "
+                  f"plastic {rows[-1]['plastic']:.0%}", flush=True)
     return rows
 
 

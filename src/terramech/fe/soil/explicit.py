@@ -213,8 +213,8 @@ def _elastic(kind, dim, trial, a, b, c):
 @_jitable
 def _extreme_principal_3d(m):
     """Largest and smallest principal stress of a 3×3 stress (symmetric part), allocation-free by the
-    trigonometric solution of the characteristic cubic (eigenvalues q + 2p·cos(φ + 2πk/3), q the mean, p the
-    deviatoric size, cos 3φ = det((S - qI)/p)/2), and the scale |q| + p of their round-off: about 10⁻⁸ of it
+    trigonometric solution of the characteristic cubic (eigenvalues q + 2p·cos(α + 2πk/3), q the mean, p the
+    deviatoric size, cos 3α = det((S - qI)/p)/2), and the scale |q| + p of their round-off: about 10⁻⁸ of it
     where two eigenvalues meet (acos near ±1).  Returns ``(σ1, σ3, scale)``."""
     a01, a02, a12 = 0.5 * (m[0, 1] + m[1, 0]), 0.5 * (m[0, 2] + m[2, 0]), 0.5 * (m[1, 2] + m[2, 1])
     q = (m[0, 0] + m[1, 1] + m[2, 2]) / 3.0
@@ -308,8 +308,9 @@ def _internal_force(kind, u, u_acc, cells, dhdX, dV, stress_acc, bulk, shear, a,
     ``u`` from the accepted state (``u_acc``, ``stress_acc``); returns the number of plastic points.
 
     ``kind`` 0: Drucker-Prager (a, b, c = tanβ, d, tanψ); 1: Mohr-Coulomb (sinφ, c, sinψ), with the principal
-    stresses in closed form in plane strain and by the Jacobi solve in 3D (session 10); 2: rounded Mohr-Coulomb (:mod:`.rounded`; sinφ, c, sinψ and the
-    Lode transition angle ``theta_t`` [rad] and apex rounding ``apex`` [Pa], unused by kinds 0 and 1).
+    stresses in closed form in plane strain and by the Jacobi solve in 3D (session 10); 2: rounded Mohr-Coulomb
+    (:mod:`.rounded`; sinφ, c, sinψ and the Lode transition angle ``theta_t`` [rad] and apex rounding ``apex``
+    [Pa], unused by kinds 0 and 1).
 
     ``h_acc`` / ``h_out`` None: small strain.  Arrays: finite strain (plane strain: closed-form stretch; 3D:
     Jacobi eigen solve of C, session 9); the stresses are the
