@@ -9,8 +9,8 @@ Usage::
 
 prints, for each curve, Q/(ρgbd²) at s/d 0.02 / 0.05 / 0.1, the window means, the slope ratio of the two halves
 of s/d 0-0.1 (``frictional.linearity``), the held load at the end of a hold where there is one, and the largest
-drop from one record to the next (felupe's increment-to-increment scatter); with FIGURE draws the DP and MC
-panels.  Only the result files named in ``SOURCES`` are read; nothing is run.
+drop from one record to the next (felupe's increment-to-increment scatter); then felupe's finite-strain level 1 ÷
+level 0 over common windows (session 10); with FIGURE draws the DP and MC panels.  Only the result files named in ``SOURCES`` are read; nothing is run.
 """
 from __future__ import annotations
 
@@ -136,9 +136,40 @@ def figure(rows: list[dict], path: str) -> None:
     fig.savefig(path, dpi=130)
 
 
+#: felupe finite-strain runs on levels 0 and 1 (session 10): (model, level-0 file, level-1 file); the MC level-1
+#: run stops at s/d 0.06 (``max_sd=0.06``, 12 increments) to fit the session
+LEVEL_PAIRS = [("drucker-prager", "s9_16cells/felupe3d.jsonl", "s10/felupe3d_finite.jsonl"),
+               ("mohr-coulomb", "s10/felupe3d_finite.jsonl", "s10/felupe3d_finite_mc_l1_06.jsonl")]
+LEVEL_WINDOWS = ((0.0, 0.02), (0.01, 0.04), (0.04, 0.06), (0.05, 0.1))
+
+
+def level_table() -> str:
+    """felupe finite strain, level 1 ÷ level 0: window means over ``LEVEL_WINDOWS`` that both curves reach."""
+    def finite(name, model, level):
+        path = os.path.join(HERE, name)
+        if not os.path.exists(path):
+            return None
+        with open(path) as fh:
+            hit = [ln for ln in map(json.loads, filter(str.strip, fh)) if ln.get("law") == model
+                   and ln.get("level") == level and ln.get("ok") and ln["options"].get("strain") == "finite"]
+        return (np.r_[0.0, hit[-1]["sinkage_ratio"]], np.r_[0.0, hit[-1]["load_ratio"]]) if hit else None
+
+    lines = ["| model | window | level 0 | level 1 | level 1 ÷ 0 |", "|---|---|---|---|---|"]
+    for model, f0, f1 in LEVEL_PAIRS:
+        c0, c1 = finite(f0, model, 0), finite(f1, model, 1)
+        if c0 is None or c1 is None:
+            continue
+        m0, m1 = window_means(*c0, LEVEL_WINDOWS), window_means(*c1, LEVEL_WINDOWS)
+        for key in m1:
+            lines.append(f"| {model} | {key} | {m0[key]:.3f} | {m1[key]:.3f} | {m1[key] / m0[key]:.3f} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str]) -> None:
     rows = curves()
     print(table(rows))
+    print()
+    print(level_table())
     if argv:
         figure(rows, argv[0])
         print("figure:", argv[0])
