@@ -1,5 +1,5 @@
-"""The 3D frictional indentation curves of issue 6 side by side (session 9; docs/fe_roll_3d.md, "Bracketing the 3D
-frictional curve"): the MPM quarter model with the creeping ``block`` smoothing and the locking ``cell`` smoothing
+"""The 3D frictional indentation curves of issue 6 side by side (sessions 9 and 10; docs/fe_roll_3d.md, "Bracketing
+the 3D frictional curve" and "The 3D frictional curves with finite strain"): the MPM quarter model with the creeping ``block`` smoothing and the locking ``cell`` smoothing
 at 8, 12 and 16 cells/d, and felupe's quarter model (explicit dynamic relaxation, every increment a static
 equilibrium) on mesh levels 0 and 1.
 
@@ -9,8 +9,8 @@ Usage::
 
 prints, for each curve, Q/(ρgbd²) at s/d 0.02 / 0.05 / 0.1, the window means, the slope ratio of the two halves
 of s/d 0-0.1 (``frictional.linearity``), the held load at the end of a hold where there is one, and the largest
-drop from one record to the next (felupe's increment-to-increment scatter); with FIGURE draws the DP and MC
-panels.  Only the result files named in ``SOURCES`` are read; nothing is run.
+drop from one record to the next (felupe's increment-to-increment scatter); then felupe's finite-strain level 1 ÷
+level 0 over common windows (session 10); with FIGURE draws the DP and MC panels.  Only the result files named in ``SOURCES`` are read; nothing is run.
 """
 from __future__ import annotations
 
@@ -40,6 +40,14 @@ SOURCES = [
     ("felupe level 1", "s9_16cells/felupe3d.jsonl", dict(level=1, strain="small", steps=4000)),
     ("felupe level 0, finite strain", "s9_16cells/felupe3d.jsonl",
      dict(level=0, strain="finite", steps=2000, mass_safety="3")),
+    # session 10: MC with finite strain (levels 0 and 1), DP with finite strain on level 1, and the small-strain
+    # mass-safety check left open in session 9
+    ("felupe level 0, finite strain", "s10/felupe3d_finite.jsonl",
+     dict(level=0, strain="finite", steps=2000, mass_safety="3")),
+    ("felupe level 1, finite strain", "s10/felupe3d_finite.jsonl",
+     dict(level=1, strain="finite", steps=2000, mass_safety="3")),
+    ("felupe level 0, mass safety 3", "s10/felupe3d_small_mass3.jsonl",
+     dict(level=0, strain="small", steps=2000, mass_safety="3")),
 ]
 MODELS = ("drucker-prager", "mohr-coulomb")
 #: rows of the table that are checks of another row (loading rate, mass scaling), left out of the figure
@@ -128,9 +136,40 @@ def figure(rows: list[dict], path: str) -> None:
     fig.savefig(path, dpi=130)
 
 
+#: felupe finite-strain runs on levels 0 and 1 (session 10): (model, level-0 file, level-1 file); the MC level-1
+#: run stops at s/d 0.06 (``max_sd=0.06``, 12 increments) to fit the session
+LEVEL_PAIRS = [("drucker-prager", "s9_16cells/felupe3d.jsonl", "s10/felupe3d_finite.jsonl"),
+               ("mohr-coulomb", "s10/felupe3d_finite.jsonl", "s10/felupe3d_finite_mc_l1_06.jsonl")]
+LEVEL_WINDOWS = ((0.0, 0.02), (0.01, 0.04), (0.04, 0.06), (0.05, 0.1))
+
+
+def level_table() -> str:
+    """felupe finite strain, level 1 ÷ level 0: window means over ``LEVEL_WINDOWS`` that both curves reach."""
+    def finite(name, model, level):
+        path = os.path.join(HERE, name)
+        if not os.path.exists(path):
+            return None
+        with open(path) as fh:
+            hit = [ln for ln in map(json.loads, filter(str.strip, fh)) if ln.get("law") == model
+                   and ln.get("level") == level and ln.get("ok") and ln["options"].get("strain") == "finite"]
+        return (np.r_[0.0, hit[-1]["sinkage_ratio"]], np.r_[0.0, hit[-1]["load_ratio"]]) if hit else None
+
+    lines = ["| model | window | level 0 | level 1 | level 1 ÷ 0 |", "|---|---|---|---|---|"]
+    for model, f0, f1 in LEVEL_PAIRS:
+        c0, c1 = finite(f0, model, 0), finite(f1, model, 1)
+        if c0 is None or c1 is None:
+            continue
+        m0, m1 = window_means(*c0, LEVEL_WINDOWS), window_means(*c1, LEVEL_WINDOWS)
+        for key in m1:
+            lines.append(f"| {model} | {key} | {m0[key]:.3f} | {m1[key]:.3f} | {m1[key] / m0[key]:.3f} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str]) -> None:
     rows = curves()
     print(table(rows))
+    print()
+    print(level_table())
     if argv:
         figure(rows, argv[0])
         print("figure:", argv[0])
